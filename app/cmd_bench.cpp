@@ -1,0 +1,87 @@
+// toponav bench: Google Benchmark timings of the renderer (flags such as --benchmark_filter pass
+// through). The building is TOPONAV_BENCH_BUILDING (a building directory) when set, else the
+// first generated train building of seed 0.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/commands.h"
+#include "sim/building_io.h"
+#include "sim/error.h"
+#include "sim/layout_generator.h"
+#include "sim/panorama_renderer.h"
+
+namespace toponav::app {
+namespace {
+
+constexpr int kWidth = 512, kHeight = 256;
+
+std::shared_ptr<const sim::Building> bench_building() {
+  if (const char* dir = std::getenv("TOPONAV_BENCH_BUILDING"); dir && *dir)
+    return std::make_shared<sim::Building>(sim::load_building(dir));
+  return std::make_shared<sim::Building>(sim::generate_building("train", 0, 0));
+}
+
+/// Camera positions: every included viewpoint, so the figure averages over views.
+std::vector<Eigen::Vector3f> cameras(const sim::Building& b) {
+  std::vector<Eigen::Vector3f> out;
+  for (const auto& v : b.nav.viewpoints)
+    if (v.included) out.push_back(v.position.cast<float>());
+  if (out.empty()) out.push_back(Eigen::Vector3f(0, 0, 1.5f));
+  return out;
+}
+
+/// One panorama (RGB + depth + region and object ids) per iteration; arg 0 = threads.
+void bm_panorama(benchmark::State& state, std::shared_ptr<const sim::Building> b) {
+  sim::RenderConfig cfg;
+  cfg.threads = static_cast<int>(state.range(0));
+  const sim::PanoramaRenderer renderer(*b, cfg);
+  const auto cams = cameras(*b);
+  size_t i = 0;
+  for (auto _ : state) {
+    sim::RenderOutput out = renderer.render_panorama(cams[i++ % cams.size()], 0.0, kWidth, kHeight);
+    benchmark::DoNotOptimize(out.rgb.data());
+  }
+  state.counters["panos/s"] = benchmark::Counter(static_cast<double>(state.iterations()),
+                                                 benchmark::Counter::kIsRate);
+  state.counters["Mrays/s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * kWidth * kHeight * 1e-6, benchmark::Counter::kIsRate);
+}
+
+/// Renderer construction: Embree scene build and commit plus per-triangle tables.
+void bm_scene_build(benchmark::State& state, std::shared_ptr<const sim::Building> b) {
+  for (auto _ : state) {
+    sim::PanoramaRenderer renderer(*b);
+    benchmark::DoNotOptimize(&renderer);
+  }
+  state.counters["triangles"] = static_cast<double>(b->mesh->num_triangles());
+}
+
+}  // namespace
+
+int cmd_bench(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  std::shared_ptr<const sim::Building> b;
+  try {
+    b = bench_building();
+    if (!b->has_geometry()) throw sim::Error(b->id, "no mesh: graph-only building");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "toponav: %s\n", e.what());
+    return 1;
+  }
+  std::fprintf(stderr, "bench building %s: %zu triangles, %d viewpoints\n", b->id.c_str(),
+               b->mesh->num_triangles(), b->nav.size());
+  benchmark::RegisterBenchmark("panorama_512x256/threads", bm_panorama, b)
+      ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("renderer_build", bm_scene_build, b)->Unit(benchmark::kMillisecond);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
+
+}  // namespace toponav::app

@@ -1,0 +1,23 @@
+// toponav import-mp3d: real MP3D navigation graphs and region labels → building folders.
+#include <cstdio>
+
+#include "app/commands.h"
+#include "sim/mp3d_import.h"
+
+namespace toponav::app {
+
+int cmd_import_mp3d(const ImportMp3dArgs& a) {
+  sim::Mp3dImportConfig config;
+  config.connectivity_dir = a.connectivity;
+  config.labels_file = a.labels;
+  config.scans_file = a.scans;
+  config.out_dir = a.out;
+  const sim::Mp3dImportResult result = sim::import_mp3d(config, [](const std::string& msg) {
+    std::fprintf(stderr, "import-mp3d: %s\n", msg.c_str());
+  });
+  for (const std::string& w : result.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  std::printf("imported %zu scans into %s\n", result.scans.size(), a.out.c_str());
+  return 0;
+}
+
+}  // namespace toponav::app

@@ -1,0 +1,30 @@
+// toponav map: draw the top-down map of a building to a PNG.
+#include <algorithm>
+#include <string>
+
+#include "app/commands.h"
+#include "app/image_output.h"
+#include "sim/building_io.h"
+#include "sim/error.h"
+#include "ui/top_down_map.h"
+
+namespace toponav::app {
+
+int cmd_map(const MapArgs& a) {
+  // The map needs regions, floors and the graph only; skipping the mesh keeps big buildings fast.
+  const sim::Building b = sim::load_building(a.building, /*load_mesh=*/false);
+  ui::TopDownMapConfig cfg;
+  cfg.floor = a.floor;
+  if (a.floor >= 0) {
+    const ui::FloorLevels lv = ui::floor_levels(b);
+    if (std::find(lv.ids.begin(), lv.ids.end(), a.floor) == lv.ids.end()) {
+      std::string have;
+      for (int id : lv.ids) have += (have.empty() ? "" : ", ") + std::to_string(id);
+      throw sim::Error(a.building, "--floor " + std::to_string(a.floor) + ": no such floor (floors: " + have + ")");
+    }
+  }
+  write_png_atomically(ui::draw_top_down_map(b, cfg).image, a.out);
+  return 0;
+}
+
+}  // namespace toponav::app

@@ -1,0 +1,60 @@
+// toponav pano: render one panorama of a building viewpoint to a PNG.
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "app/commands.h"
+#include "app/image_output.h"
+#include "sim/building_io.h"
+#include "sim/error.h"
+#include "sim/panorama_renderer.h"
+
+namespace toponav::app {
+namespace {
+
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr int kMaxSide = 16384;  // px, as PanoramaRenderer accepts
+
+/// Parses one side of "WIDTHxHEIGHT": decimal digits only, no sign, no spaces.
+bool parse_side(const std::string& s, int& v) {
+  if (s.empty() || s.size() > 5 || s[0] == '0') return false;
+  for (char c : s)
+    if (c < '0' || c > '9') return false;
+  v = std::stoi(s);
+  return v <= kMaxSide;
+}
+
+void parse_size(const std::string& s, int& width, int& height) {
+  const auto x = s.find('x');
+  if (x == std::string::npos || !parse_side(s.substr(0, x), width) || !parse_side(s.substr(x + 1), height))
+    throw sim::Error("--size", "expected WIDTHxHEIGHT, got '" + s + "' (each side 1.." +
+                                   std::to_string(kMaxSide) + ")");
+}
+
+}  // namespace
+
+int cmd_pano(const PanoArgs& a) {
+  int width = 0, height = 0;
+  parse_size(a.size, width, height);
+  if (a.kind != "rgb" && a.kind != "depth" && a.kind != "region" && a.kind != "object")
+    throw sim::Error("--kind", "expected rgb, depth, region or object, got '" + a.kind + "'");
+
+  const sim::Building b = sim::load_building(a.building);
+  const auto vp = b.nav.find(a.viewpoint);
+  if (!vp) throw sim::Error(a.building, "viewpoint '" + a.viewpoint + "' not found");
+  if (!b.has_geometry()) throw sim::Error(a.building, "no mesh: graph-only building");
+
+  const sim::PanoramaRenderer renderer(b);
+  const sim::RenderOutput r =
+      renderer.render_panorama(b.nav.viewpoints[*vp].position.cast<float>(), a.heading_deg * kDegToRad,
+                               width, height, a.elevation_deg * kDegToRad);
+  cv::Mat image;
+  if (a.kind == "rgb") image = rgb_image(r);
+  else if (a.kind == "depth") image = depth_image(r);
+  else if (a.kind == "region") image = id_image(r.region, r.width, r.height);
+  else image = id_image(r.object, r.width, r.height);
+  write_png_atomically(image, a.out);
+  return 0;
+}
+
+}  // namespace toponav::app

@@ -1,0 +1,34 @@
+// toponav stats: layout statistics of a building set, generated vs real (DESIGN.md room graph).
+#include <cstdio>
+
+#include "app/commands.h"
+#include "app/resources.h"
+#include "sim/layout_stats.h"
+
+namespace toponav::app {
+
+namespace {
+
+void progress(const std::string& msg) { std::fprintf(stderr, "stats: %s\n", msg.c_str()); }
+
+/// The shipped summary of the real MP3D train scans (aggregate counts only).
+std::filesystem::path shipped_reference() { return resources_dir() / "mp3d_train_room_stats.json"; }
+
+}  // namespace
+
+int cmd_stats(const StatsArgs& a) {
+  const sim::LayoutStats generated = sim::stats_of_buildings(a.buildings, progress);
+  const sim::LayoutStats reference = a.reference.empty()
+                                         ? sim::load_layout_stats(shipped_reference())
+                                         : sim::mp3d_reference_stats(a.reference, progress);
+  if (!a.save_reference.empty()) {
+    sim::save_layout_stats(reference, a.save_reference);
+    std::fprintf(stderr, "stats: reference statistics written to %s\n", a.save_reference.c_str());
+  }
+  const sim::LayoutComparison comparison = sim::compare_layouts(generated, reference);
+  std::fputs(sim::format_comparison(comparison).c_str(), stdout);
+  if (!a.json_out.empty()) sim::save_comparison_json(comparison, a.json_out);
+  return 0;
+}
+
+}  // namespace toponav::app

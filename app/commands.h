@@ -1,0 +1,66 @@
+#pragma once
+/// @file
+/// @brief One function per subcommand. main.cpp parses flags (CLI11 lives only there) and calls
+/// these; they throw sim::Error (or std::exception) with a one-line reason on bad input.
+#include <optional>
+#include <string>
+
+namespace toponav::app {
+
+struct GenArgs {
+  std::string split = "train";  //!< train | val | test
+  int count = 0;                //!< 0 = the default count of the split (61 / 11 / 18)
+  uint64_t seed = 0;
+  std::string out;
+  bool quiet = false;
+};
+int cmd_gen(const GenArgs& a);
+
+struct ImportMp3dArgs {
+  std::string connectivity;  //!< folder of <scan>_connectivity.json
+  std::string labels;        //!< vp2room_label.json
+  std::string scans;         //!< optional: file with one scan id per line
+  std::string out;
+};
+int cmd_import_mp3d(const ImportMp3dArgs& a);
+
+struct InfoArgs {
+  std::string building;
+  bool json = false;
+};
+int cmd_info(const InfoArgs& a);
+
+struct PanoArgs {
+  std::string building;
+  std::string viewpoint;
+  double heading_deg = 0.0;
+  double elevation_deg = 0.0;
+  std::string size = "512x256";
+  std::string kind = "rgb";  //!< rgb | depth | region | object
+  std::string out;
+};
+int cmd_pano(const PanoArgs& a);
+
+struct MapArgs {
+  std::string building;
+  std::string out;
+  int floor = -1;  //!< -1 = all floors side by side
+};
+int cmd_map(const MapArgs& a);
+
+struct StatsArgs {
+  std::string buildings;
+  std::string reference;       //!< MP3D dir (connectivity/ + vp2room_label.trainval.json + scenes_train.txt)
+  std::string save_reference;  //!< write the reference statistics to this JSON file
+  std::string json_out;        //!< optional machine-readable output
+};
+int cmd_stats(const StatsArgs& a);
+
+struct DemoArgs {
+  std::string out = "out/demo";
+};
+int cmd_demo(const DemoArgs& a);
+
+int cmd_bench(int argc, char** argv);
+
+}  // namespace toponav::app

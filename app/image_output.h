@@ -1,0 +1,90 @@
+#pragma once
+/// @file
+/// @brief Turning rendered buffers into images and writing PNGs atomically (shared by the
+/// subcommands that write pictures; header-only so the app target's source list stays as is).
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <string>
+#include <string_view>
+#include <system_error>
+
+#include "sim/error.h"
+#include "sim/panorama_renderer.h"
+#include "ui/palette.h"
+
+namespace toponav::app {
+
+/// @brief The RGB buffer as an 8-bit BGR image.
+inline cv::Mat rgb_image(const sim::RenderOutput& r) {
+  cv::Mat rgb(r.height, r.width, CV_8UC3, const_cast<uint8_t*>(r.rgb.data()));
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  return bgr;
+}
+
+/// @brief Depth colour-mapped (turbo: near blue, far red) over 0 .. the farthest hit (at least
+/// 1 m); misses are black.
+inline cv::Mat depth_image(const sim::RenderOutput& r) {
+  float far = 1.0f;
+  for (float d : r.depth) far = std::max(far, d);
+  cv::Mat grey(r.height, r.width, CV_8UC1), miss(r.height, r.width, CV_8UC1);
+  for (int y = 0; y < r.height; ++y)
+    for (int x = 0; x < r.width; ++x) {
+      const float d = r.depth[r.index(x, y)];
+      grey.at<uint8_t>(y, x) = static_cast<uint8_t>(std::clamp(d / far, 0.0f, 1.0f) * 255.0f + 0.5f);
+      miss.at<uint8_t>(y, x) = d == sim::kDepthMiss ? 255 : 0;
+    }
+  cv::Mat out;
+  cv::applyColorMap(grey, out, cv::COLORMAP_TURBO);
+  out.setTo(cv::Scalar(0, 0, 0), miss);
+  return out;
+}
+
+/// @brief An id buffer (region or object ids) coloured by ui::id_color; -1 is black.
+inline cv::Mat id_image(const std::vector<int>& ids, int width, int height) {
+  cv::Mat out(height, width, CV_8UC3);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const ui::Rgb c = ui::id_color(ids[static_cast<size_t>(y) * width + x]);
+      out.at<cv::Vec3b>(y, x) = cv::Vec3b(c.b, c.g, c.r);
+    }
+  return out;
+}
+
+/// @brief Writes `image` as a PNG at `out` atomically: a temp file in the same folder (so the
+/// rename cannot cross filesystems), then rename. Creates missing parent folders.
+/// @throws sim::Error naming `out` on failure
+inline void write_png_atomically(const cv::Mat& image, const std::filesystem::path& out) {
+  namespace fs = std::filesystem;
+  const fs::path dir = out.parent_path().empty() ? fs::path(".") : out.parent_path();
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw sim::Error(out.string(), "cannot create folder: " + ec.message());
+  // cv::imwrite picks the encoder from the extension, so the temp name ends in .png too.
+  const fs::path tmp = dir / ("." + out.filename().string() + ".tmp-" + std::to_string(::getpid()) +
+                              "-" + std::to_string(std::random_device{}()) + ".png");
+  bool ok = false;
+  try {
+    ok = cv::imwrite(tmp.string(), image);
+  } catch (const cv::Exception& e) {
+    fs::remove(tmp, ec);
+    throw sim::Error(out.string(), std::string("cannot write PNG: ") + e.what());
+  }
+  if (!ok) {
+    fs::remove(tmp, ec);
+    throw sim::Error(out.string(), "cannot write PNG");
+  }
+  fs::rename(tmp, out, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw sim::Error(out.string(), "cannot rename temp file into place: " + ec.message());
+  }
+}
+
+}  // namespace toponav::app

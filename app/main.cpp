@@ -1,0 +1,88 @@
+// toponav: one executable, subcommands wired to app/commands.h. CLI11 is included only here.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+
+#include "app/commands.h"
+
+using namespace toponav::app;
+
+int main(int argc, char** argv) {
+  if (argc >= 2 && std::string(argv[1]) == "bench") return cmd_bench(argc - 1, argv + 1);
+
+  CLI::App app{"toponav: a visual debugger for topological-map navigation agents"};
+  app.require_subcommand(1);
+
+  GenArgs gen;
+  auto* g = app.add_subcommand("gen", "generate procedural buildings: DIR/<building_id>/ per building");
+  g->add_option("--split", gen.split, "train | val | test")->check(CLI::IsMember({"train", "val", "test"}));
+  g->add_option("--count", gen.count, "number of buildings (default: 61 train / 11 val / 18 test)")
+      ->check(CLI::NonNegativeNumber);
+  g->add_option("--seed", gen.seed, "generation seed");
+  g->add_option("--out", gen.out, "output folder (holds building folders only)")->required();
+  g->add_flag("--quiet", gen.quiet, "no progress output");
+
+  ImportMp3dArgs imp;
+  auto* im = app.add_subcommand("import-mp3d", "import real MP3D navigation graphs and region labels");
+  im->add_option("--connectivity", imp.connectivity, "folder of <scan>_connectivity.json")->required();
+  im->add_option("--labels", imp.labels, "vp2room_label.json")->required();
+  im->add_option("--scans", imp.scans, "file with one scan id per line (default: every scan in --labels)");
+  im->add_option("--out", imp.out, "output folder: one <scan>/ per scan")->required();
+
+  InfoArgs info;
+  auto* in = app.add_subcommand("info", "summarise a building directory");
+  in->add_option("building", info.building, "BUILDING_DIR")->required();
+  in->add_flag("--json", info.json, "machine-readable output");
+
+  PanoArgs pano;
+  auto* pa = app.add_subcommand("pano", "render an equirectangular panorama");
+  pa->add_option("building", pano.building, "BUILDING_DIR")->required();
+  pa->add_option("--viewpoint", pano.viewpoint, "viewpoint id (image_id)")->required();
+  pa->add_option("--heading", pano.heading_deg, "heading of the centre column, degrees clockwise from +y");
+  pa->add_option("--elevation", pano.elevation_deg, "elevation, degrees (up positive)");
+  pa->add_option("--size", pano.size, "WIDTHxHEIGHT, e.g. 512x256");
+  pa->add_option("--kind", pano.kind, "rgb | depth | region | object")
+      ->check(CLI::IsMember({"rgb", "depth", "region", "object"}));
+  pa->add_option("--out", pano.out, "output PNG")->required();
+
+  MapArgs map;
+  auto* ma = app.add_subcommand("map", "draw the top-down map of a building");
+  ma->add_option("building", map.building, "BUILDING_DIR")->required();
+  ma->add_option("--out", map.out, "output PNG")->required();
+  ma->add_option("--floor", map.floor, "one floor only (default: all floors side by side)");
+
+  StatsArgs stats;
+  auto* st = app.add_subcommand("stats", "layout statistics of a building set, generated vs real");
+  st->add_option("--buildings", stats.buildings, "folder of building folders")->required();
+  st->add_option("--reference", stats.reference,
+                 "MP3D folder (connectivity/, vp2room_label.trainval.json, scenes_train.txt); "
+                 "default: the shipped summary resources/mp3d_train_room_stats.json");
+  st->add_option("--save-reference", stats.save_reference, "write the reference statistics as JSON");
+  st->add_option("--json", stats.json_out, "also write the comparison as JSON");
+
+  DemoArgs demo;
+  auto* de = app.add_subcommand("demo", "the README's main job: default buildings, panoramas and a map");
+  de->add_option("--out", demo.out, "output folder");
+
+  app.add_subcommand("bench", "run the benchmarks (Google Benchmark flags pass through)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (*g) return cmd_gen(gen);
+    if (*im) return cmd_import_mp3d(imp);
+    if (*in) return cmd_info(info);
+    if (*pa) return cmd_pano(pano);
+    if (*ma) return cmd_map(map);
+    if (*st) return cmd_stats(stats);
+    if (*de) return cmd_demo(demo);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "toponav: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

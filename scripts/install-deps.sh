@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Installs every Debian package toponav needs. Idempotent and non-interactive.
+set -euo pipefail
+PKGS=(
+  build-essential cmake pkg-config xauth git
+  libeigen3-dev libopencv-dev libassimp-dev libembree-dev libosmesa6-dev libimgui-dev libglfw3-dev
+  nlohmann-json3-dev libgtest-dev libgmock-dev libcli11-dev libbenchmark-dev
+  xvfb ffmpeg libgl1-mesa-dri mesa-utils
+)
+missing=()
+for p in "${PKGS[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PKGS[@]} packages present"
+  exit 0
+fi
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+echo "install-deps: installing ${missing[*]}"
+$SUDO apt-get update -q
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

@@ -1,0 +1,73 @@
+#include "sim/building.h"
+
+namespace toponav::sim {
+
+std::vector<int> NavGraph::neighbours(int i) const {
+  std::vector<int> out;
+  if (!viewpoints[i].included) return out;
+  for (int j = 0; j < size(); ++j)
+    if (j != i && unobstructed[i][j] && viewpoints[j].included) out.push_back(j);
+  return out;
+}
+
+std::optional<int> NavGraph::find(const std::string& id) const {
+  for (int i = 0; i < size(); ++i)
+    if (viewpoints[i].id == id) return i;
+  return std::nullopt;
+}
+
+void NavGraph::reset_matrices() {
+  const size_t n = viewpoints.size();
+  unobstructed.assign(n, std::vector<uint8_t>(n, 0));
+  visible.assign(n, std::vector<uint8_t>(n, 0));
+}
+
+void TriangleMesh::add_quad(const Eigen::Vector3f& v0, const Eigen::Vector3f& v1,
+                            const Eigen::Vector3f& v2, const Eigen::Vector3f& v3, int region,
+                            int object, int material, uint8_t flags) {
+  const uint32_t b = static_cast<uint32_t>(vertices.size());
+  vertices.insert(vertices.end(), {v0, v1, v2, v3});
+  triangles.push_back({b, b + 1, b + 2});
+  triangles.push_back({b, b + 2, b + 3});
+  for (int k = 0; k < 2; ++k) {
+    tri_region.push_back(region);
+    tri_object.push_back(object);
+    tri_material.push_back(material);
+    tri_flags.push_back(flags);
+  }
+}
+
+void TriangleMesh::add_box(const Box& box, int region, int object, int material, uint8_t flags) {
+  const Eigen::Vector3f a = box.min.cast<float>(), b = box.max.cast<float>();
+  auto v = [&](int x, int y, int z) {
+    return Eigen::Vector3f(x ? b.x() : a.x(), y ? b.y() : a.y(), z ? b.z() : a.z());
+  };
+  add_quad(v(0, 0, 0), v(0, 1, 0), v(1, 1, 0), v(1, 0, 0), region, object, material, flags);  // -z
+  add_quad(v(0, 0, 1), v(1, 0, 1), v(1, 1, 1), v(0, 1, 1), region, object, material, flags);  // +z
+  add_quad(v(0, 0, 0), v(1, 0, 0), v(1, 0, 1), v(0, 0, 1), region, object, material, flags);  // -y
+  add_quad(v(0, 1, 0), v(0, 1, 1), v(1, 1, 1), v(1, 1, 0), region, object, material, flags);  // +y
+  add_quad(v(0, 0, 0), v(0, 0, 1), v(0, 1, 1), v(0, 1, 0), region, object, material, flags);  // -x
+  add_quad(v(1, 0, 0), v(1, 1, 0), v(1, 1, 1), v(1, 0, 1), region, object, material, flags);  // +x
+}
+
+int TriangleMesh::material(const std::string& name, const Eigen::Vector3f& albedo) {
+  for (size_t i = 0; i < materials.size(); ++i)
+    if (materials[i].name == name) return static_cast<int>(i);
+  materials.push_back({name, albedo});
+  return static_cast<int>(materials.size()) - 1;
+}
+
+const Region* Building::find_region(int index) const {
+  for (const auto& r : regions)
+    if (r.index == index) return &r;
+  return nullptr;
+}
+
+char Building::region_code(int index) const {
+  if (const Region* r = find_region(index)) return r->code;
+  for (const auto& v : nav.viewpoints)
+    if (v.region_index == index && v.region_code) return v.region_code;
+  return 0;
+}
+
+}  // namespace toponav::sim

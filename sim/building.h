@@ -1,0 +1,121 @@
+#pragma once
+/// @file
+/// @brief A building in memory: navigation graph, regions, floors, objects and (optionally) its mesh.
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace toponav::sim {
+
+/// @brief Axis-aligned box in the world frame (z-up, metres).
+struct Box {
+  Eigen::Vector3d min = Eigen::Vector3d::Zero();  //!< m
+  Eigen::Vector3d max = Eigen::Vector3d::Zero();  //!< m
+  bool contains(const Eigen::Vector3d& p) const {
+    return (p.array() >= min.array()).all() && (p.array() <= max.array()).all();
+  }
+  Eigen::Vector3d center() const { return 0.5 * (min + max); }
+  Eigen::Vector3d size() const { return max - min; }
+  double volume() const { Eigen::Vector3d s = size(); return s.x() * s.y() * s.z(); }
+};
+
+/// @brief One panorama location, as a MatterSim connectivity entry plus its region label.
+struct Viewpoint {
+  std::string id;                                       //!< image_id
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();   //!< camera centre (pose translation), m
+  double height = 1.5;       //!< camera height above the floor, m
+  bool included = true;      //!< MatterSim's `included`
+  int region_index = -1;     //!< region_index from vp2room_label.json; -1 when unlabelled
+  char region_code = 0;      //!< one-letter MP3D code; 0 when unlabelled
+};
+
+/// @brief MatterSim's navigation graph: viewpoints plus dense `unobstructed`/`visible` matrices.
+struct NavGraph {
+  std::vector<Viewpoint> viewpoints;
+  std::vector<std::vector<uint8_t>> unobstructed;  //!< N×N, 1 = navigable hop
+  std::vector<std::vector<uint8_t>> visible;       //!< N×N, 1 = line of sight
+
+  int size() const { return static_cast<int>(viewpoints.size()); }
+  /// @brief Navigable neighbours of i: `unobstructed` and both ends `included`.
+  std::vector<int> neighbours(int i) const;
+  /// @brief Index of a viewpoint id, or nullopt.
+  std::optional<int> find(const std::string& id) const;
+  /// @brief Resizes the matrices to N×N zeros for the current viewpoints.
+  void reset_matrices();
+};
+
+/// @brief A room (MP3D region).
+struct Region {
+  int index = 0;          //!< region_index as written in vp2room_label.json
+  char code = 'z';        //!< MP3D one-letter code
+  int floor = 0;          //!< floor index (lowest floor of a stair)
+  Box box;                //!< bounding box of its free space, m
+};
+
+/// @brief A storey of a building with geometry.
+struct Floor {
+  int index = 0;
+  double z_floor = 0.0;    //!< floor surface height, m
+  double z_ceiling = 2.7;  //!< ceiling height, m
+};
+
+/// @brief A furniture object (an object goal candidate).
+struct Object {
+  int id = 0;             //!< unique within the building (REVERIE's objId)
+  std::string cls;        //!< class name, e.g. "bed"
+  int region = -1;        //!< region index it stands in
+  Box box;                //!< m
+};
+
+/// @brief A surface material: name and diffuse albedo (linear RGB, 0..1).
+struct Material {
+  std::string name;
+  Eigen::Vector3f albedo = Eigen::Vector3f::Constant(0.7f);
+};
+
+/// Triangle flags.
+enum TriangleFlags : uint8_t {
+  kTriPassable = 1,  //!< drawn but does not block navigability rays (door leaves)
+};
+
+/// @brief A triangle soup with per-triangle region, object, material and flags.
+struct TriangleMesh {
+  std::vector<Eigen::Vector3f> vertices;               //!< world frame, m
+  std::vector<std::array<uint32_t, 3>> triangles;
+  std::vector<int> tri_region;    //!< region index, -1 for none
+  std::vector<int> tri_object;    //!< object id, -1 for structure
+  std::vector<int> tri_material;  //!< index into materials
+  std::vector<uint8_t> tri_flags; //!< TriangleFlags
+  std::vector<Material> materials;
+
+  size_t num_triangles() const { return triangles.size(); }
+  /// @brief Appends a quad (v0,v1,v2,v3 counter-clockwise seen from the front).
+  void add_quad(const Eigen::Vector3f& v0, const Eigen::Vector3f& v1, const Eigen::Vector3f& v2,
+                const Eigen::Vector3f& v3, int region, int object, int material, uint8_t flags = 0);
+  /// @brief Appends the 12 triangles of an axis-aligned box (outward faces).
+  void add_box(const Box& box, int region, int object, int material, uint8_t flags = 0);
+  /// @brief Index of a material by name, adding it when absent.
+  int material(const std::string& name, const Eigen::Vector3f& albedo);
+};
+
+/// @brief Everything known about one building.
+struct Building {
+  std::string id;
+  NavGraph nav;
+  std::vector<Region> regions;    //!< empty for graph-only buildings without building.json
+  std::vector<Floor> floors;
+  std::vector<Object> objects;
+  std::optional<TriangleMesh> mesh;  //!< absent for graph-only buildings
+  double camera_height = 1.5;     //!< m above the floor
+
+  bool has_geometry() const { return mesh.has_value(); }
+  /// @brief Region record by region index, or nullptr.
+  const Region* find_region(int index) const;
+  /// @brief Region code of a region index: from regions, else from viewpoint labels; 0 if unknown.
+  char region_code(int index) const;
+};
+
+}  // namespace toponav::sim

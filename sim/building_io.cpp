@@ -1,0 +1,441 @@
+#include "sim/building_io.h"
+
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <tuple>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "sim/error.h"
+#include "sim/region_codes.h"
+
+namespace toponav::sim {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+json read_json(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw Error(file.string(), "cannot open");
+  try {
+    return json::parse(in);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    // nlohmann's messages start with "[json.exception.parse_error.101] "; keep the useful part.
+    if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
+    throw Error(file.string(), "malformed JSON: " + what);
+  }
+}
+
+void write_text(const fs::path& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary);
+  if (!out) throw Error(file.string(), "cannot write");
+  out << text;
+  if (!out) throw Error(file.string(), "write failed");
+}
+
+std::vector<uint8_t> read_bool_array(const json& j, size_t n, const fs::path& file,
+                                     const std::string& what) {
+  if (!j.is_array() || j.size() != n)
+    throw Error(file.string(), what + " must be a boolean array of length " + std::to_string(n));
+  std::vector<uint8_t> out(n);
+  for (size_t i = 0; i < n; ++i) {
+    if (!j[i].is_boolean()) throw Error(file.string(), what + " holds a non-boolean");
+    out[i] = j[i].get<bool>() ? 1 : 0;
+  }
+  return out;
+}
+
+bool parse_decimal(const std::string& s, int& out) {
+  if (s.empty() || s.size() > 9) return false;
+  for (char c : s)
+    if (c < '0' || c > '9') return false;
+  out = std::stoi(s);
+  return true;
+}
+
+json box_json(const Box& b) {
+  return {{"min", {b.min.x(), b.min.y(), b.min.z()}}, {"max", {b.max.x(), b.max.y(), b.max.z()}}};
+}
+
+Box parse_box(const json& j, const fs::path& file) {
+  Box b;
+  for (int k = 0; k < 3; ++k) {
+    b.min[k] = j.at("min").at(k).get<double>();
+    b.max[k] = j.at("max").at(k).get<double>();
+  }
+  if ((b.min.array() > b.max.array()).any()) throw Error(file.string(), "box with min > max");
+  return b;
+}
+
+}  // namespace
+
+NavGraph load_nav_graph(const fs::path& dir, const std::string& building_id) {
+  const fs::path conn_file = dir / "connectivity.json";
+  const fs::path label_file = dir / "vp2room_label.json";
+  if (!fs::is_directory(dir)) throw Error(dir.string(), "not a building directory");
+  const json conn = read_json(conn_file);
+  if (!conn.is_array()) throw Error(conn_file.string(), "expected a JSON array of viewpoints");
+  NavGraph g;
+  const size_t n = conn.size();
+  std::set<std::string> ids;
+  for (size_t i = 0; i < n; ++i) {
+    const json& e = conn[i];
+    const std::string at = "viewpoint " + std::to_string(i);
+    if (!e.is_object() || !e.contains("image_id") || !e["image_id"].is_string())
+      throw Error(conn_file.string(), at + " lacks a string image_id");
+    Viewpoint vp;
+    vp.id = e["image_id"].get<std::string>();
+    if (!ids.insert(vp.id).second) throw Error(conn_file.string(), "duplicate image_id " + vp.id);
+    const json& pose = e.value("pose", json());
+    if (!pose.is_array() || pose.size() != 16)
+      throw Error(conn_file.string(), vp.id + ": pose must hold 16 numbers");
+    for (const auto& x : pose)
+      if (!x.is_number()) throw Error(conn_file.string(), vp.id + ": pose holds a non-number");
+    vp.position = {pose[3].get<double>(), pose[7].get<double>(), pose[11].get<double>()};
+    vp.included = e.value("included", true);
+    if (e.contains("height") && e["height"].is_number()) vp.height = e["height"].get<double>();
+    g.viewpoints.push_back(vp);
+    g.unobstructed.push_back(
+        read_bool_array(e.value("unobstructed", json()), n, conn_file, vp.id + ": unobstructed"));
+    g.visible.push_back(e.contains("visible")
+                            ? read_bool_array(e["visible"], n, conn_file, vp.id + ": visible")
+                            : std::vector<uint8_t>(n, 0));
+  }
+  if (fs::exists(label_file)) {
+    const json labels = read_json(label_file);
+    if (!labels.is_object() || !labels.contains("pano_info") || !labels["pano_info"].is_object())
+      throw Error(label_file.string(), "lacks pano_info");
+    const json& info = labels["pano_info"];
+    if (!info.contains(building_id))
+      throw Error(label_file.string(), "pano_info has no entry for building " + building_id);
+    for (const auto& [vid, entry] : info[building_id].items()) {
+      auto idx = g.find(vid);
+      if (!idx) throw Error(label_file.string(), "dangling viewpoint id " + vid);
+      Viewpoint& vp = g.viewpoints[*idx];
+      const std::string code = entry.value("region_label", std::string());
+      const std::string index = entry.value("region_index", std::string());
+      if (code == "-") continue;  // MP3D's "no label"
+      if (!region_code_index(code))
+        throw Error(label_file.string(), vid + ": unknown region code '" + code + "'");
+      if (!parse_decimal(index, vp.region_index))
+        throw Error(label_file.string(), vid + ": region_index '" + index + "' is not a decimal string");
+      vp.region_code = code[0];
+    }
+  }
+  return g;
+}
+
+void write_nav_files(const Building& b, const fs::path& dir) {
+  const NavGraph& g = b.nav;
+  const int n = g.size();
+  std::ostringstream conn;
+  conn << "[";
+  char buf[64];
+  for (int i = 0; i < n; ++i) {
+    const Viewpoint& vp = g.viewpoints[i];
+    conn << (i ? ",\n" : "\n") << "{\"image_id\":\"" << vp.id << "\",\"pose\":[";
+    const double pose[16] = {1, 0, 0, vp.position.x(), 0, 1, 0, vp.position.y(),
+                             0, 0, 1, vp.position.z(), 0, 0, 0, 1};
+    for (int k = 0; k < 16; ++k) {
+      std::snprintf(buf, sizeof buf, "%.6g", pose[k]);
+      conn << (k ? "," : "") << buf;
+    }
+    conn << "],\"included\":" << (vp.included ? "true" : "false");
+    std::snprintf(buf, sizeof buf, "%.4g", vp.height);
+    conn << ",\"height\":" << buf << ",\"unobstructed\":[";
+    for (int j = 0; j < n; ++j) conn << (j ? "," : "") << (g.unobstructed[i][j] ? "true" : "false");
+    conn << "],\"visible\":[";
+    for (int j = 0; j < n; ++j) conn << (j ? "," : "") << (g.visible[i][j] ? "true" : "false");
+    conn << "]}";
+  }
+  conn << "\n]\n";
+  write_text(dir / "connectivity.json", conn.str());
+
+  json label_name = json::object(), label2index = json::object(), index2label = json::object();
+  for (int i = 0; i < kNumRegionCodes; ++i) {
+    const std::string c(1, kRegionCodes[i].code);
+    label_name[c] = std::string(kRegionCodes[i].name);
+    label2index[c] = i;
+    index2label[std::to_string(i)] = c;
+  }
+  json panos = json::object();
+  for (const Viewpoint& vp : g.viewpoints) {
+    if (vp.region_index < 0) continue;
+    std::snprintf(buf, sizeof buf, "%.6g", vp.position.x());
+    std::string x = buf;
+    std::snprintf(buf, sizeof buf, "%.6g", vp.position.y());
+    std::string y = buf;
+    std::snprintf(buf, sizeof buf, "%.6g", vp.position.z());
+    std::string z = buf;
+    panos[vp.id] = {{"region_index", std::to_string(vp.region_index)},
+                    {"region_label", std::string(1, vp.region_code)},
+                    {"position", {x, y, z}}};
+  }
+  json labels = {{"label_info", {{"label_name", label_name}, {"label2index", label2index},
+                                 {"index2label", index2label}}},
+                 {"pano_info", {{b.id, panos}}}};
+  write_text(dir / "vp2room_label.json", labels.dump(1) + "\n");
+}
+
+namespace {
+
+void write_building_json(const Building& b, const fs::path& file) {
+  json floors = json::array(), regions = json::array(), objects = json::array();
+  for (const Floor& f : b.floors)
+    floors.push_back({{"index", f.index}, {"z_floor", f.z_floor}, {"z_ceiling", f.z_ceiling}});
+  for (const Region& r : b.regions) {
+    json j = box_json(r.box);
+    j["index"] = r.index;
+    j["code"] = std::string(1, r.code);
+    j["floor"] = r.floor;
+    regions.push_back(j);
+  }
+  for (const Object& o : b.objects) {
+    json j = box_json(o.box);
+    j["id"] = o.id;
+    j["class"] = o.cls;
+    j["region"] = o.region;
+    objects.push_back(j);
+  }
+  json root = {{"version", kBuildingJsonVersion}, {"id", b.id},
+               {"camera_height", b.camera_height}, {"floors", floors},
+               {"regions", regions},           {"objects", objects}};
+  write_text(file, root.dump(1) + "\n");
+}
+
+void read_building_json(Building& b, const fs::path& file) {
+  const json root = read_json(file);
+  try {
+    if (!root.is_object() || !root.contains("version"))
+      throw Error(file.string(), "lacks a version");
+    const int version = root["version"].get<int>();
+    if (version != kBuildingJsonVersion)
+      throw Error(file.string(), "unsupported version " + std::to_string(version) + " (expected " +
+                                     std::to_string(kBuildingJsonVersion) + ")");
+    b.camera_height = root.value("camera_height", 1.5);
+    for (const json& f : root.at("floors"))
+      b.floors.push_back({f.at("index").get<int>(), f.at("z_floor").get<double>(),
+                          f.at("z_ceiling").get<double>()});
+    for (const json& r : root.at("regions")) {
+      Region reg;
+      reg.index = r.at("index").get<int>();
+      const std::string code = r.at("code").get<std::string>();
+      if (!region_code_index(code))
+        throw Error(file.string(), "region " + std::to_string(reg.index) + ": unknown region code '" +
+                                       code + "'");
+      reg.code = code[0];
+      reg.floor = r.at("floor").get<int>();
+      reg.box = parse_box(r, file);
+      b.regions.push_back(reg);
+    }
+    for (const json& o : root.at("objects")) {
+      Object obj;
+      obj.id = o.at("id").get<int>();
+      obj.cls = o.at("class").get<std::string>();
+      obj.region = o.at("region").get<int>();
+      obj.box = parse_box(o, file);
+      if (!b.find_region(obj.region))
+        throw Error(file.string(), "object " + std::to_string(obj.id) + " names unknown region " +
+                                       std::to_string(obj.region));
+      b.objects.push_back(obj);
+    }
+  } catch (const json::exception& e) {
+    std::string what = e.what();
+    if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
+    throw Error(file.string(), "bad building.json: " + what);
+  }
+}
+
+}  // namespace
+
+Building load_building(const fs::path& dir_in, bool load_mesh) {
+  fs::path dir = dir_in;
+  if (dir.filename().empty()) dir = dir.parent_path();  // tolerate a trailing slash
+  Building b;
+  b.id = dir.filename().string();
+  b.nav = load_nav_graph(dir, b.id);
+  const fs::path bj = dir / "building.json";
+  if (fs::exists(bj)) {
+    read_building_json(b, bj);
+    const fs::path glb = dir / "mesh.glb";
+    if (!fs::exists(glb)) throw Error(glb.string(), "missing mesh (building.json names a mesh building)");
+    if (load_mesh) b.mesh = read_mesh_glb(glb);
+  }
+  return b;
+}
+
+fs::path make_temp_dir_for(const fs::path& final_dir) {
+  fs::path parent = final_dir.parent_path();
+  if (parent.empty()) parent = ".";
+  fs::create_directories(parent);
+  std::random_device rd;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    fs::path tmp = parent / ("." + final_dir.filename().string() + ".tmp" + std::to_string(rd()));
+    if (fs::create_directory(tmp)) return tmp;
+  }
+  throw Error(parent.string(), "cannot create a temp dir");
+}
+
+void commit_dir(const fs::path& tmp_dir, const fs::path& final_dir) {
+  std::error_code ec;
+  if (fs::exists(final_dir)) {
+    fs::path old = make_temp_dir_for(final_dir);
+    fs::remove(old);
+    fs::rename(final_dir, old, ec);
+    if (ec) throw Error(final_dir.string(), "cannot replace: " + ec.message());
+    fs::rename(tmp_dir, final_dir, ec);
+    if (ec) {
+      fs::rename(old, final_dir);
+      throw Error(final_dir.string(), "cannot rename into place: " + ec.message());
+    }
+    fs::remove_all(old);
+    return;
+  }
+  fs::rename(tmp_dir, final_dir, ec);
+  if (ec) throw Error(final_dir.string(), "cannot rename into place: " + ec.message());
+}
+
+void write_building(const Building& b, const fs::path& dir) {
+  const fs::path tmp = make_temp_dir_for(dir);
+  try {
+    write_nav_files(b, tmp);
+    if (b.has_geometry()) {
+      write_building_json(b, tmp / "building.json");
+      write_mesh_glb(*b.mesh, tmp / "mesh.glb");
+    }
+    commit_dir(tmp, dir);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+}
+
+// ---- mesh.glb ---------------------------------------------------------------------------------
+
+void write_mesh_glb(const TriangleMesh& mesh, const fs::path& file) {
+  // One aiMesh per (region, object, material, flags) group, named so the labels survive.
+  std::map<std::tuple<int, int, int, int>, std::vector<size_t>> groups;
+  for (size_t t = 0; t < mesh.triangles.size(); ++t)
+    groups[{mesh.tri_region[t], mesh.tri_object[t], mesh.tri_material[t], mesh.tri_flags[t]}]
+        .push_back(t);
+
+  aiScene scene;
+  scene.mRootNode = new aiNode("building");
+  scene.mNumMaterials = static_cast<unsigned>(std::max<size_t>(1, mesh.materials.size()));
+  scene.mMaterials = new aiMaterial*[scene.mNumMaterials];
+  for (unsigned m = 0; m < scene.mNumMaterials; ++m) {
+    auto* mat = new aiMaterial();
+    const Material src = m < mesh.materials.size() ? mesh.materials[m] : Material{"default", {}};
+    aiString name(src.name);
+    mat->AddProperty(&name, AI_MATKEY_NAME);
+    aiColor4D col(src.albedo.x(), src.albedo.y(), src.albedo.z(), 1.0f);
+    mat->AddProperty(&col, 1, AI_MATKEY_COLOR_DIFFUSE);
+    mat->AddProperty(&col, 1, AI_MATKEY_BASE_COLOR);
+    scene.mMaterials[m] = mat;
+  }
+  scene.mNumMeshes = static_cast<unsigned>(groups.size());
+  scene.mMeshes = new aiMesh*[scene.mNumMeshes];
+  scene.mRootNode->mNumChildren = scene.mNumMeshes;
+  scene.mRootNode->mChildren = new aiNode*[scene.mNumMeshes];
+  unsigned mi = 0;
+  for (const auto& [key, tris] : groups) {
+    const auto [region, object, material, flags] = key;
+    auto* m = new aiMesh();
+    char name[96];
+    std::snprintf(name, sizeof name, "r%d_o%d_f%d", region, object, flags);
+    m->mName = aiString(std::string(name));
+    m->mMaterialIndex = static_cast<unsigned>(material);
+    m->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+    m->mNumVertices = static_cast<unsigned>(3 * tris.size());
+    m->mVertices = new aiVector3D[m->mNumVertices];
+    m->mNumFaces = static_cast<unsigned>(tris.size());
+    m->mFaces = new aiFace[m->mNumFaces];
+    for (size_t f = 0; f < tris.size(); ++f) {
+      aiFace& face = m->mFaces[f];
+      face.mNumIndices = 3;
+      face.mIndices = new unsigned[3];
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3f& v = mesh.vertices[mesh.triangles[tris[f]][k]];
+        // glTF is y-up: world (x, y, z) z-up → glTF (x, z, -y).
+        m->mVertices[3 * f + k] = aiVector3D(v.x(), v.z(), -v.y());
+        face.mIndices[k] = static_cast<unsigned>(3 * f + k);
+      }
+    }
+    scene.mMeshes[mi] = m;
+    auto* node = new aiNode(std::string(name));
+    node->mParent = scene.mRootNode;
+    node->mNumMeshes = 1;
+    node->mMeshes = new unsigned[1]{mi};
+    scene.mRootNode->mChildren[mi] = node;
+    ++mi;
+  }
+  Assimp::Exporter exporter;
+  if (exporter.Export(&scene, "glb2", file.string()) != AI_SUCCESS)
+    throw Error(file.string(), std::string("glTF export failed: ") + exporter.GetErrorString());
+}
+
+namespace {
+
+void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent, TriangleMesh& out,
+             const std::vector<int>& material_map) {
+  const aiMatrix4x4 world = parent * node->mTransformation;
+  for (unsigned i = 0; i < node->mNumMeshes; ++i) {
+    const aiMesh* m = scene->mMeshes[node->mMeshes[i]];
+    int region = -1, object = -1, flags = 0;
+    const std::string name = m->mName.length ? m->mName.C_Str() : node->mName.C_Str();
+    if (std::sscanf(name.c_str(), "r%d_o%d_f%d", &region, &object, &flags) != 3)
+      region = object = -1, flags = 0;
+    const uint32_t base = static_cast<uint32_t>(out.vertices.size());
+    for (unsigned v = 0; v < m->mNumVertices; ++v) {
+      const aiVector3D p = world * m->mVertices[v];
+      out.vertices.emplace_back(p.x, -p.z, p.y);  // glTF y-up → world z-up
+    }
+    for (unsigned f = 0; f < m->mNumFaces; ++f) {
+      const aiFace& face = m->mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      out.triangles.push_back({base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
+      out.tri_region.push_back(region);
+      out.tri_object.push_back(object);
+      out.tri_material.push_back(material_map[m->mMaterialIndex]);
+      out.tri_flags.push_back(static_cast<uint8_t>(flags));
+    }
+  }
+  for (unsigned c = 0; c < node->mNumChildren; ++c)
+    collect(scene, node->mChildren[c], world, out, material_map);
+}
+
+}  // namespace
+
+TriangleMesh read_mesh_glb(const fs::path& file) {
+  if (!fs::exists(file)) throw Error(file.string(), "missing mesh");
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(file.string(), aiProcess_Triangulate);
+  if (!scene || !scene->mRootNode)
+    throw Error(file.string(), std::string("cannot read mesh: ") + importer.GetErrorString());
+  TriangleMesh out;
+  std::vector<int> material_map(scene->mNumMaterials, 0);
+  for (unsigned m = 0; m < scene->mNumMaterials; ++m) {
+    aiString name;
+    scene->mMaterials[m]->Get(AI_MATKEY_NAME, name);
+    aiColor4D col(0.7f, 0.7f, 0.7f, 1.0f);
+    if (scene->mMaterials[m]->Get(AI_MATKEY_BASE_COLOR, col) != AI_SUCCESS)
+      scene->mMaterials[m]->Get(AI_MATKEY_COLOR_DIFFUSE, col);
+    material_map[m] = out.material(name.C_Str(), {col.r, col.g, col.b});
+  }
+  collect(scene, scene->mRootNode, aiMatrix4x4(), out, material_map);
+  if (out.triangles.empty()) throw Error(file.string(), "mesh has no triangles");
+  return out;
+}
+
+}  // namespace toponav::sim

@@ -1,0 +1,15 @@
+#pragma once
+/// @file
+/// @brief Turns a Layout into geometry: floors, ceilings, walls with openings, stairs, furniture.
+#include "sim/building.h"
+#include "sim/layout.h"
+
+namespace toponav::sim {
+
+/// @brief Building with regions, floors, objects and mesh filled; its NavGraph is left empty.
+Building build_geometry(const Layout& L);
+
+/// @brief Interior box of a layout room (inside its walls, floor to ceiling), m.
+Box room_interior_box(const Layout& L, const LayoutRoom& r);
+
+}  // namespace toponav::sim

@@ -1,0 +1,27 @@
+#pragma once
+/// @file
+/// @brief The procedural building generator: a pure function of (split, seed, k).
+#include <cstdint>
+#include <string>
+
+#include "sim/building.h"
+#include "sim/layout.h"
+
+namespace toponav::sim {
+
+/// @brief Default building counts of a split, mirroring MP3D: 61 train / 11 val / 18 test.
+int default_split_count(const std::string& split);
+
+/// @brief The id of building k of (split, seed): a pure function of the three.
+std::string generated_building_id(const std::string& split, uint64_t seed, int k);
+
+/// @brief The plan of building k (room program, rectangles, openings, flights, furniture).
+/// `attempt` > 0 draws a different plan for the same (split, seed, k) (used when a plan fails).
+Layout generate_layout(const std::string& split, uint64_t seed, int k, int attempt = 0);
+
+/// @brief The full building: plan → mesh → viewpoints → navigability. Retries the plan (with
+/// attempt = 1, 2, ...) until the navigation graph is connected and every room has a viewpoint.
+/// Throws sim::Error if no attempt succeeds (never seen in practice).
+Building generate_building(const std::string& split, uint64_t seed, int k);
+
+}  // namespace toponav::sim

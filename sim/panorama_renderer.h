@@ -1,0 +1,119 @@
+#pragma once
+/// @file
+/// @brief Ray-cast rendering of a building mesh: equirectangular panoramas and perspective crops
+/// with RGB, depth and per-pixel region / object ids (MatterSim heading/elevation conventions).
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "sim/building.h"
+
+namespace toponav::sim {
+
+class RayScene;
+
+/// @brief Depth written for a pixel whose ray hits nothing (MatterSim marks missing depth by 0).
+inline constexpr float kDepthMiss = 0.0f;
+
+/// @brief Unit direction of a view ray in the world frame (z-up), MatterSim convention.
+/// heading 0 looks along +y and grows clockwise seen from above (heading π/2 looks along +x);
+/// elevation is up positive.
+/// @param heading radians
+/// @param elevation radians
+Eigen::Vector3f view_direction(double heading, double elevation);
+
+/// @brief Direction of the centre of pixel (x, y) of a width × height equirectangular panorama
+/// whose centre column looks at `heading`.
+///
+/// Column x covers relative heading ((x + 0.5) / width) · 2π − π, row y elevation
+/// π/2 − (y + 0.5) / height · π (row 0 looks up). A non-zero `elevation` pitches the whole
+/// sphere about the camera's right axis, so the image centre looks at (heading, elevation);
+/// for elevation 0 the formulas above hold exactly.
+/// @param heading radians
+/// @param elevation radians
+Eigen::Vector3f panorama_direction(int x, int y, int width, int height, double heading,
+                                   double elevation = 0.0);
+
+/// @brief Direction of the centre of pixel (x, y) of a pinhole image looking at
+/// (heading, elevation) with vertical field of view `vfov` (square pixels; x grows to the
+/// right = clockwise, y grows downwards).
+/// @param heading radians
+/// @param elevation radians
+/// @param vfov radians, in (0, π)
+Eigen::Vector3f perspective_direction(int x, int y, int width, int height, double heading,
+                                      double elevation, double vfov);
+
+/// @brief Shading and threading settings of a PanoramaRenderer (checked in its constructor).
+struct RenderConfig {
+  int threads = 2;                   //!< worker threads, >= 1 (1 renders on the calling thread)
+  Eigen::Vector3f light_direction{0.35f, -0.55f, 0.76f};  //!< towards the sun, world frame; normalised
+  float ambient = 0.30f;             //!< constant term, fraction of albedo
+  float diffuse = 0.45f;             //!< weight of the directional light (Lambert)
+  float headlight = 0.35f;           //!< weight of a light at the camera, so walls facing it read
+  Eigen::Vector3f sky_horizon{0.80f, 0.88f, 0.96f};  //!< sRGB 0..1 at elevation 0 and below
+  Eigen::Vector3f sky_zenith{0.45f, 0.65f, 0.92f};   //!< sRGB 0..1 straight up
+};
+
+/// @brief One rendered image. Buffers are row-major, top row first, width × height entries
+/// (rgb: three bytes per pixel in R, G, B order). A caller converts to cv::Mat itself, so this
+/// header stays free of OpenCV.
+struct RenderOutput {
+  int width = 0;
+  int height = 0;
+  std::vector<uint8_t> rgb;    //!< sRGB, 8 bit, 3 per pixel (R, G, B); sky colour on a miss
+  std::vector<float> depth;    //!< m along the ray (not z-depth); kDepthMiss (0) on a miss
+  std::vector<int> region;     //!< region index of the hit triangle; -1 on a miss or none
+  std::vector<int> object;     //!< object id of the hit triangle; -1 on a miss or structure
+
+  size_t index(int x, int y) const { return static_cast<size_t>(y) * width + x; }
+};
+
+/// @brief Renders a building's mesh by Embree ray casting: primary rays in 4×4 packets, tiles
+/// shared among std::threads. Shading is Lambert with a fixed directional light, ambient and
+/// headlight terms (no shadows, no textures). Thread-safe and deterministic: the same inputs give
+/// the same bytes whatever the thread count.
+///
+/// Copies what it needs from the building; the building may be destroyed afterwards.
+class PanoramaRenderer {
+ public:
+  /// @throws Error if the building has no mesh ("no mesh: graph-only building"), the mesh's
+  /// per-triangle arrays are inconsistent, or the config is invalid.
+  explicit PanoramaRenderer(const Building& building, RenderConfig config = {});
+  ~PanoramaRenderer();
+  PanoramaRenderer(const PanoramaRenderer&) = delete;
+  PanoramaRenderer& operator=(const PanoramaRenderer&) = delete;
+
+  /// @brief Equirectangular panorama from `position` (see panorama_direction for the pixel
+  /// layout; MatterSim panoramas are level, so elevation usually stays 0).
+  /// @param position camera centre, world frame, m
+  /// @param heading radians, the centre column's heading
+  /// @param elevation radians, pitch of the whole sphere
+  /// @throws Error if width or height is outside [1, 16384]
+  RenderOutput render_panorama(const Eigen::Vector3f& position, double heading, int width,
+                               int height, double elevation = 0.0) const;
+
+  /// @brief Pinhole crop looking at (heading, elevation) (see perspective_direction).
+  /// @param vfov vertical field of view, radians, in (0, π)
+  /// @throws Error on a size outside [1, 16384] or vfov outside (0, π)
+  RenderOutput render_perspective(const Eigen::Vector3f& position, double heading,
+                                  double elevation, double vfov, int width, int height) const;
+
+  const RenderConfig& config() const { return config_; }
+
+ private:
+  struct Camera;
+  RenderOutput render(const Eigen::Vector3f& position, const Camera& camera, int width,
+                      int height) const;
+  void render_tile_row(const Eigen::Vector3f& position, const Camera& camera, int y0,
+                       RenderOutput& out) const;
+
+  const RenderConfig config_;
+  std::unique_ptr<RayScene> scene_;
+  std::vector<Eigen::Vector3f> tri_albedo_;  //!< linear RGB per triangle
+  std::vector<int> tri_region_;
+  std::vector<int> tri_object_;
+  std::vector<uint8_t> to_srgb_;             //!< linear [0,1] → sRGB byte lookup table
+};
+
+}  // namespace toponav::sim

@@ -1,0 +1,99 @@
+#include "sim/simulator.h"
+
+#include <cmath>
+
+#include "sim/error.h"
+#include "sim/ray_scene.h"
+
+namespace toponav::sim {
+
+double heading_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  double h = std::atan2(b.x() - a.x(), b.y() - a.y());
+  if (h < 0) h += 2.0 * M_PI;
+  return h;
+}
+
+namespace {
+double wrap(double a) {  // to (-π, π]
+  a = std::fmod(a + M_PI, 2.0 * M_PI);
+  if (a <= 0) a += 2.0 * M_PI;
+  return a - M_PI;
+}
+}  // namespace
+
+Simulator::Simulator(std::shared_ptr<const Building> building, SimulatorConfig config)
+    : building_(std::move(building)), config_(config) {
+  if (!building_) throw Error("simulator", "no building");
+  if (config_.pano_width < 1 || config_.pano_height < 1)
+    throw Error("simulator", "panorama size must be positive");
+  if (building_->has_geometry()) {
+    scene_ = std::make_unique<RayScene>(*building_->mesh);
+    if (config_.render) renderer_ = std::make_unique<PanoramaRenderer>(*building_, config_.render_config);
+  }
+}
+
+Simulator::~Simulator() = default;
+
+Observation Simulator::observe(int index, double heading, bool done) const {
+  const NavGraph& g = building_->nav;
+  Observation o;
+  o.viewpoint_index = index;
+  o.viewpoint = g.viewpoints[index].id;
+  o.position = g.viewpoints[index].position;
+  o.heading = heading;
+  o.done = done;
+  for (int j : g.neighbours(index)) {
+    Candidate c;
+    c.viewpoint = g.viewpoints[j].id;
+    c.index = j;
+    const Eigen::Vector3d d = g.viewpoints[j].position - o.position;
+    c.heading = heading_between(o.position, g.viewpoints[j].position);
+    c.rel_heading = wrap(c.heading - heading);
+    c.elevation = std::atan2(d.z(), std::hypot(d.x(), d.y()));
+    c.distance = d.norm();
+    o.candidates.push_back(c);
+  }
+  if (renderer_)
+    o.panorama = std::make_shared<RenderOutput>(renderer_->render_panorama(
+        o.position.cast<float>(), heading, config_.pano_width, config_.pano_height));
+  if (scene_) {
+    for (const Object& obj : building_->objects) {
+      const Eigen::Vector3d c = obj.box.center();
+      const Eigen::Vector3d d = c - o.position;
+      if (d.norm() > config_.object_range || d.norm() < 1e-6) continue;
+      // visible when the first surface on the ray to its centre belongs to it
+      const auto hit = scene_->intersect(o.position.cast<float>(), d.normalized().cast<float>());
+      if (!hit || building_->mesh->tri_object[hit->triangle] != obj.id) continue;
+      o.objects.push_back({obj.id, obj.cls, heading_between(o.position, c),
+                           std::atan2(d.z(), std::hypot(d.x(), d.y())), d.norm()});
+    }
+  }
+  return o;
+}
+
+Observation Simulator::reset(const EpisodeStart& start) {
+  const auto idx = building_->nav.find(start.viewpoint);
+  if (!idx) throw Error(building_->id, "unknown start viewpoint " + start.viewpoint);
+  if (!building_->nav.viewpoints[*idx].included)
+    throw Error(building_->id, "start viewpoint " + start.viewpoint + " is excluded");
+  current_ = observe(*idx, start.heading, false);
+  return current_;
+}
+
+Observation Simulator::step(const Action& action) {
+  if (current_.viewpoint_index < 0) throw Error(building_->id, "step before reset");
+  if (current_.done) throw Error(building_->id, "step after STOP");
+  if (action.is_stop()) {
+    current_.done = true;
+    return current_;
+  }
+  for (const Candidate& c : current_.candidates)
+    if (c.viewpoint == action.viewpoint) {
+      current_ = observe(c.index, c.heading, false);
+      return current_;
+    }
+  throw Error(building_->id, "viewpoint " + action.viewpoint + " is not a navigable candidate of " +
+                                 current_.viewpoint);
+}
+
+}  // namespace toponav::sim

@@ -1,0 +1,100 @@
+#pragma once
+/// @file
+/// @brief The simulator: reset(episode) → Observation, step(action) → Observation (DESIGN.md).
+/// Works on buildings with geometry (panoramas, visible objects) and graph-only ones (neither).
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/building.h"
+#include "sim/panorama_renderer.h"
+
+namespace toponav::sim {
+
+/// @brief A navigable hop from the current viewpoint (MatterSim's navigableLocations).
+struct Candidate {
+  std::string viewpoint;    //!< image_id
+  int index = -1;           //!< index in the building's NavGraph
+  double heading = 0.0;     //!< absolute heading towards it, radians (MatterSim convention)
+  double rel_heading = 0.0; //!< relative to the agent's heading, radians in (-π, π]
+  double elevation = 0.0;   //!< radians, up positive
+  double distance = 0.0;    //!< m, 3D
+};
+
+/// @brief An object seen from the current viewpoint (a grounding candidate for object goals).
+struct VisibleObject {
+  int id = -1;
+  std::string cls;
+  double heading = 0.0;     //!< absolute heading to its box centre, radians
+  double elevation = 0.0;   //!< radians
+  double distance = 0.0;    //!< m to its box centre
+};
+
+/// @brief What the agent perceives after reset or a step.
+struct Observation {
+  std::string viewpoint;                 //!< image_id
+  int viewpoint_index = -1;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  //!< camera centre, m
+  double heading = 0.0;                  //!< radians
+  double elevation = 0.0;                //!< radians
+  std::shared_ptr<const RenderOutput> panorama;  //!< null for graph-only buildings or when off
+  std::vector<Candidate> candidates;     //!< sorted by viewpoint index
+  std::vector<VisibleObject> objects;    //!< empty for graph-only buildings
+  bool done = false;                     //!< STOP was taken
+};
+
+/// @brief Where an episode starts.
+struct EpisodeStart {
+  std::string viewpoint;  //!< start image_id
+  double heading = 0.0;   //!< radians
+};
+
+/// @brief An action: move to a candidate viewpoint (by id) or STOP.
+struct Action {
+  std::string viewpoint;  //!< empty = STOP
+  static Action stop() { return {}; }
+  static Action move_to(std::string id) { return {std::move(id)}; }
+  bool is_stop() const { return viewpoint.empty(); }
+};
+
+/// @brief Simulator settings, checked once in the constructor.
+struct SimulatorConfig {
+  bool render = true;         //!< render a panorama per observation (ignored without a mesh)
+  int pano_width = 512;       //!< px
+  int pano_height = 256;      //!< px
+  double object_range = 5.0;  //!< m: farthest visible object
+  RenderConfig render_config;
+};
+
+class RayScene;
+
+class Simulator {
+ public:
+  /// @throws Error on a bad config.
+  Simulator(std::shared_ptr<const Building> building, SimulatorConfig config = {});
+  ~Simulator();
+
+  /// @throws Error when the start viewpoint is unknown or excluded.
+  Observation reset(const EpisodeStart& start);
+  /// @throws Error when the action names a viewpoint that is not a navigable candidate.
+  /// Moving turns the agent to face the hop's heading, as MatterSim's makeAction does.
+  Observation step(const Action& action);
+
+  const Building& building() const { return *building_; }
+  const Observation& current() const { return current_; }
+
+ private:
+  Observation observe(int index, double heading, bool done) const;
+
+  std::shared_ptr<const Building> building_;
+  SimulatorConfig config_;
+  std::unique_ptr<PanoramaRenderer> renderer_;
+  std::unique_ptr<RayScene> scene_;
+  Observation current_;
+};
+
+/// @brief MatterSim heading from a to b (0 along +y, clockwise from above), radians in [0, 2π).
+double heading_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+
+}  // namespace toponav::sim
