@@ -20,7 +20,9 @@ int cmd_map(const MapArgs& a) {
     if (std::find(lv.ids.begin(), lv.ids.end(), a.floor) == lv.ids.end()) {
       std::string have;
       for (int id : lv.ids) have += (have.empty() ? "" : ", ") + std::to_string(id);
-      throw sim::Error(a.building, "--floor " + std::to_string(a.floor) + ": no such floor (floors: " + have + ")");
+      std::string problem = "--floor ";
+      problem += std::to_string(a.floor) + ": no such floor (floors: " + have + ")";
+      throw sim::Error(a.building, problem);
     }
   }
   write_png_atomically(ui::draw_top_down_map(b, cfg).image, a.out);

@@ -12,6 +12,7 @@
 #include <random>
 #include <string>
 #include <string_view>
+#include <vector>
 #include <system_error>
 
 #include "sim/error.h"
@@ -28,11 +29,19 @@ inline cv::Mat rgb_image(const sim::RenderOutput& r) {
   return bgr;
 }
 
-/// @brief Depth colour-mapped (turbo: near blue, far red) over 0 .. the farthest hit (at least
-/// 1 m); misses are black.
+/// @brief Depth colour-mapped (turbo: near blue, far red) over 0 .. the 98th percentile of hit
+/// depths (at least 1 m; one long corridor would otherwise squash every room into one colour);
+/// farther hits saturate, misses are black.
 inline cv::Mat depth_image(const sim::RenderOutput& r) {
+  std::vector<float> hits;
+  for (float d : r.depth)
+    if (d != sim::kDepthMiss) hits.push_back(d);
   float far = 1.0f;
-  for (float d : r.depth) far = std::max(far, d);
+  if (!hits.empty()) {
+    auto at = hits.begin() + static_cast<std::ptrdiff_t>(0.98 * static_cast<double>(hits.size() - 1));
+    std::nth_element(hits.begin(), at, hits.end());
+    far = std::max(far, *at);
+  }
   cv::Mat grey(r.height, r.width, CV_8UC1), miss(r.height, r.width, CV_8UC1);
   for (int y = 0; y < r.height; ++y)
     for (int x = 0; x < r.width; ++x) {
@@ -67,8 +76,10 @@ inline void write_png_atomically(const cv::Mat& image, const std::filesystem::pa
   fs::create_directories(dir, ec);
   if (ec) throw sim::Error(out.string(), "cannot create folder: " + ec.message());
   // cv::imwrite picks the encoder from the extension, so the temp name ends in .png too.
-  const fs::path tmp = dir / ("." + out.filename().string() + ".tmp-" + std::to_string(::getpid()) +
-                              "-" + std::to_string(std::random_device{}()) + ".png");
+  std::string name = ".";
+  name += out.filename().string();
+  name += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(std::random_device{}()) + ".png";
+  const fs::path tmp = dir / name;
   bool ok = false;
   try {
     ok = cv::imwrite(tmp.string(), image);

@@ -55,10 +55,12 @@ std::vector<uint8_t> read_bool_array(const json& j, size_t n, const fs::path& fi
   return out;
 }
 
+// A decimal integer written as a string; MP3D writes "-1" for a viewpoint in no region.
 bool parse_decimal(const std::string& s, int& out) {
-  if (s.empty() || s.size() > 9) return false;
-  for (char c : s)
-    if (c < '0' || c > '9') return false;
+  const size_t start = (!s.empty() && s[0] == '-') ? 1 : 0;
+  if (s.size() <= start || s.size() > 9) return false;
+  for (size_t i = start; i < s.size(); ++i)
+    if (s[i] < '0' || s[i] > '9') return false;
   out = std::stoi(s);
   return true;
 }
@@ -129,6 +131,10 @@ NavGraph load_nav_graph(const fs::path& dir, const std::string& building_id) {
         throw Error(label_file.string(), vid + ": unknown region code '" + code + "'");
       if (!parse_decimal(index, vp.region_index))
         throw Error(label_file.string(), vid + ": region_index '" + index + "' is not a decimal string");
+      if (vp.region_index < 0) {  // in no region
+        vp.region_index = -1;
+        continue;
+      }
       vp.region_code = code[0];
     }
   }
@@ -324,6 +330,18 @@ void write_building(const Building& b, const fs::path& dir) {
 // ---- mesh.glb ---------------------------------------------------------------------------------
 
 void write_mesh_glb(const TriangleMesh& mesh, const fs::path& file) {
+  const size_t nt = mesh.triangles.size();
+  if (mesh.tri_region.size() != nt || mesh.tri_object.size() != nt || mesh.tri_material.size() != nt ||
+      mesh.tri_flags.size() != nt)
+    throw Error(file.string(), "mesh has per-triangle arrays of different lengths");
+  for (size_t t = 0; t < nt; ++t) {
+    if (mesh.tri_material[t] < 0 || static_cast<size_t>(mesh.tri_material[t]) >= std::max<size_t>(1, mesh.materials.size()))
+      throw Error(file.string(), "triangle " + std::to_string(t) + " names material " +
+                                     std::to_string(mesh.tri_material[t]) + " of " +
+                                     std::to_string(mesh.materials.size()));
+    for (uint32_t v : mesh.triangles[t])
+      if (v >= mesh.vertices.size()) throw Error(file.string(), "triangle " + std::to_string(t) + " names a missing vertex");
+  }
   // One aiMesh per (region, object, material, flags) group, named so the labels survive.
   std::map<std::tuple<int, int, int, int>, std::vector<size_t>> groups;
   for (size_t t = 0; t < mesh.triangles.size(); ++t)

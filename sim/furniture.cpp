@@ -1,5 +1,7 @@
 #include "sim/furniture.h"
 
+#include "sim/navigability.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -128,6 +130,8 @@ void place_furniture(Layout& L, Rng& rng) {
     if (r.code == 's') continue;
     const Rect in = interior(L, r);
     std::vector<Rect> blocked = door_clearances(L, r.index);
+    for (const Eigen::Vector3d& a : doorway_anchors(L, r))  // viewpoints will stand there
+      blocked.push_back({a.x() - 0.45, a.y() - 0.45, a.x() + 0.45, a.y() + 0.45});
     const RoomFurniture& rf = room_furniture(r.code);
     std::vector<const FurnitureSpec*> items;
     for (const auto& f : rf.required) items.push_back(&f);

@@ -119,27 +119,8 @@ void room_candidates(const Layout& L, const Building& b, const LayoutRoom& r, co
   const double z = in.min.z();
   const double W = in.size().x(), H = in.size().y();
   const bool narrow_x = W < 2.6, narrow_y = H < 2.6;
-  auto clampxy = [&](Vector3d p) {
-    const double m = 0.35;
-    p.x() = narrow_x ? in.center().x() : std::clamp(p.x(), in.min.x() + m, in.max.x() - m);
-    p.y() = narrow_y ? in.center().y() : std::clamp(p.y(), in.min.y() + m, in.max.y() - m);
-    return p;
-  };
   std::vector<Candidate> anchors;
-  for (const Opening& o : L.openings) {
-    if (o.kind == Opening::kWindow) continue;
-    for (int side = 0; side < 4; ++side) {
-      if (!opening_on_side(o, L, r.index, side)) continue;
-      const RoomSide rs = room_side(r, side);
-      const double s = 0.5 * (std::max(o.s0, rs.s0) + std::min(o.s1, rs.s1));
-      const double across = rs.coord + rs.inward * cfg.door_offset;
-      Vector3d p = rs.axis == 0 ? Vector3d(across, s, o.z0) : Vector3d(s, across, o.z0);
-      p = clampxy(p);
-      bool dup = false;
-      for (const Candidate& a : anchors) dup = dup || (a.p - p).norm() < 0.8;
-      if (!dup) anchors.push_back({p, r.index, true});
-    }
-  }
+  for (const Vector3d& p : doorway_anchors(L, r, cfg)) anchors.push_back({p, r.index, true});
   out.insert(out.end(), anchors.begin(), anchors.end());
   const double margin = 0.5;
   auto count = [&](double len) {
@@ -181,6 +162,34 @@ void stair_candidates(const Layout& L, const StairFlight& fl, std::vector<Candid
 }
 
 }  // namespace
+
+std::vector<Vector3d> doorway_anchors(const Layout& L, const LayoutRoom& r, const NavConfig& cfg) {
+  const Box in = room_interior_box(L, r);
+  const double W = in.size().x(), H = in.size().y();
+  const bool narrow_x = W < 2.6, narrow_y = H < 2.6;
+  auto clampxy = [&](Vector3d p) {
+    const double m = 0.35;
+    p.x() = narrow_x ? in.center().x() : std::clamp(p.x(), in.min.x() + m, in.max.x() - m);
+    p.y() = narrow_y ? in.center().y() : std::clamp(p.y(), in.min.y() + m, in.max.y() - m);
+    return p;
+  };
+  std::vector<Vector3d> anchors;
+  for (const Opening& o : L.openings) {
+    if (o.kind == Opening::kWindow) continue;
+    for (int side = 0; side < 4; ++side) {
+      if (!opening_on_side(o, L, r.index, side)) continue;
+      const RoomSide rs = room_side(r, side);
+      const double s = 0.5 * (std::max(o.s0, rs.s0) + std::min(o.s1, rs.s1));
+      const double across = rs.coord + rs.inward * cfg.door_offset;
+      Vector3d p = rs.axis == 0 ? Vector3d(across, s, o.z0) : Vector3d(s, across, o.z0);
+      p = clampxy(p);
+      bool dup = false;
+      for (const Vector3d& a : anchors) dup = dup || (a - p).norm() < 0.8;
+      if (!dup) anchors.push_back(p);
+    }
+  }
+  return anchors;
+}
 
 std::string viewpoint_id(const std::string& building_id, int index) {
   char buf[40];

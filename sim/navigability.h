@@ -25,6 +25,11 @@ void compute_navigability(Building& b, const Layout& L, const NavConfig& cfg = {
 /// door leaves ignored) and `visible` (camera-to-camera line of sight) for b.nav's viewpoints.
 void link_viewpoints(Building& b, const NavConfig& cfg = {});
 
+/// @brief Floor points (z = floor height) just inside each doorway of a room: its viewpoints
+/// there link the room to its neighbours, so furniture keeps clear of them.
+std::vector<Eigen::Vector3d> doorway_anchors(const Layout& L, const LayoutRoom& r,
+                                             const NavConfig& cfg = {});
+
 /// @brief MatterSim-style viewpoint id: 32 hex digits derived from (building id, index).
 std::string viewpoint_id(const std::string& building_id, int index);
 

@@ -48,9 +48,9 @@ Eigen::Vector3f perspective_direction(int x, int y, int width, int height, doubl
 struct RenderConfig {
   int threads = 2;                   //!< worker threads, >= 1 (1 renders on the calling thread)
   Eigen::Vector3f light_direction{0.35f, -0.55f, 0.76f};  //!< towards the sun, world frame; normalised
-  float ambient = 0.30f;             //!< constant term, fraction of albedo
-  float diffuse = 0.45f;             //!< weight of the directional light (Lambert)
-  float headlight = 0.35f;           //!< weight of a light at the camera, so walls facing it read
+  float ambient = 0.22f;             //!< constant term, fraction of albedo
+  float diffuse = 0.60f;             //!< weight of the directional light (Lambert)
+  float headlight = 0.30f;           //!< weight of a light at the camera, so walls facing it read
   Eigen::Vector3f sky_horizon{0.80f, 0.88f, 0.96f};  //!< sRGB 0..1 at elevation 0 and below
   Eigen::Vector3f sky_zenith{0.45f, 0.65f, 0.92f};   //!< sRGB 0..1 straight up
 };

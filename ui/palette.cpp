@@ -80,8 +80,10 @@ Rgb region_code_color(char code) {
 
 Rgb id_color(int id) {
   if (id < 0) return {0, 0, 0};
+  // Golden-ratio hue steps keep consecutive ids (objects of one room) far apart on the wheel;
+  // the hash only varies saturation and value.
   const uint64_t h = splitmix64(static_cast<uint64_t>(id));
-  const double hue = static_cast<double>(h & 0xFFFF) / 65536.0;
+  const double hue = std::fmod(0.13 + 0.6180339887498949 * id, 1.0);
   const double sat = 0.45 + 0.40 * static_cast<double>((h >> 16) & 0xFF) / 255.0;
   const double val = 0.65 + 0.35 * static_cast<double>((h >> 24) & 0xFF) / 255.0;
   return hsv(hue, sat, val);

@@ -19,7 +19,7 @@ Rgb region_code_color(char code);
 inline constexpr Rgb kUnknownColor{245, 245, 245};
 
 /// @brief Stable pseudo-random colour for an id (region index, object id) in id images:
-/// neighbouring ids get unrelated hues; -1 (none / miss) is black.
+/// consecutive ids get far-apart hues; -1 (none / miss) is black.
 Rgb id_color(int id);
 
 /// @brief Black or white, whichever reads better as text on `background`.

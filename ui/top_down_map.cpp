@@ -94,9 +94,12 @@ void draw_scale_bar(cv::Mat& img, cv::Point origin, double ppm) {
 }
 
 void draw_viewpoint(cv::Mat& img, cv::Point2f p, Rgb c, bool included, int radius) {
+  // A dot sits on its own region's fill, so an included one is a darker shade of the colour
+  // with a white rim; an excluded one is white inside, which reads as hollow.
   if (included) {
-    cv::circle(img, p, radius, bgr(c), cv::FILLED, cv::LINE_AA);
-    cv::circle(img, p, radius, kBlack, 1, cv::LINE_AA);
+    cv::circle(img, p, radius, darker(c), cv::FILLED, cv::LINE_AA);
+    cv::circle(img, p, radius, kWhite, 1, cv::LINE_AA);
+    cv::circle(img, p, radius + 1, kBlack, 1, cv::LINE_AA);
   } else {
     cv::circle(img, p, radius, kWhite, cv::FILLED, cv::LINE_AA);
     cv::circle(img, p, radius, bgr(c), 2, cv::LINE_AA);

@@ -1,1 +1,92 @@
-// placeholder
+// The executable's contract: one-line errors with a non-zero exit, nothing half-written.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+  int code;
+  std::string err;
+};
+
+CliRun run(const std::string& args) {
+  // one stderr file per test: ctest runs tests in parallel processes
+  const fs::path err_file = fs::path(TOPONAV_TEST_OUTPUT) / "cli" /
+                            (std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".stderr");
+  fs::create_directories(err_file.parent_path());
+  const std::string cmd = std::string(TOPONAV_BINARY) + " " + args + " >/dev/null 2>" + err_file.string();
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(err_file);
+  std::string err((std::istreambuf_iterator<char>(in)), {});
+  return {WEXITSTATUS(status), err};
+}
+
+int lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::path(TOPONAV_TEST_OUTPUT) / "cli" / name;
+  fs::remove_all(p);
+  fs::create_directories(p.parent_path());
+  return p;
+}
+
+}  // namespace
+
+TEST(Cli, InfoOnMissingBuilding) {
+  const CliRun r = run("info /nonexistent/building");
+  EXPECT_NE(r.code, 0);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("/nonexistent/building"), std::string::npos) << r.err;
+}
+
+TEST(Cli, WrongFlag) {
+  const CliRun r = run("gen --out x --bogus");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("bogus"), std::string::npos) << r.err;
+}
+
+TEST(Cli, GenOntoAFileFailsAndWritesNothing) {
+  const fs::path file = scratch("a_file");
+  std::ofstream(file) << "keep me";
+  const CliRun r = run("gen --split val --count 1 --quiet --out " + file.string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  std::ifstream in(file);
+  std::string content((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(content, "keep me");
+}
+
+TEST(Cli, GenInfoMapPanoEndToEnd) {
+  const fs::path out = scratch("e2e");
+  ASSERT_EQ(run("gen --split test --count 1 --seed 5 --quiet --out " + out.string()).code, 0);
+  fs::path b;
+  for (const auto& e : fs::directory_iterator(out)) b = e.path();
+  ASSERT_FALSE(b.empty());
+  EXPECT_EQ(run("info " + b.string()).code, 0);
+  EXPECT_EQ(run("info --json " + b.string()).code, 0);
+  EXPECT_EQ(run("map " + b.string() + " --out " + (out.parent_path() / "e2e_map.png").string()).code, 0);
+  EXPECT_TRUE(fs::exists(out.parent_path() / "e2e_map.png"));
+  std::ifstream conn(b / "connectivity.json");
+  std::string text((std::istreambuf_iterator<char>(conn)), {});
+  const auto p = text.find("\"image_id\":\"");
+  ASSERT_NE(p, std::string::npos);
+  const std::string vp = text.substr(p + 12, 32);
+  const fs::path png = out.parent_path() / "e2e_pano.png";
+  EXPECT_EQ(run("pano " + b.string() + " --viewpoint " + vp + " --size 128x64 --out " + png.string()).code, 0);
+  EXPECT_TRUE(fs::exists(png));
+  const CliRun bad = run("pano " + b.string() + " --viewpoint nowhere --out " + png.string() + ".2.png");
+  EXPECT_NE(bad.code, 0);
+  EXPECT_EQ(lines(bad.err), 1) << bad.err;
+  EXPECT_FALSE(fs::exists(png.string() + ".2.png"));
+}
