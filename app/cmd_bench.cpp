@@ -21,8 +21,11 @@ namespace {
 constexpr int kWidth = 512, kHeight = 256;
 
 std::shared_ptr<const sim::Building> bench_building() {
-  if (const char* dir = std::getenv("TOPONAV_BENCH_BUILDING"); dir && *dir)
-    return std::make_shared<sim::Building>(sim::load_building(dir));
+  if (const char* dir = std::getenv("TOPONAV_BENCH_BUILDING"); dir && *dir) {
+    auto b = std::make_shared<sim::Building>(sim::load_building(dir));
+    if (!b->has_geometry()) throw sim::Error(dir, "no mesh: graph-only building");
+    return b;
+  }
   return std::make_shared<sim::Building>(sim::generate_building("train", 0, 0));
 }
 
@@ -41,9 +44,10 @@ void bm_panorama(benchmark::State& state, std::shared_ptr<const sim::Building> b
   cfg.threads = static_cast<int>(state.range(0));
   const sim::PanoramaRenderer renderer(*b, cfg);
   const auto cams = cameras(*b);
+  sim::RenderOutput out;  // reused, as a simulator stepping through views would
   size_t i = 0;
   for (auto _ : state) {
-    sim::RenderOutput out = renderer.render_panorama(cams[i++ % cams.size()], 0.0, kWidth, kHeight);
+    renderer.render_panorama_into(out, cams[i++ % cams.size()], 0.0, kWidth, kHeight);
     benchmark::DoNotOptimize(out.rgb.data());
   }
   state.counters["panos/s"] = benchmark::Counter(static_cast<double>(state.iterations()),
@@ -69,7 +73,6 @@ int cmd_bench(int argc, char** argv) {
   std::shared_ptr<const sim::Building> b;
   try {
     b = bench_building();
-    if (!b->has_geometry()) throw sim::Error(b->id, "no mesh: graph-only building");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "toponav: %s\n", e.what());
     return 1;

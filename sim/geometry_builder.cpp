@@ -135,19 +135,18 @@ Building build_geometry(const Layout& L) {
   }
   for (const Opening& o : L.openings) emit_jambs(m, L, o, o.room_a, jamb_mat);
   for (const StairFlight& fl : L.flights) {
-    const double run = (fl.x_end - fl.x_start) / fl.steps;
+    const double run = (fl.x_end - fl.x_start) / fl.steps;  // signed
     const double rise = (fl.z_top - fl.z_bottom) / (fl.steps + 1);
-    const double split_x = L.rooms[fl.upper_room].rect.x0;
     for (int i = 0; i < fl.steps; ++i) {
+      const double xa = fl.x_start + i * run, xb = fl.x_start + (i + 1) * run;
       Box t;
-      t.min = {fl.x_start + i * run, fl.y0, fl.z_bottom};
-      t.max = {fl.x_start + (i + 1) * run, fl.y1, fl.z_bottom + (i + 1) * rise};
-      const int region = (fl.upper_room != fl.room && t.center().x() >= split_x) ? fl.upper_room : fl.room;
-      m.add_box(t, region, -1, stair_mat);
+      t.min = {std::min(xa, xb), fl.y0, fl.z_bottom};
+      t.max = {std::max(xa, xb), fl.y1, fl.z_bottom + (i + 1) * rise};
+      m.add_box(t, fl.room_at(0.5 * (xa + xb)), -1, stair_mat);
     }
     Box landing;
-    landing.min = {fl.x_end, fl.y0, fl.z_bottom};
-    landing.max = {L.rooms[fl.upper_room].rect.x1 - 0.5 * L.wall, fl.y1, fl.z_top};
+    landing.min = {std::min(fl.x_end, fl.landing_end), fl.y0, fl.z_bottom};
+    landing.max = {std::max(fl.x_end, fl.landing_end), fl.y1, fl.z_top};
     m.add_box(landing, fl.upper_room, -1, stair_mat);
   }
   for (const Object& o : L.objects) {

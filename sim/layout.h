@@ -40,15 +40,23 @@ struct Opening {
   double z0 = 0, z1 = 2.1;  //!< world heights of the opening, m
 };
 
-/// @brief A straight stair flight inside a stair room, rising along +x or -x.
+/// @brief A straight stair flight inside a stair room, rising along +x (x_end > x_start) or -x.
 struct StairFlight {
-  int room = -1;        //!< the room holding the flight (for the lower half when split)
+  int room = -1;        //!< the room holding the bottom of the flight
   int upper_room = -1;  //!< room of the upper half (== room when not split)
+  double split_x = 0;   //!< x of the boundary between room and upper_room (when they differ), m
   double x_start = 0;   //!< x where the first tread begins (bottom), m
-  double x_end = 0;     //!< x where the last tread ends (top landing begins), m
+  double x_end = 0;     //!< x where the last tread ends and the top landing begins, m
+  double landing_end = 0;  //!< x where the top landing ends, m
   double y0 = 0, y1 = 0;  //!< flight width, m
   double z_bottom = 0, z_top = 0;  //!< floor heights it joins, m
   int steps = 17;
+
+  double dir() const { return x_end >= x_start ? 1.0 : -1.0; }
+  /// @brief The room holding a point of the flight at x.
+  int room_at(double x) const {
+    return (upper_room != room && (x - split_x) * dir() >= 0) ? upper_room : room;
+  }
 };
 
 /// @brief The whole plan.

@@ -143,22 +143,21 @@ void room_candidates(const Layout& L, const Building& b, const LayoutRoom& r, co
   out_all.insert(out_all.end(), out.begin(), out.end());
 }
 
-void stair_candidates(const Layout& L, const StairFlight& fl, std::vector<Candidate>& out) {
+void stair_candidates(const StairFlight& fl, std::vector<Candidate>& out) {
   const double yc = 0.5 * (fl.y0 + fl.y1);
-  const double run = fl.x_end - fl.x_start;
-  const double split_x = L.rooms[fl.upper_room].rect.x0;
-  auto region = [&](double x) { return (fl.upper_room != fl.room && x >= split_x) ? fl.upper_room : fl.room; };
+  const double run = fl.x_end - fl.x_start;  // signed
   auto tread_z = [&](double x) {
     const double rise = (fl.z_top - fl.z_bottom) / (fl.steps + 1);
     const int i = std::clamp(static_cast<int>((x - fl.x_start) / (run / fl.steps)), 0, fl.steps - 1);
     return fl.z_bottom + (i + 1) * rise;
   };
-  out.push_back({{fl.x_start - 0.5, yc, fl.z_bottom}, fl.room, true});
+  const double bottom = fl.x_start - fl.dir() * 0.5, top = fl.x_end + fl.dir() * 0.6;
+  out.push_back({{bottom, yc, fl.z_bottom}, fl.room_at(bottom), true});
   for (double t : {0.2, 0.5, 0.8}) {
     const double x = fl.x_start + t * run;
-    out.push_back({{x, yc, tread_z(x)}, region(x), true});
+    out.push_back({{x, yc, tread_z(x)}, fl.room_at(x), true});
   }
-  out.push_back({{fl.x_end + 0.6, yc, fl.z_top}, fl.upper_room, true});
+  out.push_back({{top, yc, fl.z_top}, fl.room_at(top), true});
 }
 
 }  // namespace
@@ -183,9 +182,15 @@ std::vector<Vector3d> doorway_anchors(const Layout& L, const LayoutRoom& r, cons
       const double across = rs.coord + rs.inward * cfg.door_offset;
       Vector3d p = rs.axis == 0 ? Vector3d(across, s, o.z0) : Vector3d(s, across, o.z0);
       p = clampxy(p);
-      bool dup = false;
-      for (const Vector3d& a : anchors) dup = dup || (a - p).norm() < 0.8;
-      if (!dup) anchors.push_back(p);
+      // Doorways facing each other across a corridor share one viewpoint between them, close
+      // enough to both that the hop through either doorway stays clear of its jambs.
+      bool merged = false;
+      for (Vector3d& a : anchors)
+        if (!merged && (a - p).norm() < 0.6) {
+          a = 0.5 * (a + p);
+          merged = true;
+        }
+      if (!merged) anchors.push_back(p);
     }
   }
   return anchors;
@@ -207,7 +212,7 @@ void compute_navigability(Building& b, const Layout& L, const NavConfig& cfg) {
     for (const LayoutRoom& r : L.rooms)
       if (r.code != 's') room_candidates(L, b, r, cfg, scene, cands);
   }
-  for (const StairFlight& fl : L.flights) stair_candidates(L, fl, cands);
+  for (const StairFlight& fl : L.flights) stair_candidates(fl, cands);
   b.camera_height = cfg.camera_height;
   b.nav.viewpoints.clear();
   for (const Candidate& c : cands) {

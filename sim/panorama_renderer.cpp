@@ -5,6 +5,9 @@
 #include <cmath>
 #include <string>
 #include <thread>
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
 
 #include "sim/error.h"
 #include "sim/ray_scene.h"
@@ -59,6 +62,19 @@ void check_mesh(const Building& b) {
   }
 }
 
+/// Flush-to-zero and denormals-are-zero for the current thread, restored on scope exit. Embree
+/// asks for them on every thread that traces (speed), and all threads must agree or a denormal
+/// could make the bytes depend on which thread rendered a strip.
+class ScopedFlushDenormals {
+ public:
+#if defined(__SSE__)
+  ScopedFlushDenormals() : saved_(_mm_getcsr()) { _mm_setcsr(saved_ | 0x8040u); }  // FTZ | DAZ
+  ~ScopedFlushDenormals() { _mm_setcsr(saved_); }
+ private:
+  unsigned saved_;
+#endif
+};
+
 /// The camera's orthonormal frame: forward looks at (heading, elevation), right is clockwise.
 struct Frame {
   Eigen::Vector3f forward, right, up;
@@ -106,12 +122,23 @@ struct PanoramaRenderer::Camera {
   float tan_x = 0, tan_y = 0;           // pinhole: half-extent of the image plane at distance 1
   int width = 0, height = 0;
 
-  Eigen::Vector3f direction(int x, int y) const {
-    if (panorama)
-      return row_cos[y] * (col_sin[x] * frame.right + col_cos[x] * frame.forward) + row_sin[y] * frame.up;
-    const float u = ((x + 0.5f) / width * 2.0f - 1.0f) * tan_x;
-    const float v = (1.0f - (y + 0.5f) / height * 2.0f) * tan_y;
-    return (frame.forward + u * frame.right + v * frame.up).normalized();
+  /// Plain float math: this runs once per ray, and Eigen's expression loops did not inline here.
+  void direction(int x, int y, float& dx, float& dy, float& dz) const {
+    const Eigen::Vector3f &f = frame.forward, &r = frame.right, &u = frame.up;
+    float a, b, c, n = 1.0f;  // weights of right, forward, up
+    if (panorama) {
+      a = row_cos[y] * col_sin[x];
+      b = row_cos[y] * col_cos[x];
+      c = row_sin[y];
+    } else {
+      a = ((x + 0.5f) / width * 2.0f - 1.0f) * tan_x;
+      b = 1.0f;
+      c = (1.0f - (y + 0.5f) / height * 2.0f) * tan_y;
+      n = 1.0f / std::sqrt(a * a + b * b + c * c);
+    }
+    dx = n * (a * r.x() + b * f.x() + c * u.x());
+    dy = n * (a * r.y() + b * f.y() + c * u.y());
+    dz = n * (a * r.z() + b * f.z() + c * u.z());
   }
 };
 
@@ -133,6 +160,14 @@ PanoramaRenderer::~PanoramaRenderer() = default;
 
 RenderOutput PanoramaRenderer::render_panorama(const Eigen::Vector3f& position, double heading,
                                                int width, int height, double elevation) const {
+  RenderOutput out;
+  render_panorama_into(out, position, heading, width, height, elevation);
+  return out;
+}
+
+void PanoramaRenderer::render_panorama_into(RenderOutput& out, const Eigen::Vector3f& position,
+                                            double heading, int width, int height,
+                                            double elevation) const {
   check_size(width, height);
   Camera cam;
   cam.frame = camera_frame(heading, elevation);
@@ -148,7 +183,9 @@ RenderOutput PanoramaRenderer::render_panorama(const Eigen::Vector3f& position, 
     cam.row_sin.push_back(static_cast<float>(std::sin(b)));
     cam.row_cos.push_back(static_cast<float>(std::cos(b)));
   }
-  return render(position, cam, width, height);
+  out.width = width;
+  out.height = height;
+  render(position, cam, out);
 }
 
 RenderOutput PanoramaRenderer::render_perspective(const Eigen::Vector3f& position, double heading,
@@ -163,15 +200,16 @@ RenderOutput PanoramaRenderer::render_perspective(const Eigen::Vector3f& positio
   cam.height = height;
   cam.tan_y = static_cast<float>(std::tan(vfov / 2));
   cam.tan_x = cam.tan_y * width / height;
-  return render(position, cam, width, height);
-}
-
-RenderOutput PanoramaRenderer::render(const Eigen::Vector3f& position, const Camera& cam, int width,
-                                      int height) const {
   RenderOutput out;
   out.width = width;
   out.height = height;
-  const size_t n = static_cast<size_t>(width) * height;
+  render(position, cam, out);
+  return out;
+}
+
+void PanoramaRenderer::render(const Eigen::Vector3f& position, const Camera& cam, RenderOutput& out) const {
+  // Every pixel is written below, so resizing (a no-op for a reused buffer) is all it takes.
+  const size_t n = static_cast<size_t>(out.width) * out.height;
   out.rgb.resize(3 * n);
   out.depth.resize(n);
   out.region.resize(n);
@@ -179,9 +217,10 @@ RenderOutput PanoramaRenderer::render(const Eigen::Vector3f& position, const Cam
 
   // Strips of one tile row are handed out dynamically: rows looking at the ceiling cost less
   // than rows looking at furniture, so a static split would leave a thread idle.
-  const int strips = (height + kTile - 1) / kTile;
+  const int strips = (out.height + kTile - 1) / kTile;
   std::atomic<int> next{0};
   auto work = [&] {
+    const ScopedFlushDenormals ftz;
     for (int s = next++; s < strips; s = next++) render_tile_row(position, cam, s * kTile, out);
   };
   const int workers = std::min(config_.threads, strips);
@@ -189,7 +228,6 @@ RenderOutput PanoramaRenderer::render(const Eigen::Vector3f& position, const Cam
   for (int i = 1; i < workers; ++i) pool.emplace_back(work);
   work();
   for (auto& t : pool) t.join();
-  return out;
 }
 
 void PanoramaRenderer::render_tile_row(const Eigen::Vector3f& p, const Camera& cam, int y0,
@@ -206,8 +244,8 @@ void PanoramaRenderer::render_tile_row(const Eigen::Vector3f& p, const Camera& c
     for (int i = 0; i < 16; ++i) {
       const int x = x0 + i % kTile, y = y0 + i / kTile;
       valid[i] = x < out.width && y < out.height;
-      const Eigen::Vector3f d = valid[i] ? cam.direction(x, y) : Eigen::Vector3f::UnitZ();
-      dx[i] = d.x(); dy[i] = d.y(); dz[i] = d.z();
+      if (valid[i]) cam.direction(x, y, dx[i], dy[i], dz[i]);
+      else dx[i] = dy[i] = 0.0f, dz[i] = 1.0f;
     }
     scene_->intersect16(valid, ox, oy, oz, dx, dy, dz, t, tri, nx, ny, nz);
 

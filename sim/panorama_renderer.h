@@ -46,7 +46,7 @@ Eigen::Vector3f perspective_direction(int x, int y, int width, int height, doubl
 
 /// @brief Shading and threading settings of a PanoramaRenderer (checked in its constructor).
 struct RenderConfig {
-  int threads = 2;                   //!< worker threads, >= 1 (1 renders on the calling thread)
+  int threads = 2;                   //!< threads per render, the calling thread included; >= 1
   Eigen::Vector3f light_direction{0.35f, -0.55f, 0.76f};  //!< towards the sun, world frame; normalised
   float ambient = 0.22f;             //!< constant term, fraction of albedo
   float diffuse = 0.60f;             //!< weight of the directional light (Lambert)
@@ -92,6 +92,10 @@ class PanoramaRenderer {
   /// @throws Error if width or height is outside [1, 16384]
   RenderOutput render_panorama(const Eigen::Vector3f& position, double heading, int width,
                                int height, double elevation = 0.0) const;
+  /// @brief As render_panorama, into `out`, reusing its buffers: a loop rendering one view after
+  /// another then allocates nothing (fresh megabyte buffers cost page faults on every call).
+  void render_panorama_into(RenderOutput& out, const Eigen::Vector3f& position, double heading,
+                            int width, int height, double elevation = 0.0) const;
 
   /// @brief Pinhole crop looking at (heading, elevation) (see perspective_direction).
   /// @param vfov vertical field of view, radians, in (0, π)
@@ -103,8 +107,7 @@ class PanoramaRenderer {
 
  private:
   struct Camera;
-  RenderOutput render(const Eigen::Vector3f& position, const Camera& camera, int width,
-                      int height) const;
+  void render(const Eigen::Vector3f& position, const Camera& camera, RenderOutput& out) const;
   void render_tile_row(const Eigen::Vector3f& position, const Camera& camera, int y0,
                        RenderOutput& out) const;
 

@@ -26,6 +26,7 @@ constexpr int kLegendRow = 18;
 constexpr int kBottomH = 40;      // scale bar
 constexpr double kWorldMargin = 0.3;  // m around a floor's content
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+constexpr double kCaptionScale = 0.45;
 
 const cv::Scalar kBlack(0, 0, 0), kWhite(255, 255, 255), kEdge(70, 70, 70), kPanelBg(252, 252, 252),
     kPanelFrame(190, 190, 190);
@@ -93,11 +94,11 @@ void draw_scale_bar(cv::Mat& img, cv::Point origin, double ppm) {
   put_text(img, text, origin + cv::Point(px + 8, 4), 0.45, kBlack);
 }
 
-void draw_viewpoint(cv::Mat& img, cv::Point2f p, Rgb c, bool included, int radius) {
-  // A dot sits on its own region's fill, so an included one is a darker shade of the colour
-  // with a white rim; an excluded one is white inside, which reads as hollow.
+void draw_viewpoint(cv::Mat& img, cv::Point2f p, Rgb c, bool included, int radius, bool on_fill) {
+  // On its own region's fill a dot of the same colour would read as hollow, so there it takes a
+  // darker shade; an excluded one is white inside.
   if (included) {
-    cv::circle(img, p, radius, darker(c), cv::FILLED, cv::LINE_AA);
+    cv::circle(img, p, radius, on_fill ? darker(c) : bgr(c), cv::FILLED, cv::LINE_AA);
     cv::circle(img, p, radius, kWhite, 1, cv::LINE_AA);
     cv::circle(img, p, radius + 1, kBlack, 1, cv::LINE_AA);
   } else {
@@ -112,14 +113,18 @@ Rgb viewpoint_color(const sim::Building& b, const sim::Viewpoint& v) {
   return region_code_color(code);
 }
 
+std::string caption(const MapPanel& p) {
+  char text[96];
+  const double z = std::abs(p.z) < 0.005 ? 0.0 : p.z;  // no "-0.00"
+  std::snprintf(text, sizeof text, "floor %d   z %.2f m   %zu viewpoints", p.floor, z, p.viewpoints.size());
+  return text;
+}
+
 void draw_panel(cv::Mat& img, const sim::Building& b, const MapPanel& panel,
                 const std::vector<int>& regions, const TopDownMapConfig& cfg) {
   cv::rectangle(img, panel.rect, kPanelBg, cv::FILLED);
   cv::rectangle(img, panel.rect, kPanelFrame, 1);
-  char caption[96];
-  std::snprintf(caption, sizeof caption, "floor %d   z %.2f m   %zu viewpoints", panel.floor, panel.z,
-                panel.viewpoints.size());
-  put_text(img, caption, panel.rect.tl() + cv::Point(0, -7), 0.45, kBlack);
+  put_text(img, caption(panel), panel.rect.tl() + cv::Point(0, -7), kCaptionScale, kBlack);
 
   auto box_rect = [&](const sim::Box& box) {
     const cv::Point2f a = panel.to_pixel(box.min), c = panel.to_pixel(box.max);
@@ -143,7 +148,8 @@ void draw_panel(cv::Mat& img, const sim::Building& b, const MapPanel& panel,
       cv::line(img, panel.to_pixel(vps[i].position), panel.to_pixel(vps[j].position), kEdge, 1, cv::LINE_AA);
     }
   for (int i : panel.viewpoints)
-    draw_viewpoint(img, panel.to_pixel(vps[i].position), viewpoint_color(b, vps[i]), vps[i].included, radius);
+    draw_viewpoint(img, panel.to_pixel(vps[i].position), viewpoint_color(b, vps[i]), vps[i].included, radius,
+                   !regions.empty());
 
   if (!cfg.labels) return;
   // Labels go last, in the region's top-left corner: viewpoints sit in room interiors.
@@ -174,10 +180,10 @@ int draw_legend(cv::Mat& img, cv::Point at, const std::vector<char>& codes) {
     y += kLegendRow;
   }
   y += 6;
-  draw_viewpoint(img, cv::Point2f(at.x + 7, y + 7), kUnknownColor, true, 5);
+  draw_viewpoint(img, cv::Point2f(at.x + 7, y + 7), Rgb{150, 150, 150}, true, 5, false);
   put_text(img, "viewpoint", cv::Point(at.x + 22, y + 11), 0.4, kBlack);
   y += kLegendRow;
-  draw_viewpoint(img, cv::Point2f(at.x + 7, y + 7), kUnknownColor, false, 5);
+  draw_viewpoint(img, cv::Point2f(at.x + 7, y + 7), Rgb{150, 150, 150}, false, 5, false);
   put_text(img, "excluded viewpoint", cv::Point(at.x + 22, y + 11), 0.4, kBlack);
   y += kLegendRow;
   cv::line(img, cv::Point(at.x, y + 7), cv::Point(at.x + 14, y + 7), kEdge, 1, cv::LINE_AA);
@@ -296,7 +302,9 @@ TopDownMap draw_top_down_map(const sim::Building& b, const TopDownMapConfig& cfg
     const Eigen::Vector2d ext = (p.world_max - p.world_min) * ppm;
     p.rect = cv::Rect(x, kTitleH + kCaptionH, static_cast<int>(std::ceil(ext.x())) + 2 * kPanelPad,
                       static_cast<int>(std::ceil(ext.y())) + 2 * kPanelPad);
-    x += std::max(p.rect.width, 250) + kPanelGap;  // 250: room for the caption
+    int base = 0;
+    const int caption_w = cv::getTextSize(caption(p), kFont, kCaptionScale, 1, &base).width;
+    x += std::max(p.rect.width, caption_w + 8) + kPanelGap;
     panels_h = std::max(panels_h, p.rect.height);
   }
   const std::vector<char> codes = legend_codes(b, map.panels, regions);

@@ -54,6 +54,7 @@ Layout fixture() {
   fl.room = fl.upper_room = s;
   fl.x_start = 6.0;
   fl.x_end = 10.0;
+  fl.landing_end = 11.15;
   fl.y0 = -1.35;
   fl.y1 = -0.05;
   fl.z_bottom = 0.0;
