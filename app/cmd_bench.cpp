@@ -12,7 +12,12 @@
 #include "app/commands.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
+#include "sim/geometry_builder.h"
 #include "sim/layout_generator.h"
+#include "sim/navigability.h"
+
+#include <unistd.h>
+#include <filesystem>
 #include "sim/panorama_renderer.h"
 
 namespace toponav::app {
@@ -65,6 +70,45 @@ void bm_scene_build(benchmark::State& state, std::shared_ptr<const sim::Building
   state.counters["triangles"] = static_cast<double>(b->mesh->num_triangles());
 }
 
+/// Plan + geometry of a generated building (no viewpoints); iterations walk over k.
+void bm_generate_geometry(benchmark::State& state) {
+  int k = 0;
+  for (auto _ : state) {
+    const sim::Layout L = sim::generate_layout("train", 0, k++ % 61);
+    sim::Building b = sim::build_geometry(L);
+    benchmark::DoNotOptimize(b.mesh->num_triangles());
+  }
+}
+
+/// Viewpoint placement and the unobstructed / visible matrices by ray casting, per building.
+void bm_navigability(benchmark::State& state) {
+  std::vector<std::pair<sim::Layout, sim::Building>> plans;
+  for (int k = 0; k < 16; ++k) {
+    sim::Layout L = sim::generate_layout("train", 0, k);
+    sim::Building b = sim::build_geometry(L);
+    plans.emplace_back(std::move(L), std::move(b));
+  }
+  size_t i = 0;
+  for (auto _ : state) {
+    auto& [L, b] = plans[i++ % plans.size()];
+    sim::compute_navigability(b, L);
+    benchmark::DoNotOptimize(b.nav.size());
+  }
+}
+
+/// The whole of `gen` for one building: plan, geometry, navigability (with retries), files.
+void bm_generate_building(benchmark::State& state) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("toponav_bench_" + std::to_string(::getpid()));
+  int k = 0;
+  for (auto _ : state) {
+    const sim::Building b = sim::generate_building("train", 0, k++ % 61);
+    sim::write_building(b, dir / b.id);
+  }
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+}
+
 }  // namespace
 
 int cmd_bench(int argc, char** argv) {
@@ -82,6 +126,9 @@ int cmd_bench(int argc, char** argv) {
   benchmark::RegisterBenchmark("panorama_512x256/threads", bm_panorama, b)
       ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("renderer_build", bm_scene_build, b)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("gen/plan_and_geometry", bm_generate_geometry)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("gen/navigability", bm_navigability)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("gen/building_with_files", bm_generate_building)->Unit(benchmark::kMillisecond);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

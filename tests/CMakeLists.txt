@@ -9,6 +9,8 @@ add_executable(toponav_tests
   sim/test_mp3d_import.cpp
   sim/test_panorama_renderer.cpp
   sim/test_simulator.cpp
+  ui/test_palette.cpp
+  ui/test_top_down_map.cpp
   app/test_cli.cpp
 )
 target_include_directories(toponav_tests PRIVATE ${PROJECT_SOURCE_DIR})

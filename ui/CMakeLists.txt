@@ -7,5 +7,5 @@ add_library(toponav_ui
 add_library(toponav::ui ALIAS toponav_ui)
 target_include_directories(toponav_ui PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(toponav_ui PUBLIC toponav::engine toponav::sim ${OpenCV_LIBS})
-target_include_directories(toponav_ui PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_include_directories(toponav_ui SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 toponav_warnings(toponav_ui)

@@ -12,6 +12,8 @@
 #include "sim/building_io.h"
 #include "sim/error.h"
 #include "sim/layout_generator.h"
+#include "sim/layout_stats.h"
+#include "app/resources.h"
 #include "sim/navigability.h"
 
 using namespace toponav;
@@ -141,4 +143,45 @@ TEST(Generator, SizeBudget) {
   for (const auto& e : fs::recursive_directory_iterator(dir))
     if (e.is_regular_file()) bytes += e.file_size();
   EXPECT_LT(bytes, 20u * 1024 * 1024);
+}
+
+// The generated layouts carry the real MP3D statistics (reference: the shipped summary of the 61
+// train scans, resources/mp3d_train_room_stats.json). Counted from the written files.
+TEST(Generator, LayoutStatisticsMatchTheRealOnes) {
+  const sim::LayoutStats reference = sim::load_layout_stats(app::resources_dir() / "mp3d_train_room_stats.json");
+  ASSERT_EQ(reference.buildings, 61);
+  // Sets of 20 (the scale at which real samples already scatter around 0.10 / 0.23) on several
+  // seeds, then all of them pooled.
+  const fs::path root = scratch("stats");
+  for (uint64_t seed : {9001, 9002, 9003}) {
+    app::GenArgs g;
+    g.split = "train";
+    g.seed = seed;
+    g.count = 20;
+    g.quiet = true;
+    g.out = (root / std::to_string(seed)).string();
+    ASSERT_EQ(app::cmd_gen(g), 0);
+    const auto cmp = sim::compare_layouts(sim::stats_of_buildings(g.out), reference);
+    EXPECT_LE(cmp.tv_types, 0.15) << "seed " << seed;
+    EXPECT_LE(cmp.tv_pairs, 0.30) << "seed " << seed;
+    EXPECT_LE(std::abs(cmp.rooms_rel_diff), 0.25) << "seed " << seed;
+    EXPECT_LE(std::abs(cmp.degree_rel_diff), 0.25) << "seed " << seed;
+  }
+  sim::LayoutStats pooled;
+  for (uint64_t seed : {9001, 9002, 9003}) {
+    const sim::LayoutStats s = sim::stats_of_buildings(root / std::to_string(seed));
+    pooled.buildings += s.buildings;
+    pooled.rooms += s.rooms;
+    pooled.edges += s.edges;
+    for (const auto& [k, v] : s.type_counts) pooled.type_counts[k] += v;
+    for (const auto& [k, v] : s.pair_counts) pooled.pair_counts[k] += v;
+    for (const auto& [k, v] : s.rooms_histogram) pooled.rooms_histogram[k] += v;
+    for (const auto& [k, v] : s.degree_histogram) pooled.degree_histogram[k] += v;
+  }
+  const auto cmp = sim::compare_layouts(pooled, reference);
+  EXPECT_LE(cmp.tv_types, 0.15);
+  EXPECT_LE(cmp.tv_pairs, 0.28);  // 60 layouts; the docs' figure (≤ 0.25) is on ≥ 100
+  // every MP3D code with ≥ 1 % of the real rooms is generated
+  for (const auto& [code, n] : reference.type_counts)
+    if (n >= 0.01 * reference.rooms) EXPECT_GT(pooled.type_counts[code], 0) << code;
 }
