@@ -1,4 +1,6 @@
 // toponav gen: procedural buildings, one folder each, written atomically.
+#include <unistd.h>
+
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -27,6 +29,7 @@ int cmd_gen(const GenArgs& a) {
   std::mutex mu;
   std::string error;
   const auto t0 = std::chrono::steady_clock::now();
+  const bool tty = ::isatty(2);  // a progress line only on a terminal; logs get the summary
   auto worker = [&] {
     for (int k = next++; k < count; k = next++) {
       try {
@@ -38,7 +41,7 @@ int cmd_gen(const GenArgs& a) {
         if (error.empty()) error = e.what();
       }
       const int d = ++done;
-      if (!a.quiet) {
+      if (!a.quiet && tty) {
         std::lock_guard<std::mutex> lock(mu);
         std::fprintf(stderr, "\rgen: %d/%d buildings", d, count);
       }
@@ -56,7 +59,7 @@ int cmd_gen(const GenArgs& a) {
   for (const std::string& id : ids) sim::commit_dir(staging / id, out / id);
   fs::remove_all(staging);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!a.quiet) std::fprintf(stderr, "\rgen: %d %s buildings in %.1f s -> %s\n", count, a.split.c_str(), secs, out.string().c_str());
+  if (!a.quiet) std::fprintf(stderr, "%sgen: %d %s buildings in %.1f s -> %s\n", tty ? "\r" : "", count, a.split.c_str(), secs, out.string().c_str());
   return 0;
 }
 

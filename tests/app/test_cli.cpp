@@ -90,3 +90,25 @@ TEST(Cli, GenInfoMapPanoEndToEnd) {
   EXPECT_EQ(lines(bad.err), 1) << bad.err;
   EXPECT_FALSE(fs::exists(png.string() + ".2.png"));
 }
+
+TEST(Cli, CorruptBuildingIsAOneLineErrorNamingTheFile) {
+  const fs::path out = scratch("corrupt");
+  ASSERT_EQ(run("gen --split val --count 1 --seed 3 --quiet --out " + out.string()).code, 0);
+  fs::path b;
+  for (const auto& e : fs::directory_iterator(out)) b = e.path();
+  {
+    std::ofstream f(b / "building.json", std::ios::trunc);
+    f << "{\"version\": 7, \"floors\": []";
+  }
+  CliRun r = run("info " + b.string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find((b / "building.json").string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("malformed JSON"), std::string::npos) << r.err;
+  fs::remove(b / "building.json");
+  fs::remove(b / "mesh.glb");  // now a graph-only building: pano must refuse in one line
+  r = run("pano " + b.string() + " --viewpoint x --out " + (out.parent_path() / "never.png").string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_FALSE(fs::exists(out.parent_path() / "never.png"));
+}
