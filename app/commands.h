@@ -61,6 +61,41 @@ struct DemoArgs {
 };
 int cmd_demo(const DemoArgs& a);
 
+struct EpisodesArgs {
+  std::string buildings;       //!< folder of building folders
+  std::string task = "area";   //!< area | object
+  int count = 100;
+  uint64_t seed = 0;
+  std::string out;
+};
+int cmd_episodes(const EpisodesArgs& a);
+
+struct EvalArgs {
+  std::string buildings;
+  std::string episodes;
+  std::string agent = "G,P,M";
+  int max_steps = 15;
+  int top_k = 3;
+  uint64_t seed = 0;
+  int threads = 0;             //!< 0 = hardware concurrency (at most 2 on these machines)
+  std::string out;
+  bool quiet = false;
+};
+int cmd_eval(const EvalArgs& a);
+
+struct DiffArgs {
+  std::string a, b;
+};
+int cmd_diff(const DiffArgs& a);
+
+struct TrainArgs {
+  std::string what;            //!< markov (perception | localizer | predictor | navigator later)
+  std::string buildings;
+  std::string out;
+  uint64_t seed = 0;
+};
+int cmd_train(const TrainArgs& a);
+
 int cmd_bench(int argc, char** argv);
 
 }  // namespace toponav::app

@@ -61,6 +61,38 @@ int main(int argc, char** argv) {
   st->add_option("--save-reference", stats.save_reference, "write the reference statistics as JSON");
   st->add_option("--json", stats.json_out, "also write the comparison as JSON");
 
+  EpisodesArgs eps;
+  auto* ep = app.add_subcommand("episodes", "make navigation episodes on a building set");
+  ep->add_option("--buildings", eps.buildings, "folder of building folders")->required();
+  ep->add_option("--task", eps.task, "area | object")->check(CLI::IsMember({"area", "object"}));
+  ep->add_option("--count", eps.count, "number of episodes")->check(CLI::PositiveNumber);
+  ep->add_option("--seed", eps.seed, "seed");
+  ep->add_option("--out", eps.out, "episodes.json")->required();
+
+  EvalArgs ev;
+  auto* e = app.add_subcommand("eval", "run an agent on episodes and score it");
+  e->add_option("--buildings", ev.buildings, "folder of building folders")->required();
+  e->add_option("--episodes", ev.episodes, "episodes.json (ours, R2R- or REVERIE-style)")->required();
+  e->add_option("--agent", ev.agent, "random | baseline | G | G,P | G,M | G,P,M; a star = ground truth (G*, G,P*, ...)");
+  e->add_option("--max-steps", ev.max_steps, "steps per episode (15 or 50 in the paper)")->check(CLI::PositiveNumber);
+  e->add_option("--top-k", ev.top_k, "k of the P rule")->check(CLI::PositiveNumber);
+  e->add_option("--seed", ev.seed, "seed of the random agent and the noisy oracles");
+  e->add_option("--threads", ev.threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  e->add_option("--out", ev.out, "results directory")->required();
+  e->add_flag("--quiet", ev.quiet, "no progress bar");
+
+  DiffArgs df;
+  auto* di = app.add_subcommand("diff", "episodes whose outcome differs between two results directories");
+  di->add_option("results_a", df.a, "RESULTS_A")->required();
+  di->add_option("results_b", df.b, "RESULTS_B")->required();
+
+  TrainArgs tr;
+  auto* t = app.add_subcommand("train", "build or train a model (now: markov, the type-Markov predictor table)");
+  t->add_option("what", tr.what, "markov")->required()->check(CLI::IsMember({"markov"}));
+  t->add_option("--buildings", tr.buildings, "train buildings")->required();
+  t->add_option("--out", tr.out, "output file")->required();
+  t->add_option("--seed", tr.seed, "seed");
+
   DemoArgs demo;
   auto* de = app.add_subcommand("demo", "the README's main job: default buildings, panoramas and a map");
   de->add_option("--out", demo.out, "output folder");
@@ -80,6 +112,10 @@ int main(int argc, char** argv) {
     if (*ma) return cmd_map(map);
     if (*st) return cmd_stats(stats);
     if (*de) return cmd_demo(demo);
+    if (*ep) return cmd_episodes(eps);
+    if (*e) return cmd_eval(ev);
+    if (*di) return cmd_diff(df);
+    if (*t) return cmd_train(tr);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "toponav: %s\n", e.what());
     return 1;

@@ -1,4 +1,23 @@
-# engine/ (agent, episodes, evaluation) arrives with the oracle-loop issue.
-add_library(toponav_engine INTERFACE)
+add_library(toponav_engine
+  geodesic.cpp
+  episode.cpp
+  instruction.cpp
+  episode_generator.cpp
+  metrics.cpp
+  results_io.cpp
+  agent_spec.cpp
+  scene_graph.cpp
+  perception.cpp
+  type_markov.cpp
+  prediction.cpp
+  navigator.cpp
+  agent.cpp
+  trace.cpp
+  evaluation.cpp
+)
 add_library(toponav::engine ALIAS toponav_engine)
-target_link_libraries(toponav_engine INTERFACE toponav::sim toponav::models)
+target_include_directories(toponav_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(toponav_engine
+  PUBLIC toponav::sim toponav::models
+  PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+toponav_warnings(toponav_engine)

@@ -12,6 +12,7 @@ add_library(toponav_sim
   layout_stats.cpp
   mp3d_import.cpp
   panorama_renderer.cpp
+  object_visibility.cpp
   simulator.cpp
 )
 add_library(toponav::sim ALIAS toponav_sim)

@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "sim/error.h"
-#include "sim/ray_scene.h"
 
 namespace toponav::sim {
 
@@ -26,13 +25,11 @@ Simulator::Simulator(std::shared_ptr<const Building> building, SimulatorConfig c
   if (!building_) throw Error("simulator", "no building");
   if (config_.pano_width < 1 || config_.pano_height < 1)
     throw Error("simulator", "panorama size must be positive");
-  if (building_->has_geometry()) {
-    scene_ = std::make_unique<RayScene>(*building_->mesh);
-    if (config_.render) renderer_ = std::make_unique<PanoramaRenderer>(*building_, config_.render_config);
-  }
+  visible_ = std::make_shared<const std::vector<std::vector<int>>>(
+      visible_objects(*building_, config_.object_range));
+  if (building_->has_geometry() && config_.render)
+    renderer_ = std::make_shared<const PanoramaRenderer>(*building_, config_.render_config);
 }
-
-Simulator::~Simulator() = default;
 
 Observation Simulator::observe(int index, double heading, bool done) const {
   const NavGraph& g = building_->nav;
@@ -56,17 +53,13 @@ Observation Simulator::observe(int index, double heading, bool done) const {
   if (renderer_)
     o.panorama = std::make_shared<RenderOutput>(renderer_->render_panorama(
         o.position.cast<float>(), heading, config_.pano_width, config_.pano_height));
-  if (scene_) {
-    for (const Object& obj : building_->objects) {
-      const Eigen::Vector3d c = obj.box.center();
-      const Eigen::Vector3d d = c - o.position;
-      if (d.norm() > config_.object_range || d.norm() < 1e-6) continue;
-      // visible when the first surface on the ray to its centre belongs to it
-      const auto hit = scene_->intersect(o.position.cast<float>(), d.normalized().cast<float>());
-      if (!hit || building_->mesh->tri_object[hit->triangle] != obj.id) continue;
-      o.objects.push_back({obj.id, obj.cls, heading_between(o.position, c),
-                           std::atan2(d.z(), std::hypot(d.x(), d.y())), d.norm()});
-    }
+  for (int id : (*visible_)[index]) {
+    const Object* obj = nullptr;
+    for (const Object& x : building_->objects)
+      if (x.id == id) obj = &x;
+    const Eigen::Vector3d c = obj->box.center(), d = c - o.position;
+    o.objects.push_back({obj->id, obj->cls, heading_between(o.position, c),
+                         std::atan2(d.z(), std::hypot(d.x(), d.y())), d.norm()});
   }
   return o;
 }

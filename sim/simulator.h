@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sim/building.h"
+#include "sim/object_visibility.h"
 #include "sim/panorama_renderer.h"
 
 namespace toponav::sim {
@@ -63,17 +64,16 @@ struct SimulatorConfig {
   bool render = true;         //!< render a panorama per observation (ignored without a mesh)
   int pano_width = 512;       //!< px
   int pano_height = 256;      //!< px
-  double object_range = 5.0;  //!< m: farthest visible object
+  double object_range = kObjectRange;  //!< m: farthest visible object
   RenderConfig render_config;
 };
 
-class RayScene;
-
+/// @brief Copyable: copies share the building, renderer and visibility tables (immutable) and
+/// carry their own episode state, so an agent holding one can be branched.
 class Simulator {
  public:
   /// @throws Error on a bad config.
   Simulator(std::shared_ptr<const Building> building, SimulatorConfig config = {});
-  ~Simulator();
 
   /// @throws Error when the start viewpoint is unknown or excluded.
   Observation reset(const EpisodeStart& start);
@@ -82,6 +82,10 @@ class Simulator {
   Observation step(const Action& action);
 
   const Building& building() const { return *building_; }
+  std::shared_ptr<const Building> building_ptr() const { return building_; }
+  /// @brief Object ids each viewpoint sees (sim/object_visibility.h).
+  const std::vector<std::vector<int>>& visibility() const { return *visible_; }
+  const SimulatorConfig& config() const { return config_; }
   const Observation& current() const { return current_; }
 
  private:
@@ -89,8 +93,8 @@ class Simulator {
 
   std::shared_ptr<const Building> building_;
   SimulatorConfig config_;
-  std::unique_ptr<PanoramaRenderer> renderer_;
-  std::unique_ptr<RayScene> scene_;
+  std::shared_ptr<const PanoramaRenderer> renderer_;
+  std::shared_ptr<const std::vector<std::vector<int>>> visible_;  //!< object ids per viewpoint
   Observation current_;
 };
 

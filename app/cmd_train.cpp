@@ -1,0 +1,31 @@
+// toponav train: models built from train buildings. Now: the type-Markov predictor table, the
+// labelled stand-in for the learned graph predictor (G).
+#include <cstdio>
+#include <filesystem>
+
+#include "app/commands.h"
+#include "engine/type_markov.h"
+#include "sim/building_io.h"
+#include "sim/error.h"
+
+namespace toponav::app {
+namespace fs = std::filesystem;
+
+int cmd_train(const TrainArgs& a) {
+  if (a.what != "markov") throw sim::Error("train", "unknown model '" + a.what + "'");
+  if (!fs::is_directory(a.buildings)) throw sim::Error(a.buildings, "not a folder of buildings");
+  std::vector<fs::path> dirs;
+  for (const auto& e : fs::directory_iterator(a.buildings))
+    if (e.is_directory() && e.path().filename().string()[0] != '.') dirs.push_back(e.path());
+  std::sort(dirs.begin(), dirs.end());
+  if (dirs.empty()) throw sim::Error(a.buildings, "no buildings");
+  engine::TypeMarkovTable t;
+  for (const fs::path& d : dirs) t.add(sim::load_nav_graph(d, d.filename().string()));
+  t.source = "room graphs of " + std::to_string(dirs.size()) + " buildings in " + fs::path(a.buildings).filename().string() +
+             " (shortest room-graph paths to the nearest room of each type)";
+  engine::save_type_markov(t, a.out);
+  std::fprintf(stderr, "train markov: %d buildings -> %s\n", t.buildings, a.out.c_str());
+  return 0;
+}
+
+}  // namespace toponav::app

@@ -1,0 +1,95 @@
+#pragma once
+/// @file
+/// @brief The agent: each step = observe → perceive → map → predict → navigate → act, returning
+/// a StepRecord. Copyable (copies share the immutable building, models and renderer), so a
+/// debugger can branch it; `step` takes an optional forced action (a user's override).
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/agent_spec.h"
+#include "engine/episode.h"
+#include "engine/geodesic.h"
+#include "engine/navigator.h"
+#include "engine/perception.h"
+#include "engine/prediction.h"
+#include "engine/step_record.h"
+#include "sim/simulator.h"
+
+namespace toponav::engine {
+
+/// @brief The slot implementations an agent spec resolves to (shared, immutable).
+struct AgentModules {
+  std::shared_ptr<const Perception> perception;
+  std::shared_ptr<const Predictor> predictor;  //!< null without G
+  /// @brief Resolves a spec: P* → ground truth, else the noisy oracle; G* → oracle, G → the
+  /// type-Markov table (required then), no G → none.
+  static AgentModules resolve(const AgentSpec& spec, std::shared_ptr<const TypeMarkovTable> markov);
+  /// @brief Implementation per slot, for metrics.json and traces.
+  std::map<std::string, std::string> slot_names(const AgentSpec& spec) const;
+};
+
+struct AgentConfig {
+  AgentSpec spec;
+  int max_steps = 15;
+  int top_k = 3;
+  uint64_t seed = 0;            //!< the run's --seed; the episode's seed derives from it and instr_id
+  NavigatorWeights weights;
+  bool render = false;          //!< panoramas in observations (live debugging); eval leaves it off
+  int pano_width = 512, pano_height = 256;
+};
+
+/// @brief Success viewpoints of an episode: goal-type viewpoints (room goals), or viewpoints
+/// within 3 m of one that sees the target (object goals).
+std::vector<int> success_viewpoints(const sim::Building& b, const Episode& e,
+                                    const std::vector<std::vector<int>>& visible_objects);
+
+class Agent {
+ public:
+  /// @throws sim::Error when the spec needs pixels on a graph-only building, the start is
+  /// unknown, or the goal is unknown or absent from the building.
+  /// @param world a simulator of the episode's building (copied; copies share its tables, so
+  /// one per building serves every episode on it)
+  Agent(const sim::Simulator& world, const Episode& episode, size_t instruction, AgentConfig config,
+        AgentModules modules);
+
+  /// @brief One step. `forced`: a viewpoint id among the candidates, or "" for STOP.
+  /// @throws sim::Error when done or when `forced` names no candidate
+  StepRecord step(const std::optional<std::string>& forced = std::nullopt);
+
+  bool done() const { return done_; }
+  bool stopped() const { return stopped_; }
+  int steps() const { return steps_; }
+  const std::vector<int>& trajectory() const { return trajectory_; }
+  const std::vector<double>& headings() const { return headings_; }
+  std::optional<int> grounded_object() const { return grounded_; }
+  const std::string& instr_id() const { return instr_id_; }
+  const SceneGraph& graph() const { return graph_; }
+  const sim::Observation& observation() const { return sim_.current(); }
+  const AgentConfig& config() const { return config_; }
+  char goal() const { return goal_; }
+
+ private:
+  std::shared_ptr<const sim::Building> building_;
+  AgentConfig config_;
+  AgentModules modules_;
+  sim::Simulator sim_;
+  std::string instr_id_;
+  uint64_t episode_seed_ = 0;
+  char goal_ = 0;
+  std::optional<int> goal_object_;
+  std::string goal_object_class_;
+  std::shared_ptr<const DistanceField> to_goal_;  //!< towards the nearest success viewpoint
+  SceneGraph graph_;
+  KnownMap map_;
+  int prev_camera_ = -1;
+  int steps_ = 0;
+  bool done_ = false, stopped_ = false;
+  std::optional<int> grounded_;
+  std::vector<int> trajectory_;
+  std::vector<double> headings_;
+  uint64_t random_state_ = 0;  //!< the random agent's draws, advanced per step
+};
+
+}  // namespace toponav::engine

@@ -1,0 +1,210 @@
+#include "engine/episode.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "engine/instruction.h"
+#include "sim/error.h"
+#include "sim/region_codes.h"
+
+namespace toponav::engine {
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+// One-line problems about one episode: "episode 3 (path_id 12): ..."
+class EpisodeReader {
+ public:
+  EpisodeReader(const fs::path& file, size_t index, const json& j) : file_(file), j_(j) {
+    where_ = "episode " + std::to_string(index);
+  }
+
+  [[noreturn]] void fail(const std::string& problem) const { throw sim::Error(file_.string(), where_ + ": " + problem); }
+
+  const json& field(const char* name) const {
+    auto it = j_.find(name);
+    if (it == j_.end()) fail(std::string("lacks '") + name + "'");
+    return *it;
+  }
+
+  std::string string(const char* name) const {
+    const json& v = field(name);
+    if (!v.is_string()) fail(std::string("'") + name + "' is not a string");
+    return v.get<std::string>();
+  }
+
+  std::vector<std::string> strings(const char* name) const {
+    const json& v = field(name);
+    if (!v.is_array()) fail(std::string("'") + name + "' is not an array");
+    std::vector<std::string> out;
+    for (const json& s : v) {
+      if (!s.is_string()) fail(std::string("'") + name + "' holds a non-string");
+      out.push_back(s.get<std::string>());
+    }
+    return out;
+  }
+
+  void name_episode(const std::string& key) { where_ += " (" + key + ")"; }
+
+ private:
+  fs::path file_;
+  const json& j_;
+  std::string where_;
+};
+
+Episode read_episode(const fs::path& file, size_t index, const json& j) {
+  EpisodeReader r(file, index, j);
+  if (!j.is_object()) r.fail("is not an object");
+  Episode e;
+  const json& pid = r.field("path_id");
+  if (pid.is_number_integer()) {
+    e.path_id = std::to_string(pid.get<int64_t>());
+    e.path_id_is_number = true;
+  } else if (pid.is_string() && !pid.get<std::string>().empty()) {
+    e.path_id = pid.get<std::string>();
+  } else {
+    r.fail("'path_id' is neither an integer nor a non-empty string");
+  }
+  r.name_episode("path_id " + e.path_id);
+  if (j.contains("id")) e.id = r.string("id");
+  e.scan = r.string("scan");
+  if (e.scan.empty()) r.fail("'scan' is empty");
+  e.path = r.strings("path");
+  if (e.path.empty()) r.fail("'path' is empty");
+  for (const std::string& v : e.path)
+    if (v.empty()) r.fail("'path' holds an empty viewpoint id");
+  const json& heading = r.field("heading");
+  if (!heading.is_number() || !std::isfinite(heading.get<double>())) r.fail("'heading' is not a finite number");
+  e.heading = heading.get<double>();
+  e.instructions = r.strings("instructions");
+  if (e.instructions.empty()) r.fail("'instructions' is empty");
+  if (j.contains("objId")) {
+    const json& o = j["objId"];
+    if (!o.is_number_integer()) r.fail("'objId' is not an integer");
+    e.obj_id = o.get<int>();
+  }
+  if (j.contains("goal_object_class")) e.goal_object_class = r.string("goal_object_class");
+  if (j.contains("goal_region_label")) {
+    const std::string code = r.string("goal_region_label");
+    if (!sim::region_code_index(code)) r.fail("unknown region code '" + code + "' in 'goal_region_label'");
+    e.goal_region_label = code[0];
+  } else {
+    // REVERIE / R2R: the goal is only in the words. The first instruction that names a room
+    // decides; annotators of one path name the same room.
+    for (const std::string& text : e.instructions) {
+      const InstructionGoal g = parse_instruction(text);
+      if (e.obj_id && e.goal_object_class.empty()) e.goal_object_class = g.object;
+      if (g.room) {
+        e.goal_region_label = g.room;
+        break;
+      }
+    }
+  }
+  return e;
+}
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw sim::Error(file.string(), "cannot be read");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// nlohmann's messages start with "[json.exception.parse_error.101] "; the rest is the problem.
+std::string json_problem(const std::exception& ex) {
+  std::string m = ex.what();
+  const size_t p = m.find("] ");
+  return p == std::string::npos ? m : m.substr(p + 2);
+}
+
+}  // namespace
+
+std::vector<Episode> load_episodes(const fs::path& file) {
+  const std::string text = read_text(file);
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& ex) {
+    throw sim::Error(file.string(), "malformed JSON: " + json_problem(ex));
+  }
+  if (!j.is_array()) throw sim::Error(file.string(), "is not a JSON array of episodes");
+  std::vector<Episode> out;
+  out.reserve(j.size());
+  std::set<std::string> seen_ids, seen_path_ids;
+  for (size_t i = 0; i < j.size(); ++i) {
+    Episode e = read_episode(file, i, j[i]);
+    const bool fresh = e.id.empty() ? seen_path_ids.insert(e.path_id).second : seen_ids.insert(e.id).second;
+    if (!fresh)
+      throw sim::Error(file.string(), "episode " + std::to_string(i) + ": duplicate " +
+                                          (e.id.empty() ? "path_id " + e.path_id : "id '" + e.id + "'"));
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+namespace {
+
+nlohmann::ordered_json to_json(const Episode& e) {
+  nlohmann::ordered_json j;
+  j["scan"] = e.scan;
+  if (e.path_id_is_number) {
+    try {
+      size_t used = 0;
+      const long long v = std::stoll(e.path_id, &used);
+      if (used == e.path_id.size()) j["path_id"] = v;
+    } catch (const std::exception&) {
+    }
+  }
+  if (!j.contains("path_id")) j["path_id"] = e.path_id;
+  if (!e.id.empty()) j["id"] = e.id;
+  j["path"] = e.path;
+  j["heading"] = e.heading;
+  j["instructions"] = e.instructions;
+  if (e.goal_region_label) j["goal_region_label"] = std::string(1, e.goal_region_label);
+  if (e.obj_id) j["objId"] = *e.obj_id;
+  if (!e.goal_object_class.empty()) j["goal_object_class"] = e.goal_object_class;
+  return j;
+}
+
+}  // namespace
+
+void save_episodes(const std::vector<Episode>& episodes, const fs::path& file) {
+  nlohmann::ordered_json arr = nlohmann::ordered_json::array();
+  for (const Episode& e : episodes) arr.push_back(to_json(e));
+  const std::string text = arr.dump(1) + "\n";
+
+  // Same folder as the target, so the rename is atomic and readers never see half a file.
+  fs::path dir = file.parent_path();
+  if (dir.empty()) dir = ".";
+  if (!fs::is_directory(dir)) throw sim::Error(file.string(), "folder " + dir.string() + " does not exist");
+  std::random_device rd;
+  const fs::path tmp = dir / ("." + file.filename().string() + ".tmp" + std::to_string(::getpid()) + "_" + std::to_string(rd()));
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw sim::Error(file.string(), "cannot write a temp file in " + dir.string());
+    out << text;
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw sim::Error(file.string(), "write failed");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, file, ec);
+  if (ec) {
+    const std::string why = ec.message();
+    fs::remove(tmp, ec);
+    throw sim::Error(file.string(), "cannot rename into place: " + why);
+  }
+}
+
+}  // namespace toponav::engine

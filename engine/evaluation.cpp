@@ -1,0 +1,167 @@
+#include "engine/evaluation.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include "engine/results_io.h"
+#include "engine/trace.h"
+#include "sim/building_io.h"
+#include "sim/error.h"
+
+namespace toponav::engine {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct World {
+  std::unique_ptr<sim::Simulator> sim;
+  std::unique_ptr<ScoringContext> scoring;
+};
+
+struct Job {
+  size_t episode = 0;
+  size_t instruction = 0;
+};
+
+struct JobResult {
+  ResultEntry result;
+  Outcome outcome;
+  std::string trace;  //!< JSON text
+  std::string error;
+};
+
+std::string file_name(const std::string& instr_id) {
+  std::string s = instr_id;
+  for (char& c : s)
+    if (c == '/' || c == '\\') c = '_';
+  return s + ".json";
+}
+
+}  // namespace
+
+EvalSummary run_eval(const EvalConfig& cfg) {
+  const std::vector<Episode> episodes = load_episodes(cfg.episodes);
+  const AgentModules modules = AgentModules::resolve(cfg.agent.spec, cfg.markov);
+  EvalSummary summary;
+  summary.slots = modules.slot_names(cfg.agent.spec);
+
+  // One simulator and scoring context per building, shared read-only by all workers.
+  std::map<std::string, World> worlds;
+  for (const Episode& e : episodes) {
+    if (worlds.count(e.scan)) continue;
+    const fs::path dir = cfg.buildings / e.scan;
+    if (!fs::is_directory(dir)) throw sim::Error(dir.string(), "building of episode " + e.path_id + " not found");
+    auto b = std::make_shared<const sim::Building>(sim::load_building(dir));
+    if (cfg.agent.spec.needs_pixels() && !b->has_geometry())
+      throw sim::Error(dir.string(), "agent '" + cfg.agent.spec.str() +
+                                         "' needs panoramas (its perception is not P*); this building is graph-only");
+    sim::SimulatorConfig sc;
+    sc.render = false;
+    World w;
+    w.sim = std::make_unique<sim::Simulator>(b, sc);
+    w.scoring = std::make_unique<ScoringContext>(*b, w.sim->visibility());
+    worlds.emplace(e.scan, std::move(w));
+  }
+  std::vector<Job> jobs;
+  for (size_t i = 0; i < episodes.size(); ++i)
+    for (size_t k = 0; k < episodes[i].instructions.size(); ++k) jobs.push_back({i, k});
+  std::vector<JobResult> out(jobs.size());
+  const fs::path root = fs::absolute(cfg.buildings).lexically_normal();
+
+  std::atomic<size_t> next{0};
+  std::atomic<int> done{0};
+  std::mutex mu;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto worker = [&] {
+    for (size_t j = next++; j < jobs.size(); j = next++) {
+      JobResult& r = out[j];
+      try {
+        const Episode& e = episodes[jobs[j].episode];
+        const World& w = worlds.at(e.scan);
+        Agent agent(*w.sim, e, jobs[j].instruction, cfg.agent, modules);
+        Trace t;
+        while (!agent.done()) t.steps.push_back(agent.step());
+        const sim::NavGraph& g = w.sim->building().nav;
+        EpisodeRun run;
+        run.instr_id = agent.instr_id();
+        run.trajectory = agent.trajectory();
+        run.stopped = agent.stopped();
+        run.pred_obj_id = agent.grounded_object();
+        r.outcome = score_episode(*w.scoring, e, run);
+        r.result.instr_id = run.instr_id;
+        r.result.pred_obj_id = e.obj_id ? run.pred_obj_id : std::nullopt;
+        for (size_t s = 0; s < run.trajectory.size(); ++s)
+          r.result.trajectory.push_back({g.viewpoints[run.trajectory[s]].id, agent.headings()[s], 0.0});
+        if (cfg.write_traces) {
+          t.buildings_root = root.string();
+          t.building = e.scan;
+          t.instr_id = run.instr_id;
+          t.instruction = e.instructions[jobs[j].instruction];
+          t.episode = e;
+          t.agent = cfg.agent.spec.str();
+          t.slots = summary.slots;
+          t.max_steps = cfg.agent.max_steps;
+          t.top_k = cfg.agent.top_k;
+          t.seed = cfg.agent.seed;
+          t.pano_width = cfg.agent.pano_width;
+          t.pano_height = cfg.agent.pano_height;
+          for (const auto& p : r.result.trajectory) t.trajectory.push_back(p.viewpoint);
+          t.stopped = run.stopped;
+          t.grounded_object = run.pred_obj_id;
+          r.trace = trace_json(t);
+        }
+      } catch (const std::exception& ex) {
+        r.error = ex.what();
+      }
+      const int d = ++done;
+      if (cfg.progress) {
+        std::lock_guard<std::mutex> lock(mu);
+        cfg.progress(d, static_cast<int>(jobs.size()));
+      }
+    }
+  };
+  int threads = cfg.threads > 0 ? cfg.threads : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::max(1, std::min<int>(threads, static_cast<int>(std::max<size_t>(1, jobs.size()))));
+  std::vector<std::thread> pool;
+  for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (size_t j = 0; j < jobs.size(); ++j)
+    if (!out[j].error.empty()) throw sim::Error(cfg.episodes.string(), out[j].error);
+
+  std::vector<ResultEntry> results;
+  std::vector<Outcome> outcomes;
+  for (const JobResult& r : out) {
+    results.push_back(r.result);
+    outcomes.push_back(r.outcome);
+  }
+  summary.metrics = aggregate(outcomes);
+  summary.entries = static_cast<int>(jobs.size());
+
+  // Everything lands in a temp dir next to OUT, then one rename.
+  const fs::path tmp = sim::make_temp_dir_for(cfg.out);
+  try {
+    save_results(results, tmp / "results.json");
+    save_outcomes(outcomes, tmp / "outcomes.json");
+    save_metrics(summary.metrics, summary.slots, tmp / "metrics.json");
+    fs::create_directory(tmp / "traces");
+    if (cfg.write_traces)
+      for (size_t j = 0; j < out.size(); ++j) {
+        std::ofstream f(tmp / "traces" / file_name(out[j].result.instr_id), std::ios::binary);
+        f << out[j].trace;
+        if (!f) throw sim::Error((tmp / "traces").string(), "write failed");
+      }
+    sim::commit_dir(tmp, cfg.out);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  return summary;
+}
+
+}  // namespace toponav::engine

@@ -1,0 +1,42 @@
+#pragma once
+/// @file
+/// @brief `toponav eval`: runs an agent on every (episode, instruction), multi-threaded, and
+/// writes the results directory of DESIGN.md (results.json, outcomes.json, metrics.json,
+/// traces/). Each entry is seeded from the run's seed and its instr_id, and entries are written
+/// in file order, so the thread count never changes a byte.
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "engine/agent.h"
+#include "engine/metrics.h"
+#include "engine/type_markov.h"
+
+namespace toponav::engine {
+
+struct EvalConfig {
+  std::filesystem::path buildings;   //!< root folder of building folders
+  std::filesystem::path episodes;    //!< episodes file
+  AgentConfig agent;
+  std::shared_ptr<const TypeMarkovTable> markov;  //!< required for an unstarred G
+  int threads = 0;                   //!< 0 = hardware concurrency
+  std::filesystem::path out;         //!< results directory (written atomically)
+  bool write_traces = true;
+  /// Progress callback (done, total); may be empty.
+  std::function<void(int, int)> progress;
+};
+
+struct EvalSummary {
+  Metrics metrics;
+  std::map<std::string, std::string> slots;
+  int entries = 0;
+  double seconds = 0.0;              //!< wall time of the episode runs (not the file writes)
+};
+
+/// @throws sim::Error on bad input (episodes file, a missing building, a spec that needs pixels
+/// on a graph-only building); nothing is written then.
+EvalSummary run_eval(const EvalConfig& config);
+
+}  // namespace toponav::engine

@@ -1,0 +1,178 @@
+#include "engine/navigator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+
+#include "sim/region_codes.h"
+
+namespace toponav::engine {
+namespace {
+
+double dist(const sim::NavGraph& g, int a, int b) {
+  return (g.viewpoints[a].position - g.viewpoints[b].position).norm();
+}
+
+/// Dijkstra over the known graph (edges seen from visited viewpoints, both directions).
+std::map<int, double> known_distances(const KnownMap& m, const sim::NavGraph& g, const std::vector<int>& sources) {
+  std::map<int, std::vector<int>> adj;
+  for (const auto& [u, nb] : m.neighbours)
+    for (int v : nb) {
+      adj[u].push_back(v);
+      adj[v].push_back(u);
+    }
+  std::map<int, double> d;
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
+  for (int s : sources) d[s] = 0.0, q.push({0.0, s});
+  while (!q.empty()) {
+    const auto [du, u] = q.top();
+    q.pop();
+    if (du > d[u]) continue;
+    for (int v : adj[u]) {
+      const double nd = du + dist(g, u, v);
+      auto it = d.find(v);
+      if (it == d.end() || nd < it->second) d[v] = nd, q.push({nd, v});
+    }
+  }
+  return d;
+}
+
+int code_index(char c) { return sim::region_code_index(c).value_or(24); }
+
+/// Rank of the goal class in a distribution among classes with p > 0 (1 = top); 0 = absent.
+int goal_rank(const ClassDistribution& p, int goal) {
+  if (p[goal] <= 0) return 0;
+  int rank = 1;
+  for (size_t k = 0; k < p.size(); ++k)
+    if (static_cast<int>(k) != goal && (p[k] > p[goal] || (p[k] == p[goal] && static_cast<int>(k) < goal))) ++rank;
+  return rank;
+}
+
+}  // namespace
+
+bool KnownMap::has_frontier(int vp) const {
+  auto it = neighbours.find(vp);
+  if (it == neighbours.end()) return false;
+  for (int v : it->second)
+    if (!visited(v)) return true;
+  return false;
+}
+
+int KnownMap::backtrack_hop(const sim::NavGraph& g, int from) const {
+  std::map<int, double> d;
+  std::map<int, int> first;
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
+  d[from] = 0.0;
+  first[from] = -1;
+  q.push({0.0, from});
+  while (!q.empty()) {
+    const auto [du, u] = q.top();
+    q.pop();
+    if (du > d[u]) continue;
+    if (u != from && has_frontier(u)) return first[u];
+    auto it = neighbours.find(u);
+    if (it == neighbours.end()) continue;
+    for (int v : it->second) {
+      if (!visited(v)) continue;
+      const double nd = du + dist(g, u, v);
+      auto dv = d.find(v);
+      if (dv == d.end() || nd < dv->second) {
+        d[v] = nd;
+        first[v] = u == from ? v : first[u];
+        q.push({nd, v});
+      }
+    }
+  }
+  return -1;
+}
+
+int navigate(StepRecord& rec, const NavigatorInput& in) {
+  const NavigatorWeights& w = *in.weights;
+  const AgentSpec& spec = *in.spec;
+  const int goal = code_index(in.goal);
+  const ClassDistribution& room = rec.graph.rooms[rec.room].probs;
+  const ClassDistribution subgoal = spec.subgoal ? rec.prediction.subgoal() : ClassDistribution{};
+
+  // Map progress: towards the nearest known room (other than this one) whose most likely type is
+  // the goal's, or (with G) the subgoal's when that room still has unexplored exits.
+  const char sub_type = !subgoal.empty() ? argmax_code(subgoal) : 0;
+  std::vector<int> target_vps;
+  for (const RoomNode& r : rec.graph.rooms) {
+    if (r.id == rec.room) continue;
+    const char type = argmax_code(r.probs);
+    bool open = false;
+    for (int c : r.cameras) open = open || in.map->has_frontier(rec.graph.cameras[c].viewpoint);
+    if (type == in.goal || (sub_type && type == sub_type && open))
+      for (int c : r.cameras) target_vps.push_back(rec.graph.cameras[c].viewpoint);
+  }
+  std::map<int, double> to_target;
+  if (!target_vps.empty()) to_target = known_distances(*in.map, *in.graph, target_vps);
+  auto dist_to_target = [&](int vp) {
+    auto it = to_target.find(vp);
+    return it == to_target.end() ? std::numeric_limits<double>::infinity() : it->second;
+  };
+  const double d_here = dist_to_target(in.viewpoint);
+
+  for (CandidateRecord& c : rec.candidates) {
+    c.visited = in.map->visited(c.index);
+    c.progress = 0.0;
+    if (std::isfinite(d_here) && std::isfinite(dist_to_target(c.index)) && c.distance > 0)
+      c.progress = std::clamp((d_here - dist_to_target(c.index)) / c.distance, -1.0, 1.0);
+    if (spec.random) {  // the random agent perceives nothing: all actions score alike
+      c.logit = 0.0;
+      continue;
+    }
+    double s = w.goal_view * c.view[goal] * (1.0 - room[goal]);
+    if (!subgoal.empty())
+      for (size_t k = 0; k < subgoal.size(); ++k) s += w.subgoal_view * subgoal[k] * c.view[k];
+    if (!c.visited) s += w.unvisited;
+    s += w.progress * c.progress;
+    c.logit = s;
+  }
+  rec.stop_logit = spec.random ? 0.0 : w.stop_gain * room[goal] * (in.object_goal && !in.goal_object_visible ? 0.0 : 1.0) + w.stop_bias;
+
+  // Rule layers.
+  if (spec.stop_rule) {
+    const int rank = goal_rank(rec.perception, goal);
+    if (rank == 0 || rank > in.top_k) {
+      rec.stop_masked = true;
+      rec.stop_mask_rule = "P: goal not in top-" + std::to_string(in.top_k);
+    }
+  }
+  if (spec.map_rule) {
+    const bool any_unvisited = std::any_of(rec.candidates.begin(), rec.candidates.end(),
+                                           [](const CandidateRecord& c) { return !c.visited; });
+    if (any_unvisited) {
+      for (CandidateRecord& c : rec.candidates)
+        if (c.visited) c.masked = true, c.mask_rule = "M: visited";
+    } else {
+      const int hop = in.map->backtrack_hop(*in.graph, in.viewpoint);
+      if (hop >= 0)
+        for (CandidateRecord& c : rec.candidates)
+          if (c.index != hop) c.masked = true, c.mask_rule = "M: backtrack";
+    }
+  }
+  // Softmax over unmasked actions; the choice is the best unmasked one.
+  double top = rec.stop_masked ? -1e300 : rec.stop_logit;
+  for (const CandidateRecord& c : rec.candidates)
+    if (!c.masked) top = std::max(top, c.logit);
+  double sum = rec.stop_masked ? 0.0 : std::exp(rec.stop_logit - top);
+  for (const CandidateRecord& c : rec.candidates)
+    if (!c.masked) sum += std::exp(c.logit - top);
+  int best = -2;
+  double best_logit = -1e300;
+  for (size_t i = 0; i < rec.candidates.size(); ++i) {
+    CandidateRecord& c = rec.candidates[i];
+    c.prob = c.masked ? 0.0 : std::exp(c.logit - top) / sum;
+    if (!c.masked && c.logit > best_logit) best_logit = c.logit, best = static_cast<int>(i);
+  }
+  rec.stop_prob = rec.stop_masked ? 0.0 : std::exp(rec.stop_logit - top) / sum;
+  if (!rec.stop_masked && (best == -2 || rec.stop_logit > best_logit)) best = -1;
+  if (best == -2) best = -1;  // everything masked (no candidates): STOP is the only way out
+  return best;
+}
+
+}  // namespace toponav::engine

@@ -1,0 +1,157 @@
+#include "engine/perception.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/region_codes.h"
+#include "sim/rng.h"
+
+namespace toponav::engine {
+namespace {
+
+constexpr int N = sim::kNumRegionCodes;
+constexpr double kCorrect = 0.70;  //!< per-class accuracy of the noisy oracle
+constexpr double kInGroup = 0.24;  //!< mass on the other members of the true class's group
+                                   //!< (the rest, 0.06, spreads over all other classes)
+
+int code_index(char c) { return sim::region_code_index(c).value_or(sim::region_code_index('z').value()); }
+
+}  // namespace
+
+const std::vector<std::string>& similarity_groups() {
+  static const std::vector<std::string> groups = {
+      "lfnvr",  // living room, family room, lounge, tv room, rec room
+      "atS",    // bathroom, toilet, spa
+      "boz",    // bedroom, office, other room
+      "kdBD",   // kitchen, dining room, bar, dining booth
+      "he",     // hallway, entryway
+      "cuj",    // closet, utility room, laundry room
+      "pyx",    // porch, balcony, outdoor
+      "miC",    // meeting room, library, classroom
+      "gw",     // garage, workout room
+      "sZ",     // stairs, junk
+  };
+  return groups;
+}
+
+const std::vector<std::vector<double>>& noisy_confusion_matrix() {
+  static const std::vector<std::vector<double>> m = [] {
+    std::vector<std::vector<double>> c(N, std::vector<double>(N, 0.0));
+    for (int t = 0; t < N; ++t) {
+      const char code = sim::kRegionCodes[t].code;
+      std::string group;
+      for (const auto& g : similarity_groups())
+        if (g.find(code) != std::string::npos) group = g;
+      std::vector<int> mates;
+      for (char o : group)
+        if (o != code) mates.push_back(code_index(o));
+      c[t][t] = kCorrect;
+      const double rest = 1.0 - kCorrect - (mates.empty() ? 0.0 : kInGroup);
+      for (int m2 : mates) c[t][m2] += kInGroup / mates.size();
+      const int others = N - 1 - static_cast<int>(mates.size());
+      for (int o = 0; o < N; ++o)
+        if (o != t && std::find(mates.begin(), mates.end(), o) == mates.end()) c[t][o] += rest / others;
+    }
+    return c;
+  }();
+  return m;
+}
+
+ClassDistribution one_hot(char code) {
+  ClassDistribution p(N, 0.0);
+  const auto i = sim::region_code_index(code);
+  if (!i) return ClassDistribution(N, 1.0 / N);
+  p[*i] = 1.0;
+  return p;
+}
+
+char argmax_code(const ClassDistribution& p) {
+  return sim::kRegionCodes[std::max_element(p.begin(), p.end()) - p.begin()].code;
+}
+
+ClassDistribution Perception::classify_view(const sim::Building& b, int from, int to, uint64_t seed) const {
+  const auto& g = b.nav;
+  const Eigen::Vector3d here = g.viewpoints[from].position;
+  const Eigen::Vector3d dir = (g.viewpoints[to].position - here).normalized();
+  const double cos_sector = std::cos(30.0 * M_PI / 180.0);
+  ClassDistribution p(N, 0.0);
+  double total = 0.0;
+  for (int u = 0; u < g.size(); ++u) {
+    if (u == from || !g.viewpoints[u].included || g.viewpoints[u].region_index < 0) continue;
+    if (u != to && !g.visible[from][u]) continue;
+    const Eigen::Vector3d d = g.viewpoints[u].position - here;
+    const double len = d.norm();
+    if (u != to && (len < 1e-6 || d.dot(dir) / len < cos_sector)) continue;
+    const double w = 1.0 / (1.0 + len);
+    const ClassDistribution q = observe(b, u, from, seed);
+    for (int k = 0; k < N; ++k) p[k] += w * q[k];
+    total += w;
+  }
+  if (total <= 0) return ClassDistribution(N, 1.0 / N);
+  for (double& x : p) x /= total;
+  return p;
+}
+
+namespace {
+
+class GroundTruth final : public Perception {
+ public:
+  ClassDistribution classify(const sim::Building& b, int vp, uint64_t) const override {
+    return one_hot(b.nav.viewpoints[vp].region_code);
+  }
+  ClassDistribution observe(const sim::Building& b, int vp, int, uint64_t) const override {
+    return one_hot(b.nav.viewpoints[vp].region_code);
+  }
+  std::vector<double> same_room(const sim::Building& b, int vp, const std::vector<int>& others,
+                                uint64_t) const override {
+    std::vector<double> s;
+    const int r = b.nav.viewpoints[vp].region_index;
+    for (int o : others) s.push_back(r >= 0 && b.nav.viewpoints[o].region_index == r ? 1.0 : 0.0);
+    return s;
+  }
+  std::string name() const override { return "ground-truth (P*)"; }
+};
+
+class NoisyOracle final : public Perception {
+ public:
+  ClassDistribution classify(const sim::Building& b, int vp, uint64_t seed) const override {
+    return observe(b, vp, -1, seed);
+  }
+  ClassDistribution observe(const sim::Building& b, int vp, int from, uint64_t seed) const override {
+    const auto& m = noisy_confusion_matrix();
+    const int truth = code_index(b.nav.viewpoints[vp].region_code);
+    sim::Rng rng(sim::hash64("classify/" + std::to_string(seed) + "/" + b.nav.viewpoints[vp].id + "/" +
+                             (from >= 0 ? b.nav.viewpoints[from].id : std::string("pano"))));
+    const int observed = rng.weighted(m[truth]);
+    // Posterior of the observation under a uniform prior: p(t | o) ∝ C[t][o].
+    ClassDistribution p(N);
+    double sum = 0.0;
+    for (int t = 0; t < N; ++t) sum += p[t] = m[t][observed];
+    for (double& x : p) x /= sum;
+    return p;
+  }
+  std::vector<double> same_room(const sim::Building& b, int vp, const std::vector<int>& others,
+                                uint64_t seed) const override {
+    std::vector<double> s;
+    const int r = b.nav.viewpoints[vp].region_index;
+    for (int o : others) {
+      sim::Rng rng(sim::hash64("same/" + std::to_string(seed) + "/" + b.nav.viewpoints[vp].id + "/" +
+                               b.nav.viewpoints[o].id));
+      bool same = r >= 0 && b.nav.viewpoints[o].region_index == r;
+      if (rng.chance(kSameRoomError)) same = !same;
+      s.push_back(std::clamp((same ? 0.8 : 0.2) + rng.uniform(-0.15, 0.15), 0.0, 1.0));
+    }
+    return s;
+  }
+  std::string name() const override { return "noisy-oracle (stand-in for the learned classifiers)"; }
+
+ private:
+  static constexpr double kSameRoomError = 0.12;  //!< flip rate of the same-room decision
+};
+
+}  // namespace
+
+std::unique_ptr<Perception> make_ground_truth_perception() { return std::make_unique<GroundTruth>(); }
+std::unique_ptr<Perception> make_noisy_oracle_perception() { return std::make_unique<NoisyOracle>(); }
+
+}  // namespace toponav::engine

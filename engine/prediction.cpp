@@ -1,0 +1,82 @@
+#include "engine/prediction.h"
+
+#include <algorithm>
+
+#include "sim/region_codes.h"
+
+namespace toponav::engine {
+namespace {
+
+constexpr int N = sim::kNumRegionCodes;
+
+std::vector<std::vector<double>> chain_edges(const std::vector<double>& links) {
+  // node k+1 (k = 0: current room) links to node k with probability links[k]
+  std::vector<std::vector<double>> e(links.size() + 1);
+  for (size_t i = 0; i < e.size(); ++i) e[i].assign(i, 0.0);
+  for (size_t k = 0; k < links.size(); ++k) e[k + 1][k] = links[k];
+  return e;
+}
+
+class Oracle final : public Predictor {
+ public:
+  Prediction predict(const PredictionInput& in) const override {
+    Prediction p;
+    p.source = name();
+    const sim::NavGraph& g = in.building->nav;
+    int region = g.viewpoints[in.viewpoint].region_index;
+    std::vector<double> links;
+    for (int v = in.viewpoint; v >= 0 && static_cast<int>(p.nodes.size()) < kMaxImagined;
+         v = (*in.goal_next_hop)[v]) {
+      const int r = g.viewpoints[v].region_index;
+      if (r != region && r >= 0) {
+        p.nodes.push_back({one_hot(g.viewpoints[v].region_code), r});
+        links.push_back(1.0);
+        region = r;
+      }
+    }
+    p.edge_probs = chain_edges(links);
+    return p;
+  }
+  std::string name() const override { return "oracle (G*): true rooms on the shortest path ahead"; }
+};
+
+class TypeMarkov final : public Predictor {
+ public:
+  explicit TypeMarkov(const TypeMarkovTable& t) : probs_(t.probabilities()) {}
+  Prediction predict(const PredictionInput& in) const override {
+    Prediction p;
+    p.source = name();
+    const auto gi = sim::region_code_index(in.goal);
+    if (!gi) return p;
+    ClassDistribution cur = in.current_room;
+    std::vector<double> links;
+    double p_continue = 1.0 - cur[*gi];  // the walk goes on only while not yet at the goal type
+    for (int k = 0; k < kMaxImagined && argmax_code(cur) != in.goal; ++k) {
+      ClassDistribution next(N, 0.0);
+      for (int c = 0; c < N; ++c) {
+        if (cur[c] <= 0) continue;
+        const double* d = &probs_[(c * N + *gi) * N];
+        for (int n = 0; n < N; ++n) next[n] += cur[c] * d[n];
+      }
+      p.nodes.push_back({next, -1});
+      links.push_back(p_continue);
+      p_continue *= 1.0 - next[*gi];
+      cur = next;
+    }
+    p.edge_probs = chain_edges(links);
+    return p;
+  }
+  std::string name() const override { return "type-markov (stand-in for the learned graph predictor)"; }
+
+ private:
+  std::vector<double> probs_;  //!< P(next | cur, goal), TypeMarkovTable layout
+};
+
+}  // namespace
+
+std::unique_ptr<Predictor> make_oracle_predictor() { return std::make_unique<Oracle>(); }
+std::unique_ptr<Predictor> make_type_markov_predictor(TypeMarkovTable table) {
+  return std::make_unique<TypeMarkov>(table);
+}
+
+}  // namespace toponav::engine

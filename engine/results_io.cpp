@@ -1,0 +1,259 @@
+#include "engine/results_io.h"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <set>
+
+#include "engine/geodesic.h"
+#include "sim/error.h"
+
+namespace toponav::engine {
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+/// Writes next to `file` first so the rename stays on one filesystem (atomic).
+void write_atomic(const fs::path& file, const json& j) {
+  const fs::path parent = file.parent_path();
+  if (!parent.empty()) fs::create_directories(parent);
+  const fs::path tmp = fs::path(file).concat(".tmp" + std::to_string(std::random_device{}()));
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw sim::Error(file.string(), "cannot write");
+    out << j.dump(1) << "\n";
+    if (!out) throw sim::Error(file.string(), "write failed");
+  }
+  std::error_code ec;
+  fs::rename(tmp, file, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw sim::Error(file.string(), "cannot rename into place");
+  }
+}
+
+json read_json(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw sim::Error(file.string(), "cannot open");
+  try {
+    return json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw sim::Error(file.string(), std::string("malformed JSON: ") + e.what());
+  }
+}
+
+std::string code_string(char c) { return std::string(1, c ? c : '-'); }
+
+/// JSON has no infinity: unreachable distances are null.
+json distance_json(double d) { return std::isfinite(d) ? json(d) : json(nullptr); }
+
+/// Typed access to one object's fields; every problem names the file and the entry.
+class Fields {
+ public:
+  Fields(const fs::path& file, const json& obj, std::string where)
+      : file_(file.string()), obj_(obj), where_(std::move(where)) {
+    if (!obj_.is_object()) fail("not an object");
+  }
+  [[noreturn]] void fail(const std::string& problem) const { throw sim::Error(file_, where_ + ": " + problem); }
+  bool has(const char* key) const { return obj_.contains(key); }
+  const json& at(const char* key) const {
+    if (!obj_.contains(key)) fail(std::string("missing \"") + key + "\"");
+    return obj_.at(key);
+  }
+  std::string str(const char* key) const { return checked(key, at(key).is_string(), "a string").get<std::string>(); }
+  bool boolean(const char* key) const { return checked(key, at(key).is_boolean(), "a boolean").get<bool>(); }
+  int integer(const char* key) const {
+    return checked(key, at(key).is_number_integer(), "an integer").get<int>();
+  }
+  double number(const char* key) const { return checked(key, at(key).is_number(), "a number").get<double>(); }
+  /// A distance: a number, or null for unreachable.
+  double distance(const char* key) const {
+    const json& j = at(key);
+    return j.is_null() ? kUnreachable : checked(key, j.is_number(), "a number or null").get<double>();
+  }
+  /// A one-letter code; "-" means none (0).
+  char code(const char* key) const {
+    const std::string s = str(key);
+    if (s.size() != 1) fail(std::string("\"") + key + "\" is not a one-letter code");
+    return s == "-" ? 0 : s[0];
+  }
+
+ private:
+  const json& checked(const char* key, bool ok, const char* what) const {
+    if (!ok) fail(std::string("\"") + key + "\" is not " + what);
+    return obj_.at(key);
+  }
+  std::string file_;
+  const json& obj_;
+  std::string where_;
+};
+
+const json& array_of(const fs::path& file, const json& j) {
+  if (!j.is_array()) throw sim::Error(file.string(), "not a JSON array");
+  return j;
+}
+
+void check_unique(const fs::path& file, std::set<std::string>& seen, const std::string& id) {
+  if (!seen.insert(id).second) throw sim::Error(file.string(), "duplicate instr_id \"" + id + "\"");
+}
+
+}  // namespace
+
+void save_results(const std::vector<ResultEntry>& results, const fs::path& file) {
+  json arr = json::array();
+  for (const ResultEntry& r : results) {
+    json traj = json::array();
+    for (const TrajectoryPoint& p : r.trajectory) traj.push_back(json::array({p.viewpoint, p.heading, p.elevation}));
+    json j = {{"instr_id", r.instr_id}, {"trajectory", std::move(traj)}};
+    if (r.pred_obj_id) j["predObjId"] = *r.pred_obj_id;
+    arr.push_back(std::move(j));
+  }
+  write_atomic(file, arr);
+}
+
+std::vector<ResultEntry> load_results(const fs::path& file) {
+  const json j = read_json(file);
+  std::vector<ResultEntry> out;
+  std::set<std::string> seen;
+  for (const json& e : array_of(file, j)) {
+    const Fields f(file, e, "entry " + std::to_string(out.size()));
+    ResultEntry r;
+    r.instr_id = f.str("instr_id");
+    check_unique(file, seen, r.instr_id);
+    const json& traj = f.at("trajectory");
+    if (!traj.is_array() || traj.empty()) f.fail("\"trajectory\" is not a non-empty array");
+    for (const json& p : traj) {
+      if (!p.is_array() || p.size() != 3 || !p[0].is_string() || !p[1].is_number() || !p[2].is_number())
+        f.fail("a trajectory point is not [viewpoint, heading, elevation]");
+      r.trajectory.push_back({p[0].get<std::string>(), p[1].get<double>(), p[2].get<double>()});
+    }
+    if (f.has("predObjId") && !f.at("predObjId").is_null()) r.pred_obj_id = f.integer("predObjId");
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+void save_outcomes(const std::vector<Outcome>& outcomes, const fs::path& file) {
+  json arr = json::array();
+  for (const Outcome& o : outcomes) {
+    json j = {
+        {"instr_id", o.instr_id},
+        {"success", o.success},
+        {"oracle_success", o.oracle_success},
+        {"stopped", o.stopped},
+        {"stop_viewpoint", o.stop_viewpoint},
+        {"stop_region", o.stop_region},
+        {"stop_type", code_string(o.stop_type)},
+        {"goal", code_string(o.goal)},
+        {"steps", o.steps},
+        {"path_length", o.path_length},
+        {"shortest_to_stop_region", distance_json(o.shortest_to_stop_region)},
+        {"shortest_to_goal", distance_json(o.shortest_to_goal)},
+        {"nav_error", distance_json(o.nav_error)},
+        {"grounded", o.grounded},
+        {"tags", o.tags},
+    };
+    if (o.goal_object) j["goal_object"] = *o.goal_object;
+    arr.push_back(std::move(j));
+  }
+  write_atomic(file, arr);
+}
+
+std::vector<Outcome> load_outcomes(const fs::path& file) {
+  const json j = read_json(file);
+  std::vector<Outcome> out;
+  std::set<std::string> seen;
+  for (const json& e : array_of(file, j)) {
+    const Fields f(file, e, "entry " + std::to_string(out.size()));
+    Outcome o;
+    o.instr_id = f.str("instr_id");
+    check_unique(file, seen, o.instr_id);
+    o.success = f.boolean("success");
+    o.stopped = f.boolean("stopped");
+    o.stop_viewpoint = f.str("stop_viewpoint");
+    o.stop_region = f.integer("stop_region");
+    o.stop_type = f.code("stop_type");
+    o.goal = f.code("goal");
+    o.steps = f.integer("steps");
+    o.path_length = f.number("path_length");
+    const json& tags = f.at("tags");
+    if (!tags.is_array()) f.fail("\"tags\" is not an array");
+    for (const json& t : tags) {
+      if (!t.is_string()) f.fail("a tag is not a string");
+      o.tags.push_back(t.get<std::string>());
+    }
+    if (f.has("oracle_success")) o.oracle_success = f.boolean("oracle_success");
+    if (f.has("grounded")) o.grounded = f.boolean("grounded");
+    if (f.has("nav_error")) o.nav_error = f.distance("nav_error");
+    if (f.has("shortest_to_stop_region")) o.shortest_to_stop_region = f.distance("shortest_to_stop_region");
+    if (f.has("shortest_to_goal")) o.shortest_to_goal = f.distance("shortest_to_goal");
+    if (f.has("goal_object") && !f.at("goal_object").is_null()) o.goal_object = f.integer("goal_object");
+    out.push_back(std::move(o));
+  }
+  return out;
+}
+
+void save_metrics(const Metrics& m, const std::map<std::string, std::string>& slots, const fs::path& file) {
+  json confusion = json::object();
+  for (const auto& [goal, row] : m.stop_confusion)
+    for (const auto& [stop, count] : row) confusion[code_string(goal)][code_string(stop)] = count;
+  const json j = {
+      {"episodes", m.episodes},
+      {"sr", m.sr},
+      {"osr", m.osr},
+      {"spl", m.spl},
+      {"spl_nearest", m.spl_nearest},
+      {"rgs", m.rgs},
+      {"rgspl", m.rgspl},
+      {"nav_error", distance_json(m.nav_error)},
+      {"wrong_room_rate", m.wrong_room_rate},
+      {"wrong_room_stop_rate", m.wrong_room_stop_rate},
+      {"stop_confusion", std::move(confusion)},
+      {"tags", m.tags},
+      {"slots", slots},
+  };
+  write_atomic(file, j);
+}
+
+MetricsFile load_metrics(const fs::path& file) {
+  const json j = read_json(file);
+  const Fields f(file, j, "metrics");
+  MetricsFile out;
+  Metrics& m = out.metrics;
+  m.episodes = f.integer("episodes");
+  m.sr = f.number("sr");
+  m.osr = f.number("osr");
+  m.spl = f.number("spl");
+  m.spl_nearest = f.number("spl_nearest");
+  m.rgs = f.number("rgs");
+  m.rgspl = f.number("rgspl");
+  m.nav_error = f.distance("nav_error");
+  m.wrong_room_rate = f.number("wrong_room_rate");
+  m.wrong_room_stop_rate = f.number("wrong_room_stop_rate");
+  const json& confusion = f.at("stop_confusion");
+  if (!confusion.is_object()) f.fail("\"stop_confusion\" is not an object");
+  for (const auto& [goal, row] : confusion.items()) {
+    if (goal.size() != 1 || !row.is_object()) f.fail("\"stop_confusion\" is not {code: {code: count}}");
+    for (const auto& [stop, count] : row.items()) {
+      if (stop.size() != 1 || !count.is_number_integer()) f.fail("\"stop_confusion\" is not {code: {code: count}}");
+      m.stop_confusion[goal[0]][stop[0]] = count.get<int>();
+    }
+  }
+  const json& tags = f.at("tags");
+  if (!tags.is_object()) f.fail("\"tags\" is not an object");
+  for (const auto& [tag, count] : tags.items()) {
+    if (!count.is_number_integer()) f.fail("tag count \"" + tag + "\" is not an integer");
+    m.tags[tag] = count.get<int>();
+  }
+  const json& slots = f.at("slots");
+  if (!slots.is_object()) f.fail("\"slots\" is not an object");
+  for (const auto& [slot, impl] : slots.items()) {
+    if (!impl.is_string()) f.fail("slot \"" + slot + "\" is not a string");
+    out.slots[slot] = impl.get<std::string>();
+  }
+  return out;
+}
+
+}  // namespace toponav::engine

@@ -1,0 +1,291 @@
+#include "engine/trace.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "sim/error.h"
+#include "sim/region_codes.h"
+
+namespace toponav::engine {
+namespace {
+
+using nlohmann::json;
+constexpr int N = sim::kNumRegionCodes;
+
+json dist_json(const ClassDistribution& p) {
+  json j = json::object();
+  for (size_t k = 0; k < p.size(); ++k)
+    if (p[k] > 0) j[std::string(1, sim::kRegionCodes[k].code)] = trace_round(p[k]);
+  return j;
+}
+
+ClassDistribution dist_from(const json& j) {
+  if (j.is_null()) return {};
+  ClassDistribution p(N, 0.0);
+  for (const auto& [code, v] : j.items()) {
+    const auto i = sim::region_code_index(code);
+    if (!i) throw std::runtime_error("unknown region code '" + code + "'");
+    p[*i] = v.get<double>();
+  }
+  return p;
+}
+
+json vec3(const Eigen::Vector3d& v) { return {trace_round(v.x()), trace_round(v.y()), trace_round(v.z())}; }
+Eigen::Vector3d vec3_from(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+
+json step_json(const StepRecord& r, size_t cameras_before) {
+  json rooms = json::array();
+  for (const RoomNode& room : r.graph.rooms)
+    rooms.push_back({{"id", room.id}, {"cameras", room.cameras}, {"probs", dist_json(room.probs)}});
+  json new_cams = json::array();
+  for (size_t i = cameras_before; i < r.graph.cameras.size(); ++i) {
+    const CameraNode& c = r.graph.cameras[i];
+    new_cams.push_back({{"id", c.id}, {"viewpoint", c.viewpoint}, {"viewpoint_id", c.viewpoint_id},
+                        {"position", vec3(c.position)}, {"probs", dist_json(c.probs)}, {"room", c.room},
+                        {"step", c.step}});
+  }
+  json nodes = json::array();
+  for (const ImaginedNode& n : r.prediction.nodes)
+    nodes.push_back({{"probs", dist_json(n.probs)}, {"true_region", n.true_region}});
+  json edges = json::array();
+  for (const auto& row : r.prediction.edge_probs) {
+    json jr = json::array();
+    for (double e : row) jr.push_back(trace_round(e));
+    edges.push_back(jr);
+  }
+  json cands = json::array();
+  for (const CandidateRecord& c : r.candidates)
+    cands.push_back({{"viewpoint", c.viewpoint}, {"index", c.index}, {"heading", trace_round(c.heading)},
+                     {"rel_heading", trace_round(c.rel_heading)}, {"elevation", trace_round(c.elevation)},
+                     {"distance", trace_round(c.distance)}, {"view", c.view.empty() ? json() : dist_json(c.view)},
+                     {"visited", c.visited}, {"progress", trace_round(c.progress)},
+                     {"logit", trace_round(c.logit)}, {"prob", trace_round(c.prob)}, {"masked", c.masked},
+                     {"mask_rule", c.mask_rule}});
+  json objs = json::array();
+  for (const ObjectRecord& o : r.objects)
+    objs.push_back({{"id", o.id}, {"class", o.cls}, {"heading", trace_round(o.heading)},
+                    {"distance", trace_round(o.distance)}});
+  json same = json::array();
+  for (const auto& [cam, s] : r.same_room) same.push_back({cam, trace_round(s)});
+  return {
+      {"step", r.step},
+      {"viewpoint", r.viewpoint},
+      {"viewpoint_index", r.viewpoint_index},
+      {"position", vec3(r.position)},
+      {"heading", trace_round(r.heading)},
+      {"elevation", trace_round(r.elevation)},
+      {"perception", dist_json(r.perception)},
+      {"new_camera", r.new_camera},
+      {"same_room", same},
+      {"camera", r.camera},
+      {"room", r.room},
+      {"graph", {{"rooms", rooms}, {"room_edges", r.graph.room_edges}, {"camera_edges", r.graph.camera_edges},
+                 {"new_cameras", new_cams}}},
+      {"prediction", {{"source", r.prediction.source}, {"nodes", nodes}, {"edge_probs", edges}}},
+      {"candidates", cands},
+      {"stop", {{"logit", trace_round(r.stop_logit)}, {"prob", trace_round(r.stop_prob)},
+                {"masked", r.stop_masked}, {"mask_rule", r.stop_mask_rule}}},
+      {"chosen", r.chosen},
+      {"forced", r.forced},
+      {"teacher", r.teacher},
+      {"objects", objs},
+      {"grounded_object", r.grounded_object ? json(*r.grounded_object) : json()},
+      {"truth", {{"region", r.truth.region},
+                 {"type", r.truth.type ? std::string(1, r.truth.type) : std::string()},
+                 {"distance_to_goal", std::isfinite(r.truth.distance_to_goal) ? json(trace_round(r.truth.distance_to_goal)) : json()},
+                 {"next_region", r.truth.next_region}}},
+  };
+}
+
+StepRecord step_from(const json& j, SceneGraph& graph) {
+  StepRecord r;
+  r.step = j.at("step").get<int>();
+  r.viewpoint = j.at("viewpoint").get<std::string>();
+  r.viewpoint_index = j.at("viewpoint_index").get<int>();
+  r.position = vec3_from(j.at("position"));
+  r.heading = j.at("heading").get<double>();
+  r.elevation = j.at("elevation").get<double>();
+  r.perception = dist_from(j.at("perception"));
+  r.new_camera = j.at("new_camera").get<bool>();
+  for (const auto& s : j.at("same_room")) r.same_room.push_back({s.at(0).get<int>(), s.at(1).get<double>()});
+  r.camera = j.at("camera").get<int>();
+  r.room = j.at("room").get<int>();
+  const json& g = j.at("graph");
+  for (const auto& c : g.at("new_cameras")) {
+    CameraNode cam;
+    cam.id = c.at("id").get<int>();
+    cam.viewpoint = c.at("viewpoint").get<int>();
+    cam.viewpoint_id = c.at("viewpoint_id").get<std::string>();
+    cam.position = vec3_from(c.at("position"));
+    cam.probs = dist_from(c.at("probs"));
+    cam.room = c.at("room").get<int>();
+    cam.step = c.at("step").get<int>();
+    if (cam.id != static_cast<int>(graph.cameras.size())) throw std::runtime_error("camera ids out of order");
+    graph.cameras.push_back(cam);
+  }
+  graph.rooms.clear();
+  for (const auto& jr : g.at("rooms")) {
+    RoomNode room;
+    room.id = jr.at("id").get<int>();
+    room.cameras = jr.at("cameras").get<std::vector<int>>();
+    room.probs = dist_from(jr.at("probs"));
+    room.log_probs.assign(N, 0.0);
+    for (int c : room.cameras) {
+      if (c < 0 || c >= static_cast<int>(graph.cameras.size())) throw std::runtime_error("room names an unknown camera");
+      for (int k = 0; k < N; ++k) room.log_probs[k] += std::log(std::max(graph.cameras[c].probs[k], 1e-12));
+    }
+    graph.rooms.push_back(room);
+  }
+  graph.room_edges = g.at("room_edges").get<std::vector<std::pair<int, int>>>();
+  graph.camera_edges = g.at("camera_edges").get<std::vector<std::pair<int, int>>>();
+  r.graph = graph;
+  const json& p = j.at("prediction");
+  r.prediction.source = p.at("source").get<std::string>();
+  for (const auto& n : p.at("nodes")) r.prediction.nodes.push_back({dist_from(n.at("probs")), n.at("true_region").get<int>()});
+  r.prediction.edge_probs = p.at("edge_probs").get<std::vector<std::vector<double>>>();
+  for (const auto& c : j.at("candidates")) {
+    CandidateRecord cr;
+    cr.viewpoint = c.at("viewpoint").get<std::string>();
+    cr.index = c.at("index").get<int>();
+    cr.heading = c.at("heading").get<double>();
+    cr.rel_heading = c.at("rel_heading").get<double>();
+    cr.elevation = c.at("elevation").get<double>();
+    cr.distance = c.at("distance").get<double>();
+    cr.view = dist_from(c.at("view"));
+    cr.visited = c.at("visited").get<bool>();
+    cr.progress = c.at("progress").get<double>();
+    cr.logit = c.at("logit").get<double>();
+    cr.prob = c.at("prob").get<double>();
+    cr.masked = c.at("masked").get<bool>();
+    cr.mask_rule = c.at("mask_rule").get<std::string>();
+    r.candidates.push_back(cr);
+  }
+  const json& s = j.at("stop");
+  r.stop_logit = s.at("logit").get<double>();
+  r.stop_prob = s.at("prob").get<double>();
+  r.stop_masked = s.at("masked").get<bool>();
+  r.stop_mask_rule = s.at("mask_rule").get<std::string>();
+  r.chosen = j.at("chosen").get<int>();
+  if (r.chosen >= static_cast<int>(r.candidates.size())) throw std::runtime_error("chosen names no candidate");
+  r.forced = j.at("forced").get<bool>();
+  r.teacher = j.at("teacher").get<std::string>();
+  for (const auto& o : j.at("objects"))
+    r.objects.push_back({o.at("id").get<int>(), o.at("class").get<std::string>(), o.at("heading").get<double>(),
+                         o.at("distance").get<double>()});
+  if (!j.at("grounded_object").is_null()) r.grounded_object = j.at("grounded_object").get<int>();
+  const json& t = j.at("truth");
+  r.truth.region = t.at("region").get<int>();
+  const std::string type = t.at("type").get<std::string>();
+  r.truth.type = type.empty() ? 0 : type[0];
+  r.truth.distance_to_goal = t.at("distance_to_goal").is_null() ? INFINITY : t.at("distance_to_goal").get<double>();
+  r.truth.next_region = t.at("next_region").get<int>();
+  return r;
+}
+
+}  // namespace
+
+double trace_round(double x) {
+  if (x == 0.0 || !std::isfinite(x)) return x;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.5g", x);
+  return std::strtod(buf, nullptr);
+}
+
+std::string trace_json(const Trace& t) {
+  json steps = json::array();
+  size_t cams = 0;
+  for (const StepRecord& r : t.steps) {
+    steps.push_back(step_json(r, cams));
+    cams = r.graph.cameras.size();
+  }
+  const Episode& e = t.episode;
+  json ep = {{"scan", e.scan}, {"path_id", e.path_id}, {"path", e.path}, {"heading", e.heading},
+             {"instructions", e.instructions},
+             {"goal_region_label", e.goal_region_label ? std::string(1, e.goal_region_label) : std::string()},
+             {"goal_object_class", e.goal_object_class}};
+  if (e.obj_id) ep["objId"] = *e.obj_id;
+  const json j = {{"format", "toponav-trace"},
+                  {"version", kTraceVersion},
+                  {"buildings_root", t.buildings_root},
+                  {"building", t.building},
+                  {"instr_id", t.instr_id},
+                  {"instruction", t.instruction},
+                  {"episode", ep},
+                  {"agent", {{"spec", t.agent}, {"slots", t.slots}, {"max_steps", t.max_steps},
+                             {"top_k", t.top_k}, {"seed", t.seed}}},
+                  {"render", {{"width", t.pano_width}, {"height", t.pano_height}}},
+                  {"steps", steps},
+                  {"trajectory", t.trajectory},
+                  {"stopped", t.stopped},
+                  {"grounded_object", t.grounded_object ? json(*t.grounded_object) : json()}};
+  return j.dump() + "\n";
+}
+
+void save_trace(const Trace& t, const std::filesystem::path& file) {
+  const std::string text = trace_json(t);
+  const auto tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw sim::Error(file.string(), "cannot write");
+    out << text;
+    if (!out) throw sim::Error(file.string(), "write failed");
+  }
+  std::filesystem::rename(tmp, file);
+}
+
+Trace load_trace(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw sim::Error(file.string(), "cannot open");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
+    throw sim::Error(file.string(), "malformed JSON: " + what);
+  }
+  if (!j.is_object() || j.value("format", "") != "toponav-trace") throw sim::Error(file.string(), "not a toponav trace");
+  if (j.value("version", 0) != kTraceVersion)
+    throw sim::Error(file.string(), "unsupported trace version " + std::to_string(j.value("version", 0)));
+  Trace t;
+  try {
+    t.buildings_root = j.at("buildings_root").get<std::string>();
+    t.building = j.at("building").get<std::string>();
+    t.instr_id = j.at("instr_id").get<std::string>();
+    t.instruction = j.at("instruction").get<std::string>();
+    const json& e = j.at("episode");
+    t.episode.scan = e.at("scan").get<std::string>();
+    t.episode.path_id = e.at("path_id").get<std::string>();
+    t.episode.path = e.at("path").get<std::vector<std::string>>();
+    t.episode.heading = e.at("heading").get<double>();
+    t.episode.instructions = e.at("instructions").get<std::vector<std::string>>();
+    const std::string g = e.at("goal_region_label").get<std::string>();
+    t.episode.goal_region_label = g.empty() ? 0 : g[0];
+    t.episode.goal_object_class = e.value("goal_object_class", "");
+    if (e.contains("objId")) t.episode.obj_id = e.at("objId").get<int>();
+    const json& a = j.at("agent");
+    t.agent = a.at("spec").get<std::string>();
+    t.slots = a.at("slots").get<std::map<std::string, std::string>>();
+    t.max_steps = a.at("max_steps").get<int>();
+    t.top_k = a.at("top_k").get<int>();
+    t.seed = a.at("seed").get<uint64_t>();
+    t.pano_width = j.at("render").at("width").get<int>();
+    t.pano_height = j.at("render").at("height").get<int>();
+    SceneGraph graph;
+    for (const auto& s : j.at("steps")) t.steps.push_back(step_from(s, graph));
+    t.trajectory = j.at("trajectory").get<std::vector<std::string>>();
+    t.stopped = j.at("stopped").get<bool>();
+    if (!j.at("grounded_object").is_null()) t.grounded_object = j.at("grounded_object").get<int>();
+  } catch (const json::exception& e) {
+    std::string what = e.what();
+    if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
+    throw sim::Error(file.string(), "bad trace: " + what);
+  } catch (const std::runtime_error& e) {
+    throw sim::Error(file.string(), std::string("bad trace: ") + e.what());
+  }
+  return t;
+}
+
+}  // namespace toponav::engine

@@ -1,0 +1,48 @@
+#pragma once
+/// @file
+/// @brief Trace files: one episode's StepRecords plus what a replay needs to re-render it (the
+/// buildings root, building id, renderer settings). Panoramas are not stored: rendering is
+/// deterministic, so a replay renders them again (DESIGN.md Conventions: Traces).
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/episode.h"
+#include "engine/step_record.h"
+
+namespace toponav::engine {
+
+inline constexpr int kTraceVersion = 1;
+
+struct Trace {
+  std::string buildings_root;     //!< absolute path; `--buildings DIR` replaces it on replay
+  std::string building;           //!< building id: the building is <root>/<building>/
+  std::string instr_id;
+  std::string instruction;
+  Episode episode;
+  std::string agent;              //!< spec, e.g. "G,P*,M"
+  std::map<std::string, std::string> slots;  //!< implementation per slot
+  int max_steps = 15;
+  int top_k = 3;
+  uint64_t seed = 0;
+  int pano_width = 512, pano_height = 256;   //!< renderer settings of the panorama reference
+  std::vector<StepRecord> steps;
+  std::vector<std::string> trajectory;       //!< viewpoint ids, start first
+  bool stopped = false;
+  std::optional<int> grounded_object;
+};
+
+/// @brief Writes a trace (JSON; probabilities rounded to 5 significant digits) atomically.
+void save_trace(const Trace& t, const std::filesystem::path& file);
+/// @brief The JSON text save_trace writes.
+std::string trace_json(const Trace& t);
+/// @throws sim::Error naming the file and problem (malformed JSON, wrong format or version,
+/// missing fields)
+Trace load_trace(const std::filesystem::path& file);
+
+/// @brief Rounds to 5 significant digits, the precision traces keep.
+double trace_round(double x);
+
+}  // namespace toponav::engine

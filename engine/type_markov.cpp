@@ -1,0 +1,103 @@
+#include "engine/type_markov.h"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <queue>
+
+#include "sim/building_io.h"
+#include "sim/error.h"
+#include "sim/region_codes.h"
+#include "sim/room_graph.h"
+
+namespace toponav::engine {
+
+std::vector<double> TypeMarkovTable::probabilities(double alpha) const {
+  std::vector<bool> seen(30, false);
+  for (int c = 0; c < 30; ++c)
+    for (int g = 0; g < 30; ++g)
+      for (int n = 0; n < 30; ++n)
+        if (at(c, g, n) > 0) seen[n] = true;
+  std::vector<double> p(counts.size(), 0.0);
+  for (int c = 0; c < 30; ++c)
+    for (int g = 0; g < 30; ++g) {
+      double sum = 0.0;
+      for (int n = 0; n < 30; ++n) sum += p[(c * 30 + g) * 30 + n] = at(c, g, n) + (seen[n] ? alpha : 0.0);
+      for (int n = 0; n < 30; ++n) p[(c * 30 + g) * 30 + n] = sum > 0 ? p[(c * 30 + g) * 30 + n] / sum : 1.0 / 30;
+    }
+  return p;
+}
+
+void TypeMarkovTable::add(const sim::NavGraph& nav) {
+  const sim::RoomGraph g(nav);
+  const int n = g.size();
+  auto code_of = [&](int i) { return sim::region_code_index(g.node(i).code).value_or(24); };
+  for (int goal = 0; goal < 30; ++goal) {
+    std::vector<int> targets;
+    for (int i = 0; i < n; ++i)
+      if (code_of(i) == goal) targets.push_back(i);
+    if (targets.empty()) continue;
+    // BFS hop distances from the nearest room of the goal type
+    std::vector<int> dist(n, -1);
+    std::queue<int> q;
+    for (int t : targets) dist[t] = 0, q.push(t);
+    while (!q.empty()) {
+      const int u = q.front();
+      q.pop();
+      for (int v : g.neighbours(u))
+        if (dist[v] < 0) dist[v] = dist[u] + 1, q.push(v);
+    }
+    for (int r = 0; r < n; ++r) {
+      if (dist[r] <= 0) continue;  // a goal room itself, or unreachable
+      std::vector<int> next;
+      for (int v : g.neighbours(r))
+        if (dist[v] == dist[r] - 1) next.push_back(v);
+      for (int v : next) at(code_of(r), goal, code_of(v)) += 1.0 / next.size();
+    }
+  }
+  ++buildings;
+}
+
+void save_type_markov(const TypeMarkovTable& t, const std::filesystem::path& file) {
+  nlohmann::json counts = nlohmann::json::object();
+  for (int c = 0; c < 30; ++c)
+    for (int g = 0; g < 30; ++g)
+      for (int n = 0; n < 30; ++n)
+        if (t.at(c, g, n) > 0)
+          counts[std::string(1, sim::kRegionCodes[c].code)][std::string(1, sim::kRegionCodes[g].code)]
+                [std::string(1, sim::kRegionCodes[n].code)] = t.at(c, g, n);
+  const nlohmann::json j = {{"format", "toponav-type-markov"}, {"version", 1}, {"source", t.source},
+                            {"buildings", t.buildings}, {"counts", counts}};
+  const auto tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw sim::Error(file.string(), "cannot write");
+    out << j.dump(1) << "\n";
+    if (!out) throw sim::Error(file.string(), "write failed");
+  }
+  std::filesystem::rename(tmp, file);
+}
+
+TypeMarkovTable load_type_markov(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw sim::Error(file.string(), "cannot open");
+  TypeMarkovTable t;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    if (j.value("format", "") != "toponav-type-markov") throw sim::Error(file.string(), "not a type-Markov table");
+    if (j.value("version", 0) != 1) throw sim::Error(file.string(), "unsupported version");
+    t.buildings = j.at("buildings").get<int>();
+    t.source = j.value("source", "");
+    for (const auto& [c, byg] : j.at("counts").items())
+      for (const auto& [g, byn] : byg.items())
+        for (const auto& [n, v] : byn.items()) {
+          const auto ci = sim::region_code_index(c), gi = sim::region_code_index(g), ni = sim::region_code_index(n);
+          if (!ci || !gi || !ni) throw sim::Error(file.string(), "unknown region code in '" + c + g + n + "'");
+          t.at(*ci, *gi, *ni) = v.get<double>();
+        }
+  } catch (const nlohmann::json::exception& e) {
+    throw sim::Error(file.string(), std::string("malformed table: ") + e.what());
+  }
+  return t;
+}
+
+}  // namespace toponav::engine

@@ -1,0 +1,227 @@
+// The agent's loop and rule layers on toy graphs and generated buildings.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "sim/error.h"
+#include "engine/agent.h"
+#include "engine/geodesic.h"
+#include "engine/metrics.h"
+#include "sim/layout_generator.h"
+#include "tests/engine/toy_building.h"
+
+using namespace toponav;
+using namespace toponav::engine;
+
+namespace {
+
+Episode toy_episode(const sim::Building& b, int start, char goal, const std::string& id = "e0") {
+  Episode e;
+  e.scan = b.id;
+  e.path_id = id;
+  e.heading = 0.0;
+  e.instructions = {"go to the goal"};
+  e.goal_region_label = goal;
+  for (int v : shortest_path(b.nav, start, viewpoints_of_type(b.nav, goal))) e.path.push_back(b.nav.viewpoints[v].id);
+  return e;
+}
+
+sim::Simulator world(std::shared_ptr<const sim::Building> b) {
+  sim::SimulatorConfig c;
+  c.render = false;
+  return sim::Simulator(std::move(b), c);
+}
+
+AgentConfig config(const std::string& spec, int max_steps = 15, uint64_t seed = 0) {
+  AgentConfig c;
+  c.spec = AgentSpec::parse(spec);
+  c.max_steps = max_steps;
+  c.seed = seed;
+  return c;
+}
+
+AgentModules modules(const std::string& spec) {
+  auto table = std::make_shared<TypeMarkovTable>();
+  return AgentModules::resolve(AgentSpec::parse(spec), table);
+}
+
+std::vector<StepRecord> run(Agent& a) {
+  std::vector<StepRecord> out;
+  while (!a.done()) out.push_back(a.step());
+  return out;
+}
+
+// A generated building with geometry (for the noisy perception, which stands for pixels).
+std::shared_ptr<const sim::Building> generated() {
+  static auto b = std::make_shared<const sim::Building>(sim::generate_building("test", 21, 2));
+  return b;
+}
+
+std::vector<Episode> generated_episodes(int n) {
+  const auto& b = *generated();
+  std::vector<Episode> out;
+  const char goals[] = {'k', 'b', 'a', 'h', 'l', 'o', 'd', 'e'};
+  for (int i = 0; static_cast<int>(out.size()) < n && i < 400; ++i) {
+    const char goal = goals[i % 8];
+    const int start = (i * 7) % b.nav.size();
+    if (viewpoints_of_type(b.nav, goal).empty() || b.nav.viewpoints[start].region_code == goal) continue;
+    out.push_back(toy_episode(b, start, goal, "g" + std::to_string(i)));
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(AgentSpec, ParsesThePaperConfigurations) {
+  for (const char* s : {"random", "baseline", "G", "G,P", "G,M", "G,P,M", "G*", "G,P*", "G,P*,M", "G*,P*,M"})
+    EXPECT_EQ(AgentSpec::parse(s).str(), s);
+  EXPECT_TRUE(AgentSpec::parse("G,P*").perception_oracle);
+  EXPECT_TRUE(AgentSpec::parse("G").needs_pixels());
+  EXPECT_FALSE(AgentSpec::parse("G*,P*,M").needs_pixels());
+  EXPECT_THROW(AgentSpec::parse("G,Q"), sim::Error);
+  EXPECT_THROW(AgentSpec::parse("G,G"), sim::Error);
+  EXPECT_THROW(AgentSpec::parse("M*"), sim::Error);
+}
+
+TEST(Agent, GraphOnlyBuildingRefusesASpecThatNeedsPixels) {
+  const auto b = test::toy_building({{0, 0, 0, 'h'}, {2, 0, 1, 'k'}}, {{0, 1}});
+  const Episode e = toy_episode(*b, 0, 'k');
+  EXPECT_THROW(Agent(world(b), e, 0, config("G,P"), modules("G,P")), sim::Error);
+  EXPECT_NO_THROW(Agent(world(b), e, 0, config("G*,P*,M"), modules("G*,P*,M")));
+}
+
+TEST(Agent, OracleAgentWalksToTheGoalAndStops) {
+  // h0 - h1 - k2 - k3 ; a dead end b4 off h1
+  const auto b = test::toy_building(
+      {{0, 0, 0, 'h'}, {2, 0, 0, 'h'}, {4, 0, 1, 'k'}, {6, 0, 1, 'k'}, {2, 2, 2, 'b'}}, {{0, 1}, {1, 2}, {2, 3}, {1, 4}});
+  const Episode e = toy_episode(*b, 0, 'k');
+  Agent a(world(b), e, 0, config("G*,P*,M"), modules("G*,P*,M"));
+  const auto recs = run(a);
+  ASSERT_TRUE(a.stopped());
+  EXPECT_EQ(b->nav.viewpoints[a.trajectory().back()].region_code, 'k');
+  // the record holds the teacher and the ground truth
+  EXPECT_EQ(recs[0].teacher, "vp1");
+  EXPECT_EQ(recs[0].truth.next_region, 1);
+  EXPECT_NEAR(recs[0].truth.distance_to_goal, 4.0, 1e-9);
+  // G*: the first imagined node is the true next room
+  ASSERT_FALSE(recs[0].prediction.empty());
+  EXPECT_EQ(argmax_code(recs[0].prediction.subgoal()), 'k');
+  EXPECT_EQ(recs[0].prediction.nodes[0].true_region, 1);
+  // scene graph: three levels, rooms from true membership (P*)
+  const SceneGraph& g = recs.back().graph;
+  EXPECT_EQ(g.rooms.size(), 2u);
+  EXPECT_EQ(g.room_edges.size(), 1u);
+}
+
+TEST(Agent, StopIsNeverChosenWhileMasked) {
+  int masked_stops = 0;
+  for (const Episode& e : generated_episodes(30))
+    for (const char* spec : {"G,P", "G,P,M", "baseline"}) {
+      Agent a(world(generated()), e, 0, config(spec, 15), modules(spec));
+      for (const StepRecord& r : run(a)) {
+        if (r.stop_masked) {
+          ++masked_stops;
+          EXPECT_NE(r.chosen, -1) << e.path_id << " " << spec << " step " << r.step;
+          EXPECT_EQ(r.stop_prob, 0.0);
+        }
+        for (const CandidateRecord& c : r.candidates)
+          if (c.masked) EXPECT_EQ(c.prob, 0.0);
+        if (r.chosen >= 0) EXPECT_FALSE(r.candidates[r.chosen].masked);
+      }
+    }
+  EXPECT_GT(masked_stops, 0) << "the P rule never fired: the test checks nothing";
+}
+
+TEST(Agent, NoRevisitWhileAnUnvisitedCandidateExists) {
+  int checked = 0;
+  for (const Episode& e : generated_episodes(30)) {
+    Agent a(world(generated()), e, 0, config("G,M", 30), modules("G,M"));
+    for (const StepRecord& r : run(a)) {
+      bool unvisited = false;
+      for (const CandidateRecord& c : r.candidates) unvisited = unvisited || !c.visited;
+      if (unvisited && r.chosen >= 0) {
+        EXPECT_FALSE(r.candidates[r.chosen].visited) << e.path_id << " step " << r.step;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 20);
+}
+
+TEST(Agent, BacktrackingReachesTheNearestFrontier) {
+  // 0-1-2-3 along x; 1 has an unvisited branch 4, 0 has an unvisited branch 5 (farther from 3)
+  const auto b = test::toy_building({{0, 0, 0, 'h'}, {2, 0, 0, 'h'}, {4, 0, 0, 'h'}, {6, 0, 0, 'h'},
+                                     {2, 2, 1, 'b'}, {0, 2, 2, 'o'}},
+                                    {{0, 1}, {1, 2}, {2, 3}, {1, 4}, {0, 5}});
+  KnownMap m;
+  for (int v : {0, 1, 2, 3}) m.visits[v] = 1;
+  m.neighbours[0] = {1, 5};
+  m.neighbours[1] = {0, 2, 4};
+  m.neighbours[2] = {1, 3};
+  m.neighbours[3] = {2};
+  EXPECT_EQ(m.backtrack_hop(b->nav, 3), 2);  // towards 1, the nearest frontier
+  EXPECT_EQ(m.backtrack_hop(b->nav, 2), 1);
+  m.visits[4] = 1;
+  m.neighbours[4] = {1};
+  EXPECT_EQ(m.backtrack_hop(b->nav, 3), 2);  // now towards 0 (frontier 5), through 2 and 1
+  m.visits[5] = 1;
+  m.neighbours[5] = {0};
+  EXPECT_EQ(m.backtrack_hop(b->nav, 3), -1);  // nothing left to explore
+
+  // In the loop: with M, an agent in the dead end 3 whose candidates are all visited walks back.
+  const Episode e = toy_episode(*b, 0, 'o');
+  Agent a(world(b), e, 0, config("P*,M"), modules("P*,M"));
+  a.step(std::string("vp1"));
+  a.step(std::string("vp2"));
+  a.step(std::string("vp3"));
+  const StepRecord r = a.step();  // at 3: only candidate 2, visited → backtrack
+  ASSERT_GE(r.chosen, 0);
+  EXPECT_EQ(r.candidates[r.chosen].viewpoint, "vp2");
+}
+
+TEST(Agent, RandomAgentMatchesItsExpectedSuccess) {
+  // v0 (h) - v1 (k) - v2 (h); start v0, goal k, 3 hops at most.
+  const auto b = test::toy_building({{0, 0, 0, 'h'}, {2, 0, 1, 'k'}, {4, 0, 2, 'h'}}, {{0, 1}, {1, 2}});
+  // Exact success probability by enumeration: uniform over candidates and STOP.
+  std::function<double(int, int)> p_success = [&](int v, int hops_left) -> double {
+    if (hops_left == 0) return v == 1 ? 1.0 : 0.0;
+    const auto nb = b->nav.neighbours(v);
+    const double choices = nb.size() + 1.0;
+    double p = (v == 1 ? 1.0 : 0.0) / choices;  // STOP here
+    for (int u : nb) p += p_success(u, hops_left - 1) / choices;
+    return p;
+  };
+  const double expected = p_success(0, 3);
+  const int n = 4000;
+  int successes = 0;
+  Episode e = toy_episode(*b, 0, 'k');
+  e.instructions.assign(n, "go to the kitchen");
+  const auto w = world(b);
+  for (int k = 0; k < n; ++k) {
+    Agent a(w, e, k, config("random", 3, 5), modules("random"));
+    run(a);
+    successes += b->nav.viewpoints[a.trajectory().back()].region_code == 'k';
+  }
+  const double sr = static_cast<double>(successes) / n;
+  const double sigma = std::sqrt(expected * (1 - expected) / n);
+  EXPECT_NEAR(sr, expected, 4 * sigma) << "expected " << expected;
+}
+
+TEST(Agent, ForcedActionBranchesTheAgent) {
+  const Episode e = generated_episodes(1).front();
+  Agent a(world(generated()), e, 0, config("G,P,M"), modules("G,P,M"));
+  a.step();
+  Agent branch = a;  // the debugger's branch point
+  const StepRecord normal = a.step();
+  ASSERT_GE(normal.candidates.size(), 1u);
+  // force a candidate other than the agent's own choice when there is one
+  std::string force = normal.candidates.front().viewpoint;
+  if (normal.candidates.size() > 1 && normal.chosen == 0) force = normal.candidates[1].viewpoint;
+  const StepRecord forced = branch.step(force);
+  EXPECT_TRUE(forced.forced);
+  EXPECT_EQ(forced.chosen_viewpoint(), force);
+  EXPECT_EQ(branch.observation().viewpoint, force);
+  EXPECT_EQ(a.trajectory().size(), branch.trajectory().size());
+  EXPECT_THROW(branch.step(std::string("not-a-candidate")), sim::Error);
+}

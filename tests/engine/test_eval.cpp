@@ -1,0 +1,174 @@
+// toponav eval end to end: results directory, determinism across thread counts, bad input.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+
+#include "app/commands.h"
+#include "sim/error.h"
+#include "engine/episode.h"
+#include "engine/evaluation.h"
+#include "engine/geodesic.h"
+#include "engine/results_io.h"
+#include "engine/trace.h"
+#include "sim/building_io.h"
+#include "sim/layout_generator.h"
+
+using namespace toponav;
+using namespace toponav::engine;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path& fixture() {
+  static const fs::path root = [] {
+    // per process: ctest runs the tests of this file in parallel processes
+    const fs::path r = fs::path(TOPONAV_TEST_OUTPUT) / ("eval_" + std::to_string(::getpid())) / "buildings";
+    fs::remove_all(r);
+    fs::create_directories(r);
+    for (int k = 0; k < 2; ++k) {
+      const sim::Building b = sim::generate_building("test", 31, k);
+      sim::write_building(b, r / b.id);
+    }
+    return r;
+  }();
+  return root;
+}
+
+fs::path episodes_file() {
+  const fs::path f = fixture().parent_path() / "episodes.json";
+  if (fs::exists(f)) return f;
+  std::vector<Episode> eps;
+  int n = 0;
+  for (const auto& d : fs::directory_iterator(fixture())) {
+    const sim::Building b = sim::load_building(d.path(), false);
+    for (char goal : {'k', 'b', 'a', 'h', 'o'}) {
+      const auto goals = viewpoints_of_type(b.nav, goal);
+      if (goals.empty()) continue;
+      for (int s = 0; s < b.nav.size(); s += 9) {
+        if (b.nav.viewpoints[s].region_code == goal) continue;
+        Episode e;
+        e.scan = b.id;
+        e.path_id = "p" + std::to_string(n++);
+        e.heading = 0.3 * s;
+        e.instructions = {"go to the room", "find the room"};
+        e.goal_region_label = goal;
+        for (int v : shortest_path(b.nav, s, goals)) e.path.push_back(b.nav.viewpoints[v].id);
+        if (!e.path.empty()) eps.push_back(e);
+      }
+    }
+  }
+  save_episodes(eps, f);
+  return f;
+}
+
+std::map<std::string, std::string> tree(const fs::path& root) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(root))
+    if (e.is_regular_file()) {
+      std::ifstream in(e.path(), std::ios::binary);
+      out[fs::relative(e.path(), root).string()] = {std::istreambuf_iterator<char>(in), {}};
+    }
+  return out;
+}
+
+EvalConfig config(const std::string& spec, int threads, const fs::path& out) {
+  EvalConfig c;
+  c.buildings = fixture();
+  c.episodes = episodes_file();
+  c.agent.spec = AgentSpec::parse(spec);
+  c.agent.seed = 3;
+  c.markov = std::make_shared<TypeMarkovTable>();
+  c.threads = threads;
+  c.out = out;
+  return c;
+}
+
+}  // namespace
+
+TEST(Eval, WritesTheResultsDirectory) {
+  const fs::path out = fixture().parent_path() / "results_gpm";
+  const EvalSummary s = run_eval(config("G,P,M", 2, out));
+  EXPECT_GT(s.entries, 20);
+  for (const char* f : {"results.json", "outcomes.json", "metrics.json"}) EXPECT_TRUE(fs::exists(out / f)) << f;
+  int traces = 0;
+  for (const auto& e : fs::directory_iterator(out / "traces")) {
+    EXPECT_EQ(e.path().extension(), ".json");
+    ++traces;
+  }
+  EXPECT_EQ(traces, s.entries);
+  const auto results = load_results(out / "results.json");
+  ASSERT_EQ(static_cast<int>(results.size()), s.entries);
+  // every hop of a trajectory is an unobstructed edge (or a repeat)
+  std::map<std::string, sim::Building> bs;
+  for (const auto& d : fs::directory_iterator(fixture())) bs.emplace(d.path().filename().string(), sim::load_building(d.path(), false));
+  const auto eps = load_episodes(episodes_file());
+  for (const auto& r : results) {
+    const std::string pid = r.instr_id.substr(0, r.instr_id.rfind('_'));
+    const Episode* e = nullptr;
+    for (const auto& x : eps)
+      if (x.path_id == pid) e = &x;
+    ASSERT_NE(e, nullptr);
+    const auto& g = bs.at(e->scan).nav;
+    EXPECT_EQ(r.trajectory.front().viewpoint, e->start());
+    for (size_t i = 1; i < r.trajectory.size(); ++i) {
+      const int a = *g.find(r.trajectory[i - 1].viewpoint), b = *g.find(r.trajectory[i].viewpoint);
+      EXPECT_TRUE(a == b || g.unobstructed[a][b]) << r.instr_id;
+    }
+    EXPECT_LE(static_cast<int>(r.trajectory.size()) - 1, 15);
+  }
+  const auto m = load_metrics(out / "metrics.json");
+  EXPECT_EQ(m.metrics.episodes, s.entries);
+  EXPECT_EQ(m.slots.at("agent"), "G,P,M");
+  EXPECT_NE(m.slots.at("perception").find("noisy-oracle"), std::string::npos);
+  EXPECT_NE(m.slots.at("prediction").find("type-markov"), std::string::npos);
+  // the traces load and replay their trajectories
+  const Trace t = load_trace(out / "traces" / (results.front().instr_id + ".json"));
+  EXPECT_EQ(t.trajectory.size(), results.front().trajectory.size());
+  EXPECT_EQ(fs::path(t.buildings_root), fs::absolute(fixture()).lexically_normal());
+}
+
+TEST(Eval, SameSeedSameBytesWhateverTheThreads) {
+  const fs::path a = fixture().parent_path() / "det_1", b = fixture().parent_path() / "det_2";
+  run_eval(config("G,P", 1, a));
+  run_eval(config("G,P", 2, b));
+  const auto ta = tree(a), tb = tree(b);
+  ASSERT_FALSE(ta.empty());
+  EXPECT_TRUE(ta == tb);
+  const fs::path c = fixture().parent_path() / "det_random";
+  run_eval(config("random", 2, c));
+  run_eval(config("random", 1, a));
+  EXPECT_TRUE(tree(a) == tree(c));
+}
+
+TEST(Eval, OracleAgentBeatsRandom) {
+  const auto oracle = run_eval(config("G*,P*,M", 2, fixture().parent_path() / "oracle"));
+  const auto random = run_eval(config("random", 2, fixture().parent_path() / "random"));
+  EXPECT_GT(oracle.metrics.sr, random.metrics.sr + 20.0);
+  EXPECT_GE(oracle.metrics.sr, 70.0);
+}
+
+TEST(Eval, BadEpisodesFileIsAOneLineErrorAndWritesNothing) {
+  const fs::path bad = fixture().parent_path() / "bad_episodes.json";
+  std::ofstream(bad) << "[{\"scan\": \"nowhere\", \"path_id\": \"x\"";
+  const fs::path out = fixture().parent_path() / "never";
+  fs::remove_all(out);
+  EvalConfig c = config("G,P,M", 1, out);
+  c.episodes = bad;
+  EXPECT_THROW(run_eval(c), sim::Error);
+  EXPECT_FALSE(fs::exists(out));
+  const std::string cmd = std::string(TOPONAV_BINARY) + " eval --buildings " + fixture().string() + " --episodes " +
+                          bad.string() + " --agent G,P,M --out " + out.string() + " 2>" + (out.string() + ".err");
+  EXPECT_NE(std::system(cmd.c_str()), 0);
+  std::ifstream err(out.string() + ".err");
+  std::string text((std::istreambuf_iterator<char>(err)), {});
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
+  EXPECT_NE(text.find(bad.string()), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(out));
+  const std::string cmd2 = std::string(TOPONAV_BINARY) + " eval --buildings " + fixture().string() + " --episodes " +
+                           episodes_file().string() + " --agent G,X --out " + out.string() + " 2>/dev/null";
+  EXPECT_NE(std::system(cmd2.c_str()), 0);
+}
