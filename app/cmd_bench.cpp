@@ -12,6 +12,10 @@
 #include "app/commands.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
+#include "app/resources.h"
+#include "engine/agent.h"
+#include "engine/evaluation.h"
+#include "engine/geodesic.h"
 #include "sim/geometry_builder.h"
 #include "sim/layout_generator.h"
 #include "sim/navigability.h"
@@ -109,6 +113,87 @@ void bm_generate_building(benchmark::State& state) {
   fs::remove_all(dir, ec);
 }
 
+/// A building of the default test split with at least `rooms` rooms (the 30-room graph).
+std::shared_ptr<const sim::Building> building_with_rooms(int rooms) {
+  for (int k = 0;; ++k) {
+    auto b = std::make_shared<const sim::Building>(sim::generate_building("test", 0, k));
+    if (static_cast<int>(b->regions.size()) >= rooms || k > 200) return b;
+  }
+}
+
+/// Area-goal episodes on one building: starts spread over its viewpoints, every goal type.
+std::vector<engine::Episode> bench_episodes(const sim::Building& b, int count) {
+  std::vector<engine::Episode> out;
+  const std::string goals = "kbahlodef";
+  for (int i = 0; static_cast<int>(out.size()) < count && i < 100 * count; ++i) {
+    const char goal = goals[i % goals.size()];
+    const int start = (i * 13) % b.nav.size();
+    const auto targets = engine::viewpoints_of_type(b.nav, goal);
+    if (targets.empty() || b.nav.viewpoints[start].region_code == goal) continue;
+    engine::Episode e;
+    e.scan = b.id;
+    e.path_id = b.id + "-" + std::to_string(i);
+    e.instructions = {"go to the room"};
+    e.goal_region_label = goal;
+    for (int v : engine::shortest_path(b.nav, start, targets)) e.path.push_back(b.nav.viewpoints[v].id);
+    if (!e.path.empty()) out.push_back(e);
+  }
+  return out;
+}
+
+/// One agent step (perceive, map, predict, navigate, act; no rendering) on a ≥ 30-room building.
+void bm_agent_step(benchmark::State& state, const std::string& spec) {
+  const auto b = building_with_rooms(30);
+  sim::SimulatorConfig sc;
+  sc.render = false;
+  const sim::Simulator world(b, sc);
+  const auto episodes = bench_episodes(*b, 64);
+  engine::AgentConfig cfg;
+  cfg.spec = engine::AgentSpec::parse(spec);
+  cfg.max_steps = 50;
+  auto markov = std::make_shared<const engine::TypeMarkovTable>(
+      engine::load_type_markov(resources_dir() / "type_markov.json"));
+  const auto modules = engine::AgentModules::resolve(cfg.spec, markov);
+  size_t e = 0;
+  auto agent = std::make_unique<engine::Agent>(world, episodes[e], 0, cfg, modules);
+  for (auto _ : state) {
+    if (agent->done()) {
+      state.PauseTiming();
+      e = (e + 1) % episodes.size();
+      agent = std::make_unique<engine::Agent>(world, episodes[e], 0, cfg, modules);
+      state.ResumeTiming();
+    }
+    benchmark::DoNotOptimize(agent->step());
+  }
+  state.counters["rooms"] = static_cast<double>(b->regions.size());
+  state.counters["viewpoints"] = b->nav.size();
+}
+
+/// `toponav eval` with oracle perception (G*,P*,M; no rendering), traces and files included.
+void bm_eval_oracle(benchmark::State& state) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::temp_directory_path() / ("toponav_bench_eval_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  std::vector<engine::Episode> all;
+  for (int k = 0; k < 4; ++k) {
+    const sim::Building b = sim::generate_building("test", 0, k);
+    sim::write_building(b, root / "buildings" / b.id);
+    const auto eps = bench_episodes(b, 100);
+    all.insert(all.end(), eps.begin(), eps.end());
+  }
+  engine::save_episodes(all, root / "episodes.json");
+  engine::EvalConfig cfg;
+  cfg.buildings = root / "buildings";
+  cfg.episodes = root / "episodes.json";
+  cfg.agent.spec = engine::AgentSpec::parse("G*,P*,M");
+  cfg.threads = static_cast<int>(state.range(0));
+  cfg.out = root / "results";
+  for (auto _ : state) benchmark::DoNotOptimize(engine::run_eval(cfg).entries);
+  state.counters["episodes/s"] = benchmark::Counter(static_cast<double>(state.iterations() * all.size()),
+                                                    benchmark::Counter::kIsRate);
+  fs::remove_all(root);
+}
+
 }  // namespace
 
 int cmd_bench(int argc, char** argv) {
@@ -129,6 +214,10 @@ int cmd_bench(int argc, char** argv) {
   benchmark::RegisterBenchmark("gen/plan_and_geometry", bm_generate_geometry)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("gen/navigability", bm_navigability)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("gen/building_with_files", bm_generate_building)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("agent/step/G,P,M", bm_agent_step, std::string("G,P,M"))->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("agent/step/G*,P*,M", bm_agent_step, std::string("G*,P*,M"))->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("eval/oracle_G*,P*,M/threads", bm_eval_oracle)
+      ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -1,11 +1,15 @@
-// toponav demo: the README's main job on the embedded default world (for now: buildings,
-// panoramas and a map; the episode debugger replaces it when the engine lands).
+// toponav demo: the README's main job on the embedded default world — the default agent on a
+// default episode, printed step by step, with its trace, a map of its path and panoramas.
+// (The debugger window replaces the printout when the ui lands.)
 #include <cstdio>
 #include <filesystem>
-#include <map>
 
 #include "app/commands.h"
 #include "app/image_output.h"
+#include "app/resources.h"
+#include "engine/agent.h"
+#include "engine/metrics.h"
+#include "engine/trace.h"
 #include "sim/building_io.h"
 #include "sim/panorama_renderer.h"
 #include "sim/region_codes.h"
@@ -23,6 +27,23 @@ bool has_buildings(const fs::path& dir) {
   return false;
 }
 
+std::string type_name(char code) { return code ? std::string(sim::region_code_name(code)) : "none"; }
+
+/// The top three classes of a distribution, "kitchen 0.71, dining room 0.12, ...".
+std::string top3(const engine::ClassDistribution& p) {
+  std::vector<int> idx(p.size());
+  for (size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<int>(i);
+  std::partial_sort(idx.begin(), idx.begin() + 3, idx.end(), [&](int a, int b) { return p[a] > p[b]; });
+  std::string s;
+  char buf[64];
+  for (int k = 0; k < 3; ++k) {
+    if (p[idx[k]] < 0.005) break;
+    std::snprintf(buf, sizeof buf, "%s%s %.2f", k ? ", " : "", std::string(sim::kRegionCodes[idx[k]].name).c_str(), p[idx[k]]);
+    s += buf;
+  }
+  return s;
+}
+
 }  // namespace
 
 int cmd_demo(const DemoArgs& a) {
@@ -36,43 +57,95 @@ int cmd_demo(const DemoArgs& a) {
     g.out = (buildings / split).string();
     cmd_gen(g);
   }
-  // The first test building in id order: deterministic whatever the file system lists first.
-  std::vector<fs::path> dirs;
-  for (const auto& e : fs::directory_iterator(buildings / "test"))
-    if (e.is_directory() && e.path().filename().string()[0] != '.') dirs.push_back(e.path());
-  std::sort(dirs.begin(), dirs.end());
-  if (dirs.empty()) throw sim::Error((buildings / "test").string(), "no buildings");
-  const sim::Building b = sim::load_building(dirs.front());
-  const fs::path out = root / "demo" / b.id;
+  const fs::path episodes_file = root / "episodes" / "test_area.json";
+  if (!fs::exists(episodes_file)) {
+    fs::create_directories(episodes_file.parent_path());
+    EpisodesArgs e;
+    e.buildings = (buildings / "test").string();
+    e.task = "area";
+    e.count = 100;
+    e.seed = 0;
+    e.out = episodes_file.string();
+    cmd_episodes(e);
+  }
+  const std::vector<engine::Episode> episodes = engine::load_episodes(episodes_file);
+  const engine::Episode& ep = episodes.front();
+  auto building = std::make_shared<const sim::Building>(sim::load_building(buildings / "test" / ep.scan));
 
-  const ui::TopDownMap map = ui::draw_top_down_map(b);
-  write_png_atomically(map.image, out / "map.png");
-  std::printf("map        %s\n", (out / "map.png").c_str());
+  // The default agent: every slot on, unstarred (stand-ins until the learned models land).
+  engine::AgentConfig cfg;
+  cfg.spec = engine::AgentSpec::parse("G,P,M");
+  auto markov = std::make_shared<const engine::TypeMarkovTable>(engine::load_type_markov(resources_dir() / "type_markov.json"));
+  const engine::AgentModules modules = engine::AgentModules::resolve(cfg.spec, markov);
+  sim::SimulatorConfig sc;
+  sc.render = false;
+  engine::Agent agent(sim::Simulator(building, sc), ep, 0, cfg, modules);
 
-  // One panorama per room type: the viewpoint nearest the centre of the first room of each type.
-  const sim::PanoramaRenderer renderer(b);
-  std::map<char, int> chosen;
-  for (const sim::Region& r : b.regions) {
-    if (chosen.count(r.code)) continue;
-    int best = -1;
-    double best_d = 1e30;
-    for (int i = 0; i < b.nav.size(); ++i) {
-      const auto& v = b.nav.viewpoints[i];
-      const double d = (v.position - r.box.center()).head<2>().norm();
-      if (v.region_index == r.index && d < best_d) best = i, best_d = d;
+  std::printf("episode    %s in building %s: \"%s\" (goal: %s)\n", agent.instr_id().c_str(), ep.scan.c_str(),
+              ep.instructions.front().c_str(), type_name(agent.goal()).c_str());
+  std::printf("agent      %s (perception: noisy oracle, prediction: type-Markov; both labelled stand-ins)\n",
+              cfg.spec.str().c_str());
+  engine::Trace trace;
+  while (!agent.done()) {
+    const engine::StepRecord r = agent.step();
+    const std::string action = r.stopped() ? "STOP" : "-> " + r.chosen_viewpoint().substr(0, 8);
+    const std::string teacher = r.teacher.empty() ? "STOP" : r.teacher.substr(0, 8);
+    std::printf("step %2d    at %.8s in %-12s | sees %-45s | room %zu of %zu | subgoal %-12s | %s (teacher %s)\n",
+                r.step, r.viewpoint.c_str(), type_name(r.truth.type).c_str(), top3(r.perception).c_str(),
+                static_cast<size_t>(r.room + 1), r.graph.rooms.size(),
+                r.prediction.empty() ? "-" : type_name(engine::argmax_code(r.prediction.subgoal())).c_str(),
+                action.c_str(), teacher.c_str());
+    trace.steps.push_back(r);
+  }
+  engine::EpisodeRun run;
+  run.instr_id = agent.instr_id();
+  run.trajectory = agent.trajectory();
+  run.stopped = agent.stopped();
+  const engine::Outcome o = engine::score_episode(*building, ep, run);
+  std::string tags;
+  for (const auto& t : o.tags) tags += " " + t;
+  std::printf("outcome    %s: %s in %s after %d steps, %.1f m (shortest %.1f m)%s\n", o.success ? "success" : "failure",
+              o.stopped ? "stopped" : "ran out of steps", type_name(o.stop_type).c_str(), o.steps, o.path_length,
+              o.shortest_to_goal, tags.empty() ? "" : (", tags:" + tags).c_str());
+
+  const fs::path out = root / "demo" / agent.instr_id();
+  fs::create_directories(out);
+  trace.buildings_root = fs::absolute(buildings / "test").lexically_normal().string();
+  trace.building = ep.scan;
+  trace.instr_id = agent.instr_id();
+  trace.instruction = ep.instructions.front();
+  trace.episode = ep;
+  trace.agent = cfg.spec.str();
+  trace.slots = modules.slot_names(cfg.spec);
+  trace.max_steps = cfg.max_steps;
+  trace.top_k = cfg.top_k;
+  for (int v : agent.trajectory()) trace.trajectory.push_back(building->nav.viewpoints[v].id);
+  trace.stopped = agent.stopped();
+  engine::save_trace(trace, out / "trace.json");
+  std::printf("trace      %s\n", (out / "trace.json").c_str());
+
+  // The map with the path drawn over it (the debugger's map panel will do this properly).
+  ui::TopDownMap map = ui::draw_top_down_map(*building);
+  for (const ui::MapPanel& p : map.panels)
+    for (size_t i = 1; i < agent.trajectory().size(); ++i) {
+      const auto& va = building->nav.viewpoints[agent.trajectory()[i - 1]];
+      const auto& vb = building->nav.viewpoints[agent.trajectory()[i]];
+      if (std::find(p.viewpoints.begin(), p.viewpoints.end(), agent.trajectory()[i]) == p.viewpoints.end()) continue;
+      cv::line(map.image, p.to_pixel(va.position), p.to_pixel(vb.position), cv::Scalar(20, 20, 220), 3, cv::LINE_AA);
     }
-    if (best >= 0) chosen[r.code] = best;
+  write_png_atomically(map.image, out / "map.png");
+  std::printf("map        %s (the agent's path in red)\n", (out / "map.png").c_str());
+  if (building->has_geometry()) {
+    const sim::PanoramaRenderer renderer(*building);
+    const auto& start = building->nav.viewpoints[agent.trajectory().front()];
+    const auto& end = building->nav.viewpoints[agent.trajectory().back()];
+    write_png_atomically(rgb_image(renderer.render_panorama(start.position.cast<float>(), ep.heading, 1024, 512)),
+                         out / "pano_start.png");
+    write_png_atomically(rgb_image(renderer.render_panorama(end.position.cast<float>(), agent.headings().back(), 1024, 512)),
+                         out / "pano_end.png");
+    std::printf("panoramas  %s, %s\n", (out / "pano_start.png").c_str(), (out / "pano_end.png").c_str());
   }
-  for (const auto& [code, vi] : chosen) {
-    const auto& v = b.nav.viewpoints[vi];
-    const sim::RenderOutput pano = renderer.render_panorama(v.position.cast<float>(), 0.0, 1024, 512);
-    std::string name(sim::region_code_name(code));
-    std::replace(name.begin(), name.end(), ' ', '_');
-    const fs::path file = out / ("pano_" + name + ".png");
-    write_png_atomically(rgb_image(pano), file);
-    std::printf("panorama   %s  (%s, viewpoint %s)\n", file.c_str(), name.c_str(), v.id.c_str());
-  }
-  std::printf("buildings  %s/{train,val,test}\n", buildings.c_str());
+  std::printf("buildings  %s/{train,val,test}, episodes %s\n", buildings.c_str(), episodes_file.c_str());
   return 0;
 }
 

@@ -141,6 +141,7 @@ const std::vector<ObjectWords>& object_table() {
       {"toilet", {"toilet", "commode"}, {"toilet bowl", "toilet seat"}},
       {"towel rack", {"towel rack", "towel rail", "towel bar"}, {"towel holder", "towel hanger"}},
       {"treadmill", {"treadmill", "running machine"}, {}},
+      {"utility sink", {"utility sink", "laundry sink", "slop sink"}, {"laundry tub", "utility tub"}},
       {"tv", {"tv", "television", "tv set"}, {"flat screen", "flatscreen", "tv screen"}},
       {"wardrobe", {"wardrobe", "armoire"}, {}},
       {"washing machine", {"washing machine", "washer"}, {"clothes washer"}},
@@ -226,21 +227,20 @@ std::vector<std::string> split_words(const std::string& phrase) {
   return out;
 }
 
-// Damerau–Levenshtein distance capped at 2 (only "≤ 1" matters here).
-int edit_distance(const std::string& a, const std::string& b) {
-  const int n = static_cast<int>(a.size()), m = static_cast<int>(b.size());
-  if (std::abs(n - m) > 1) return 2;
-  std::vector<std::vector<int>> d(n + 1, std::vector<int>(m + 1));
-  for (int i = 0; i <= n; ++i) d[i][0] = i;
-  for (int j = 0; j <= m; ++j) d[0][j] = j;
-  for (int i = 1; i <= n; ++i)
-    for (int j = 1; j <= m; ++j) {
-      const int cost = a[i - 1] == b[j - 1] ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-    }
-  return std::min(d[n][m], 2);
+// True when one insertion, deletion, substitution or swap of neighbours turns `a` into `b`.
+bool one_edit_apart(const std::string& a, const std::string& b) {
+  if (a == b) return false;
+  const std::string& s = a.size() <= b.size() ? a : b;  // shorter
+  const std::string& l = a.size() <= b.size() ? b : a;
+  if (l.size() - s.size() > 1) return false;
+  size_t i = 0;
+  while (i < s.size() && s[i] == l[i]) ++i;
+  if (s.size() == l.size()) {
+    if (s.compare(i + 1, std::string::npos, l, i + 1) == 0) return true;  // substitution
+    return i + 1 < s.size() && s[i] == l[i + 1] && s[i + 1] == l[i] &&
+           s.compare(i + 2, std::string::npos, l, i + 2) == 0;  // swap
+  }
+  return s.compare(i, std::string::npos, l, i + 1) == 0;  // insertion
 }
 
 // ---- phrase index -----------------------------------------------------------------------------
@@ -288,13 +288,13 @@ const Lexicon& lexicon() {
   return lex;
 }
 
-// Real words one edit away from a lexicon word ("closer" ~ "closet"): never corrected.
+// Real words one edit away from a lexicon word ("closer" ~ "closet", "garbage" ~ "garage"):
+// never corrected.
 const std::unordered_set<std::string>& not_typos() {
   static const std::unordered_set<std::string> s = {
-      "closer", "closed", "closes", "closest", "stains", "stain", "giving", "diving", "liking",
-      "lining", "mining", "loving", "beside", "setting", "heated", "pastry", "garbage", "sturdy",
-      "officer", "lounger", "wooded", "hailway", "basins", "shelter", "seated", "mirror", "stools",
-      "center", "centre", "chairs", "towels", "winter", "dinner"};
+      "closer", "closed", "closes", "closest", "stains",  "giving", "diving",  "liking",
+      "lining", "mining", "loving", "beside",  "setting", "heated", "pastry",  "garbage",
+      "sturdy", "officer", "lounger", "seated", "dinner"};
   return s;
 }
 
@@ -311,7 +311,7 @@ std::string canonical_word(const std::string& w) {
   if (n < 6 || not_typos().count(w)) return w;
   std::string found;
   for (const auto& t : lex.fuzzy_targets) {
-    if (t.size() < 5 || edit_distance(w, t) > 1) continue;
+    if (!one_edit_apart(w, t)) continue;
     if (!found.empty()) return w;  // ambiguous: leave it
     found = t;
   }
@@ -405,10 +405,11 @@ bool in(const std::string& w, std::initializer_list<const char*> set) {
 
 // What the words before a mention say about it: a destination ("go to the", "into", "enter"),
 // a landmark ("next to the", "out of the", "up the", "with a"), or nothing.
+// `strong` tells a motion word ("to", "into", "enter") from a place word ("in", "inside").
 Cue cue_before(const std::vector<std::string>& tok, int begin, int stop, bool* strong) {
+  *strong = false;
   for (int i = begin - 1; i >= std::max(stop, begin - 5); --i) {
     const std::string& w = tok[i];
-    *strong = in(w, {"to", "into", "enter", "entering", "reach"});
     if (w == "," || w == "and" || w == "then") return Cue::kNone;
     if (w == "to") {
       const std::string prev = i > 0 ? tok[i - 1] : "";
@@ -416,12 +417,15 @@ Cue cue_before(const std::vector<std::string>& tok, int begin, int stop, bool* s
                     "connected", "connecting", "leading", "leads", "lead", "opposite", "due", "way",
                     "parallel", "entrance", "door", "right", "left"}))
         return Cue::kLandmark;
+      *strong = true;
       return Cue::kDestination;
     }
     if (w == "next" && (i + 1 >= begin || tok[i + 1] != "to")) continue;  // "the next bedroom"
     if (in(w, {"into", "enter", "entering", "in", "inside", "within", "reach", "find", "locate",
-               "toward", "towards"}))
+               "toward", "towards"})) {
+      *strong = in(w, {"into", "enter", "entering", "reach"});
       return Cue::kDestination;
+    }
     if (in(w, {"next", "near", "nearest", "closest", "closer", "beside", "besides", "by", "across",
                "opposite", "from", "out", "off", "past", "through", "thru", "via", "outside", "between",
                "behind", "above", "below", "under", "beneath", "over", "against", "facing", "around",

@@ -51,12 +51,14 @@ std::string render_instruction(char room, const std::string& object_cls, uint64_
 
 /// @brief Reads the goal room type and target object class from an instruction.
 ///
-/// The goal room is the first room mention that is a destination rather than a landmark:
-/// mentions after "next to", "near", "across from", "out of", "up the", "with"... are skipped,
-/// of two adjacent mentions ("hall bathroom", "bedroom's closet") the last is the head. The
-/// object is the first object mention after the room clause ("... and clean the sink"), else the
-/// first one in the sentence. Copes with case, punctuation, plurals, glued words ("familyroom")
-/// and one-letter typos in longer words ("bathrom").
+/// The goal room is the last room reached by a motion word ("to", "into", "enter") before the
+/// first action clause ("go into the hallway and into the bedroom and ..."), else the first room
+/// mention that is not a landmark: mentions after "next to", "near", "across from", "out of",
+/// "up the", "with"... are landmarks, and of adjacent mentions ("hall bathroom", "bedroom's
+/// closet") the last is the head. Failing all, a landmark, then a room an object is named after
+/// ("kitchen island"). The object is the first object mention after the room clause ("... and
+/// clean the sink"), else the first one in the sentence. Copes with case, punctuation, plurals,
+/// glued words ("familyroom") and one-letter typos in words of six letters or more ("bathrom").
 InstructionGoal parse_instruction(std::string_view text);
 
 /// @brief Goal-room accuracy of parse_instruction() on every instruction of `episodes`, against

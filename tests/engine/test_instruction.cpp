@@ -25,8 +25,10 @@ std::string show(const engine::InstructionGoal& g) {
 TEST(Instruction, EnoughTemplatesAndSynonyms) {
   EXPECT_GE(engine::area_templates().size() + engine::object_templates().size(), 20u);
   for (char c : kGeneratedCodes) EXPECT_GE(engine::room_synonyms(c).size(), 2u) << c;
-  for (const sim::RegionCode& rc : sim::kRegionCodes)
-    if (rc.code != 'Z') EXPECT_FALSE(engine::room_synonyms(rc.code).empty()) << rc.code;
+  for (const sim::RegionCode& rc : sim::kRegionCodes) {
+    if (rc.code == 'Z') continue;
+    EXPECT_FALSE(engine::room_synonyms(rc.code).empty()) << rc.code;
+  }
   EXPECT_TRUE(engine::room_synonyms('Z').empty());
   EXPECT_TRUE(engine::room_synonyms('q').empty());
 }
