@@ -72,7 +72,7 @@ void print_parser_report(const engine::ParserReport& r, const std::string& file)
                 code_text(errors[i].first.second).c_str(), errors[i].second);
 }
 
-int evaluate_parser(const std::string& episodes_file, const std::string& labels_file) {
+[[maybe_unused]] int evaluate_parser(const std::string& episodes_file, const std::string& labels_file) {
   if (labels_file.empty()) throw sim::Error("episodes", "--evaluate-parser needs --labels vp2room_label.json");
   const std::vector<engine::Episode> episodes = engine::load_episodes(episodes_file);
   const RoomLabels labels = load_room_labels(labels_file);
@@ -87,22 +87,10 @@ int evaluate_parser(const std::string& episodes_file, const std::string& labels_
   return 0;
 }
 
-// --evaluate-parser FILE --labels FILE, once EpisodesArgs carries them (app/commands.h).
-template <class Args>
-bool wants_parser_report(const Args& a) {
-  if constexpr (requires { a.evaluate_parser; a.labels; }) return !a.evaluate_parser.empty();
-  return false;
-}
-template <class Args>
-int parser_report(const Args& a) {
-  if constexpr (requires { a.evaluate_parser; a.labels; }) return evaluate_parser(a.evaluate_parser, a.labels);
-  return 2;
-}
-
 }  // namespace
 
 int cmd_episodes(const EpisodesArgs& a) {
-  if (wants_parser_report(a)) return parser_report(a);
+  if (!a.evaluate_parser.empty()) return evaluate_parser(a.evaluate_parser, a.labels);
   if (a.buildings.empty()) throw sim::Error("episodes", "--buildings DIR is required");
   if (a.out.empty()) throw sim::Error("episodes", "--out FILE is required");
   if (a.task != "area" && a.task != "object") throw sim::Error("episodes", "--task must be area or object, not '" + a.task + "'");

@@ -67,6 +67,8 @@ struct EpisodesArgs {
   int count = 100;
   uint64_t seed = 0;
   std::string out;
+  std::string evaluate_parser;  //!< REVERIE file: print the parser's goal-room accuracy and exit
+  std::string labels;           //!< vp2room_label.json with the true goal rooms for evaluate_parser
 };
 int cmd_episodes(const EpisodesArgs& a);
 

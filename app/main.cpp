@@ -63,11 +63,14 @@ int main(int argc, char** argv) {
 
   EpisodesArgs eps;
   auto* ep = app.add_subcommand("episodes", "make navigation episodes on a building set");
-  ep->add_option("--buildings", eps.buildings, "folder of building folders")->required();
+  ep->add_option("--buildings", eps.buildings, "folder of building folders");
   ep->add_option("--task", eps.task, "area | object")->check(CLI::IsMember({"area", "object"}));
   ep->add_option("--count", eps.count, "number of episodes")->check(CLI::PositiveNumber);
   ep->add_option("--seed", eps.seed, "seed");
-  ep->add_option("--out", eps.out, "episodes.json")->required();
+  ep->add_option("--out", eps.out, "episodes.json");
+  ep->add_option("--evaluate-parser", eps.evaluate_parser,
+                 "score the instruction parser on a REVERIE file and exit (needs --labels)");
+  ep->add_option("--labels", eps.labels, "vp2room_label.json giving the true goal rooms");
 
   EvalArgs ev;
   auto* e = app.add_subcommand("eval", "run an agent on episodes and score it");

@@ -186,7 +186,10 @@ void save_episodes(const std::vector<Episode>& episodes, const fs::path& file) {
   if (dir.empty()) dir = ".";
   if (!fs::is_directory(dir)) throw sim::Error(file.string(), "folder " + dir.string() + " does not exist");
   std::random_device rd;
-  const fs::path tmp = dir / ("." + file.filename().string() + ".tmp" + std::to_string(::getpid()) + "_" + std::to_string(rd()));
+  std::string tmp_name = ".";
+  tmp_name += file.filename().string();
+  tmp_name += ".tmp" + std::to_string(::getpid()) + "_" + std::to_string(rd());
+  const fs::path tmp = dir / tmp_name;
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw sim::Error(file.string(), "cannot write a temp file in " + dir.string());

@@ -97,7 +97,7 @@ std::vector<int> object_success_viewpoints(const sim::NavGraph& g, const std::ve
   for (int i = 0; i < g.size(); ++i) {
     if (!g.viewpoints[i].included) continue;
     for (int s : seeing) {
-      if (s < 0 || s >= g.size() || !g.viewpoints[s].included) continue;
+      if (s < 0 || s >= g.size()) continue;
       if ((g.viewpoints[i].position - g.viewpoints[s].position).norm() <= radius) {
         out.push_back(i);
         break;

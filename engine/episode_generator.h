@@ -13,14 +13,13 @@
 
 #include "engine/episode.h"
 #include "engine/geodesic.h"
+#include "engine/metrics.h"
 #include "sim/building.h"
 
 namespace toponav::engine {
 
-inline constexpr double kObjectSuccessRadius = 3.0;  //!< m, object goals: success within this of a seeing viewpoint
-
-/// @brief Included viewpoints within `radius` (Euclidean, between viewpoint positions) of an
-/// included viewpoint in `seeing`: the success locations of an object goal.
+/// @brief Included viewpoints within `radius` (Euclidean, between viewpoint positions) of a
+/// viewpoint in `seeing`: the success locations of an object goal, as engine/metrics.h scores them.
 std::vector<int> object_success_viewpoints(const sim::NavGraph& g, const std::vector<int>& seeing,
                                            double radius = kObjectSuccessRadius);
 

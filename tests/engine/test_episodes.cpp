@@ -285,9 +285,7 @@ TEST(EpisodeGenerator, ObjectEpisodesEndNearAViewpointSeeingTheTarget) {
     const std::vector<int> path = indices(b.nav, e.path);
     EXPECT_NE(b.nav.viewpoints[path.front()].region_code, e.goal_region_label);
     expect_hops_are_edges(b.nav, path);
-    std::vector<int> seeing;
-    for (int v : sim::viewpoints_seeing(visible[e.scan], *e.obj_id))
-      if (b.nav.viewpoints[v].included) seeing.push_back(v);
+    const std::vector<int> seeing = sim::viewpoints_seeing(visible[e.scan], *e.obj_id);
     ASSERT_FALSE(seeing.empty());
     double nearest = 1e9;
     for (int s : seeing) nearest = std::min(nearest, (b.nav.viewpoints[path.back()].position - b.nav.viewpoints[s].position).norm());
@@ -334,7 +332,7 @@ TEST(EpisodeGenerator, SuccessViewpointsAreWithinTheRadius) {
   g.reset_matrices();
   EXPECT_EQ(engine::object_success_viewpoints(g, {0}), (std::vector<int>{0, 1}));
   EXPECT_EQ(engine::object_success_viewpoints(g, {1}), (std::vector<int>{0, 1, 2}));
-  EXPECT_EQ(engine::object_success_viewpoints(g, {3}), std::vector<int>{});  // excluded viewpoints see nothing
+  EXPECT_EQ(engine::object_success_viewpoints(g, {3}), std::vector<int>{2});  // never ends on an excluded one
 }
 
 TEST(EpisodesCommand, WritesAnEpisodesFile) {
