@@ -1,5 +1,7 @@
 #include "engine/agent.h"
 
+#include "engine/episode_generator.h"
+
 #include <algorithm>
 
 #include "sim/error.h"
@@ -41,19 +43,7 @@ std::map<std::string, std::string> AgentModules::slot_names(const AgentSpec& spe
 std::vector<int> success_viewpoints(const sim::Building& b, const Episode& e,
                                     const std::vector<std::vector<int>>& visible) {
   if (!e.obj_id) return viewpoints_of_type(b.nav, e.goal_region_label);
-  std::vector<int> seeing;
-  for (size_t i = 0; i < visible.size(); ++i)
-    if (std::binary_search(visible[i].begin(), visible[i].end(), *e.obj_id)) seeing.push_back(static_cast<int>(i));
-  std::vector<int> out;
-  for (int v = 0; v < b.nav.size(); ++v) {
-    if (!b.nav.viewpoints[v].included) continue;
-    for (int s : seeing)
-      if ((b.nav.viewpoints[v].position - b.nav.viewpoints[s].position).norm() <= 3.0) {
-        out.push_back(v);
-        break;
-      }
-  }
-  return out;
+  return object_success_viewpoints(b.nav, sim::viewpoints_seeing(visible, *e.obj_id));
 }
 
 Agent::Agent(const sim::Simulator& world, const Episode& episode, size_t instruction, AgentConfig config,

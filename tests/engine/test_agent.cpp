@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <functional>
+#include <map>
 
 #include "sim/error.h"
 #include "engine/agent.h"
@@ -224,4 +225,43 @@ TEST(Agent, ForcedActionBranchesTheAgent) {
   EXPECT_EQ(branch.observation().viewpoint, force);
   EXPECT_EQ(a.trajectory().size(), branch.trajectory().size());
   EXPECT_THROW(branch.step(std::string("not-a-candidate")), sim::Error);
+}
+
+TEST(Perception, NoisyOracleIsCalibratedToSeventyPercentWithSimilarErrors) {
+  // The matrix itself: 70 % on the diagonal of every row, rows sum to one.
+  const auto& m = noisy_confusion_matrix();
+  for (const auto& row : m) {
+    double sum = 0.0;
+    for (double x : row) sum += x;
+    EXPECT_NEAR(sum, 1.0, 1e-12);
+  }
+  // Sampled on a generated building: class-averaged top-1 ≈ 70 %, and most errors fall within the
+  // true type's similarity group.
+  const auto& b = *generated();
+  const auto noisy = make_noisy_oracle_perception();
+  std::map<char, std::pair<int, int>> per_class;  // code → (correct, total)
+  int errors = 0, in_group = 0;
+  for (uint64_t seed = 0; seed < 60; ++seed)
+    for (int v = 0; v < b.nav.size(); ++v) {
+      const char truth = b.nav.viewpoints[v].region_code;
+      const char seen = argmax_code(noisy->classify(b, v, seed));
+      auto& pc = per_class[truth];
+      ++pc.second;
+      if (seen == truth) {
+        ++pc.first;
+        continue;
+      }
+      ++errors;
+      for (const auto& g : similarity_groups())
+        if (g.find(truth) != std::string::npos && g.find(seen) != std::string::npos) ++in_group;
+    }
+  double avg = 0.0;
+  for (const auto& [code, ct] : per_class) avg += static_cast<double>(ct.first) / ct.second;
+  avg /= per_class.size();
+  EXPECT_NEAR(avg, 0.70, 0.03);
+  EXPECT_GT(static_cast<double>(in_group) / errors, 0.6);
+  // Ground truth is exact; the same seed sees the same thing.
+  const auto gt = make_ground_truth_perception();
+  EXPECT_EQ(argmax_code(gt->classify(b, 3, 0)), b.nav.viewpoints[3].region_code);
+  EXPECT_EQ(noisy->classify(b, 3, 7), noisy->classify(b, 3, 7));
 }

@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# Regenerates docs/results.md: the paper's agent configurations on the default test episodes
+# (and, when MP3D_DIR is given, on the real MP3D layouts, graph-only, with perfect perception),
+# plus the instruction parser on real REVERIE instructions (when REVERIE_FILE is given).
+# Usage: scripts/docs-results.sh [MP3D_DIR [REVERIE_FILE]]   (run ./scripts/run.sh first)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+B=build/app/toponav
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+row() {  # spec buildings episodes
+  local line
+  line=$($B eval --buildings "$2" --episodes "$3" --agent "$1" --max-steps 15 --seed 0 --quiet --out "$tmp/r" 2>/dev/null)
+  echo "$line" | awk -v s="$1" '{printf "| `%s` | %s | %s | %s | %s | %s | %s | %s |\n", s, $2, $4, $6, $8, $10, $12, $17}'
+}
+header='| agent | entries | SR | OSR | SPL | SPL-nearest | nav error (m) | wrong-room stop (% of failures) |
+|---|---|---|---|---|---|---|---|'
+{
+  echo "# Agent results"
+  echo
+  echo "Written by \`scripts/docs-results.sh\`. Max 15 steps, seed 0. The unstarred slots are the"
+  echo "labelled stand-ins (noisy perception oracle, type-Markov predictor) until the learned models land;"
+  echo "numbers are for checking the loop and the rules, not for comparison with the paper."
+  echo
+  echo "## Area-Goal, default test buildings (out/episodes/test_area.json: 100 episodes, 1–3 instructions each)"
+  echo
+  echo "$header"
+  for s in random baseline G G,P G,M G,P,M G*,P*,M G,P*,M P*,M; do
+    row "$s" out/buildings/test out/episodes/test_area.json
+  done
+  echo
+  echo "## Object goals, default test buildings (100 episodes, seed 0)"
+  echo
+  $B episodes --buildings out/buildings/test --task object --count 100 --seed 0 --out "$tmp/object.json" 2>/dev/null
+  echo "$header"
+  for s in random G,P,M G*,P*,M; do row "$s" out/buildings/test "$tmp/object.json"; done
+  if [ $# -ge 1 ]; then
+    echo
+    echo "## Area-Goal on the 72 real MP3D layouts (graph-only, perfect perception; 500 episodes, seed 0)"
+    echo
+    $B import-mp3d --connectivity "$1/connectivity" --labels "$1/vp2room_label.trainval.json" --out "$tmp/mp3d" >/dev/null 2>&1
+    $B episodes --buildings "$tmp/mp3d" --task area --count 500 --seed 0 --out "$tmp/mp3d.json" 2>/dev/null
+    echo "$header"
+    for s in random P* P*,M G*,P* G,P*,M G*,P*,M; do row "$s" "$tmp/mp3d" "$tmp/mp3d.json"; done
+  fi
+  if [ $# -ge 2 ]; then
+    echo
+    echo "## Instruction parser on real REVERIE instructions"
+    echo
+    echo '```'
+    $B episodes --evaluate-parser "$2" --labels "$1/vp2room_label.trainval.json"
+    echo '```'
+    echo
+    echo "The parser's word lists were written while reading errors on half of these scans (23 of"
+    echo "46); the two halves score alike (97.0 % and 96.9 %), but the figure is not from held-out text."
+  fi
+} > docs/results.md
+echo "wrote docs/results.md"
