@@ -3,6 +3,7 @@ add_library(toponav_app_commands STATIC
   cmd_gen.cpp
   cmd_info.cpp
   cmd_import_mp3d.cpp
+  cmd_import_mesh.cpp
   cmd_stats.cpp
   cmd_pano.cpp
   cmd_map.cpp

@@ -24,6 +24,13 @@ struct ImportMp3dArgs {
 };
 int cmd_import_mp3d(const ImportMp3dArgs& a);
 
+struct ImportMeshArgs {
+  std::string mesh;     //!< any assimp-readable mesh
+  std::string regions;  //!< REGIONS.json (DESIGN.md Conventions)
+  std::string out;      //!< the building directory to write
+};
+int cmd_import_mesh(const ImportMeshArgs& a);
+
 struct InfoArgs {
   std::string building;
   bool json = false;

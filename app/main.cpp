@@ -30,6 +30,12 @@ int main(int argc, char** argv) {
   im->add_option("--scans", imp.scans, "file with one scan id per line (default: every scan in --labels)");
   im->add_option("--out", imp.out, "output folder: one <scan>/ per scan")->required();
 
+  ImportMeshArgs imesh;
+  auto* ims = app.add_subcommand("import-mesh", "import a user's own building mesh with a regions file");
+  ims->add_option("mesh", imesh.mesh, "MESH (glTF, OBJ, PLY, FBX, IFC, ... anything assimp reads)")->required();
+  ims->add_option("--regions", imesh.regions, "REGIONS.json")->required();
+  ims->add_option("--out", imesh.out, "BUILDING_DIR to write")->required();
+
   InfoArgs info;
   auto* in = app.add_subcommand("info", "summarise a building directory");
   in->add_option("building", info.building, "BUILDING_DIR")->required();
@@ -110,6 +116,7 @@ int main(int argc, char** argv) {
   try {
     if (*g) return cmd_gen(gen);
     if (*im) return cmd_import_mp3d(imp);
+    if (*ims) return cmd_import_mesh(imesh);
     if (*in) return cmd_info(info);
     if (*pa) return cmd_pano(pano);
     if (*ma) return cmd_map(map);

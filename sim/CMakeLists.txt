@@ -11,6 +11,7 @@ add_library(toponav_sim
   room_graph.cpp
   layout_stats.cpp
   mp3d_import.cpp
+  mesh_import.cpp
   panorama_renderer.cpp
   object_visibility.cpp
   simulator.cpp

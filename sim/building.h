@@ -70,10 +70,13 @@ struct Object {
   Box box;                //!< m
 };
 
-/// @brief A surface material: name and diffuse albedo (linear RGB, 0..1).
+/// @brief A surface material: name, diffuse albedo (linear RGB, 0..1), and optionally an image
+/// texture (modulating the albedo through the mesh's UVs) or a procedural pattern.
 struct Material {
   std::string name;
   Eigen::Vector3f albedo = Eigen::Vector3f::Constant(0.7f);
+  std::string texture;  //!< image texture key (see the texture store); "" = none
+  int pattern = 0;      //!< procedural pattern id (0 = plain); meaning owned by the renderer
 };
 
 /// Triangle flags.
@@ -84,6 +87,7 @@ enum TriangleFlags : uint8_t {
 /// @brief A triangle soup with per-triangle region, object, material and flags.
 struct TriangleMesh {
   std::vector<Eigen::Vector3f> vertices;               //!< world frame, m
+  std::vector<Eigen::Vector2f> uvs;                    //!< per vertex; empty = no UVs
   std::vector<std::array<uint32_t, 3>> triangles;
   std::vector<int> tri_region;    //!< region index, -1 for none
   std::vector<int> tri_object;    //!< object id, -1 for structure

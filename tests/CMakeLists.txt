@@ -7,6 +7,7 @@ add_executable(toponav_tests
   sim/test_navigability.cpp
   sim/test_room_graph.cpp
   sim/test_mp3d_import.cpp
+  sim/test_mesh_import.cpp
   sim/test_panorama_renderer.cpp
   sim/test_simulator.cpp
   engine/test_episodes.cpp
