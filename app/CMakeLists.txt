@@ -13,6 +13,7 @@ add_library(toponav_app_commands STATIC
   cmd_diff.cpp
   cmd_eval.cpp
   cmd_train.cpp
+  cmd_render.cpp
 )
 target_include_directories(toponav_app_commands PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(toponav_app_commands PRIVATE TOPONAV_RESOURCE_DIR="${TOPONAV_RESOURCE_DIR}")

@@ -105,6 +105,22 @@ struct TrainArgs {
 };
 int cmd_train(const TrainArgs& a);
 
+struct RenderArgs {
+  std::string trace;        //!< one trace file
+  std::string results;      //!< or an eval results directory (one video per matching episode)
+  std::string filter;       //!< with --results: a failure tag (wrong_room_stop, loop, timeout, ...)
+  std::string buildings;    //!< replaces the trace's buildings root
+  int step = -1;            //!< render only this step (a bug report's frame)
+  std::string out;          //!< frames folder (--trace) or videos folder (--results)
+  std::string video;        //!< --trace: also write this MP4
+};
+int cmd_render(const RenderArgs& a);
+
+struct GuiArgs {
+  std::string buildings, episodes, trace, results;
+};
+int cmd_gui(const GuiArgs& a);
+
 int cmd_bench(int argc, char** argv);
 
 }  // namespace toponav::app

@@ -102,6 +102,23 @@ int main(int argc, char** argv) {
   t->add_option("--out", tr.out, "output file")->required();
   t->add_option("--seed", tr.seed, "seed");
 
+  RenderArgs rend;
+  auto* rd = app.add_subcommand("render", "render the debugger's frames headlessly (PNG per step, MP4)");
+  rd->add_option("--trace", rend.trace, "a trace file");
+  rd->add_option("--results", rend.results, "an eval results directory: one video per matching episode");
+  rd->add_option("--filter", rend.filter, "with --results: only episodes with this tag");
+  rd->add_option("--buildings", rend.buildings, "replaces the trace's buildings root");
+  rd->add_option("--step", rend.step, "render only step K")->check(CLI::NonNegativeNumber);
+  rd->add_option("--out", rend.out, "frames folder (--trace) or videos folder (--results)")->required();
+  rd->add_option("--video", rend.video, "--trace: also write this H.264 MP4");
+
+  GuiArgs gui;
+  auto* gu = app.add_subcommand("gui", "the debugger in a window");
+  gu->add_option("--buildings", gui.buildings, "folder of building folders (live mode, with --episodes)");
+  gu->add_option("--episodes", gui.episodes, "episodes file (live mode)");
+  gu->add_option("--trace", gui.trace, "replay a trace");
+  gu->add_option("--results", gui.results, "browse an eval results directory");
+
   DemoArgs demo;
   auto* de = app.add_subcommand("demo", "the README's main job: default buildings, panoramas and a map");
   de->add_option("--out", demo.out, "output folder");
@@ -126,6 +143,8 @@ int main(int argc, char** argv) {
     if (*e) return cmd_eval(ev);
     if (*di) return cmd_diff(df);
     if (*t) return cmd_train(tr);
+    if (*rd) return cmd_render(rend);
+    if (*gu) return cmd_gui(gui);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "toponav: %s\n", e.what());
     return 1;
