@@ -1,7 +1,175 @@
-// placeholder until the debugger lands
+// toponav render: the debugger's frames without a display (OSMesa). --trace writes one PNG per
+// step (or only --step K) and optionally an H.264 MP4; --results writes one MP4 per episode whose
+// outcome carries --filter's tag. Outputs appear atomically (temp dir / file, then rename).
+#include <malloc.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <opencv2/videoio.hpp>
+#include <random>
+
 #include "app/commands.h"
+#include "app/image_output.h"
+#include "app/results_session.h"
+#include "app/trace_frames.h"
+#include "engine/results_io.h"
+#include "sim/building_io.h"
 #include "sim/error.h"
+
 namespace toponav::app {
-int cmd_render(const RenderArgs&) { throw sim::Error("render", "not implemented yet"); }
-int cmd_gui(const GuiArgs&) { throw sim::Error("gui", "not implemented yet"); }
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+constexpr double kVideoFps = 2.0;  //!< one frame per step, two steps per second of video
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// An H.264 MP4 written to a temp file next to `out` and renamed into place by close().
+class VideoFile {
+ public:
+  VideoFile(const fs::path& out, int width, int height) : out_(out) {
+    const fs::path dir = out.parent_path().empty() ? fs::path(".") : out.parent_path();
+    fs::create_directories(dir);
+    tmp_ = dir / ("." + out.filename().string() + ".tmp-" + std::to_string(::getpid()) + ".mp4");
+    writer_.open(tmp_.string(), cv::VideoWriter::fourcc('a', 'v', 'c', '1'), kVideoFps, cv::Size(width, height));
+    if (!writer_.isOpened()) throw sim::Error(out.string(), "cannot open an H.264 video writer");
+  }
+  ~VideoFile() {
+    if (!closed_) {
+      writer_.release();
+      std::error_code ec;
+      fs::remove(tmp_, ec);
+    }
+  }
+  void write(const cv::Mat& frame) { writer_.write(frame); }
+  void close() {
+    writer_.release();
+    std::error_code ec;
+    fs::rename(tmp_, out_, ec);
+    if (ec) throw sim::Error(out_.string(), "cannot rename the video into place: " + ec.message());
+    closed_ = true;
+  }
+
+ private:
+  fs::path out_, tmp_;
+  cv::VideoWriter writer_;
+  bool closed_ = false;
+};
+
+/// Renders frames [first, last] of one trace into a frames folder and/or a video.
+RenderTimings render_trace(HeadlessRenderer& r, const engine::Trace& trace, const std::string& buildings,
+                           const engine::Outcome* outcome, int first, int last, const fs::path& frames_dir,
+                           const fs::path& video, Clock::time_point t0) {
+  RenderTimings t;
+  TraceFrames frames(r, trace, load_trace_building(trace, buildings), outcome);
+  std::unique_ptr<VideoFile> v;
+  if (!video.empty()) v = std::make_unique<VideoFile>(video, r.width(), r.height());
+  for (int k = first; k <= last; ++k) {
+    const cv::Mat img = frames.frame(k);
+    if (k == first) t.first_frame = seconds_since(t0);
+    const auto e0 = Clock::now();
+    if (!frames_dir.empty()) {
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%04d.png", k);
+      write_png_atomically(img, frames_dir / name);
+    }
+    if (v) v->write(img);
+    t.encode += seconds_since(e0);
+    ++t.frames;
+  }
+  if (v) v->close();
+  return t;
+}
+
+void print_timings(const char* what, const RenderTimings& t) {
+  std::printf("%s: %d frame(s) in %.2f s (%.1f frames/s; first frame after %.0f ms; encoding %.0f ms/frame)\n", what,
+              t.frames, t.total, t.frames / std::max(1e-9, t.total), t.first_frame * 1e3,
+              t.frames ? t.encode * 1e3 / t.frames : 0.0);
+}
+
+int render_one_trace(const RenderArgs& a, Clock::time_point t0) {
+  const engine::Trace trace = engine::load_trace(a.trace);
+  if (trace.steps.empty()) throw sim::Error(a.trace, "trace has no steps");
+  const int n = static_cast<int>(trace.steps.size());
+  if (a.step >= n) throw sim::Error("render", "--step " + std::to_string(a.step) + " is past the trace's last step " + std::to_string(n - 1));
+  const int first = a.step >= 0 ? a.step : 0, last = a.step >= 0 ? a.step : n - 1;
+  const fs::path out = a.out;
+  const fs::path tmp = sim::make_temp_dir_for(out);
+  try {
+    HeadlessRenderer r;
+    RenderTimings t = render_trace(r, trace, a.buildings, nullptr, first, last, tmp, a.video, t0);
+    sim::commit_dir(tmp, out);
+    t.total = seconds_since(t0);
+    print_timings("render", t);
+    std::printf("frames     %s (frame_%04d.png%s)\n", out.c_str(), first, last > first ? " ..." : "");
+    if (!a.video.empty()) std::printf("video      %s (%d frames at %.0f fps)\n", a.video.c_str(), t.frames, kVideoFps);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  return 0;
+}
+
+int render_results(const RenderArgs& a, Clock::time_point t0) {
+  const fs::path dir = a.results;
+  const std::vector<engine::Outcome> outcomes = engine::load_outcomes(dir / "outcomes.json");
+  if (!a.filter.empty() && std::find(engine::kFailureTags.begin(), engine::kFailureTags.end(), a.filter) == engine::kFailureTags.end()) {
+    std::string known;
+    for (const auto& t : engine::kFailureTags) known += (known.empty() ? "" : ", ") + t;
+    throw sim::Error("render", "unknown --filter tag '" + a.filter + "' (known: " + known + ")");
+  }
+  std::vector<const engine::Outcome*> picked;
+  for (const auto& o : outcomes)
+    if (a.filter.empty() || std::find(o.tags.begin(), o.tags.end(), a.filter) != o.tags.end()) picked.push_back(&o);
+  const fs::path out = a.out;
+  const fs::path tmp = sim::make_temp_dir_for(out);
+  try {
+    HeadlessRenderer r;
+    RenderTimings all;
+    for (size_t i = 0; i < picked.size(); ++i) {
+      const engine::Outcome& o = *picked[i];
+      const engine::Trace trace = engine::load_trace(dir / "traces" / trace_file_name(o.instr_id));
+      if (trace.steps.empty()) continue;
+      const RenderTimings t = render_trace(r, trace, a.buildings, &o, 0, static_cast<int>(trace.steps.size()) - 1, {},
+                                           tmp / (trace_file_name(o.instr_id).substr(0, trace_file_name(o.instr_id).size() - 5) + ".mp4"), t0);
+      if (i == 0) all.first_frame = t.first_frame;
+      all.frames += t.frames;
+      all.encode += t.encode;
+      std::printf("[%zu/%zu] %s: %d frames\n", i + 1, picked.size(), o.instr_id.c_str(), t.frames);
+      std::fflush(stdout);
+    }
+    sim::commit_dir(tmp, out);
+    all.total = seconds_since(t0);
+    print_timings("render", all);
+    std::printf("videos     %s (%zu of %zu episodes%s)\n", out.c_str(), picked.size(), outcomes.size(),
+                a.filter.empty() ? "" : (" tagged " + a.filter).c_str());
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int cmd_render(const RenderArgs& a) {
+  const auto t0 = Clock::now();
+  // Frames, panoramas and the encoder's pictures are megabyte buffers allocated per frame; above
+  // glibc's mmap threshold each one comes back as fresh pages, and the page faults cost more than
+  // drawing the frame. Keep such blocks in the heap for the run.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  if (a.trace.empty() == a.results.empty()) throw sim::Error("render", "give exactly one of --trace FILE or --results DIR");
+  if (!a.filter.empty() && a.results.empty()) throw sim::Error("render", "--filter needs --results");
+  if (!a.results.empty() && (a.step >= 0 || !a.video.empty()))
+    throw sim::Error("render", "--step and --video go with --trace (--results writes one video per episode)");
+  return a.trace.empty() ? render_results(a, t0) : render_one_trace(a, t0);
+}
+
 }  // namespace toponav::app

@@ -118,6 +118,8 @@ int cmd_render(const RenderArgs& a);
 
 struct GuiArgs {
   std::string buildings, episodes, trace, results;
+  std::string screenshot;  //!< debug/tests: write the window's frame here after `frames` frames, then exit
+  int frames = 3;
 };
 int cmd_gui(const GuiArgs& a);
 

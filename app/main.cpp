@@ -118,6 +118,8 @@ int main(int argc, char** argv) {
   gu->add_option("--episodes", gui.episodes, "episodes file (live mode)");
   gu->add_option("--trace", gui.trace, "replay a trace");
   gu->add_option("--results", gui.results, "browse an eval results directory");
+  gu->add_option("--screenshot", gui.screenshot, "debug: after --frames frames write the window to this PNG and exit");
+  gu->add_option("--frames", gui.frames, "debug: frames to draw before --screenshot")->check(CLI::PositiveNumber);
 
   DemoArgs demo;
   auto* de = app.add_subcommand("demo", "the README's main job: default buildings, panoramas and a map");

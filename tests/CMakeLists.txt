@@ -18,6 +18,8 @@ add_executable(toponav_tests
   engine/test_eval.cpp
   ui/test_palette.cpp
   ui/test_top_down_map.cpp
+  ui/test_panels.cpp
+  ui/test_render_cli.cpp
   app/test_cli.cpp
 )
 target_include_directories(toponav_tests PRIVATE ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,70 @@
+#include "app/gl_renderer.h"
+
+#include <imgui.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "imgui_impl_opengl3.h"
+#include "imgui_impl_opengl3_loader.h"
+#include "sim/error.h"
+
+#ifndef GL_UNPACK_ALIGNMENT
+#define GL_UNPACK_ALIGNMENT 0x0CF5  // not in ImGui's stripped loader
+#endif
+
+namespace toponav::app {
+
+GlRenderer::GlRenderer(GlProcLoader loader) {
+  if (imgl3wInit2(reinterpret_cast<GL3WGetProcAddressProc>(loader)) != 0)
+    throw sim::Error("gl", "cannot load OpenGL functions");
+  finish_ = reinterpret_cast<void (*)()>(loader("glFinish"));
+  if (!finish_) throw sim::Error("gl", "no glFinish");
+  if (!ImGui_ImplOpenGL3_Init("#version 330 core")) throw sim::Error("gl", "ImGui OpenGL3 backend failed to initialise");
+}
+
+GlRenderer::~GlRenderer() { ImGui_ImplOpenGL3_Shutdown(); }
+
+void GlRenderer::upload(const cv::Mat& image, ui::Texture& t) {
+  cv::Mat& rgba = upload_rgba_;
+  cv::cvtColor(image, rgba, image.channels() == 4 ? cv::COLOR_BGRA2RGBA : cv::COLOR_BGR2RGBA);
+  GLuint id = static_cast<GLuint>(reinterpret_cast<intptr_t>(t.id));
+  const bool fresh = id == 0;
+  if (fresh) glGenTextures(1, &id);
+  glBindTexture(GL_TEXTURE_2D, id);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, rgba.cols, rgba.rows, 0, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data);
+  t.id = reinterpret_cast<ImTextureID>(static_cast<intptr_t>(id));
+  t.width = rgba.cols;
+  t.height = rgba.rows;
+}
+
+void GlRenderer::release(ui::Texture& t) {
+  GLuint id = static_cast<GLuint>(reinterpret_cast<intptr_t>(t.id));
+  if (id) glDeleteTextures(1, &id);
+  t = {};
+}
+
+void GlRenderer::new_frame() { ImGui_ImplOpenGL3_NewFrame(); }
+
+void GlRenderer::render(int width, int height) {
+  ImGui::Render();
+  glViewport(0, 0, width, height);
+  glClearColor(0.09f, 0.09f, 0.1f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT);
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+}
+
+cv::Mat GlRenderer::read_pixels(int width, int height) {
+  finish_();
+  read_rgba_.create(height, width, CV_8UC4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, read_rgba_.data);
+  cv::cvtColor(read_rgba_, read_bgr_, cv::COLOR_RGBA2BGR);
+  cv::flip(read_bgr_, frame_, 0);  // GL's rows are bottom-up
+  return frame_;
+}
+
+}  // namespace toponav::app

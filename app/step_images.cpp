@@ -1,0 +1,102 @@
+#include "app/step_images.h"
+
+#include <cstdio>
+#include <filesystem>
+
+#include "app/image_output.h"
+#include "sim/building_io.h"
+
+namespace toponav::app {
+namespace fs = std::filesystem;
+
+std::shared_ptr<const sim::Building> load_trace_building(const engine::Trace& trace, const std::string& buildings_override) {
+  const fs::path root = buildings_override.empty() ? fs::path(trace.buildings_root) : fs::path(buildings_override);
+  const fs::path dir = root / trace.building;
+  if (!fs::exists(dir / "connectivity.json")) {
+    std::fprintf(stderr, "toponav: warning: building %s not found; drawing placeholders (pass --buildings DIR)\n",
+                 dir.string().c_str());
+    return nullptr;
+  }
+  // loading a mesh and building its BVH cost far more than a frame: keep the last buildings
+  static std::vector<std::pair<std::string, std::shared_ptr<const sim::Building>>> cache;
+  const std::string key = fs::absolute(dir).lexically_normal().string();
+  for (const auto& [k, b] : cache)
+    if (k == key) return b;
+  auto b = std::make_shared<const sim::Building>(sim::load_building(dir));
+  if (cache.size() >= 4) cache.erase(cache.begin());
+  cache.emplace_back(key, b);
+  return b;
+}
+
+namespace {
+
+/// One renderer per building in memory (Embree scene build and commit once).
+std::shared_ptr<const sim::PanoramaRenderer> renderer_for(const std::shared_ptr<const sim::Building>& b) {
+  static std::vector<std::pair<std::weak_ptr<const sim::Building>, std::shared_ptr<const sim::PanoramaRenderer>>> cache;
+  std::erase_if(cache, [](const auto& e) { return e.first.expired(); });
+  for (const auto& [w, r] : cache)
+    if (w.lock() == b) return r;
+  // two render threads: llvmpipe rasterises the ImGui frame on the same two cores meanwhile
+  sim::RenderConfig rc;
+  rc.threads = 2;
+  auto r = std::make_shared<const sim::PanoramaRenderer>(*b, rc);
+  cache.emplace_back(b, r);
+  return r;
+}
+
+}  // namespace
+
+StepImages::StepImages(GlRenderer& gl, std::shared_ptr<const sim::Building> building, int pano_width, int pano_height)
+    : gl_(gl), building_(std::move(building)), pano_w_(pano_width), pano_h_(pano_height) {
+  if (building_ && building_->has_geometry()) renderer_ = renderer_for(building_);
+  if (building_) levels_ = ui::floor_levels(*building_);
+}
+
+StepImages::~StepImages() {
+  gl_.release(pano_tex_);
+  gl_.release(overlay_tex_);
+  for (auto& [f, m] : maps_) gl_.release(m.texture);
+}
+
+void StepImages::fill(ui::EpisodeView& view, ui::PanoOverlay overlay) {
+  const engine::StepRecord& r = view.record();
+  view.building = building_.get();
+  if (renderer_) {
+    char key[160];
+    std::snprintf(key, sizeof key, "%s@%.6f", r.viewpoint.c_str(), r.heading);
+    if (pano_key_ != key) {
+      renderer_->render_panorama_into(pano_, r.position.cast<float>(), r.heading, pano_w_, pano_h_);
+      gl_.upload(rgb_image(pano_), pano_tex_);
+      pano_key_ = key;
+      overlay_key_.clear();
+    }
+    view.panorama = pano_tex_;
+    if (overlay != ui::PanoOverlay::kNone) {
+      const std::string okey = pano_key_ + (overlay == ui::PanoOverlay::kDepth ? "d" : "r");
+      if (overlay_key_ != okey) {
+        gl_.upload(overlay == ui::PanoOverlay::kDepth ? depth_image(pano_) : id_image(pano_.region, pano_.width, pano_.height),
+                   overlay_tex_);
+        overlay_key_ = okey;
+      }
+      view.overlay = overlay_tex_;
+    }
+  }
+  if (building_ && r.viewpoint_index >= 0 && r.viewpoint_index < static_cast<int>(levels_.viewpoint_level.size())) {
+    const int floor = levels_.ids[static_cast<size_t>(levels_.viewpoint_level[static_cast<size_t>(r.viewpoint_index)])];
+    auto it = maps_.find(floor);
+    if (it == maps_.end()) {
+      ui::TopDownMapConfig mc;
+      mc.floor = floor;
+      mc.legend = false;
+      mc.max_panel_px = 600;
+      FloorMap fm;
+      fm.map = ui::draw_top_down_map(*building_, mc);
+      gl_.upload(fm.map.image, fm.texture);
+      it = maps_.emplace(floor, std::move(fm)).first;
+    }
+    view.map = &it->second.map;
+    view.map_texture = it->second.texture;
+  }
+}
+
+}  // namespace toponav::app

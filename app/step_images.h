@@ -1,0 +1,55 @@
+#pragma once
+/// @file
+/// @brief The images a step's panels show — its panorama (rendered again: rendering is
+/// deterministic, DESIGN.md Conventions: Traces), depth / region overlays, the current floor's
+/// map — uploaded as textures and cached, so scrubbing re-renders only what changed.
+#include <map>
+#include <memory>
+#include <string>
+
+#include "app/gl_renderer.h"
+#include "engine/trace.h"
+#include "sim/building.h"
+#include "sim/panorama_renderer.h"
+#include "ui/episode_view.h"
+#include "ui/top_down_map.h"
+
+namespace toponav::app {
+
+/// @brief The building a trace names: `<buildings_override or trace root>/<building id>/`.
+/// Returns null (with a warning on stderr) when it does not exist, so the panels show placeholders.
+/// The last few buildings are cached, so the episodes of one building load it once.
+/// @throws sim::Error when it exists but cannot be read
+std::shared_ptr<const sim::Building> load_trace_building(const engine::Trace& trace, const std::string& buildings_override);
+
+class StepImages {
+ public:
+  /// @param building may be null (then only placeholders)
+  StepImages(GlRenderer& gl, std::shared_ptr<const sim::Building> building, int pano_width, int pano_height);
+  ~StepImages();
+  StepImages(const StepImages&) = delete;
+  StepImages& operator=(const StepImages&) = delete;
+
+  /// @brief Fills the image fields of `view` (its trace and step set) for `overlay`.
+  void fill(ui::EpisodeView& view, ui::PanoOverlay overlay);
+
+  const sim::Building* building() const { return building_.get(); }
+
+ private:
+  struct FloorMap {
+    ui::TopDownMap map;
+    ui::Texture texture;
+  };
+  GlRenderer& gl_;
+  std::shared_ptr<const sim::Building> building_;
+  std::shared_ptr<const sim::PanoramaRenderer> renderer_;
+  int pano_w_, pano_h_;
+  sim::RenderOutput pano_;
+  std::string pano_key_;          //!< (viewpoint, heading) of the rendered panorama
+  std::string overlay_key_;
+  ui::Texture pano_tex_, overlay_tex_;
+  ui::FloorLevels levels_;
+  std::map<int, FloorMap> maps_;  //!< by floor id
+};
+
+}  // namespace toponav::app

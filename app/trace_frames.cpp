@@ -1,0 +1,29 @@
+#include "app/trace_frames.h"
+
+namespace toponav::app {
+
+TraceFrames::TraceFrames(HeadlessRenderer& renderer, const engine::Trace& trace,
+                         std::shared_ptr<const sim::Building> building, const engine::Outcome* outcome)
+    : renderer_(renderer), trace_(trace), outcome_(outcome),
+      images_(renderer.gl(), std::move(building), trace.pano_width, trace.pano_height) {}
+
+ui::EpisodeView TraceFrames::view(int k, ui::PanoOverlay overlay) {
+  ui::EpisodeView v;
+  v.trace = &trace_;
+  v.step = k;
+  v.outcome = outcome_;
+  images_.fill(v, overlay);
+  return v;
+}
+
+cv::Mat TraceFrames::frame(int k, ui::PanoOverlay overlay) {
+  const ui::EpisodeView v = view(k, overlay);
+  ui::UiState ui;
+  ui.step = k;
+  ui.overlay = overlay;
+  ui::FrameInput in;
+  in.views[0] = &v;
+  return renderer_.render(in, ui);
+}
+
+}  // namespace toponav::app

@@ -1,0 +1,43 @@
+#pragma once
+/// @file
+/// @brief The frames of one trace, rendered headlessly: the one function `render` (PNG per step,
+/// one frame, a video) and the tests share.
+#include <memory>
+#include <opencv2/core.hpp>
+
+#include "app/headless_renderer.h"
+#include "app/step_images.h"
+#include "engine/metrics.h"
+#include "engine/trace.h"
+
+namespace toponav::app {
+
+/// @brief Frames of one episode view. Keeps references to the renderer, the trace and the outcome.
+class TraceFrames {
+ public:
+  /// @param building may be null (placeholders); @param outcome may be null
+  TraceFrames(HeadlessRenderer& renderer, const engine::Trace& trace, std::shared_ptr<const sim::Building> building,
+              const engine::Outcome* outcome = nullptr);
+  /// @brief The frame of step `k` (0-based) as 8-bit BGR, `renderer.width()` × `height()`, in
+  /// the renderer's reused buffer (clone() to keep it).
+  cv::Mat frame(int k, ui::PanoOverlay overlay = ui::PanoOverlay::kNone);
+  int steps() const { return static_cast<int>(trace_.steps.size()); }
+  /// @brief The view of step k with its images (for callers composing their own FrameInput).
+  ui::EpisodeView view(int k, ui::PanoOverlay overlay = ui::PanoOverlay::kNone);
+
+ private:
+  HeadlessRenderer& renderer_;
+  const engine::Trace& trace_;
+  const engine::Outcome* outcome_;
+  StepImages images_;
+};
+
+/// @brief Seconds spent per phase while rendering (docs/benchmarks.md).
+struct RenderTimings {
+  int frames = 0;
+  double first_frame = 0;  //!< s from the start of the command to the first frame in memory
+  double total = 0;        //!< s
+  double encode = 0;       //!< s in PNG / video encoding
+};
+
+}  // namespace toponav::app

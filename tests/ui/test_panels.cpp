@@ -1,0 +1,195 @@
+// Every panel drawn headlessly (OSMesa) for a hand-built step, with pixel assertions and golden
+// images. Regenerate the goldens after an intended change of the panels:
+//   TOPONAV_UPDATE_GOLDEN=1 ./build/tests/toponav_tests --gtest_filter='UiGolden.*'
+// (they land in tests/resources/ui/; actual and diff images of a failure in
+// <build>/tests/test_output/ui/).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <opencv2/imgproc.hpp>
+
+#include "tests/ui/ui_fixture.h"
+#include "ui/action_scores_panel.h"
+#include "ui/draw_util.h"
+#include "ui/episode_browser_panel.h"
+#include "ui/panorama_panel.h"
+#include "ui/scene_graph_panel.h"
+
+using namespace toponav;
+using test::UiFixture;
+
+namespace {
+
+/// One renderer (OSMesa context + ImGui) and the fixture's textures for the whole suite.
+struct Scene {
+  app::HeadlessRenderer renderer{1280, 720};
+  UiFixture fx;
+  ui::Texture pano, map;
+  Scene() {
+    renderer.gl().upload(UiFixture::panorama(), pano);
+    renderer.gl().upload(fx.map.image, map);
+  }
+  ui::EpisodeView view(int k) const {
+    ui::EpisodeView v;
+    v.trace = &fx.trace;
+    v.step = k;
+    v.building = fx.building.get();
+    v.panorama = pano;
+    v.map = &fx.map;
+    v.map_texture = map;
+    return v;
+  }
+  cv::Mat frame(const ui::EpisodeView& v, bool sidebar, ui::FrameLayout* layout = nullptr) {
+    ui::UiState ui;
+    ui.step = v.step;
+    ui::FrameInput in;
+    in.views[0] = &v;
+    if (sidebar) in.list = &fx.list;
+    if (layout) *layout = ui::frame_layout(in, 1280, 720);
+    return renderer.render(in, ui).clone();
+  }
+};
+
+Scene& scene() {
+  static Scene s;
+  return s;
+}
+
+cv::Vec3b bgr(ui::Rgb c) { return {c.b, c.g, c.r}; }
+
+bool near(cv::Vec3b a, cv::Vec3b b, int tol = 6) {
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(a[i] - b[i]) > tol) return false;
+  return true;
+}
+
+cv::Vec3b at(const cv::Mat& img, float x, float y) { return img.at<cv::Vec3b>(static_cast<int>(y), static_cast<int>(x)); }
+
+void expect_matches_golden(const cv::Mat& actual, const std::string& name) {
+  const std::filesystem::path golden = std::filesystem::path(TOPONAV_TEST_RESOURCES) / "ui" / (name + ".png");
+  if (std::getenv("TOPONAV_UPDATE_GOLDEN")) {
+    std::filesystem::create_directories(golden.parent_path());
+    cv::imwrite(golden.string(), actual);
+    GTEST_SKIP() << "wrote " << golden;
+  }
+  const cv::Mat expected = cv::imread(golden.string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(expected.empty()) << "missing golden " << golden << " (TOPONAV_UPDATE_GOLDEN=1 writes it)";
+  ASSERT_EQ(expected.size(), actual.size());
+  const auto [mean, max] = test::image_diff(actual, expected);
+  // fonts and llvmpipe are deterministic here; the slack allows another Mesa's antialiasing
+  const bool ok = mean <= 0.5 && max <= 96;
+  if (!ok) {
+    const auto out = test::test_output_dir();
+    cv::Mat diff;
+    cv::absdiff(actual, expected, diff);
+    cv::imwrite((out / (name + "_actual.png")).string(), actual);
+    cv::imwrite((out / (name + "_diff.png")).string(), diff * 4);
+  }
+  EXPECT_TRUE(ok) << name << ": mean diff " << mean << " (max 0.5), max diff " << max << " (max 96); actual in "
+                  << test::test_output_dir();
+}
+
+}  // namespace
+
+TEST(UiPanorama, CandidateMarkersSitAtTheColumnOfTheirHeading) {
+  ui::FrameLayout l;
+  const ui::EpisodeView v = scene().view(1);
+  const cv::Mat img = scene().frame(v, false, &l);
+  const ui::PanelRect im = ui::panorama_image_rect(l.views[0].panorama);
+  const auto& r = v.record();
+  for (const auto& c : r.candidates) {
+    const float x = ui::panorama_column(im, c.rel_heading), y = ui::panorama_row(im, c.elevation);
+    const cv::Vec3b want = bgr(c.masked ? ui::kMasked : ui::score_color(c.prob));
+    EXPECT_TRUE(near(at(img, x, y), want)) << c.viewpoint << " at column " << x;
+    // and not a few marker radii to the side (the marker is where the heading says)
+    EXPECT_FALSE(near(at(img, x + 3 * ui::kMarkerRadius, y), want)) << c.viewpoint;
+    EXPECT_FALSE(near(at(img, x - 3 * ui::kMarkerRadius, y), want)) << c.viewpoint;
+  }
+  // relative heading 0 is the centre column, +π/2 three quarters across (clockwise = right)
+  EXPECT_FLOAT_EQ(ui::panorama_column(im, 0.0), im.x + im.w / 2);
+  EXPECT_FLOAT_EQ(ui::panorama_column(im, std::numbers::pi / 2), im.x + im.w * 0.75f);
+  // the chosen candidate (0) carries the yellow ring
+  const float cx = ui::panorama_column(im, r.candidates[0].rel_heading), cy = ui::panorama_row(im, 0.0);
+  EXPECT_TRUE(near(at(img, cx + ui::kMarkerRadius + 5, cy), bgr(ui::kHighlight), 40));
+}
+
+TEST(UiSceneGraph, DrawsOneNodePerRoom) {
+  for (int k : {0, 1}) {
+    ui::FrameLayout l;
+    const ui::EpisodeView v = scene().view(k);
+    const cv::Mat img = scene().frame(v, false, &l);
+    const auto& r = v.record();
+    const ui::SceneGraphLayout g = ui::scene_graph_layout(r, l.views[0].graph);
+    ASSERT_EQ(g.rooms.size(), r.graph.rooms.size());
+    // pixels of any mapped room colour in the rooms' row, as connected blobs: one per room
+    const ui::PanelRect panel = l.views[0].graph;
+    const int y0 = static_cast<int>(g.rooms_y - g.room_radius - 1), y1 = static_cast<int>(g.rooms_y + g.room_radius + 1);
+    cv::Mat mask = cv::Mat::zeros(y1 - y0, static_cast<int>(panel.w), CV_8UC1);
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < mask.cols; ++x)
+        for (char code : {'k', 'h', 'l'})
+          if (near(img.at<cv::Vec3b>(y, static_cast<int>(panel.x) + x), bgr(ui::region_code_color(code)), 3))
+            mask.at<uint8_t>(y - y0, x) = 255;
+    cv::Mat labels;
+    const int blobs = cv::connectedComponents(mask, labels) - 1;
+    EXPECT_EQ(blobs, static_cast<int>(r.graph.rooms.size())) << "step " << k;
+    for (size_t i = 0; i < g.rooms.size(); ++i) {
+      const char code = engine::argmax_code(r.graph.rooms[i].probs);
+      EXPECT_TRUE(near(at(img, g.rooms[i].x + g.room_radius * 0.6f, g.rooms[i].y), bgr(ui::region_code_color(code)), 3)) << i;
+    }
+  }
+}
+
+TEST(UiActionScores, MaskedBarsAreDrawnAsMasked) {
+  ui::FrameLayout l;
+  const ui::EpisodeView v = scene().view(1);
+  const cv::Mat img = scene().frame(v, false, &l);
+  const auto& r = v.record();
+  const auto bars = ui::action_bar_rects(l.views[0].scores, static_cast<int>(r.candidates.size()) + 1);
+  auto masked_share = [&](const ui::PanelRect& b) {
+    int n = 0, grey = 0;
+    for (int y = static_cast<int>(b.y) + 1; y < static_cast<int>(b.y + b.h) - 1; ++y)
+      for (int x = static_cast<int>(b.x) + 1; x < static_cast<int>(b.x + b.w) - 1; ++x, ++n)
+        grey += near(img.at<cv::Vec3b>(y, x), bgr(ui::kMasked), 4);
+    return static_cast<double>(grey) / n;
+  };
+  for (size_t i = 0; i <= r.candidates.size(); ++i) {
+    const bool masked = i < r.candidates.size() ? r.candidates[i].masked : r.stop_masked;
+    const double share = masked_share(bars[i]);
+    if (masked) EXPECT_GT(share, 0.3) << "row " << i;
+    else EXPECT_LT(share, 0.01) << "row " << i;
+  }
+  // an unmasked bar is filled to its probability in its score colour
+  const ui::PanelRect& b = bars[0];
+  const double p = r.candidates[0].prob;
+  EXPECT_TRUE(near(at(img, b.x + b.w * static_cast<float>(p) * 0.2f, b.y + b.h / 2), bgr(ui::score_color(p)), 4));
+  EXPECT_FALSE(near(at(img, b.x + b.w * static_cast<float>(p + 0.1), b.y + b.h - 2), bgr(ui::score_color(p)), 4));
+}
+
+TEST(UiBrowser, FiltersByTagAndListsFirstOnesFirst) {
+  ui::EpisodeList list = scene().fx.list;
+  EXPECT_EQ(ui::filter_episodes(list, "").size(), 3u);
+  EXPECT_EQ(ui::filter_episodes(list, "timeout"), std::vector<int>({2}));
+  list.first = {"e2_0"};
+  EXPECT_EQ(ui::filter_episodes(list, ""), std::vector<int>({2, 0, 1}));
+}
+
+TEST(UiGolden, EveryPanelWithTheBrowserSidebar) {
+  expect_matches_golden(scene().frame(scene().view(1), true), "frame_sidebar");
+}
+
+TEST(UiGolden, EpisodeFrame) { expect_matches_golden(scene().frame(scene().view(2), false), "frame_episode"); }
+
+TEST(UiGolden, GraphOnlyPlaceholderAndSideBySide) {
+  ui::EpisodeView a = scene().view(0), b = scene().view(2);
+  a.panorama = {};  // a graph-only building has no panorama
+  a.label = "A";
+  b.label = "B";
+  ui::UiState ui;
+  ui.step = 1;
+  ui::FrameInput in;
+  in.views[0] = &a;
+  in.views[1] = &b;
+  in.view_count = 2;
+  expect_matches_golden(scene().renderer.render(in, ui), "frame_side_by_side");
+}

@@ -1,0 +1,59 @@
+#pragma once
+/// @file
+/// @brief Small drawing helpers shared by the panels: panel windows at fixed rectangles, colours,
+/// dashed shapes, top-k of a distribution.
+#include <imgui.h>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/perception.h"
+#include "ui/layout.h"
+#include "ui/palette.h"
+
+namespace toponav::ui {
+
+/// @brief Panel background and text colours (a dark theme: rendered frames read on any screen).
+inline constexpr Rgb kPanelBg{30, 32, 36};
+inline constexpr Rgb kTitleText{235, 235, 235};
+inline constexpr Rgb kDimText{160, 164, 170};
+inline constexpr Rgb kHighlight{255, 214, 0};   //!< the current node / the chosen action
+inline constexpr Rgb kTeacher{80, 220, 120};    //!< the teacher's action
+inline constexpr Rgb kMasked{95, 95, 100};      //!< masked actions
+inline constexpr Rgb kPathSoFar{230, 40, 40};
+inline constexpr Rgb kShortestPath{255, 255, 255};
+
+/// @brief `c` as an ImGui colour with alpha `a` in [0, 255].
+inline ImU32 u32(Rgb c, int a = 255) { return IM_COL32(c.r, c.g, c.b, a); }
+
+/// @brief Colour of an action score in [0, 1]: dark blue (0) through teal to yellow (1), as
+/// viridis, so order reads without a legend and grey stays free for masked actions.
+Rgb score_color(double p);
+
+/// @brief Opens an ImGui window covering `r` exactly (no title bar, no moving, no scrolling) and
+/// draws `title` in its first line. Returns the window's draw list. Always call end_panel().
+ImDrawList* begin_panel(const char* id, const std::string& title, const PanelRect& r);
+/// @brief Which episode view the next panels belong to (0 or 1): appended to window ids, since
+/// ImGui names windows globally and side by side draws every panel twice.
+void set_panel_view(int view);
+void end_panel();
+
+/// @brief Dashed circle outline (imagined nodes).
+void dashed_circle(ImDrawList* dl, ImVec2 c, float radius, ImU32 col, float thickness = 1.5f, int dashes = 12);
+/// @brief Dashed segment.
+void dashed_line(ImDrawList* dl, ImVec2 a, ImVec2 b, ImU32 col, float thickness = 1.5f, float dash = 6.0f);
+
+/// @brief The k most probable classes (index into sim::kRegionCodes, probability), best first;
+/// zero-probability classes are left out.
+std::vector<std::pair<int, double>> top_k(const engine::ClassDistribution& p, int k);
+
+/// @brief "kitchen" for 'k'; "?" for 0.
+std::string code_name(char code);
+/// @brief Short "a1b2c3d4" form of a viewpoint id.
+std::string short_id(const std::string& id);
+
+/// @brief Text with its top-left at `p`, clipped to the window.
+inline void text_at(ImDrawList* dl, ImVec2 p, ImU32 col, const std::string& s) { dl->AddText(p, col, s.c_str()); }
+
+}  // namespace toponav::ui

@@ -1,0 +1,101 @@
+#include "ui/panorama_panel.h"
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "ui/draw_util.h"
+
+namespace toponav::ui {
+
+PanelRect panorama_image_rect(const PanelRect& panel) {
+  const PanelRect c = content_rect(panel);
+  // one text line under the image for the legend
+  const float avail_h = c.h - 16.0f;
+  float w = c.w, h = c.w / 2.0f;
+  if (h > avail_h) {
+    h = avail_h;
+    w = 2.0f * h;
+  }
+  w = std::floor(w);
+  h = std::floor(w / 2.0f);
+  return {std::floor(c.x + (c.w - w) / 2.0f), c.y, w, h};
+}
+
+float panorama_column(const PanelRect& image, double rel_heading) {
+  const double pi = std::numbers::pi;
+  double r = std::fmod(rel_heading + pi, 2.0 * pi);
+  if (r < 0) r += 2.0 * pi;
+  return image.x + static_cast<float>(r / (2.0 * pi)) * image.w;
+}
+
+float panorama_row(const PanelRect& image, double elevation) {
+  return image.y + static_cast<float>(0.5 - elevation / std::numbers::pi) * image.h;
+}
+
+void draw_panorama_panel(const EpisodeView& view, UiState& ui, const PanelRect& panel) {
+  const engine::StepRecord& r = view.record();
+  char title[160];
+  std::snprintf(title, sizeof title, "Panorama   viewpoint %s   heading %.0f deg", short_id(r.viewpoint).c_str(),
+                r.heading * 180.0 / std::numbers::pi);
+  ImDrawList* dl = begin_panel("##panorama", title, panel);
+  const PanelRect im = panorama_image_rect(panel);
+  if (view.panorama.valid()) {
+    dl->AddImage(view.panorama.id, im.min(), im.max());
+    if (ui.overlay != PanoOverlay::kNone && view.overlay.valid())
+      dl->AddImage(view.overlay.id, im.min(), im.max(), {0, 0}, {1, 1},
+                   IM_COL32(255, 255, 255, static_cast<int>(ui.overlay_alpha * 255)));
+  } else {
+    dl->AddRectFilled(im.min(), im.max(), IM_COL32(58, 60, 66, 255));
+    const char* msg = "graph-only building: no panorama (candidates at their headings)";
+    const ImVec2 ts = ImGui::CalcTextSize(msg);
+    text_at(dl, {im.x + (im.w - ts.x) / 2, im.y + im.h * 0.25f}, u32(kDimText), msg);
+  }
+  // the agent's heading: the centre column
+  const float cx = panorama_column(im, 0.0);
+  dashed_line(dl, {cx, im.y}, {cx, im.y + im.h}, IM_COL32(255, 255, 255, 160), 1.0f, 4.0f);
+  text_at(dl, {cx + 3, im.y + 2}, IM_COL32(255, 255, 255, 220), "heading");
+
+  const ImVec2 mouse = ImGui::GetIO().MousePos;
+  const bool clicked = ImGui::IsWindowHovered() && ImGui::IsMouseClicked(ImGuiMouseButton_Left);
+  for (size_t i = 0; i < r.candidates.size(); ++i) {
+    const engine::CandidateRecord& c = r.candidates[i];
+    const float x = panorama_column(im, c.rel_heading);
+    const float y = panorama_row(im, c.elevation);
+    const Rgb col = c.masked ? kMasked : score_color(c.prob);
+    dl->AddLine({x, im.y + im.h * 0.2f}, {x, im.y + im.h * 0.8f}, u32(col, 150), 2.0f);
+    dl->AddCircleFilled({x, y}, kMarkerRadius, u32(col), 20);
+    dl->AddCircle({x, y}, kMarkerRadius + 1.0f, IM_COL32(0, 0, 0, 255), 20, 1.5f);
+    const bool chosen = static_cast<int>(i) == r.chosen;
+    if (chosen) dl->AddCircle({x, y}, kMarkerRadius + 5.0f, u32(kHighlight), 20, 3.0f);
+    char label[64];
+    std::snprintf(label, sizeof label, c.masked ? "%s masked" : "%s %.2f", short_id(c.viewpoint).substr(0, 4).c_str(),
+                  c.prob);
+    const ImVec2 ts = ImGui::CalcTextSize(label);
+    const ImVec2 lp{x - ts.x / 2, y - kMarkerRadius - 18};
+    dl->AddRectFilled({lp.x - 2, lp.y - 1}, {lp.x + ts.x + 2, lp.y + ts.y + 1}, IM_COL32(0, 0, 0, 170));
+    text_at(dl, lp, chosen ? u32(kHighlight) : IM_COL32(255, 255, 255, 255), label);
+    if (!r.teacher.empty() && c.viewpoint == r.teacher)
+      text_at(dl, {x - 3, y + kMarkerRadius + 4}, u32(kTeacher), "T");
+    const float dx = mouse.x - x, dy = mouse.y - y;
+    if (dx * dx + dy * dy <= (kMarkerRadius + 4) * (kMarkerRadius + 4)) {
+      ImGui::SetTooltip("%s\nheading %.0f deg, %.1f m\nlogit %.3f  prob %.3f%s%s", c.viewpoint.c_str(),
+                        c.heading * 180.0 / std::numbers::pi, c.distance, c.logit, c.prob,
+                        c.masked ? "\nmasked: " : "", c.masked ? c.mask_rule.c_str() : "");
+      if (clicked) ui.clicked_candidate = static_cast<int>(i);
+    }
+  }
+  // legend line under the image
+  const float ly = im.y + im.h + 3;
+  float lx = im.x;
+  for (double p : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+    dl->AddRectFilled({lx, ly + 2}, {lx + 12, ly + 12}, u32(score_color(p)));
+    lx += 14;
+  }
+  const char* legend = "score 0..1   grey = masked   yellow ring = chosen   T = teacher";
+  text_at(dl, {lx + 4, ly}, u32(kDimText), legend);
+  if (r.stopped()) text_at(dl, {im.x + im.w - 90, ly}, u32(kHighlight), "action: STOP");
+  end_panel();
+}
+
+}  // namespace toponav::ui
