@@ -12,6 +12,11 @@ add_library(toponav_sim
   layout_stats.cpp
   mp3d_import.cpp
   mesh_import.cpp
+  mesh_regions.cpp
+  mesh_load.cpp
+  mesh_viewpoints.cpp
+  mesh_bridge.cpp
+  mesh_export.cpp
   panorama_renderer.cpp
   object_visibility.cpp
   simulator.cpp

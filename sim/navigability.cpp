@@ -27,7 +27,8 @@ double footprint_distance(const Vector3d& p, const Box& b) {
   return std::hypot(dx, dy);
 }
 
-/// The navigability test of one hop between two camera positions.
+}  // namespace
+
 bool hop_free(const RayScene& scene, const Vector3d& a, const Vector3d& c, const NavConfig& cfg) {
   const Vector3d d = c - a;
   const double horiz = std::hypot(d.x(), d.y());
@@ -40,6 +41,8 @@ bool hop_free(const RayScene& scene, const Vector3d& a, const Vector3d& c, const
     }
   return true;
 }
+
+namespace {
 
 /// Joins the viewpoints of one room into one hop-connected cluster: bridges gaps left by
 /// furniture and doorway anchors with extra points, and drops grid points that stay cut off.

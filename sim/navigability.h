@@ -6,6 +6,8 @@
 
 namespace toponav::sim {
 
+class RayScene;
+
 /// @brief Navigability parameters (checked by the tests against MP3D's figures).
 struct NavConfig {
   double camera_height = 1.5;   //!< m above the floor or tread
@@ -32,6 +34,11 @@ std::vector<Eigen::Vector3d> doorway_anchors(const Layout& L, const LayoutRoom& 
 
 /// @brief MatterSim-style viewpoint id: 32 hex digits derived from (building id, index).
 std::string viewpoint_id(const std::string& building_id, int index);
+
+/// @brief The navigability test of one hop between two camera positions: within max_edge and
+/// max_rise, and the body-sized bundle of six occlusion rays (two heights, three lateral offsets)
+/// free in `scene`. link_viewpoints and the mesh importer's bridging both use it.
+bool hop_free(const RayScene& scene, const Eigen::Vector3d& a, const Eigen::Vector3d& c, const NavConfig& cfg);
 
 /// @brief True when every included viewpoint reaches every other one over `unobstructed`.
 bool navigation_connected(const NavGraph& g);

@@ -2,6 +2,8 @@
 // A hand-built step of a toy episode for the panel tests: a graph-only building, three mapped
 // rooms (kitchen, hallway, living room), two imagined rooms, three candidates (one masked) and a
 // masked STOP, plus an episode list for the browser. No agent runs: the panels only read records.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -135,8 +137,12 @@ inline std::pair<double, int> image_diff(const cv::Mat& a, const cv::Mat& b) {
   return {(m[0] + m[1] + m[2]) / 3.0, static_cast<int>(mx)};
 }
 
+/// This test's own folder under the build tree (ctest runs tests as parallel processes, so no two
+/// tests may share one): TOPONAV_TEST_OUTPUT/ui/<Suite>.<Name>.
 inline std::filesystem::path test_output_dir() {
-  const std::filesystem::path p = std::filesystem::path(TOPONAV_TEST_OUTPUT) / "ui";
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "no_test";
+  const std::filesystem::path p = std::filesystem::path(TOPONAV_TEST_OUTPUT) / "ui" / name;
   std::filesystem::create_directories(p);
   return p;
 }
