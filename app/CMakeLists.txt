@@ -4,6 +4,7 @@ add_library(toponav_app_commands STATIC
   cmd_info.cpp
   cmd_import_mp3d.cpp
   cmd_import_mesh.cpp
+  cmd_furniture_cache.cpp
   cmd_stats.cpp
   cmd_pano.cpp
   cmd_map.cpp

@@ -21,8 +21,14 @@
 #include "sim/navigability.h"
 
 #include <unistd.h>
+#include <xmmintrin.h>
+
+#include <atomic>
 #include <filesystem>
+#include <thread>
+
 #include "sim/panorama_renderer.h"
+#include "sim/ray_scene.h"
 
 namespace toponav::app {
 namespace {
@@ -48,8 +54,7 @@ std::vector<Eigen::Vector3f> cameras(const sim::Building& b) {
 }
 
 /// One panorama (RGB + depth + region and object ids) per iteration; arg 0 = threads.
-void bm_panorama(benchmark::State& state, std::shared_ptr<const sim::Building> b) {
-  sim::RenderConfig cfg;
+void bm_panorama(benchmark::State& state, std::shared_ptr<const sim::Building> b, sim::RenderConfig cfg) {
   cfg.threads = static_cast<int>(state.range(0));
   const sim::PanoramaRenderer renderer(*b, cfg);
   const auto cams = cameras(*b);
@@ -61,6 +66,63 @@ void bm_panorama(benchmark::State& state, std::shared_ptr<const sim::Building> b
   }
   state.counters["panos/s"] = benchmark::Counter(static_cast<double>(state.iterations()),
                                                  benchmark::Counter::kIsRate);
+  state.counters["Mrays/s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * kWidth * kHeight * 1e-6, benchmark::Counter::kIsRate);
+}
+
+sim::RenderConfig shading(sim::Shading s, bool shadows = true) {
+  sim::RenderConfig c;
+  c.shading = s;
+  c.lit.shadows = shadows;
+  return c;
+}
+
+/// The reference for the renderer's primary pass: the same 512×256 panorama rays (4×4 tiles,
+/// directions precomputed) through RayScene::intersect16 — the bare rtcIntersect16 wrapper — on
+/// the same scene and threads, with nothing else done per ray. arg 0 = threads.
+void bm_raw_intersect16(benchmark::State& state, std::shared_ptr<const sim::Building> b) {
+  const int threads = static_cast<int>(state.range(0));
+  const sim::PanoramaRenderer renderer(*b, shading(sim::Shading::kNone));
+  const sim::RayScene& scene = renderer.scene();
+  struct alignas(64) Packet {
+    float dx[16], dy[16], dz[16];
+    int valid[16];
+  };
+  std::vector<Packet> packets;  // tile rows of kWidth / 4 packets
+  for (int y0 = 0; y0 < kHeight; y0 += 4)
+    for (int x0 = 0; x0 < kWidth; x0 += 4) {
+      Packet p;
+      for (int i = 0; i < 16; ++i) {
+        const Eigen::Vector3f d = sim::panorama_direction(x0 + i % 4, y0 + i / 4, kWidth, kHeight, 0.0);
+        p.dx[i] = d.x(), p.dy[i] = d.y(), p.dz[i] = d.z(), p.valid[i] = 1;
+      }
+      packets.push_back(p);
+    }
+  const int per_row = kWidth / 4, rows = kHeight / 4;
+  const auto cams = cameras(*b);
+  size_t c = 0;
+  for (auto _ : state) {
+    const Eigen::Vector3f o = cams[c++ % cams.size()];
+    std::atomic<int> next{0};
+    auto work = [&] {
+      _mm_setcsr(_mm_getcsr() | 0x8040u);  // FTZ | DAZ, as the renderer's threads
+      alignas(64) float ox[16], oy[16], oz[16], t[16], nx[16], ny[16], nz[16];
+      alignas(64) int tri[16];
+      std::fill_n(ox, 16, o.x());
+      std::fill_n(oy, 16, o.y());
+      std::fill_n(oz, 16, o.z());
+      for (int r = next++; r < rows; r = next++)
+        for (int k = 0; k < per_row; ++k) {
+          const Packet& p = packets[static_cast<size_t>(r) * per_row + k];
+          scene.intersect16(p.valid, ox, oy, oz, p.dx, p.dy, p.dz, t, tri, nx, ny, nz);
+          benchmark::DoNotOptimize(tri[0]);
+        }
+    };
+    std::vector<std::thread> pool;
+    for (int i = 1; i < threads; ++i) pool.emplace_back(work);
+    work();
+    for (auto& th : pool) th.join();
+  }
   state.counters["Mrays/s"] = benchmark::Counter(
       static_cast<double>(state.iterations()) * kWidth * kHeight * 1e-6, benchmark::Counter::kIsRate);
 }
@@ -194,6 +256,55 @@ void bm_eval_oracle(benchmark::State& state) {
   fs::remove_all(root);
 }
 
+
+// ---- furniture: instanced vs flat ray casting (sim/ray_scene.h) --------------------------------
+
+/// Embree scene build of the bench building's mesh; arg 0 = 0 instanced (each furniture model
+/// traced once), 1 flat (every triangle copied, the reference).
+void bm_furniture_scene_build(benchmark::State& state, std::shared_ptr<const sim::Building> b) {
+  const auto mode = state.range(0) ? sim::Instancing::kFlat : sim::Instancing::kInstanced;
+  size_t traced = 0;
+  for (auto _ : state) {
+    const sim::RayScene scene(*b->mesh, false, mode);
+    traced = scene.traced_triangles();
+  }
+  state.counters["traced_triangles"] = static_cast<double>(traced);
+  state.counters["instances"] = static_cast<double>(b->mesh->instances.size());
+}
+
+/// One 512×256 panorama's primary rays as 4×4 packets on one thread through RayScene::intersect16,
+/// from every viewpoint in turn; arg 0 as above.
+void bm_furniture_primary(benchmark::State& state, std::shared_ptr<const sim::Building> b) {
+  const auto mode = state.range(0) ? sim::Instancing::kFlat : sim::Instancing::kInstanced;
+  const sim::RayScene scene(*b->mesh, false, mode);
+  _mm_setcsr(_mm_getcsr() | 0x8040u);  // FTZ | DAZ, as the renderer's threads
+  std::vector<Eigen::Vector3f> dirs;
+  for (int y0 = 0; y0 < kHeight; y0 += 4)
+    for (int x0 = 0; x0 < kWidth; x0 += 4)
+      for (int i = 0; i < 16; ++i) dirs.push_back(sim::panorama_direction(x0 + i % 4, y0 + i / 4, kWidth, kHeight, 0.0));
+  const auto cams = cameras(*b);
+  alignas(64) int valid[16];
+  alignas(64) float ox[16], oy[16], oz[16], dx[16], dy[16], dz[16], t[16], nx[16], ny[16], nz[16];
+  alignas(64) int tri[16];
+  std::fill_n(valid, 16, 1);
+  size_t c = 0, furniture = 0, hits = 0;
+  for (auto _ : state) {
+    const Eigen::Vector3f o = cams[c++ % cams.size()];
+    std::fill_n(ox, 16, o.x());
+    std::fill_n(oy, 16, o.y());
+    std::fill_n(oz, 16, o.z());
+    for (size_t p = 0; p < dirs.size(); p += 16) {
+      for (int i = 0; i < 16; ++i) dx[i] = dirs[p + i].x(), dy[i] = dirs[p + i].y(), dz[i] = dirs[p + i].z();
+      scene.intersect16(valid, ox, oy, oz, dx, dy, dz, t, tri, nx, ny, nz);
+      for (int i = 0; i < 16; ++i)
+        if (tri[i] >= 0) ++hits, furniture += b->mesh->tri_object[static_cast<size_t>(tri[i])] >= 0;
+    }
+  }
+  state.counters["Mrays/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * kWidth * kHeight * 1e-6,
+                                                 benchmark::Counter::kIsRate);
+  state.counters["furniture_%"] = hits ? 100.0 * static_cast<double>(furniture) / static_cast<double>(hits) : 0.0;
+}
+
 }  // namespace
 
 int cmd_bench(int argc, char** argv) {
@@ -208,7 +319,19 @@ int cmd_bench(int argc, char** argv) {
   }
   std::fprintf(stderr, "bench building %s: %zu triangles, %d viewpoints\n", b->id.c_str(),
                b->mesh->num_triangles(), b->nav.size());
-  benchmark::RegisterBenchmark("panorama_512x256/threads", bm_panorama, b)
+  // The default renderer (lit: room lights, sun, traced shadows, AO, textures), then the plain
+  // Lambert mode, lit without shadow rays (the cost of shadows), and the primary-ray pass alone
+  // (no shading) against raw packet queries over the same rays.
+  benchmark::RegisterBenchmark("panorama_512x256/threads", bm_panorama, b, sim::RenderConfig{})
+      ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("panorama_512x256_plain/threads", bm_panorama, b, shading(sim::Shading::kPlain))
+      ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("panorama_512x256_lit_no_shadows/threads", bm_panorama, b,
+                               shading(sim::Shading::kLit, false))
+      ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("primary/renderer_ids_depth/threads", bm_panorama, b, shading(sim::Shading::kNone))
+      ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("primary/raw_intersect16/threads", bm_raw_intersect16, b)
       ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("renderer_build", bm_scene_build, b)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("gen/plan_and_geometry", bm_generate_geometry)->Unit(benchmark::kMillisecond);
@@ -218,6 +341,9 @@ int cmd_bench(int argc, char** argv) {
   benchmark::RegisterBenchmark("agent/step/G*,P*,M", bm_agent_step, std::string("G*,P*,M"))->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("eval/oracle_G*,P*,M/threads", bm_eval_oracle)
       ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+  // Furniture instancing: Embree scene build and single-thread primary rays, instanced vs flat.
+  benchmark::RegisterBenchmark("furniture/scene_build/flat", bm_furniture_scene_build, b)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("furniture/primary_512x256/flat", bm_furniture_primary, b)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -31,6 +31,13 @@ struct ImportMeshArgs {
 };
 int cmd_import_mesh(const ImportMeshArgs& a);
 
+struct FurnitureCacheArgs {
+  std::string catalogue;  //!< folder of .sh3f files; "" = TOPONAV_FURNITURE_CATALOGUE or Debian's
+  std::string out;        //!< cache root; "" = TOPONAV_FURNITURE_CACHE or ~/.cache/toponav/furniture
+  bool force = false;     //!< rebuild even when the cache exists
+};
+int cmd_furniture_cache(const FurnitureCacheArgs& a);
+
 struct InfoArgs {
   std::string building;
   bool json = false;

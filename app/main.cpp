@@ -36,6 +36,13 @@ int main(int argc, char** argv) {
   ims->add_option("--regions", imesh.regions, "REGIONS.json")->required();
   ims->add_option("--out", imesh.out, "BUILDING_DIR to write")->required();
 
+  FurnitureCacheArgs fc;
+  auto* fca = app.add_subcommand("furniture-cache",
+                                 "decimate the furniture catalogue's models into the shared cache (gen does it on first use)");
+  fca->add_option("--catalogue", fc.catalogue, "folder of .sh3f catalogues (default: /usr/share/sweethome3d/furniture)");
+  fca->add_option("--out", fc.out, "cache root (default: $TOPONAV_FURNITURE_CACHE or ~/.cache/toponav/furniture)");
+  fca->add_flag("--force", fc.force, "rebuild even when up to date");
+
   InfoArgs info;
   auto* in = app.add_subcommand("info", "summarise a building directory");
   in->add_option("building", info.building, "BUILDING_DIR")->required();
@@ -136,6 +143,7 @@ int main(int argc, char** argv) {
     if (*g) return cmd_gen(gen);
     if (*im) return cmd_import_mp3d(imp);
     if (*ims) return cmd_import_mesh(imesh);
+    if (*fca) return cmd_furniture_cache(fc);
     if (*in) return cmd_info(info);
     if (*pa) return cmd_pano(pano);
     if (*ma) return cmd_map(map);

@@ -2,6 +2,7 @@
 /// @file
 /// @brief A building in memory: navigation graph, regions, floors, objects and (optionally) its mesh.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -68,10 +69,22 @@ struct Object {
   std::string cls;        //!< class name, e.g. "bed"
   int region = -1;        //!< region index it stands in
   Box box;                //!< m
+  /// Furniture catalogue ids drawn in the box, side by side along its width (a kitchen counter
+  /// is a row of cabinets); empty = drawn as a plain box.
+  std::vector<std::string> models;
+  double heading = 0.0;   //!< radians, MatterSim convention: the direction its front faces
 };
 
 /// @brief A surface material: name, diffuse albedo (linear RGB, 0..1), and optionally an image
 /// texture (modulating the albedo through the mesh's UVs) or a procedural pattern.
+///
+/// Texture images: `TextureStore::shared().find(material.texture)` (sim/texture_store.h) gives
+/// the decoded RGB8 image of a key, loaded once per process and shared; nullptr when the key's
+/// file is missing (shade with the albedo alone then). Furniture keys look like
+/// "furniture/<hash>.png" and resolve in the furniture cache (sim/furniture_cache.h), so a
+/// building's mesh.glb stays small and loads anywhere; its textures show where the same cache is.
+/// UVs address an image with (0, 0) at its bottom-left corner and v growing upwards (OBJ and
+/// OpenGL convention: pixel column u·W, row (1 − v)·H from the top), and repeat outside [0, 1].
 struct Material {
   std::string name;
   Eigen::Vector3f albedo = Eigen::Vector3f::Constant(0.7f);
@@ -84,25 +97,64 @@ enum TriangleFlags : uint8_t {
   kTriPassable = 1,  //!< drawn but does not block navigability rays (door leaves)
 };
 
+/// @brief Geometry shared by every placement of one furniture model, in the model's own frame.
+/// Materials index the owning TriangleMesh's `materials`.
+struct MeshModel {
+  std::string name;                                //!< catalogue id, e.g. "Blend Swap CC-0#bed1"
+  std::vector<Eigen::Vector3f> vertices;           //!< model frame (see the furniture cache)
+  std::vector<Eigen::Vector2f> uvs;                //!< per vertex, same size as vertices
+  std::vector<std::array<uint32_t, 3>> triangles;
+  std::vector<int> tri_material;                   //!< index into TriangleMesh::materials
+};
+
+/// @brief One placement of a MeshModel. Its triangles are also present, transformed, in the
+/// mesh's flat arrays at [first_triangle, first_triangle + model triangles), in model order.
+struct MeshInstance {
+  int model = -1;                  //!< index into TriangleMesh::models
+  Eigen::Affine3f world_T_model = Eigen::Affine3f::Identity();  //!< may scale (catalogue size)
+  int region = -1;
+  int object = -1;
+  uint8_t flags = 0;               //!< TriangleFlags of all its triangles
+  uint32_t first_triangle = 0;     //!< index of its first triangle in the flat arrays
+  uint32_t first_vertex = 0;       //!< index of its first vertex in the flat arrays
+};
+
 /// @brief A triangle soup with per-triangle region, object, material and flags.
+///
+/// The flat arrays always hold every triangle, furniture included, so every consumer may index
+/// them by triangle. Furniture placed with add_instance() is also recorded as an instance of a
+/// shared model: RayScene traces the models once each (Embree instances) and mesh.glb stores
+/// each model once; hits still report indices into the flat arrays.
 struct TriangleMesh {
   std::vector<Eigen::Vector3f> vertices;               //!< world frame, m
-  std::vector<Eigen::Vector2f> uvs;                    //!< per vertex; empty = no UVs
+  std::vector<Eigen::Vector2f> uvs;                    //!< per vertex; empty = no UVs (else one per vertex)
   std::vector<std::array<uint32_t, 3>> triangles;
   std::vector<int> tri_region;    //!< region index, -1 for none
   std::vector<int> tri_object;    //!< object id, -1 for structure
   std::vector<int> tri_material;  //!< index into materials
   std::vector<uint8_t> tri_flags; //!< TriangleFlags
   std::vector<Material> materials;
+  std::vector<MeshModel> models;        //!< furniture models used by instances
+  std::vector<MeshInstance> instances;  //!< placements, in the order they were added
 
   size_t num_triangles() const { return triangles.size(); }
-  /// @brief Appends a quad (v0,v1,v2,v3 counter-clockwise seen from the front).
+  /// @brief Appends a quad (v0,v1,v2,v3 counter-clockwise seen from the front). Its UVs are
+  /// metres along the edges v0→v1 and v0→v3, so a texture on a wall repeats once per metre.
   void add_quad(const Eigen::Vector3f& v0, const Eigen::Vector3f& v1, const Eigen::Vector3f& v2,
                 const Eigen::Vector3f& v3, int region, int object, int material, uint8_t flags = 0);
   /// @brief Appends the 12 triangles of an axis-aligned box (outward faces).
   void add_box(const Box& box, int region, int object, int material, uint8_t flags = 0);
   /// @brief Index of a material by name, adding it when absent.
   int material(const std::string& name, const Eigen::Vector3f& albedo);
+  /// @brief Index of a model by name, or -1.
+  int find_model(const std::string& name) const;
+  /// @brief Places models[model] with world_T_model: records the instance and appends its
+  /// transformed triangles (with UVs, region, object, its materials and flags) to the flat arrays.
+  /// @return the instance's index
+  int add_instance(int model, const Eigen::Affine3f& world_T_model, int region, int object,
+                   uint8_t flags = 0);
+  /// @brief Index of the instance whose triangles include `triangle`, or -1 (structure).
+  int instance_of(size_t triangle) const;
 };
 
 /// @brief Everything known about one building.

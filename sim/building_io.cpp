@@ -1,10 +1,5 @@
 #include "sim/building_io.h"
 
-#include <assimp/Exporter.hpp>
-#include <assimp/Importer.hpp>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
-
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -211,6 +206,10 @@ void write_building_json(const Building& b, const fs::path& file) {
     j["id"] = o.id;
     j["class"] = o.cls;
     j["region"] = o.region;
+    if (!o.models.empty()) {  // informative: the mesh holds the geometry
+      j["models"] = o.models;
+      j["heading"] = o.heading;
+    }
     objects.push_back(j);
   }
   json root = {{"version", kBuildingJsonVersion}, {"id", b.id},
@@ -250,6 +249,8 @@ void read_building_json(Building& b, const fs::path& file) {
       obj.cls = o.at("class").get<std::string>();
       obj.region = o.at("region").get<int>();
       obj.box = parse_box(o, file);
+      obj.models = o.value("models", std::vector<std::string>());
+      obj.heading = o.value("heading", 0.0);
       if (!b.find_region(obj.region))
         throw Error(file.string(), "object " + std::to_string(obj.id) + " names unknown region " +
                                        std::to_string(obj.region));
@@ -325,135 +326,6 @@ void write_building(const Building& b, const fs::path& dir) {
     fs::remove_all(tmp, ec);
     throw;
   }
-}
-
-// ---- mesh.glb ---------------------------------------------------------------------------------
-
-void write_mesh_glb(const TriangleMesh& mesh, const fs::path& file) {
-  const size_t nt = mesh.triangles.size();
-  if (mesh.tri_region.size() != nt || mesh.tri_object.size() != nt || mesh.tri_material.size() != nt ||
-      mesh.tri_flags.size() != nt)
-    throw Error(file.string(), "mesh has per-triangle arrays of different lengths");
-  for (size_t t = 0; t < nt; ++t) {
-    if (mesh.tri_material[t] < 0 || static_cast<size_t>(mesh.tri_material[t]) >= std::max<size_t>(1, mesh.materials.size()))
-      throw Error(file.string(), "triangle " + std::to_string(t) + " names material " +
-                                     std::to_string(mesh.tri_material[t]) + " of " +
-                                     std::to_string(mesh.materials.size()));
-    for (uint32_t v : mesh.triangles[t])
-      if (v >= mesh.vertices.size()) throw Error(file.string(), "triangle " + std::to_string(t) + " names a missing vertex");
-  }
-  // One aiMesh per (region, object, material, flags) group, named so the labels survive.
-  std::map<std::tuple<int, int, int, int>, std::vector<size_t>> groups;
-  for (size_t t = 0; t < mesh.triangles.size(); ++t)
-    groups[{mesh.tri_region[t], mesh.tri_object[t], mesh.tri_material[t], mesh.tri_flags[t]}]
-        .push_back(t);
-
-  aiScene scene;
-  scene.mRootNode = new aiNode("building");
-  scene.mNumMaterials = static_cast<unsigned>(std::max<size_t>(1, mesh.materials.size()));
-  scene.mMaterials = new aiMaterial*[scene.mNumMaterials];
-  for (unsigned m = 0; m < scene.mNumMaterials; ++m) {
-    auto* mat = new aiMaterial();
-    const Material src = m < mesh.materials.size() ? mesh.materials[m] : Material{"default", {}};
-    aiString name(src.name);
-    mat->AddProperty(&name, AI_MATKEY_NAME);
-    aiColor4D col(src.albedo.x(), src.albedo.y(), src.albedo.z(), 1.0f);
-    mat->AddProperty(&col, 1, AI_MATKEY_COLOR_DIFFUSE);
-    mat->AddProperty(&col, 1, AI_MATKEY_BASE_COLOR);
-    scene.mMaterials[m] = mat;
-  }
-  scene.mNumMeshes = static_cast<unsigned>(groups.size());
-  scene.mMeshes = new aiMesh*[scene.mNumMeshes];
-  scene.mRootNode->mNumChildren = scene.mNumMeshes;
-  scene.mRootNode->mChildren = new aiNode*[scene.mNumMeshes];
-  unsigned mi = 0;
-  for (const auto& [key, tris] : groups) {
-    const auto [region, object, material, flags] = key;
-    auto* m = new aiMesh();
-    char name[96];
-    std::snprintf(name, sizeof name, "r%d_o%d_f%d", region, object, flags);
-    m->mName = aiString(std::string(name));
-    m->mMaterialIndex = static_cast<unsigned>(material);
-    m->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
-    m->mNumVertices = static_cast<unsigned>(3 * tris.size());
-    m->mVertices = new aiVector3D[m->mNumVertices];
-    m->mNumFaces = static_cast<unsigned>(tris.size());
-    m->mFaces = new aiFace[m->mNumFaces];
-    for (size_t f = 0; f < tris.size(); ++f) {
-      aiFace& face = m->mFaces[f];
-      face.mNumIndices = 3;
-      face.mIndices = new unsigned[3];
-      for (int k = 0; k < 3; ++k) {
-        const Eigen::Vector3f& v = mesh.vertices[mesh.triangles[tris[f]][k]];
-        // glTF is y-up: world (x, y, z) z-up → glTF (x, z, -y).
-        m->mVertices[3 * f + k] = aiVector3D(v.x(), v.z(), -v.y());
-        face.mIndices[k] = static_cast<unsigned>(3 * f + k);
-      }
-    }
-    scene.mMeshes[mi] = m;
-    auto* node = new aiNode(std::string(name));
-    node->mParent = scene.mRootNode;
-    node->mNumMeshes = 1;
-    node->mMeshes = new unsigned[1]{mi};
-    scene.mRootNode->mChildren[mi] = node;
-    ++mi;
-  }
-  Assimp::Exporter exporter;
-  if (exporter.Export(&scene, "glb2", file.string()) != AI_SUCCESS)
-    throw Error(file.string(), std::string("glTF export failed: ") + exporter.GetErrorString());
-}
-
-namespace {
-
-void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent, TriangleMesh& out,
-             const std::vector<int>& material_map) {
-  const aiMatrix4x4 world = parent * node->mTransformation;
-  for (unsigned i = 0; i < node->mNumMeshes; ++i) {
-    const aiMesh* m = scene->mMeshes[node->mMeshes[i]];
-    int region = -1, object = -1, flags = 0;
-    const std::string name = m->mName.length ? m->mName.C_Str() : node->mName.C_Str();
-    if (std::sscanf(name.c_str(), "r%d_o%d_f%d", &region, &object, &flags) != 3)
-      region = object = -1, flags = 0;
-    const uint32_t base = static_cast<uint32_t>(out.vertices.size());
-    for (unsigned v = 0; v < m->mNumVertices; ++v) {
-      const aiVector3D p = world * m->mVertices[v];
-      out.vertices.emplace_back(p.x, -p.z, p.y);  // glTF y-up → world z-up
-    }
-    for (unsigned f = 0; f < m->mNumFaces; ++f) {
-      const aiFace& face = m->mFaces[f];
-      if (face.mNumIndices != 3) continue;
-      out.triangles.push_back({base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
-      out.tri_region.push_back(region);
-      out.tri_object.push_back(object);
-      out.tri_material.push_back(material_map[m->mMaterialIndex]);
-      out.tri_flags.push_back(static_cast<uint8_t>(flags));
-    }
-  }
-  for (unsigned c = 0; c < node->mNumChildren; ++c)
-    collect(scene, node->mChildren[c], world, out, material_map);
-}
-
-}  // namespace
-
-TriangleMesh read_mesh_glb(const fs::path& file) {
-  if (!fs::exists(file)) throw Error(file.string(), "missing mesh");
-  Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(file.string(), aiProcess_Triangulate);
-  if (!scene || !scene->mRootNode)
-    throw Error(file.string(), std::string("cannot read mesh: ") + importer.GetErrorString());
-  TriangleMesh out;
-  std::vector<int> material_map(scene->mNumMaterials, 0);
-  for (unsigned m = 0; m < scene->mNumMaterials; ++m) {
-    aiString name;
-    scene->mMaterials[m]->Get(AI_MATKEY_NAME, name);
-    aiColor4D col(0.7f, 0.7f, 0.7f, 1.0f);
-    if (scene->mMaterials[m]->Get(AI_MATKEY_BASE_COLOR, col) != AI_SUCCESS)
-      scene->mMaterials[m]->Get(AI_MATKEY_COLOR_DIFFUSE, col);
-    material_map[m] = out.material(name.C_Str(), {col.r, col.g, col.b});
-  }
-  collect(scene, scene->mRootNode, aiMatrix4x4(), out, material_map);
-  if (out.triangles.empty()) throw Error(file.string(), "mesh has no triangles");
-  return out;
 }
 
 }  // namespace toponav::sim

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sim/furniture.h"
+#include "sim/furniture_library.h"
 #include "sim/rng.h"
 
 namespace toponav::sim {
@@ -96,6 +98,27 @@ void emit_jambs(TriangleMesh& m, const Layout& L, const Opening& o, int region, 
   m.add_quad(P(c0, o.s0, o.z0), P(c0, o.s1, o.z0), P(c1, o.s1, o.z0), P(c1, o.s0, o.z0), region, -1, material);
 }
 
+/// Index of a furniture model in the mesh's model library, copying it (and its materials, named
+/// "<id>/<material>") on first use.
+int mesh_model(TriangleMesh& m, const FurnitureModel& fm) {
+  if (const int found = m.find_model(fm.id); found >= 0) return found;
+  MeshModel mm;
+  mm.name = fm.id;
+  mm.vertices = fm.vertices;
+  mm.uvs = fm.uvs;
+  mm.triangles = fm.triangles;
+  std::vector<int> mat(fm.materials.size());
+  for (size_t i = 0; i < fm.materials.size(); ++i) {
+    Material copy = fm.materials[i];
+    copy.name = fm.id + "/" + copy.name;
+    mat[i] = static_cast<int>(m.materials.size());
+    m.materials.push_back(copy);
+  }
+  for (int t : fm.tri_material) mm.tri_material.push_back(mat[static_cast<size_t>(t)]);
+  m.models.push_back(std::move(mm));
+  return static_cast<int>(m.models.size()) - 1;
+}
+
 }  // namespace
 
 Box room_interior_box(const Layout& L, const LayoutRoom& r) {
@@ -107,7 +130,7 @@ Box room_interior_box(const Layout& L, const LayoutRoom& r) {
   return b;
 }
 
-Building build_geometry(const Layout& L) {
+Building build_geometry(const Layout& L, const FurnitureLibrary& lib) {
   Building b;
   b.id = L.id;
   for (int f = 0; f < L.num_floors; ++f) b.floors.push_back({f, L.floor_z(f), L.floor_z(f) + L.ceiling});
@@ -151,10 +174,18 @@ Building build_geometry(const Layout& L) {
   }
   for (const Object& o : L.objects) {
     b.objects.push_back(o);
-    m.add_box(o.box, o.region, o.id, m.material("obj_" + o.cls, object_colour(o.cls)));
+    const auto parts = object_model_placements(o, lib);
+    if (parts.empty()) {
+      m.add_box(o.box, o.region, o.id, m.material("obj_" + o.cls, object_colour(o.cls)));
+      continue;
+    }
+    for (const auto& [model, world_T_model] : parts)
+      m.add_instance(mesh_model(m, *model), world_T_model, o.region, o.id);
   }
   b.mesh = std::move(m);
   return b;
 }
+
+Building build_geometry(const Layout& L) { return build_geometry(L, FurnitureLibrary::shared()); }
 
 }  // namespace toponav::sim

@@ -7,6 +7,7 @@
 
 #include "sim/error.h"
 #include "sim/furniture.h"
+#include "sim/furniture_library.h"
 #include "sim/geometry_builder.h"
 #include "sim/navigability.h"
 #include "sim/rng.h"
@@ -244,6 +245,10 @@ std::string generated_building_id(const std::string& split, uint64_t seed, int k
 }
 
 Layout generate_layout(const std::string& split, uint64_t seed, int k, int attempt) {
+  return generate_layout(split, seed, k, attempt, FurnitureLibrary::shared());
+}
+
+Layout generate_layout(const std::string& split, uint64_t seed, int k, int attempt, const FurnitureLibrary& lib) {
   default_split_count(split);  // validates the split
   Rng rng(hash64("layout/" + split + "/" + std::to_string(seed) + "/" + std::to_string(k) + "/" +
                  std::to_string(attempt)));
@@ -583,14 +588,19 @@ Layout generate_layout(const std::string& split, uint64_t seed, int k, int attem
     }
   }
   add_windows(L, rng);
-  place_furniture(L, rng);
+  place_furniture(L, rng, lib);
   return L;
 }
 
 Building generate_building(const std::string& split, uint64_t seed, int k) {
+  return generate_building(split, seed, k, FurnitureLibrary::shared());
+}
+
+Building generate_building(const std::string& split, uint64_t seed, int k, const FurnitureLibrary& lib) {
   for (int attempt = 0; attempt < 20; ++attempt) {
-    const Layout layout = generate_layout(split, seed, k, attempt);
-    Building b = build_geometry(layout);
+    const Layout layout = generate_layout(split, seed, k, attempt, lib);
+    if (!has_minimum_furniture(layout, lib.table())) continue;  // a room too cramped for its must-haves
+    Building b = build_geometry(layout, lib);
     compute_navigability(b, layout);
     if (navigation_connected(b.nav) && every_region_has_viewpoint(b)) return b;
   }

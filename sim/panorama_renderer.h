@@ -3,15 +3,19 @@
 /// @brief Ray-cast rendering of a building mesh: equirectangular panoramas and perspective crops
 /// with RGB, depth and per-pixel region / object ids (MatterSim heading/elevation conventions).
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <vector>
 
 #include "sim/building.h"
+#include "sim/materials.h"
+#include "sim/sky.h"
 
 namespace toponav::sim {
 
 class RayScene;
+class RoomLights;
 
 /// @brief Depth written for a pixel whose ray hits nothing (MatterSim marks missing depth by 0).
 inline constexpr float kDepthMiss = 0.0f;
@@ -44,15 +48,39 @@ Eigen::Vector3f panorama_direction(int x, int y, int width, int height, double h
 Eigen::Vector3f perspective_direction(int x, int y, int width, int height, double heading,
                                       double elevation, double vfov);
 
+/// @brief How a PanoramaRenderer colours its hits.
+enum class Shading {
+  kLit,    //!< room lights, sun through windows, traced shadows, cheap AO, tone mapping (default)
+  kPlain,  //!< Lambert with an unshadowed directional light, ambient and headlight terms
+  kNone,   //!< no colour (rgb is zeros): depth and ids only, the primary-ray pass alone
+};
+
+/// @brief Settings of the lit mode (Shading::kLit). Irradiances are multiples of what a white
+/// surface needs to look white; the sum is tone mapped with a soft shoulder.
+struct LitConfig {
+  float ambient = 0.20f;     //!< everywhere (sky and bounce light), times the AO term
+  float room_light = 1.7f;   //!< a region's ceiling light, straight below it, within its reach
+  float sun = 2.2f;          //!< direct sun; shadowed, so indoors it enters through windows only
+  float headlight = 0.10f;   //!< light at the camera, so surfaces facing the viewer read
+  float ao = 0.45f;          //!< depth of the corner and contact darkening, 0..1 (0 = off)
+  float light_drop = 0.30f;  //!< m: a region's light hangs this far under its box top
+  bool shadows = true;       //!< trace shadow rays (off: room lights unshadowed, no sun indoors)
+};
+
 /// @brief Shading and threading settings of a PanoramaRenderer (checked in its constructor).
 struct RenderConfig {
   int threads = 2;                   //!< threads per render, the calling thread included; >= 1
+  Shading shading = Shading::kLit;
+  bool textures = true;              //!< image textures and procedural patterns (off: flat albedo)
   Eigen::Vector3f light_direction{0.35f, -0.55f, 0.76f};  //!< towards the sun, world frame; normalised
-  float ambient = 0.22f;             //!< constant term, fraction of albedo
-  float diffuse = 0.60f;             //!< weight of the directional light (Lambert)
-  float headlight = 0.30f;           //!< weight of a light at the camera, so walls facing it read
-  Eigen::Vector3f sky_horizon{0.80f, 0.88f, 0.96f};  //!< sRGB 0..1 at elevation 0 and below
+  float ambient = 0.22f;             //!< plain: constant term, fraction of albedo
+  float diffuse = 0.60f;             //!< plain: weight of the directional light (Lambert)
+  float headlight = 0.30f;           //!< plain: weight of a light at the camera, so walls facing it read
+  LitConfig lit;                     //!< lit mode
+  Eigen::Vector3f sky_horizon{0.80f, 0.88f, 0.96f};  //!< sRGB 0..1 at elevation 0
   Eigen::Vector3f sky_zenith{0.45f, 0.65f, 0.92f};   //!< sRGB 0..1 straight up
+  Eigen::Vector3f ground{0.42f, 0.50f, 0.30f};       //!< sRGB 0..1 of the lawn seen below the horizon
+  float clouds = 0.6f;               //!< cloud cover 0..1
 };
 
 /// @brief One rendered image. Buffers are row-major, top row first, width × height entries
@@ -61,7 +89,7 @@ struct RenderConfig {
 struct RenderOutput {
   int width = 0;
   int height = 0;
-  std::vector<uint8_t> rgb;    //!< sRGB, 8 bit, 3 per pixel (R, G, B); sky colour on a miss
+  std::vector<uint8_t> rgb;    //!< sRGB, 8 bit, 3 per pixel (R, G, B); sky or ground on a miss
   std::vector<float> depth;    //!< m along the ray (not z-depth); kDepthMiss (0) on a miss
   std::vector<int> region;     //!< region index of the hit triangle; -1 on a miss or none
   std::vector<int> object;     //!< object id of the hit triangle; -1 on a miss or structure
@@ -70,9 +98,10 @@ struct RenderOutput {
 };
 
 /// @brief Renders a building's mesh by Embree ray casting: primary rays in 4×4 packets, tiles
-/// shared among std::threads. Shading is Lambert with a fixed directional light, ambient and
-/// headlight terms (no shadows, no textures). Thread-safe and deterministic: the same inputs give
-/// the same bytes whatever the thread count.
+/// shared among std::threads, shading per Shading (docs/rendering.md). Surfaces take their
+/// colour from image textures (Material::texture through TextureStore) or procedural patterns
+/// (sim/materials.h). Thread-safe and deterministic: the same inputs give the same bytes
+/// whatever the thread count.
 ///
 /// Copies what it needs from the building; the building may be destroyed afterwards.
 class PanoramaRenderer {
@@ -104,19 +133,39 @@ class PanoramaRenderer {
                                   double elevation, double vfov, int width, int height) const;
 
   const RenderConfig& config() const { return config_; }
+  /// @brief Triangles in the building's mesh (flat arrays).
+  size_t num_triangles() const { return tris_.size(); }
+  /// @brief The Embree scene the renderer traces (for benchmarks against raw packet queries).
+  const RayScene& scene() const { return *scene_; }
 
  private:
   struct Camera;
+  struct Surface;
+  struct MaterialInfo;
   void render(const Eigen::Vector3f& position, const Camera& camera, RenderOutput& out) const;
   void render_tile_row(const Eigen::Vector3f& position, const Camera& camera, int y0,
                        RenderOutput& out) const;
+  Eigen::Vector3f surface_albedo(const Surface& s) const;
+  Eigen::Vector3f lit_radiance(const Surface& s, const Eigen::Vector3f& albedo) const;
 
   const RenderConfig config_;
   std::unique_ptr<RayScene> scene_;
-  std::vector<Eigen::Vector3f> tri_albedo_;  //!< linear RGB per triangle
-  std::vector<int> tri_region_;
-  std::vector<int> tri_object_;
-  std::vector<uint8_t> to_srgb_;             //!< linear [0,1] → sRGB byte lookup table
+  std::unique_ptr<RoomLights> lights_;       //!< lit mode only
+  /// What a hit needs of its triangle, in one 16-byte record: one cache miss per hit, not four.
+  struct TriInfo {
+    int region, object, material;
+    uint32_t variant;  //!< index into variants_ (region × material)
+  };
+  std::vector<MaterialInfo> materials_;
+  std::vector<TriInfo> tris_;
+  std::vector<PatternVariant> variants_;
+  std::vector<std::array<Eigen::Vector2f, 3>> tri_uv_;  //!< UVs of each triangle's corners; empty untextured
+  bool textured_ = false;                    //!< some material resolved to an image texture
+  SkyParams sky_;
+  float scene_extent_ = 1.0f;                //!< m: bounding-box diagonal (sun ray length)
+  std::vector<uint8_t> to_srgb_;             //!< linear [0,1] → sRGB byte lookup table (plain)
+  std::vector<uint8_t> tone_;                //!< linear [0, kToneMax] → tone-mapped sRGB byte (lit)
+  std::vector<float> srgb_to_linear_;        //!< texture byte → linear
 };
 
 }  // namespace toponav::sim

@@ -9,7 +9,10 @@ add_executable(toponav_tests
   sim/test_mp3d_import.cpp
   sim/test_mesh_import.cpp
   sim/test_panorama_renderer.cpp
+  sim/test_render_golden.cpp sim/test_room_lights.cpp sim/test_materials.cpp sim/test_panorama_cache.cpp
+  sim/test_colour_baseline.cpp
   sim/test_simulator.cpp
+  sim/test_furniture.cpp
   engine/test_episodes.cpp
   engine/test_instruction.cpp
   engine/test_metrics.cpp
@@ -31,4 +34,11 @@ target_link_libraries(toponav_tests PRIVATE toponav_app_commands toponav::sim to
   nlohmann_json::nlohmann_json GTest::gtest_main Threads::Threads)
 add_dependencies(toponav_tests toponav)
 toponav_warnings(toponav_tests)
-gtest_discover_tests(toponav_tests DISCOVERY_TIMEOUT 60)
+# Every test furnishes from the tiny fixture catalogue (tests/resources/furniture, made by
+# scripts/make-furniture-fixture.py) into a cache in the build tree: no test needs the 120 MB
+# sweethome3d-furniture package, and none touches the user's cache.
+set(TOPONAV_TEST_FURNITURE_ENV
+  "TOPONAV_FURNITURE_CATALOGUE=${CMAKE_CURRENT_SOURCE_DIR}/resources/furniture"
+  "TOPONAV_FURNITURE_CACHE=${CMAKE_CURRENT_BINARY_DIR}/furniture_cache")
+gtest_discover_tests(toponav_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "${TOPONAV_TEST_FURNITURE_ENV}")

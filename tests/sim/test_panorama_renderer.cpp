@@ -4,12 +4,18 @@
 
 #include <Eigen/Geometry>
 
+#include <opencv2/imgcodecs.hpp>
+
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <string>
 
 #include "sim/error.h"
 #include "sim/panorama_renderer.h"
+#include "sim/ray_scene.h"
+#include "tests/sim/render_fixture.h"
 
 namespace toponav::sim {
 namespace {
@@ -216,8 +222,12 @@ TEST(PanoramaRenderer, SameBytesWhateverTheThreadCount) {
 }
 
 TEST(PanoramaRenderer, WallsFacingTheLightAreBrighter) {
+  // Plain mode: an unshadowed directional light. (Lit mode shadows the sun, and this closed box
+  // has no window for it to come through.)
   const Building b = room_building();
-  const PanoramaRenderer r(b);
+  RenderConfig plain;
+  plain.shading = Shading::kPlain;
+  const PanoramaRenderer r(b, plain);
   const RenderOutput out = r.render_panorama(kCamera, 0.0, 64, 32);
   // The default light comes from +x −y above: the x = −4 wall (normal +x, seen from column 12
   // at relative heading −110°) is lit, the x = +4 wall (normal −x, column 52 at +115°) is not.
@@ -247,6 +257,180 @@ TEST(PanoramaRenderer, RejectsGraphOnlyBuildingsAndBadInput) {
   Building broken = room_building();
   broken.mesh->tri_material[3] = 99;
   EXPECT_THROW(PanoramaRenderer{broken}, Error);
+}
+
+// --- Lit mode -------------------------------------------------------------------------------
+
+/// Heading and elevation (radians) from `from` towards `to`.
+std::pair<double, double> aim(const Eigen::Vector3f& from, const Eigen::Vector3f& to) {
+  const Eigen::Vector3f d = to - from;
+  return {std::atan2(d.x(), d.y()), std::atan2(d.z(), std::hypot(d.x(), d.y()))};
+}
+
+/// The centre pixel of a narrow crop looking from `from` at `to`.
+struct Probe {
+  int r = 0, g = 0, b = 0;
+  float depth = 0;
+  int region = -1, object = -1;
+  int sum() const { return r + g + b; }
+};
+Probe probe(const PanoramaRenderer& renderer, const Eigen::Vector3f& from, const Eigen::Vector3f& to) {
+  const auto [h, e] = aim(from, to);
+  const RenderOutput o = renderer.render_perspective(from, h, e, 0.02, 9, 9);
+  const size_t k = o.index(4, 4);
+  return {o.rgb[3 * k], o.rgb[3 * k + 1], o.rgb[3 * k + 2], o.depth[k], o.region[k], o.object[k]};
+}
+
+const Eigen::Vector3f kBedroomCam(2.5f, 2.0f, 1.5f);
+
+TEST(PanoramaRendererLit, SameBytesWhateverTheThreadCount) {
+  const Building b = test::two_room_building();
+  RenderConfig one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const RenderOutput a = PanoramaRenderer(b, one).render_panorama(kBedroomCam, 0.4, 130, 65);
+  const RenderOutput c = PanoramaRenderer(b, two).render_panorama(kBedroomCam, 0.4, 130, 65);
+  EXPECT_EQ(a.rgb, c.rgb);
+  EXPECT_EQ(a.depth, c.depth);
+}
+
+TEST(PanoramaRendererLit, DepthAndIdsDoNotDependOnShading) {
+  const Building b = test::two_room_building();
+  RenderConfig none, plain;
+  none.shading = Shading::kNone;
+  plain.shading = Shading::kPlain;
+  const RenderOutput lit = PanoramaRenderer(b).render_panorama(kBedroomCam, 0.0, 96, 48);
+  const RenderOutput ids = PanoramaRenderer(b, none).render_panorama(kBedroomCam, 0.0, 96, 48);
+  const RenderOutput pl = PanoramaRenderer(b, plain).render_panorama(kBedroomCam, 0.0, 96, 48);
+  EXPECT_EQ(lit.depth, ids.depth);
+  EXPECT_EQ(lit.region, ids.region);
+  EXPECT_EQ(lit.object, ids.object);
+  EXPECT_EQ(lit.depth, pl.depth);
+  EXPECT_TRUE(std::all_of(ids.rgb.begin(), ids.rgb.end(), [](uint8_t c) { return c == 0; }));
+  EXPECT_NE(lit.rgb, pl.rgb);
+}
+
+TEST(PanoramaRendererLit, FurnitureShadowsTheRoomLight) {
+  // One 6 × 4 m room with a floating table top; its light is a line x ∈ [2, 4] at z = 2.4.
+  Building b;
+  b.id = "shadow_room";
+  TriangleMesh m;
+  const int wall = m.material("paint_white", {0.8f, 0.8f, 0.8f});
+  const int top = m.material("obj_table", {0.6f, 0.5f, 0.4f});
+  test::add_wall(m, 0, 0, 0, 4, 0, 2.7f, {}, +1, 0, wall);
+  test::add_wall(m, 0, 6, 0, 4, 0, 2.7f, {}, -1, 0, wall);
+  test::add_wall(m, 1, 0, 0, 6, 0, 2.7f, {}, +1, 0, wall);
+  test::add_wall(m, 1, 4, 0, 6, 0, 2.7f, {}, -1, 0, wall);
+  m.add_quad({0, 0, 0}, {6, 0, 0}, {6, 4, 0}, {0, 4, 0}, 0, -1, wall);
+  m.add_quad({0, 0, 2.7f}, {0, 4, 2.7f}, {6, 4, 2.7f}, {6, 0, 2.7f}, 0, -1, wall);
+  m.add_box(test::make_box(1, 1, 0.7, 2, 2, 0.75), 0, 0, top);
+  b.mesh = std::move(m);
+  b.regions.push_back({0, 'l', 0, test::make_box(0, 0, 0, 6, 4, 2.7)});
+  RenderConfig on, off;
+  on.lit.sun = off.lit.sun = 0.0f;
+  off.lit.shadows = false;
+  const Eigen::Vector3f cam(4.5f, 3.0f, 1.5f);
+  const Probe under = probe(PanoramaRenderer(b, on), cam, {1.5f, 1.5f, 0.0f});
+  const Probe open = probe(PanoramaRenderer(b, off), cam, {1.5f, 1.5f, 0.0f});
+  ASSERT_EQ(under.object, -1);
+  ASSERT_EQ(under.region, 0);
+  EXPECT_LT(under.sum(), 0.75 * open.sum()) << under.sum() << " vs " << open.sum();
+  // Far from the table the floor is lit either way: culled and traced rays agree.
+  const Probe far_on = probe(PanoramaRenderer(b, on), cam, {5.0f, 1.0f, 0.0f});
+  const Probe far_off = probe(PanoramaRenderer(b, off), cam, {5.0f, 1.0f, 0.0f});
+  EXPECT_EQ(far_on.sum(), far_off.sum());
+  // Shadows only take light away.
+  const RenderOutput a = PanoramaRenderer(b, on).render_panorama(cam, 0.0, 128, 64);
+  const RenderOutput c = PanoramaRenderer(b, off).render_panorama(cam, 0.0, 128, 64);
+  int darker = 0;
+  for (size_t i = 0; i < a.rgb.size(); ++i) {
+    EXPECT_LE(a.rgb[i], c.rgb[i]) << "byte " << i;
+    darker += a.rgb[i] + 8 < c.rgb[i];
+  }
+  EXPECT_GT(darker, 50);
+}
+
+TEST(PanoramaRendererLit, SunComesInThroughTheWindow) {
+  const Building b = test::two_room_building();
+  RenderConfig sunny, dull;
+  dull.lit.sun = 0.0f;
+  const PanoramaRenderer rs(b, sunny), rd(b, dull);
+  // The default sun (up, towards −y and +x) leaves the bedroom through its south window from
+  // floor points around (1.7, 1.05).
+  const Eigen::Vector3f patch(1.7f, 1.05f, 0.0f), shade(4.0f, 3.0f, 0.0f);
+  const Probe lit = probe(rs, kBedroomCam, patch), unlit = probe(rd, kBedroomCam, patch);
+  ASSERT_EQ(lit.region, 0);
+  EXPECT_GT(lit.sum(), unlit.sum() + 120);
+  const Probe a = probe(rs, kBedroomCam, shade), c = probe(rd, kBedroomCam, shade);
+  EXPECT_EQ(a.sum(), c.sum());  // the solid ceiling keeps the sun off the rest of the floor
+}
+
+TEST(PanoramaRendererLit, WindowsShowSkyAboveAndGroundBelowTheHorizon) {
+  const Building b = test::two_room_building();
+  const PanoramaRenderer r(b);
+  const Probe sky = probe(r, kBedroomCam, {2.35f, 0.05f, 1.9f});
+  EXPECT_EQ(sky.depth, kDepthMiss);
+  EXPECT_EQ(sky.region, -1);
+  EXPECT_GT(sky.b, sky.r);
+  const Probe ground = probe(r, kBedroomCam, {2.35f, 0.05f, 0.95f});
+  EXPECT_EQ(ground.depth, kDepthMiss);
+  EXPECT_GT(ground.g, ground.b);  // grass, not sky
+}
+
+TEST(PanoramaRendererLit, TheLampShowsOnTheCeiling) {
+  const Building b = test::two_room_building();
+  const Probe up = probe(PanoramaRenderer(b), kBedroomCam, {2.5f, 2.0f, 2.7f});
+  EXPECT_EQ(up.region, 0);
+  EXPECT_GT(up.r, 240);
+  EXPECT_GT(up.b, 220);
+}
+
+TEST(PanoramaRendererLit, ImageTexturesFollowTheUvs) {
+  // A 2 × 2 texture (red, green / blue, white) on a 1 m quad facing the camera.
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(TOPONAV_TEST_OUTPUT) / "renderer";
+  fs::create_directories(dir);
+  const fs::path png = dir / "checker.png";
+  cv::Mat img(2, 2, CV_8UC3);
+  img.at<cv::Vec3b>(0, 0) = {0, 0, 255};
+  img.at<cv::Vec3b>(0, 1) = {0, 255, 0};
+  img.at<cv::Vec3b>(1, 0) = {255, 0, 0};
+  img.at<cv::Vec3b>(1, 1) = {255, 255, 255};
+  ASSERT_TRUE(cv::imwrite(png.string(), img));
+  Building b;
+  b.id = "textured";
+  TriangleMesh m;
+  const int mat = m.material("picture", {1, 1, 1});
+  m.materials[mat].texture = fs::absolute(png).string();
+  m.add_quad({-0.5f, 2, 0.5f}, {0.5f, 2, 0.5f}, {0.5f, 2, 1.5f}, {-0.5f, 2, 1.5f}, 0, -1, mat);
+  b.mesh = std::move(m);
+  RenderConfig plain;
+  plain.shading = Shading::kPlain;
+  plain.ambient = 1.0f;
+  plain.diffuse = plain.headlight = 0.0f;
+  const PanoramaRenderer r(b, plain);
+  const Eigen::Vector3f cam(0, 0, 1);
+  const Probe red = probe(r, cam, {-0.25f, 2, 1.25f}), green = probe(r, cam, {0.25f, 2, 1.25f});
+  const Probe blue = probe(r, cam, {-0.25f, 2, 0.75f});
+  EXPECT_GT(red.r, 200);
+  EXPECT_LT(red.g, 60);
+  EXPECT_GT(green.g, 200);
+  EXPECT_LT(green.r, 60);
+  EXPECT_GT(blue.b, 200);
+  EXPECT_LT(blue.r, 60);
+  RenderConfig flat = plain;
+  flat.textures = false;
+  const Probe white = probe(PanoramaRenderer(b, flat), cam, {-0.25f, 2, 1.25f});
+  EXPECT_GT(white.g, 240);
+}
+
+TEST(PanoramaRendererLit, RejectsBadLitSettings) {
+  RenderConfig bad;
+  bad.lit.ao = 1.5f;
+  EXPECT_THROW(PanoramaRenderer(room_building(), bad), Error);
+  RenderConfig neg;
+  neg.lit.sun = -1.0f;
+  EXPECT_THROW(PanoramaRenderer(room_building(), neg), Error);
 }
 
 }  // namespace

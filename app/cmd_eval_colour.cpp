@@ -1,0 +1,105 @@
+// toponav eval-colour: the nearest-mean-colour room classifier (sim/colour_baseline.h), trained on
+// the panoramas of one building set and scored on another. The appearance must keep it at or
+// below 40 % class-averaged top-1 (issue 4), so colour alone does not give a room's type away.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "app/commands.h"
+#include "sim/building_io.h"
+#include "sim/colour_baseline.h"
+#include "sim/error.h"
+
+namespace toponav::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Mean-colour samples of every building with a mesh under `dir` (DIR/<building_id>/), sorted
+/// by id so the figure does not depend on directory order.
+std::vector<sim::ColourSample> samples_of(const std::string& dir, const sim::ColourSampleConfig& cfg,
+                                          const char* what, bool quiet) {
+  if (!fs::is_directory(dir)) throw sim::Error(dir, "not a folder of buildings");
+  std::vector<fs::path> buildings;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_directory()) buildings.push_back(e.path());
+  std::sort(buildings.begin(), buildings.end());
+  if (buildings.empty()) throw sim::Error(dir, "no building folders");
+  std::vector<sim::ColourSample> out;
+  int done = 0;
+  for (const fs::path& p : buildings) {
+    const sim::Building b = sim::load_building(p);
+    if (!b.has_geometry()) {
+      std::fprintf(stderr, "toponav: warning: %s has no mesh; skipped\n", p.c_str());
+      continue;
+    }
+    const auto s = sim::colour_samples(b, cfg);
+    out.insert(out.end(), s.begin(), s.end());
+    if (!quiet && ::isatty(2))
+      std::fprintf(stderr, "\reval-colour: %s %d/%zu buildings", what, ++done, buildings.size());
+  }
+  if (!quiet && ::isatty(2)) std::fprintf(stderr, "\n");
+  return out;
+}
+
+void write_json_atomically(const nlohmann::json& j, const fs::path& out) {
+  const fs::path dir = out.parent_path().empty() ? fs::path(".") : out.parent_path();
+  fs::create_directories(dir);
+  const fs::path tmp = dir / ("." + out.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
+                              std::to_string(std::random_device{}()));
+  {
+    std::ofstream f(tmp);
+    f << j.dump(2) << "\n";
+    if (!f) throw sim::Error(out.string(), "cannot write");
+  }
+  std::error_code ec;
+  fs::rename(tmp, out, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw sim::Error(out.string(), "cannot rename temp file into place");
+  }
+}
+
+}  // namespace
+
+int cmd_eval_colour(const EvalColourArgs& a) {
+  sim::ColourSampleConfig cfg;
+  const auto x = a.size.find('x');
+  try {
+    if (x == std::string::npos) throw std::invalid_argument("no x");
+    cfg.width = std::stoi(a.size.substr(0, x));
+    cfg.height = std::stoi(a.size.substr(x + 1));
+  } catch (const std::exception&) {
+    throw sim::Error("--size", "expected WIDTHxHEIGHT, got '" + a.size + "'");
+  }
+  if (cfg.width < 1 || cfg.height < 1 || cfg.width > 4096 || cfg.height > 4096)
+    throw sim::Error("--size", "each side must be in 1..4096");
+
+  const auto train = samples_of(a.train, cfg, "train", a.quiet);
+  const auto test = samples_of(a.test, cfg, "test", a.quiet);
+  const sim::ColourBaselineResult r = sim::colour_baseline(train, test);
+
+  std::printf("nearest-mean-colour: class-averaged top-1 %.1f %%, top-1 %.1f %% (%d train, %d test panoramas; limit 40 %%)\n",
+              r.class_avg_top1, r.top1, r.train_samples, r.test_samples);
+  if (!a.out.empty()) {
+    nlohmann::json per_class = nlohmann::json::object();
+    for (const auto& [code, sc] : r.per_class)
+      per_class[std::string(1, code)] = {{"train", sc.train}, {"test", sc.test}, {"correct", sc.correct},
+                                         {"top1", sc.test ? 100.0 * sc.correct / sc.test : 0.0},
+                                         {"mean_rgb", {sc.mean.x(), sc.mean.y(), sc.mean.z()}}};
+    write_json_atomically({{"class_avg_top1", r.class_avg_top1}, {"top1", r.top1},
+                           {"train_samples", r.train_samples}, {"test_samples", r.test_samples},
+                           {"size", a.size}, {"per_class", per_class}},
+                          a.out);
+  }
+  return 0;
+}
+
+}  // namespace toponav::app

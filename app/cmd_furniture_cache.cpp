@@ -1,0 +1,40 @@
+// toponav furniture-cache: builds the shared furniture model cache (sim/furniture_cache.h).
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "app/commands.h"
+#include "sim/furniture_cache.h"
+#include "sim/furniture_table.h"
+
+namespace toponav::app {
+namespace fs = std::filesystem;
+
+int cmd_furniture_cache(const FurnitureCacheArgs& a) {
+  sim::FurnitureCacheConfig cfg;
+  cfg.catalogue_dir = a.catalogue.empty() ? sim::default_catalogue_dir() : fs::path(a.catalogue);
+  cfg.root = a.out.empty() ? sim::default_furniture_cache_dir() : fs::path(a.out);
+  cfg.model_ids = sim::default_furniture_table().model_ids();
+  const fs::path dir = sim::furniture_cache_dir(cfg);
+  if (!a.force && fs::exists(dir / "index.json")) {
+    const auto index = sim::read_furniture_cache_index(dir);
+    std::printf("furniture-cache: up to date: %zu models in %s\n", index.models.size(), dir.string().c_str());
+    return 0;
+  }
+  const bool tty = ::isatty(2);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto index = sim::build_furniture_cache(cfg, [&](int done, int total) {
+    if (tty) std::fprintf(stderr, "\rfurniture-cache: %d/%d models", done, total);
+  });
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  size_t before = 0, after = 0;
+  for (const auto& m : index.models) before += m.source_triangles, after += m.triangles;
+  std::fprintf(stderr, "%s", tty ? "\n" : "");
+  std::printf("furniture-cache: %zu models, %zu -> %zu triangles, in %.1f s -> %s\n", index.models.size(), before,
+              after, secs, dir.string().c_str());
+  for (const auto& id : index.missing) std::printf("furniture-cache: not found or unreadable: %s\n", id.c_str());
+  return 0;
+}
+
+}  // namespace toponav::app
