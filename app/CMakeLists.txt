@@ -6,6 +6,7 @@ add_library(toponav_app_commands STATIC
   cmd_import_mesh.cpp
   cmd_furniture_cache.cpp
   cmd_stats.cpp
+  cmd_eval_colour.cpp
   cmd_pano.cpp
   cmd_map.cpp
   cmd_demo.cpp

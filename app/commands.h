@@ -70,6 +70,14 @@ struct StatsArgs {
 };
 int cmd_stats(const StatsArgs& a);
 
+struct EvalColourArgs {
+  std::string train, test;  //!< folders of building folders
+  std::string size = "128x64";
+  std::string out;          //!< optional JSON with per-class figures
+  bool quiet = false;
+};
+int cmd_eval_colour(const EvalColourArgs& a);
+
 struct DemoArgs {
   std::string out = "out/demo";
 };

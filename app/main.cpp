@@ -65,6 +65,15 @@ int main(int argc, char** argv) {
   ma->add_option("--out", map.out, "output PNG")->required();
   ma->add_option("--floor", map.floor, "one floor only (default: all floors side by side)");
 
+  EvalColourArgs ecol;
+  auto* ec = app.add_subcommand("eval-colour",
+                                "nearest-mean-colour room classifier: how much a panorama's mean colour gives its room type away");
+  ec->add_option("--train", ecol.train, "folder of training building folders")->required();
+  ec->add_option("--test", ecol.test, "folder of test building folders")->required();
+  ec->add_option("--size", ecol.size, "panorama WIDTHxHEIGHT (default 128x64)");
+  ec->add_option("--out", ecol.out, "write per-class figures as JSON");
+  ec->add_flag("--quiet", ecol.quiet, "no progress");
+
   StatsArgs stats;
   auto* st = app.add_subcommand("stats", "layout statistics of a building set, generated vs real");
   st->add_option("--buildings", stats.buildings, "folder of building folders")->required();
@@ -148,6 +157,7 @@ int main(int argc, char** argv) {
     if (*pa) return cmd_pano(pano);
     if (*ma) return cmd_map(map);
     if (*st) return cmd_stats(stats);
+    if (*ec) return cmd_eval_colour(ecol);
     if (*de) return cmd_demo(demo);
     if (*ep) return cmd_episodes(eps);
     if (*e) return cmd_eval(ev);

@@ -5,7 +5,7 @@
 # Usage: scripts/docs-rendering-images.sh [TYPES]   (default: "k b a l o d"; needs jq)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-B=build/app/toponav
+B=${TOPONAV:-build/app/toponav}
 types=${1:-"k b a l o d"}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT

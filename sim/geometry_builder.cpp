@@ -137,9 +137,12 @@ Building build_geometry(const Layout& L, const FurnitureLibrary& lib) {
   TriangleMesh m;
   const Palette pal;
   const int jamb_mat = m.material("paint_white", pal.walls[0].second);
-  const int stair_mat = m.material("stair_wood", {0.55f, 0.40f, 0.26f});
   const int ceiling_mat = m.material("ceiling_white", {0.92f, 0.92f, 0.90f});
-  const int outdoor_floor = m.material("floor_deck", {0.52f, 0.42f, 0.34f});
+  // Outdoor floors and stair treads draw from materials indoor rooms use too (every structure
+  // material serves >= 3 room types, so colour alone does not give a room's type away).
+  const std::pair<std::string, V> deck = {"floor_deck", {0.52f, 0.42f, 0.34f}};
+  const std::vector<std::pair<std::string, V>> outdoor_floors = {deck, pal.floors[3], pal.floors[1]};
+  const std::vector<std::pair<std::string, V>> tread_woods = {pal.floors[0], pal.floors[4], deck};
   for (const LayoutRoom& r : L.rooms) {
     const Box box = room_interior_box(L, r);
     b.regions.push_back({r.index, r.code, r.floor, box});
@@ -147,7 +150,8 @@ Building build_geometry(const Layout& L, const FurnitureLibrary& lib) {
     const auto& wc = pal.walls[h % pal.walls.size()];
     const auto& fc = pal.floors[(h >> 16) % pal.floors.size()];
     const int wall_mat = m.material(wc.first, wc.second);
-    const int floor_mat = r.outdoor ? outdoor_floor : m.material(fc.first, fc.second);
+    const auto& oc = outdoor_floors[(h >> 32) % outdoor_floors.size()];
+    const int floor_mat = r.outdoor ? m.material(oc.first, oc.second) : m.material(fc.first, fc.second);
     const V lo = box.min.cast<float>(), hi = box.max.cast<float>();
     m.add_quad({lo.x(), lo.y(), lo.z()}, {hi.x(), lo.y(), lo.z()}, {hi.x(), hi.y(), lo.z()},
                {lo.x(), hi.y(), lo.z()}, r.index, -1, floor_mat);
@@ -157,7 +161,10 @@ Building build_geometry(const Layout& L, const FurnitureLibrary& lib) {
     for (int side = 0; side < 4; ++side) emit_wall(m, L, r, side, box.min.z(), box.max.z(), r.index, wall_mat);
   }
   for (const Opening& o : L.openings) emit_jambs(m, L, o, o.room_a, jamb_mat);
-  for (const StairFlight& fl : L.flights) {
+  for (size_t fi = 0; fi < L.flights.size(); ++fi) {
+    const StairFlight& fl = L.flights[fi];
+    const auto& tw = tread_woods[hash64(L.id + "/flight/" + std::to_string(fi)) % tread_woods.size()];
+    const int stair_mat = m.material(tw.first, tw.second);
     const double run = (fl.x_end - fl.x_start) / fl.steps;  // signed
     const double rise = (fl.z_top - fl.z_bottom) / (fl.steps + 1);
     for (int i = 0; i < fl.steps; ++i) {

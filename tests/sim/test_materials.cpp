@@ -2,8 +2,12 @@
 // the sky keeps its gradient and shows ground below the horizon.
 #include <gtest/gtest.h>
 
+#include <map>
 #include <set>
 
+#include "sim/building.h"
+#include "sim/furniture_library.h"
+#include "sim/layout_generator.h"
 #include "sim/materials.h"
 #include "sim/sky.h"
 
@@ -93,4 +97,29 @@ TEST(Sky, GradientSunAndGround) {
 }
 
 }  // namespace
+}  // namespace toponav::sim
+
+namespace toponav::sim {
+
+// Issue 4: every structure material (walls, floors, ceilings, stairs) serves at least three room
+// types, so a panorama's colours alone do not name its room. Counted from the meshes the
+// generator writes, over the default train split's first buildings.
+TEST(Materials, EveryStructureMaterialServesAtLeastThreeRoomTypes) {
+  const FurnitureLibrary boxes;  // furniture does not matter here; structure only
+  std::map<std::string, std::set<char>> types;
+  for (int k = 0; k < 16; ++k) {
+    const Building b = generate_building("train", 0, k, boxes);
+    ASSERT_TRUE(b.mesh.has_value());
+    const TriangleMesh& m = *b.mesh;
+    for (size_t t = 0; t < m.num_triangles(); ++t) {
+      if (m.tri_object[t] >= 0 || m.tri_region[t] < 0) continue;
+      types[m.materials[static_cast<size_t>(m.tri_material[t])].name].insert(
+          b.regions[static_cast<size_t>(m.tri_region[t])].code);
+    }
+  }
+  ASSERT_GE(types.size(), 8u);
+  for (const auto& [name, codes] : types)
+    EXPECT_GE(codes.size(), 3u) << name << " is used by " << std::string(codes.begin(), codes.end()) << " only";
+}
+
 }  // namespace toponav::sim
