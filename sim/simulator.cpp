@@ -29,6 +29,11 @@ Simulator::Simulator(std::shared_ptr<const Building> building, SimulatorConfig c
       visible_objects(*building_, config_.object_range));
   if (building_->has_geometry() && config_.render)
     renderer_ = std::make_shared<const PanoramaRenderer>(*building_, config_.render_config);
+  if (renderer_ && config_.cache_bytes > 0) {
+    PanoramaCacheConfig cc;
+    cc.capacity_bytes = config_.cache_bytes;
+    cache_ = std::make_shared<PanoramaCache>(renderer_, *building_, cc);
+  }
 }
 
 Observation Simulator::observe(int index, double heading, bool done) const {
@@ -50,7 +55,9 @@ Observation Simulator::observe(int index, double heading, bool done) const {
     c.distance = d.norm();
     o.candidates.push_back(c);
   }
-  if (renderer_)
+  if (cache_)
+    o.panorama = cache_->panorama(index, heading, config_.pano_width, config_.pano_height);
+  else if (renderer_)
     o.panorama = std::make_shared<RenderOutput>(renderer_->render_panorama(
         o.position.cast<float>(), heading, config_.pano_width, config_.pano_height));
   for (int id : (*visible_)[index]) {

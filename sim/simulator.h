@@ -9,6 +9,7 @@
 
 #include "sim/building.h"
 #include "sim/object_visibility.h"
+#include "sim/panorama_cache.h"
 #include "sim/panorama_renderer.h"
 
 namespace toponav::sim {
@@ -66,6 +67,9 @@ struct SimulatorConfig {
   int pano_height = 256;      //!< px
   double object_range = kObjectRange;  //!< m: farthest visible object
   RenderConfig render_config;
+  /// Bytes of the LRU panorama cache shared by a simulator and its copies (revisits, branches and
+  /// replays reuse views); 0 = render every observation afresh.
+  size_t cache_bytes = size_t{64} << 20;
 };
 
 /// @brief Copyable: copies share the building, renderer and visibility tables (immutable) and
@@ -87,6 +91,8 @@ class Simulator {
   const std::vector<std::vector<int>>& visibility() const { return *visible_; }
   const SimulatorConfig& config() const { return config_; }
   const Observation& current() const { return current_; }
+  /// @brief The panorama cache's counters (all zero without a cache).
+  PanoramaCacheStats cache_stats() const { return cache_ ? cache_->stats() : PanoramaCacheStats{}; }
 
  private:
   Observation observe(int index, double heading, bool done) const;
@@ -94,6 +100,7 @@ class Simulator {
   std::shared_ptr<const Building> building_;
   SimulatorConfig config_;
   std::shared_ptr<const PanoramaRenderer> renderer_;
+  std::shared_ptr<PanoramaCache> cache_;  //!< shared by copies (thread-safe); null without one
   std::shared_ptr<const std::vector<std::vector<int>>> visible_;  //!< object ids per viewpoint
   Observation current_;
 };

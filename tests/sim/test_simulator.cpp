@@ -84,3 +84,29 @@ TEST(Simulator, GraphOnlyBuildingHasNoPanorama) {
   EXPECT_TRUE(o.objects.empty());
   EXPECT_EQ(o.candidates.size(), b->nav.neighbours(0).size());
 }
+
+// The simulator's panorama cache: a revisit (here: a copy resetting where the original started)
+// is served from the cache, with the very bytes a fresh render gives.
+TEST(Simulator, RevisitsComeFromTheSharedPanoramaCache) {
+  SimulatorConfig cfg;
+  cfg.pano_width = 64;
+  cfg.pano_height = 32;
+  Simulator sim(sample(), cfg);
+  const auto& g = sample()->nav;
+  const Observation first = sim.reset({g.viewpoints[0].id, 0.25});
+  EXPECT_EQ(sim.cache_stats().misses, 1u);
+  Simulator branch = sim;  // copies share the cache
+  const Observation again = branch.reset({g.viewpoints[0].id, 0.25});
+  EXPECT_EQ(sim.cache_stats().hits, 1u);
+  EXPECT_EQ(again.panorama.get(), first.panorama.get());  // the cached view itself
+
+  SimulatorConfig no_cache = cfg;
+  no_cache.cache_bytes = 0;
+  Simulator fresh(sample(), no_cache);
+  const Observation f = fresh.reset({g.viewpoints[0].id, 0.25});
+  EXPECT_EQ(fresh.cache_stats().misses, 0u);
+  ASSERT_TRUE(f.panorama);
+  EXPECT_EQ(f.panorama->rgb, first.panorama->rgb);
+  EXPECT_EQ(f.panorama->depth, first.panorama->depth);
+  EXPECT_EQ(f.panorama->region, first.panorama->region);
+}
