@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Regenerates the README pictures in docs/images/ from the main job's output.
+# Regenerates the README pictures in docs/images/: the main job's map, and one lit panorama per
+# room type (scripts/docs-rendering-images.sh, also used by docs/rendering.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=$(build/app/toponav demo --out out)
@@ -7,7 +8,4 @@ echo "$out"
 dir=$(echo "$out" | awk '/^map/ {print $2}' | xargs dirname)
 mkdir -p docs/images
 cp "$dir/map.png" docs/images/map.png
-for t in kitchen bedroom bathroom living_room; do
-  [ -f "$dir/pano_$t.png" ] && cp "$dir/pano_$t.png" docs/images/
-done
-ls -la docs/images
+scripts/docs-rendering-images.sh
