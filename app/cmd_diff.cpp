@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "engine/outcome_diff.h"
 #include "engine/results_io.h"
 
 namespace toponav::app {
@@ -19,50 +20,39 @@ std::string describe(const engine::Outcome& o) {
   return s + "]";
 }
 
-std::vector<std::string> sorted_tags(const engine::Outcome& o) {
-  std::vector<std::string> t = o.tags;
-  std::sort(t.begin(), t.end());
-  return t;
-}
-
 }  // namespace
 
 int cmd_diff(const DiffArgs& args) {
   namespace fs = std::filesystem;
   const std::vector<engine::Outcome> a = engine::load_outcomes(fs::path(args.a) / "outcomes.json");
   const std::vector<engine::Outcome> b = engine::load_outcomes(fs::path(args.b) / "outcomes.json");
-  std::map<std::string, const engine::Outcome*> in_b;
-  for (const engine::Outcome& o : b) in_b[o.instr_id] = &o;
-
   // Lines in A's order (the results order), then B's extra episodes in B's order.
   int both = 0, to_success = 0, to_failure = 0, tag_changes = 0, only_a = 0, only_b = 0;
-  std::map<std::string, bool> in_a;
-  for (const engine::Outcome& oa : a) {
-    in_a[oa.instr_id] = true;
-    const auto it = in_b.find(oa.instr_id);
-    if (it == in_b.end()) {
-      std::printf("only-a  %s  %s\n", oa.instr_id.c_str(), describe(oa).c_str());
-      ++only_a;
-      continue;
+  for (const engine::OutcomeDiffEntry& e : engine::diff_outcomes(a, b)) {
+    switch (e.change) {
+      case engine::OutcomeChange::kOnlyA:
+        std::printf("only-a  %s  %s\n", e.instr_id.c_str(), describe(*e.a).c_str());
+        ++only_a;
+        break;
+      case engine::OutcomeChange::kOnlyB:
+        std::printf("only-b  %s  %s\n", e.instr_id.c_str(), describe(*e.b).c_str());
+        ++only_b;
+        break;
+      case engine::OutcomeChange::kSame:
+        ++both;
+        break;
+      case engine::OutcomeChange::kFlip:
+      case engine::OutcomeChange::kTags:
+        ++both;
+        if (e.change == engine::OutcomeChange::kFlip)
+          ++(e.b->success ? to_success : to_failure);
+        else
+          ++tag_changes;
+        std::printf("%-6s  %s  A: %s  B: %s\n", e.change == engine::OutcomeChange::kFlip ? "flip" : "tags",
+                    e.instr_id.c_str(), describe(*e.a).c_str(), describe(*e.b).c_str());
+        break;
     }
-    const engine::Outcome& ob = *it->second;
-    ++both;
-    const char* mark = nullptr;
-    if (oa.success != ob.success) {
-      mark = "flip";
-      ++(ob.success ? to_success : to_failure);
-    } else if (sorted_tags(oa) != sorted_tags(ob)) {
-      mark = "tags";
-      ++tag_changes;
-    }
-    if (mark)
-      std::printf("%-6s  %s  A: %s  B: %s\n", mark, oa.instr_id.c_str(), describe(oa).c_str(), describe(ob).c_str());
   }
-  for (const engine::Outcome& ob : b)
-    if (!in_a.count(ob.instr_id)) {
-      std::printf("only-b  %s  %s\n", ob.instr_id.c_str(), describe(ob).c_str());
-      ++only_b;
-    }
 
   std::printf("%d outcome flips (%d to success, %d to failure), %d tag changes; %d episodes in both",
               to_success + to_failure, to_success, to_failure, tag_changes, both);

@@ -14,6 +14,7 @@ add_library(toponav_engine
   agent.cpp
   trace.cpp
   evaluation.cpp
+  outcome_diff.cpp
 )
 add_library(toponav::engine ALIAS toponav_engine)
 target_include_directories(toponav_engine PUBLIC ${PROJECT_SOURCE_DIR})

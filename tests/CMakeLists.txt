@@ -16,6 +16,7 @@ add_executable(toponav_tests
   engine/test_agent.cpp
   engine/test_trace.cpp
   engine/test_eval.cpp
+  engine/test_outcome_diff.cpp
   ui/test_palette.cpp
   ui/test_top_down_map.cpp
   ui/test_panels.cpp
