@@ -20,6 +20,7 @@ add_library(toponav_app_commands STATIC
   headless_renderer.cpp
   step_images.cpp
   trace_frames.cpp
+  episode_video.cpp
   results_session.cpp
   live_session.cpp
   backends/imgui_opengl3.cpp

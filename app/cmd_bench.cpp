@@ -23,6 +23,10 @@
 #include <unistd.h>
 #include <filesystem>
 #include "sim/panorama_renderer.h"
+#include "app/episode_video.h"
+#include "app/headless_renderer.h"
+#include "app/trace_frames.h"
+#include "engine/trace.h"
 
 namespace toponav::app {
 namespace {
@@ -194,6 +198,92 @@ void bm_eval_oracle(benchmark::State& state) {
   fs::remove_all(root);
 }
 
+/// The debugger's bench episode: the bench building written to a temp folder, and the longest
+/// of a few G*,P*,M runs on it saved as a trace there (the agent moves every step, so every
+/// frame of its video renders a new panorama).
+struct DebuggerBench {
+  std::filesystem::path root, trace_file;
+  engine::Trace trace;
+  std::shared_ptr<const sim::Building> building;
+
+  explicit DebuggerBench(std::shared_ptr<const sim::Building> b) : building(std::move(b)) {
+    namespace fs = std::filesystem;
+    root = fs::temp_directory_path() / ("toponav_bench_ui_" + std::to_string(::getpid()));
+    fs::remove_all(root);
+    sim::write_building(*building, root / building->id);
+    sim::SimulatorConfig sc;
+    sc.render = false;
+    const sim::Simulator world(building, sc);
+    engine::AgentConfig cfg;
+    cfg.spec = engine::AgentSpec::parse("G*,P*,M");
+    cfg.max_steps = 30;
+    const auto modules = engine::AgentModules::resolve(cfg.spec, nullptr);
+    for (const engine::Episode& e : bench_episodes(*building, 12)) {
+      engine::Agent agent(world, e, 0, cfg, modules);
+      engine::Trace t;
+      t.buildings_root = root.string();
+      t.building = building->id;
+      t.instr_id = agent.instr_id();
+      t.instruction = e.instructions.front();
+      t.episode = e;
+      t.agent = cfg.spec.str();
+      t.max_steps = cfg.max_steps;
+      while (!agent.done()) t.steps.push_back(agent.step());
+      if (t.steps.size() > trace.steps.size()) trace = std::move(t);
+    }
+    trace_file = root / "trace.json";
+    engine::save_trace(trace, trace_file);
+  }
+  ~DebuggerBench() {
+    std::error_code ec;
+    std::filesystem::remove_all(root, ec);
+  }
+};
+
+DebuggerBench& debugger_bench(std::shared_ptr<const sim::Building> b) {
+  static DebuggerBench d(std::move(b));
+  return d;
+}
+
+/// One 1280×720 frame of every panel at the same step: ImGui + llvmpipe + read-back, no ray cast.
+void bm_debugger_frame(benchmark::State& state, std::shared_ptr<const sim::Building> b) {
+  DebuggerBench& d = debugger_bench(b);
+  HeadlessRenderer r;
+  TraceFrames frames(r, d.trace, d.building);
+  frames.frame(0);
+  for (auto _ : state) benchmark::DoNotOptimize(frames.frame(0).data);
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+/// `render --trace --video` without PNGs, per episode: a panorama ray cast, the panels, the
+/// read-back and the H.264 encode of every step, the file finished and renamed.
+void bm_debugger_video(benchmark::State& state, std::shared_ptr<const sim::Building> b) {
+  DebuggerBench& d = debugger_bench(b);
+  HeadlessRenderer r;
+  const auto video = d.root / "bench.mp4";
+  const int last = static_cast<int>(d.trace.steps.size()) - 1;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(render_trace(r, d.trace, d.building, nullptr, 0, last, {}, video, 2.0,
+                                          std::chrono::steady_clock::now()).frames);
+  state.counters["frames"] = static_cast<double>(last + 1);
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * (last + 1),
+                                                  benchmark::Counter::kIsRate);
+}
+
+/// What `render --trace FILE --step 0` does before its first frame is in memory: read the trace,
+/// load the building (mesh included; no cache), build its Embree scene, set up OSMesa and ImGui,
+/// render the panorama and the frame (plus the unseen warm-up frame).
+void bm_debugger_first_frame(benchmark::State& state, std::shared_ptr<const sim::Building> b) {
+  DebuggerBench& d = debugger_bench(b);
+  for (auto _ : state) {
+    const engine::Trace t = engine::load_trace(d.trace_file);
+    auto building = std::make_shared<const sim::Building>(sim::load_building(std::filesystem::path(t.buildings_root) / t.building));
+    HeadlessRenderer r;
+    TraceFrames frames(r, t, building);
+    benchmark::DoNotOptimize(frames.frame(0).data);
+  }
+}
+
 }  // namespace
 
 int cmd_bench(int argc, char** argv) {
@@ -218,6 +308,9 @@ int cmd_bench(int argc, char** argv) {
   benchmark::RegisterBenchmark("agent/step/G*,P*,M", bm_agent_step, std::string("G*,P*,M"))->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("eval/oracle_G*,P*,M/threads", bm_eval_oracle)
       ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("debugger/frame_1280x720_same_step", bm_debugger_frame, b)->UseRealTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("debugger/video_episode_h264_no_png", bm_debugger_video, b)->UseRealTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("debugger/time_to_first_frame", bm_debugger_first_frame, b)->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "app/commands.h"
+#include "app/episode_video.h"
 #include "app/image_output.h"
 #include "app/results_session.h"
 #include "app/trace_frames.h"
@@ -28,63 +29,6 @@ constexpr double kVideoFps = 2.0;  //!< one frame per step, two steps per second
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-/// An H.264 MP4 written to a temp file next to `out` and renamed into place by close().
-class VideoFile {
- public:
-  VideoFile(const fs::path& out, int width, int height) : out_(out) {
-    const fs::path dir = out.parent_path().empty() ? fs::path(".") : out.parent_path();
-    fs::create_directories(dir);
-    tmp_ = dir / ("." + out.filename().string() + ".tmp-" + std::to_string(::getpid()) + ".mp4");
-    writer_.open(tmp_.string(), cv::VideoWriter::fourcc('a', 'v', 'c', '1'), kVideoFps, cv::Size(width, height));
-    if (!writer_.isOpened()) throw sim::Error(out.string(), "cannot open an H.264 video writer");
-  }
-  ~VideoFile() {
-    if (!closed_) {
-      writer_.release();
-      std::error_code ec;
-      fs::remove(tmp_, ec);
-    }
-  }
-  void write(const cv::Mat& frame) { writer_.write(frame); }
-  void close() {
-    writer_.release();
-    std::error_code ec;
-    fs::rename(tmp_, out_, ec);
-    if (ec) throw sim::Error(out_.string(), "cannot rename the video into place: " + ec.message());
-    closed_ = true;
-  }
-
- private:
-  fs::path out_, tmp_;
-  cv::VideoWriter writer_;
-  bool closed_ = false;
-};
-
-/// Renders frames [first, last] of one trace into a frames folder and/or a video.
-RenderTimings render_trace(HeadlessRenderer& r, const engine::Trace& trace, const std::string& buildings,
-                           const engine::Outcome* outcome, int first, int last, const fs::path& frames_dir,
-                           const fs::path& video, Clock::time_point t0) {
-  RenderTimings t;
-  TraceFrames frames(r, trace, load_trace_building(trace, buildings), outcome);
-  std::unique_ptr<VideoFile> v;
-  if (!video.empty()) v = std::make_unique<VideoFile>(video, r.width(), r.height());
-  for (int k = first; k <= last; ++k) {
-    const cv::Mat img = frames.frame(k);
-    if (k == first) t.first_frame = seconds_since(t0);
-    const auto e0 = Clock::now();
-    if (!frames_dir.empty()) {
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%04d.png", k);
-      write_png_atomically(img, frames_dir / name);
-    }
-    if (v) v->write(img);
-    t.encode += seconds_since(e0);
-    ++t.frames;
-  }
-  if (v) v->close();
-  return t;
-}
-
 void print_timings(const char* what, const RenderTimings& t) {
   std::printf("%s: %d frame(s) in %.2f s (%.1f frames/s; first frame after %.0f ms; encoding %.0f ms/frame)\n", what,
               t.frames, t.total, t.frames / std::max(1e-9, t.total), t.first_frame * 1e3,
@@ -101,7 +45,7 @@ int render_one_trace(const RenderArgs& a, Clock::time_point t0) {
   const fs::path tmp = sim::make_temp_dir_for(out);
   try {
     HeadlessRenderer r;
-    RenderTimings t = render_trace(r, trace, a.buildings, nullptr, first, last, tmp, a.video, t0);
+    RenderTimings t = render_trace(r, trace, load_trace_building(trace, a.buildings), nullptr, first, last, tmp, a.video, kVideoFps, t0);
     sim::commit_dir(tmp, out);
     t.total = seconds_since(t0);
     print_timings("render", t);
@@ -135,8 +79,9 @@ int render_results(const RenderArgs& a, Clock::time_point t0) {
       const engine::Outcome& o = *picked[i];
       const engine::Trace trace = engine::load_trace(dir / "traces" / trace_file_name(o.instr_id));
       if (trace.steps.empty()) continue;
-      const RenderTimings t = render_trace(r, trace, a.buildings, &o, 0, static_cast<int>(trace.steps.size()) - 1, {},
-                                           tmp / (trace_file_name(o.instr_id).substr(0, trace_file_name(o.instr_id).size() - 5) + ".mp4"), t0);
+      const RenderTimings t = render_trace(r, trace, load_trace_building(trace, a.buildings), &o, 0, static_cast<int>(trace.steps.size()) - 1, {},
+                                           tmp / (trace_file_name(o.instr_id).substr(0, trace_file_name(o.instr_id).size() - 5) + ".mp4"),
+                                           kVideoFps, t0);
       if (i == 0) all.first_frame = t.first_frame;
       all.frames += t.frames;
       all.encode += t.encode;

@@ -8,6 +8,9 @@
 #include "imgui_impl_opengl3_loader.h"
 #include "sim/error.h"
 
+#ifndef GL_RGB
+#define GL_RGB 0x1907  // not in ImGui's stripped loader
+#endif
 #ifndef GL_UNPACK_ALIGNMENT
 #define GL_UNPACK_ALIGNMENT 0x0CF5  // not in ImGui's stripped loader
 #endif
@@ -39,6 +42,21 @@ void GlRenderer::upload(const cv::Mat& image, ui::Texture& t) {
   t.id = reinterpret_cast<ImTextureID>(static_cast<intptr_t>(id));
   t.width = rgba.cols;
   t.height = rgba.rows;
+}
+
+void GlRenderer::upload_rgb(const uint8_t* rgb, int width, int height, ui::Texture& t) {
+  GLuint id = static_cast<GLuint>(reinterpret_cast<intptr_t>(t.id));
+  const bool fresh = id == 0;
+  if (fresh) glGenTextures(1, &id);
+  glBindTexture(GL_TEXTURE_2D, id);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, width, height, 0, GL_RGB, GL_UNSIGNED_BYTE, rgb);
+  t.id = reinterpret_cast<ImTextureID>(static_cast<intptr_t>(id));
+  t.width = width;
+  t.height = height;
 }
 
 void GlRenderer::release(ui::Texture& t) {

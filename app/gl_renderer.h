@@ -24,6 +24,9 @@ class GlRenderer {
 
   /// @brief Uploads an 8-bit BGR (or BGRA) image; reuses `t`'s texture when it has one.
   void upload(const cv::Mat& image, ui::Texture& t);
+  /// @brief Uploads a tightly packed 8-bit RGB buffer of `width` × `height` px as it is (a
+  /// panorama straight from the ray caster: no colour conversion per frame).
+  void upload_rgb(const uint8_t* rgb, int width, int height, ui::Texture& t);
   void release(ui::Texture& t);
 
   /// @brief Before ImGui::NewFrame (builds the font texture on the first call).

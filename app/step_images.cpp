@@ -53,20 +53,48 @@ StepImages::StepImages(GlRenderer& gl, std::shared_ptr<const sim::Building> buil
 }
 
 StepImages::~StepImages() {
+  if (next_.valid()) next_.wait();
   gl_.release(pano_tex_);
   gl_.release(overlay_tex_);
   for (auto& [f, m] : maps_) gl_.release(m.texture);
+}
+
+namespace {
+
+std::string pano_key(const engine::StepRecord& r) {
+  char key[160];
+  std::snprintf(key, sizeof key, "%s@%.6f", r.viewpoint.c_str(), r.heading);
+  return key;
+}
+
+}  // namespace
+
+void StepImages::prefetch(const engine::StepRecord& next) {
+  if (!renderer_) return;
+  const std::string key = pano_key(next);
+  if (key == pano_key_ || (next_.valid() && key == next_key_)) return;
+  if (next_.valid()) next_.get();
+  next_key_ = key;
+  const Eigen::Vector3f position = next.position.cast<float>();
+  const double heading = next.heading;
+  next_ = std::async(std::launch::async, [this, position, heading] {
+    renderer_->render_panorama_into(next_pano_, position, heading, pano_w_, pano_h_);
+  });
 }
 
 void StepImages::fill(ui::EpisodeView& view, ui::PanoOverlay overlay) {
   const engine::StepRecord& r = view.record();
   view.building = building_.get();
   if (renderer_) {
-    char key[160];
-    std::snprintf(key, sizeof key, "%s@%.6f", r.viewpoint.c_str(), r.heading);
+    const std::string key = pano_key(r);
     if (pano_key_ != key) {
-      renderer_->render_panorama_into(pano_, r.position.cast<float>(), r.heading, pano_w_, pano_h_);
-      gl_.upload(rgb_image(pano_), pano_tex_);
+      if (next_.valid()) {
+        next_.get();  // rethrows a render error
+        if (next_key_ == key) std::swap(pano_, next_pano_);
+      }
+      if (next_key_ != key) renderer_->render_panorama_into(pano_, r.position.cast<float>(), r.heading, pano_w_, pano_h_);
+      next_key_.clear();
+      gl_.upload_rgb(pano_.rgb.data(), pano_.width, pano_.height, pano_tex_);
       pano_key_ = key;
       overlay_key_.clear();
     }

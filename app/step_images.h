@@ -3,6 +3,7 @@
 /// @brief The images a step's panels show — its panorama (rendered again: rendering is
 /// deterministic, DESIGN.md Conventions: Traces), depth / region overlays, the current floor's
 /// map — uploaded as textures and cached, so scrubbing re-renders only what changed.
+#include <future>
 #include <map>
 #include <memory>
 #include <string>
@@ -32,6 +33,9 @@ class StepImages {
 
   /// @brief Fills the image fields of `view` (its trace and step set) for `overlay`.
   void fill(ui::EpisodeView& view, ui::PanoOverlay overlay);
+  /// @brief Starts ray casting the panorama of `next` on a worker thread, so that the fill() for
+  /// it finds it done (a video renders step k+1's panorama while step k's frame is drawn).
+  void prefetch(const engine::StepRecord& next);
 
   const sim::Building* building() const { return building_.get(); }
 
@@ -46,6 +50,9 @@ class StepImages {
   int pano_w_, pano_h_;
   sim::RenderOutput pano_;
   std::string pano_key_;          //!< (viewpoint, heading) of the rendered panorama
+  sim::RenderOutput next_pano_;   //!< prefetch(): being rendered by next_
+  std::string next_key_;
+  std::future<void> next_;
   std::string overlay_key_;
   ui::Texture pano_tex_, overlay_tex_;
   ui::FloorLevels levels_;

@@ -16,8 +16,9 @@ ui::EpisodeView TraceFrames::view(int k, ui::PanoOverlay overlay) {
   return v;
 }
 
-cv::Mat TraceFrames::frame(int k, ui::PanoOverlay overlay) {
+cv::Mat TraceFrames::frame(int k, ui::PanoOverlay overlay, int prefetch) {
   const ui::EpisodeView v = view(k, overlay);
+  if (prefetch >= 0 && prefetch < steps()) images_.prefetch(trace_.steps[static_cast<size_t>(prefetch)]);
   ui::UiState ui;
   ui.step = k;
   ui.overlay = overlay;

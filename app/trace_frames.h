@@ -19,8 +19,9 @@ class TraceFrames {
   TraceFrames(HeadlessRenderer& renderer, const engine::Trace& trace, std::shared_ptr<const sim::Building> building,
               const engine::Outcome* outcome = nullptr);
   /// @brief The frame of step `k` (0-based) as 8-bit BGR, `renderer.width()` × `height()`, in
-  /// the renderer's reused buffer (clone() to keep it).
-  cv::Mat frame(int k, ui::PanoOverlay overlay = ui::PanoOverlay::kNone);
+  /// the renderer's reused buffer (clone() to keep it). `prefetch`: a step whose panorama is ray
+  /// cast on a worker thread while this frame draws (the next one of a video); -1 = none.
+  cv::Mat frame(int k, ui::PanoOverlay overlay = ui::PanoOverlay::kNone, int prefetch = -1);
   int steps() const { return static_cast<int>(trace_.steps.size()); }
   /// @brief The view of step k with its images (for callers composing their own FrameInput).
   ui::EpisodeView view(int k, ui::PanoOverlay overlay = ui::PanoOverlay::kNone);

@@ -1,0 +1,118 @@
+#include "app/episode_video.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+
+#include "app/image_output.h"
+#include "sim/error.h"
+
+namespace toponav::app {
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+VideoFile::VideoFile(const fs::path& out, int width, int height, double fps) : out_(out) {
+  const fs::path dir = out.parent_path().empty() ? fs::path(".") : out.parent_path();
+  fs::create_directories(dir);
+  tmp_ = dir / ("." + out.filename().string() + ".tmp-" + std::to_string(::getpid()) + ".mp4");
+  writer_.open(tmp_.string(), cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps, cv::Size(width, height));
+  if (!writer_.isOpened()) throw sim::Error(out.string(), "cannot open an H.264 video writer");
+  free_.resize(kQueue);
+  encoder_ = std::thread([this] { encode_loop(); });
+}
+
+VideoFile::~VideoFile() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  if (encoder_.joinable()) encoder_.join();
+  if (!closed_) {
+    writer_.release();
+    std::error_code ec;
+    fs::remove(tmp_, ec);
+  }
+}
+
+void VideoFile::encode_loop() {
+  for (;;) {
+    cv::Mat frame;
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      cv_.wait(lock, [&] { return stop_ || !queued_.empty(); });
+      if (queued_.empty()) return;  // stop_ and drained
+      frame = queued_.front();
+    }
+    try {
+      if (error_.empty()) writer_.write(frame);
+    } catch (const std::exception& e) {
+      std::lock_guard<std::mutex> lock(mu_);
+      error_ = e.what();
+    }
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      queued_.erase(queued_.begin());
+      free_.push_back(frame);
+    }
+    cv_.notify_all();
+  }
+}
+
+void VideoFile::write(const cv::Mat& bgr) {
+  cv::Mat slot;
+  {
+    std::unique_lock<std::mutex> lock(mu_);
+    cv_.wait(lock, [&] { return !free_.empty(); });
+    slot = free_.back();
+    free_.pop_back();
+  }
+  bgr.copyTo(slot);  // outside the lock: the encoder keeps going meanwhile
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    queued_.push_back(slot);
+  }
+  cv_.notify_all();
+}
+
+void VideoFile::close() {
+  {
+    std::unique_lock<std::mutex> lock(mu_);
+    cv_.wait(lock, [&] { return queued_.empty(); });
+    stop_ = true;
+  }
+  cv_.notify_all();
+  encoder_.join();
+  writer_.release();
+  if (!error_.empty()) throw sim::Error(out_.string(), "video encoding failed: " + error_);
+  std::error_code ec;
+  fs::rename(tmp_, out_, ec);
+  if (ec) throw sim::Error(out_.string(), "cannot rename the video into place: " + ec.message());
+  closed_ = true;
+}
+
+RenderTimings render_trace(HeadlessRenderer& r, const engine::Trace& trace, std::shared_ptr<const sim::Building> building,
+                           const engine::Outcome* outcome, int first, int last, const fs::path& frames_dir,
+                           const fs::path& video, double fps, Clock::time_point t0) {
+  RenderTimings t;
+  TraceFrames frames(r, trace, std::move(building), outcome);
+  std::unique_ptr<VideoFile> v;
+  if (!video.empty()) v = std::make_unique<VideoFile>(video, r.width(), r.height(), fps);
+  for (int k = first; k <= last; ++k) {
+    const cv::Mat img = frames.frame(k, ui::PanoOverlay::kNone, k < last ? k + 1 : -1);
+    if (k == first) t.first_frame = std::chrono::duration<double>(Clock::now() - t0).count();
+    const auto e0 = Clock::now();
+    if (!frames_dir.empty()) {
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%04d.png", k);
+      write_png_atomically(img, frames_dir / name);
+    }
+    if (v) v->write(img);  // waits only when the encoder is kQueue frames behind
+    t.encode += std::chrono::duration<double>(Clock::now() - e0).count();
+    ++t.frames;
+  }
+  if (v) v->close();
+  return t;
+}
+
+}  // namespace toponav::app
