@@ -21,6 +21,7 @@
 #include "sim/building_io.h"
 #include "sim/error.h"
 #include "ui/debugger_frame.h"
+#include "ui/episode_browser_panel.h"
 #include "ui/timeline_panel.h"
 
 namespace toponav::app {
@@ -66,6 +67,7 @@ engine::Agent make_agent(std::shared_ptr<const sim::Building> b, const engine::E
 int cmd_gui(const GuiArgs& a) {
   const int modes = !a.trace.empty() + !a.results.empty() + (!a.buildings.empty() || !a.episodes.empty());
   if (modes != 1) throw sim::Error("gui", "give one of --trace FILE, --results DIR, or --buildings DIR --episodes FILE");
+  if (a.results.size() > 2) throw sim::Error("gui", "--results takes one directory, or two to compare (A and B)");
   if (a.trace.empty() && a.results.empty() && (a.buildings.empty() || a.episodes.empty()))
     throw sim::Error("gui", "live mode needs both --buildings DIR and --episodes FILE");
   const char* display = std::getenv("DISPLAY");
@@ -80,9 +82,9 @@ int cmd_gui(const GuiArgs& a) {
   engine::Trace replay;
   engine::Episode live_episode;
   if (!a.results.empty()) {
-    results = std::make_unique<ResultsSession>(a.results, a.buildings);
-    if (results->list().outcomes.empty()) throw sim::Error(a.results, "no episodes");
-    results->open(0);
+    results = std::make_unique<ResultsSession>(a.results[0], a.buildings, a.results.size() > 1 ? a.results[1] : "");
+    if (results->list().outcomes.empty()) throw sim::Error(a.results[0], "no episodes");
+    results->open(ui::filter_episodes(results->list(), "").front());  // with two runs: the first flip
   } else if (!a.trace.empty()) {
     replay = engine::load_trace(a.trace);
     if (replay.steps.empty()) throw sim::Error(a.trace, "trace has no steps");
@@ -128,6 +130,9 @@ int cmd_gui(const GuiArgs& a) {
     ui::UiState ui;
     ui.live = live != nullptr;
     int current_branch = 0;
+    int shown_branch[2] = {0, 0};       // live branch index of each view
+    int live_generation = 0;            // bumped when a replay turns into a live session
+    const engine::Outcome* replay_outcome = nullptr;
     Shown shown[2];
     int shown_count = 1;
     std::string shown_key;  // which traces the Shown slots hold
@@ -139,29 +144,42 @@ int cmd_gui(const GuiArgs& a) {
       const engine::Trace* traces[2] = {nullptr, nullptr};
       std::string labels[2];
       int count = 1;
-      if (results) {
-        traces[0] = &results->trace();
-        key = "r" + std::to_string(results->current());
-      } else if (!live) {
-        traces[0] = &replay;
-        key = "t";
-      } else {
+      const engine::Outcome* outcomes[2] = {nullptr, nullptr};
+      if (live) {
         const Branch& br = live->branch(current_branch);
         traces[0] = &br.trace;
         labels[0] = br.name;
+        shown_branch[0] = current_branch;
         if (br.parent >= 0 || current_branch > 0) {
           const int other = br.parent >= 0 ? br.parent : 0;
           // the branch being stepped on the left (it owns the timeline), its origin on the right
           traces[1] = &live->branch(other).trace;
           labels[1] = live->branch(other).name;
+          shown_branch[1] = other;
           count = 2;
         }
-        key = "l" + std::to_string(current_branch);
+        for (int i = 0; i < count; ++i)
+          if (shown_branch[i] == 0) outcomes[i] = replay_outcome;  // the unchanged recording
+        key = "l" + std::to_string(live_generation) + "/" + std::to_string(current_branch);
+      } else if (results) {
+        traces[0] = &results->trace();
+        outcomes[0] = results->outcome();
+        if (results->trace_b()) {  // two runs side by side, synchronised by step
+          traces[1] = results->trace_b();
+          outcomes[1] = results->outcome_b();
+          labels[0] = results->label_a();
+          labels[1] = results->label_b();
+          count = 2;
+        }
+        key = "r" + std::to_string(results->current());
+      } else {
+        traces[0] = &replay;
+        key = "t";
       }
       if (key != shown_key) {
         for (int i = 0; i < 2; ++i) shown[i] = Shown{};
         for (int i = 0; i < count; ++i) {
-          const auto b = results ? building_of_results() : building;
+          const auto b = results && !live ? building_of_results() : building;
           shown[i].trace = traces[i];
           shown[i].images = std::make_unique<StepImages>(gl, b, traces[i]->pano_width, traces[i]->pano_height);
         }
@@ -179,11 +197,11 @@ int cmd_gui(const GuiArgs& a) {
       ui::FrameInput in;
       in.view_count = shown_count;
       in.list = results ? &results->list() : nullptr;
-      in.sidebar = live != nullptr;
+      in.sidebar = live != nullptr || results != nullptr;
       for (int i = 0; i < shown_count; ++i) {
         views[i].trace = shown[i].trace;
         views[i].step = std::clamp(ui.step, 0, static_cast<int>(shown[i].trace->steps.size()) - 1);
-        views[i].outcome = results ? results->outcome() : nullptr;
+        views[i].outcome = outcomes[i];
         views[i].label = labels[i];
         shown[i].images->fill(views[i], ui.overlay);
         in.views[i] = &views[i];
@@ -201,15 +219,32 @@ int cmd_gui(const GuiArgs& a) {
       try {
         if (results && ui.picked_episode && *ui.picked_episode != results->current()) {
           results->open(*ui.picked_episode);
+          live.reset();  // branches belong to the episode they forked from
+          ui.live = false;
           ui.step = 0;
         }
+        if (!live && ui.clicked_candidate) {
+          // Replay branching: reconstruct the recorded agent (re-run through the trace's actions),
+          // then override like live mode; the recording stays beside the branch.
+          const bool b_side = results && ui.clicked_view == 1 && results->trace_b();
+          const engine::Trace& t = b_side ? *results->trace_b() : results ? results->trace() : replay;
+          if (results) building = results->building();
+          live = std::make_unique<LiveSession>(LiveSession::from_trace(agent_for_trace(t, building), t));
+          replay_outcome = b_side ? results->outcome_b() : results ? results->outcome() : nullptr;
+          live_episode = t.episode;
+          current_branch = 0;
+          ui.clicked_view = 0;
+          ++live_generation;
+          ui.live = true;
+        }
         if (live) {
-          const Branch& br = live->branch(current_branch);
+          const int at = shown_branch[std::clamp(ui.clicked_view, 0, 1)];
+          const Branch& br = live->branch(ui.clicked_candidate ? at : current_branch);
           const int k = std::clamp(ui.step, 0, static_cast<int>(br.trace.steps.size()) - 1);
           if (ui.clicked_candidate && k < static_cast<int>(br.trace.steps.size())) {
             const auto& rec = br.trace.steps[static_cast<size_t>(k)];
             const std::string forced = *ui.clicked_candidate < 0 ? "" : rec.candidates[static_cast<size_t>(*ui.clicked_candidate)].viewpoint;
-            current_branch = live->override_step(current_branch, k, forced, 0);
+            current_branch = live->override_step(ui.clicked_candidate ? at : current_branch, k, forced, 0);
           } else if (ui.step_live && live->step(current_branch)) {
             ui.step = static_cast<int>(live->branch(current_branch).trace.steps.size()) - 1;
           } else if (ui.rerun) {

@@ -4,6 +4,7 @@
 /// these; they throw sim::Error (or std::exception) with a one-line reason on bad input.
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace toponav::app {
 
@@ -117,7 +118,8 @@ struct RenderArgs {
 int cmd_render(const RenderArgs& a);
 
 struct GuiArgs {
-  std::string buildings, episodes, trace, results;
+  std::string buildings, episodes, trace;
+  std::vector<std::string> results;  //!< one results directory, or two: A and B side by side (flips first)
   std::string screenshot;  //!< debug/tests: write the window's frame here after `frames` frames, then exit
   int frames = 3;
 };

@@ -1,8 +1,56 @@
 #include "app/live_session.h"
 
+#include "app/resources.h"
+#include "engine/type_markov.h"
 #include "sim/error.h"
 
 namespace toponav::app {
+
+engine::Agent agent_for_trace(const engine::Trace& trace, std::shared_ptr<const sim::Building> building) {
+  if (!building) throw sim::Error(trace.instr_id, "building " + trace.building + " not found (pass --buildings DIR)");
+  size_t instruction = 0;
+  while (instruction < std::max<size_t>(1, trace.episode.instructions.size()) &&
+         trace.episode.instr_id(instruction) != trace.instr_id)
+    ++instruction;
+  if (trace.episode.instr_id(instruction) != trace.instr_id)
+    throw sim::Error(trace.instr_id, "the trace's episode has no instruction of this instr_id");
+  engine::AgentConfig cfg;
+  cfg.spec = engine::AgentSpec::parse(trace.agent);
+  cfg.max_steps = trace.max_steps;
+  cfg.top_k = trace.top_k;
+  cfg.seed = trace.seed;
+  cfg.pano_width = trace.pano_width;
+  cfg.pano_height = trace.pano_height;
+  std::shared_ptr<const engine::TypeMarkovTable> markov;
+  if (cfg.spec.subgoal && !cfg.spec.subgoal_oracle)
+    markov = std::make_shared<const engine::TypeMarkovTable>(engine::load_type_markov(resources_dir() / "type_markov.json"));
+  sim::SimulatorConfig sc;
+  sc.render = false;
+  return engine::Agent(sim::Simulator(std::move(building), sc), trace.episode, instruction, cfg,
+                       engine::AgentModules::resolve(cfg.spec, markov));
+}
+
+LiveSession LiveSession::from_trace(engine::Agent agent, const engine::Trace& trace) {
+  LiveSession s(std::move(agent), trace);
+  Branch& br = s.branches_.front();
+  br.trace = trace;
+  br.name = "replay";
+  for (size_t i = 0; i < trace.steps.size(); ++i) {
+    const engine::StepRecord& want = trace.steps[i];
+    if (br.agent.done())
+      throw sim::Error(trace.instr_id, "trace does not replay: the agent is done after " + std::to_string(i) + " of " +
+                                           std::to_string(trace.steps.size()) + " steps");
+    br.before.push_back(br.agent);
+    s.rerun_.push_back(br.agent.step(want.forced ? std::optional<std::string>(want.chosen_viewpoint()) : std::nullopt));
+    const engine::StepRecord& got = s.rerun_.back();
+    if (got.viewpoint != want.viewpoint || got.chosen_viewpoint() != want.chosen_viewpoint())
+      throw sim::Error(trace.instr_id, "trace does not replay at step " + std::to_string(i) + ": the re-run agent at " +
+                                           got.viewpoint + " chose '" + got.chosen_viewpoint() + "', the trace has '" +
+                                           want.chosen_viewpoint() + "' at " + want.viewpoint +
+                                           " (recorded with other resources or code?)");
+  }
+  return s;
+}
 
 LiveSession::LiveSession(engine::Agent agent, engine::Trace trace_header) : header_(std::move(trace_header)) {
   header_.steps.clear();

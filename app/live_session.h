@@ -11,6 +11,7 @@
 
 #include "engine/agent.h"
 #include "engine/trace.h"
+#include "sim/building.h"
 
 namespace toponav::app {
 
@@ -24,10 +25,25 @@ struct Branch {
   int fork_step = -1;                //!< index of its first own step
 };
 
+/// @brief The agent a trace was recorded with, at the episode start: its spec, max steps, top-k
+/// and seed, its instruction (found by instr_id), the type-Markov table from resources/ when the
+/// spec has an unstarred G, no rendering (the window renders panoramas itself).
+/// @throws sim::Error naming the trace's instr_id when the building is missing or the trace's
+/// episode or spec cannot make an agent
+engine::Agent agent_for_trace(const engine::Trace& trace, std::shared_ptr<const sim::Building> building);
+
 class LiveSession {
  public:
   /// @param trace_header the trace fields other than steps (building root and id, episode, agent)
   LiveSession(engine::Agent agent, engine::Trace trace_header);
+  /// @brief Replay branching: branch "main" is `trace` itself (its recorded steps, as the file
+  /// says), with the agent reconstructed before each step by re-running `agent` (at the episode
+  /// start) through the trace's actions — the agent is deterministic given spec and seed, so the
+  /// re-run must choose what the trace recorded (recorded overrides are forced again).
+  /// @throws sim::Error naming the trace when the re-run chooses otherwise at some step
+  static LiveSession from_trace(engine::Agent agent, const engine::Trace& trace);
+  /// @brief The re-run's own records of branch 0 (from_trace only; for tests).
+  const std::vector<engine::StepRecord>& rerun_steps() const { return rerun_; }
 
   int size() const { return static_cast<int>(branches_.size()); }
   const Branch& branch(int i) const { return branches_.at(static_cast<size_t>(i)); }
@@ -47,6 +63,7 @@ class LiveSession {
   void push(Branch& br, const std::optional<std::string>& forced);
   engine::Trace header_;
   std::vector<Branch> branches_;
+  std::vector<engine::StepRecord> rerun_;
 };
 
 }  // namespace toponav::app

@@ -117,7 +117,10 @@ int main(int argc, char** argv) {
   gu->add_option("--buildings", gui.buildings, "folder of building folders (live mode, with --episodes)");
   gu->add_option("--episodes", gui.episodes, "episodes file (live mode)");
   gu->add_option("--trace", gui.trace, "replay a trace");
-  gu->add_option("--results", gui.results, "browse an eval results directory");
+  gu->add_option("--results", gui.results,
+                 "browse an eval results directory; given twice (A, then B), both runs side by side with the "
+                 "episodes whose outcome flips listed first")
+      ->allow_extra_args(false);
   gu->add_option("--screenshot", gui.screenshot, "debug: after --frames frames write the window to this PNG and exit");
   gu->add_option("--frames", gui.frames, "debug: frames to draw before --screenshot")->check(CLI::PositiveNumber);
 

@@ -41,6 +41,7 @@ void draw_frame(const FrameInput& in, UiState& ui, float width, float height) {
     v.step = std::clamp(ui.step, 0, v.steps() - 1);
     set_panel_view(i);
     const EpisodeLayout& e = l.views[i];
+    const bool had_click = ui.clicked_candidate.has_value();
     draw_header_panel(v, e.header);
     draw_panorama_panel(v, ui, e.panorama);
     draw_action_scores_panel(v, ui, e.scores);
@@ -48,6 +49,7 @@ void draw_frame(const FrameInput& in, UiState& ui, float width, float height) {
     draw_map_panel(v, ui, e.map);
     draw_scene_graph_panel(v, ui, e.graph);
     draw_timeline_panel(v, ui, e.timeline, i == 0);
+    if (!had_click && ui.clicked_candidate) ui.clicked_view = i;
   }
   set_panel_view(0);
 }

@@ -66,6 +66,9 @@ void draw_episode_browser_panel(const EpisodeList& list, UiState& ui, const Pane
   const engine::Metrics& m = list.metrics;
   ImGui::Text("%d episodes  SR %.1f  OSR %.1f  SPL %.1f", m.episodes, m.sr, m.osr, m.spl);
   ImGui::Text("wrong-room %.1f%% of failures, stop %.1f%%", m.wrong_room_rate, m.wrong_room_stop_rate);
+  const bool comparing = !list.compare.empty();
+  if (comparing)
+    ImGui::TextColored(ImVec4(0.95f, 0.75f, 0.2f, 1), "A vs B: %zu outcome flips, listed first (ok = A>B)", list.first.size());
   // filters
   auto filter_button = [&](const std::string& tag, const std::string& label) {
     const bool on = ui.tag_filter == tag;
@@ -94,7 +97,7 @@ void draw_episode_browser_panel(const EpisodeList& list, UiState& ui, const Pane
     ImGui::TableSetupScrollFreeze(0, 1);
     // fixed widths: fitting to contents takes ImGui a few frames, and a rendered frame has one
     ImGui::TableSetupColumn("episode", ImGuiTableColumnFlags_WidthFixed, 92.0f);
-    ImGui::TableSetupColumn("ok", ImGuiTableColumnFlags_WidthFixed, 24.0f);
+    ImGui::TableSetupColumn("ok", ImGuiTableColumnFlags_WidthFixed, comparing ? 30.0f : 24.0f);
     ImGui::TableSetupColumn("steps", ImGuiTableColumnFlags_WidthFixed, 36.0f);
     ImGui::TableSetupColumn("stop", ImGuiTableColumnFlags_WidthFixed, 32.0f);
     ImGui::TableSetupColumn("tags", ImGuiTableColumnFlags_WidthStretch);
@@ -108,7 +111,17 @@ void draw_episode_browser_panel(const EpisodeList& list, UiState& ui, const Pane
         ui.picked_episode = i;
       }
       ImGui::TableNextColumn();
-      ImGui::TextColored(o.success ? ImVec4(0.3f, 0.85f, 0.45f, 1) : ImVec4(0.9f, 0.3f, 0.3f, 1), o.success ? "yes" : "no");
+      const ImVec4 good(0.3f, 0.85f, 0.45f, 1), bad(0.9f, 0.3f, 0.3f, 1);
+      const auto other = list.compare.find(o.instr_id);
+      if (other != list.compare.end()) {  // A's outcome > B's, e.g. "y>n"
+        ImGui::TextColored(o.success ? good : bad, o.success ? "y" : "n");
+        ImGui::SameLine(0, 0);
+        ImGui::TextUnformatted(">");
+        ImGui::SameLine(0, 0);
+        ImGui::TextColored(other->second.success ? good : bad, other->second.success ? "y" : "n");
+      } else {
+        ImGui::TextColored(o.success ? good : bad, o.success ? "yes" : "no");
+      }
       ImGui::TableNextColumn();
       ImGui::Text("%d", o.steps);
       ImGui::TableNextColumn();

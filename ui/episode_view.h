@@ -6,6 +6,7 @@
 /// they leave in UiState for the front end to carry out, so no panel runs agent logic.
 #include <imgui.h>
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -48,6 +49,9 @@ struct EpisodeList {
   std::vector<engine::Outcome> outcomes;
   engine::Metrics metrics;
   std::vector<std::string> first;  //!< instr_ids listed first (e.g. outcomes that flip in a diff)
+  /// @brief Run B's outcome per instr_id when two runs are compared (empty: one run); the list
+  /// then shows both outcomes and marks flips.
+  std::map<std::string, engine::Outcome> compare;
 };
 
 /// @brief Small UI state shared by the panels, plus the intents of the last frame.
@@ -71,12 +75,14 @@ struct UiState {
 
   // intents, cleared by the front end after each frame
   std::optional<int> clicked_candidate;  //!< index into the step's candidates; -1 = STOP
+  int clicked_view = 0;                  //!< which view (0 left, 1 right) the click was in
   std::optional<int> picked_episode;     //!< index into EpisodeList::outcomes
   bool step_live = false;                //!< "step" pressed at the last recorded step in live mode
   bool rerun = false;                    //!< "re-run" pressed in the config panel
 
   void clear_intents() {
     clicked_candidate.reset();
+    clicked_view = 0;
     picked_episode.reset();
     step_live = false;
     rerun = false;

@@ -13,15 +13,18 @@
 #include <sys/wait.h>
 
 #include "app/live_session.h"
+#include "app/resources.h"
 #include "app/results_session.h"
 #include "app/trace_frames.h"
 #include "engine/evaluation.h"
 #include "engine/geodesic.h"
+#include "engine/outcome_diff.h"
 #include "engine/results_io.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
 #include "sim/region_codes.h"
 #include "sim/layout_generator.h"
+#include "ui/episode_browser_panel.h"
 #include "tests/ui/ui_fixture.h"
 
 using namespace toponav;
@@ -46,6 +49,7 @@ std::string stderr_text() {
 struct World {
   fs::path root = test::test_output_dir() / "world";
   fs::path buildings = root / "buildings", results = root / "results";
+  fs::path results_b = root / "results_b";  //!< G,P,M with 15 steps: outcomes flip against the random agent's
   std::shared_ptr<const sim::Building> building;
   std::vector<engine::Episode> episodes;
   std::vector<engine::Outcome> outcomes;
@@ -85,6 +89,11 @@ struct World {
     ec.out = results;
     engine::run_eval(ec);
     outcomes = engine::load_outcomes(results / "outcomes.json");
+    ec.agent.spec = engine::AgentSpec::parse("G,P,M");
+    ec.agent.max_steps = 15;
+    ec.markov = std::make_shared<const engine::TypeMarkovTable>(engine::load_type_markov(app::resources_dir() / "type_markov.json"));
+    ec.out = results_b;
+    engine::run_eval(ec);
   }
   fs::path trace_of(int i) const { return results / "traces" / app::trace_file_name(outcomes[static_cast<size_t>(i)].instr_id); }
 };
@@ -112,6 +121,30 @@ int decoded_frames(const fs::path& video) {
     ++n;
   }
   return n;
+}
+
+/// Runs `gui ARGS --screenshot shot --frames 3` on a private Xvfb display; the exit code.
+int gui_screenshot(const std::string& args, const fs::path& shot) {
+  if (std::system("command -v Xvfb > /dev/null") != 0) {
+    ADD_FAILURE() << "Xvfb not installed (scripts/install-deps.sh installs it)";
+    return -1;
+  }
+  // a display of our own, numbered by pid so parallel test processes don't collide
+  const std::string display = ":" + std::to_string(100 + getpid() % 400);
+  const pid_t xvfb = fork();
+  if (xvfb == 0) {
+    execlp("Xvfb", "Xvfb", display.c_str(), "-screen", "0", "1280x720x24", "+extension", "GLX", "-nolisten", "tcp", nullptr);
+    _exit(127);
+  }
+  fs::remove(shot);
+  int rc = -1;
+  for (int attempt = 0; attempt < 20 && rc != 0; ++attempt) {  // until Xvfb accepts clients
+    usleep(250 * 1000);
+    rc = run("gui " + args + " --screenshot " + shot.string() + " --frames 3", "DISPLAY=" + display);
+  }
+  kill(xvfb, SIGTERM);
+  waitpid(xvfb, nullptr, 0);
+  return rc;
 }
 
 }  // namespace
@@ -174,24 +207,9 @@ TEST(GuiCli, WithoutADisplaySaysSoAndPointsToRender) {
 }
 
 TEST(GuiCli, ResultsWindowUnderXvfbMatchesTheHeadlessFrame) {
-  if (std::system("command -v Xvfb > /dev/null") != 0) GTEST_FAIL() << "Xvfb not installed (scripts/install-deps.sh installs it)";
   const World& w = world();
-  // a display of our own, numbered by pid so parallel test processes don't collide
-  const std::string display = ":" + std::to_string(100 + getpid() % 400);
-  const pid_t xvfb = fork();
-  if (xvfb == 0) {
-    execlp("Xvfb", "Xvfb", display.c_str(), "-screen", "0", "1280x720x24", "+extension", "GLX", "-nolisten", "tcp", nullptr);
-    _exit(127);
-  }
   const fs::path shot = test::test_output_dir() / "gui_results.png";
-  fs::remove(shot);
-  int rc = -1;
-  for (int attempt = 0; attempt < 20 && rc != 0; ++attempt) {  // until Xvfb accepts clients
-    usleep(250 * 1000);
-    rc = run("gui --results " + w.results.string() + " --screenshot " + shot.string() + " --frames 3", "DISPLAY=" + display);
-  }
-  kill(xvfb, SIGTERM);
-  waitpid(xvfb, nullptr, 0);
+  const int rc = gui_screenshot("--results " + w.results.string(), shot);
   ASSERT_EQ(rc, 0) << stderr_text();
   const cv::Mat window = cv::imread(shot.string());
   ASSERT_EQ(window.cols, 1280);
@@ -263,35 +281,131 @@ TEST(LiveSession, OverrideProducesABranchWhoseFirstStepIsTheChosenCandidate) {
   EXPECT_GT(sd[0], 10.0);  // not a blank frame
 }
 
-// Figures for docs/benchmarks.md (not part of the suite):
-//   build/tests/toponav_tests --gtest_also_run_disabled_tests --gtest_filter='UiBench.*'
-TEST(UiBench, DISABLED_HeadlessFramesPerSecond) {
-  using Clock = std::chrono::steady_clock;
-  const World& w = world();
-  std::vector<engine::Trace> traces;
-  for (size_t i = 0; i < w.outcomes.size(); ++i) traces.push_back(engine::load_trace(w.trace_of(static_cast<int>(i))));
-  app::HeadlessRenderer r;
-  auto secs = [](Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-  {
-    app::TraceFrames f(r, traces[0], w.building);
-    f.frame(0);
-    const int n = 200;
-    const auto t0 = Clock::now();
-    for (int i = 0; i < n; ++i) f.frame(0);
-    std::printf("panels only (same step, no panorama render): %.1f frames/s\n", n / secs(t0));
-  }
-  int frames = 0;
-  double video_s = 0;
-  for (int rep = 0; rep < 5; ++rep)
-    for (const auto& t : traces) {
-      app::TraceFrames f(r, t, w.building);
-      cv::VideoWriter v((test::test_output_dir() / "bench.mp4").string(), cv::VideoWriter::fourcc('a', 'v', 'c', '1'), 2.0,
-                        cv::Size(1280, 720));
-      const auto t0 = Clock::now();
-      for (int k = 0; k < f.steps(); ++k, ++frames) v.write(f.frame(k));
-      v.release();
-      video_s += secs(t0);
+namespace {
+
+/// The re-run's records equal the trace's, up to the precision traces keep.
+void expect_same_steps(const std::vector<engine::StepRecord>& got, const std::vector<engine::StepRecord>& want) {
+  ASSERT_EQ(got.size(), want.size());
+  for (size_t i = 0; i < got.size(); ++i) {
+    SCOPED_TRACE("step " + std::to_string(i));
+    EXPECT_EQ(got[i].viewpoint, want[i].viewpoint);
+    EXPECT_EQ(got[i].chosen, want[i].chosen);
+    EXPECT_EQ(got[i].teacher, want[i].teacher);
+    EXPECT_EQ(got[i].room, want[i].room);
+    EXPECT_EQ(got[i].graph.rooms.size(), want[i].graph.rooms.size());
+    EXPECT_NEAR(engine::trace_round(got[i].stop_prob), want[i].stop_prob, 1e-9);
+    ASSERT_EQ(got[i].candidates.size(), want[i].candidates.size());
+    for (size_t c = 0; c < got[i].candidates.size(); ++c) {
+      EXPECT_EQ(got[i].candidates[c].viewpoint, want[i].candidates[c].viewpoint);
+      EXPECT_EQ(got[i].candidates[c].masked, want[i].candidates[c].masked);
+      EXPECT_NEAR(engine::trace_round(got[i].candidates[c].prob), want[i].candidates[c].prob, 1e-9);
     }
-  std::printf("video end to end (panorama render + panels + readback + H.264, no PNG): %.1f frames/s over %d frames\n",
-              frames / video_s, frames);
+  }
+}
+
+}  // namespace
+
+TEST(ReplayBranching, ReRunFromTheTraceEqualsItAndAnOverrideBranchesFromStepK) {
+  const World& w = world();
+  int branched = 0;
+  for (const fs::path& dir : {w.results, w.results_b}) {
+    for (const auto& o : engine::load_outcomes(dir / "outcomes.json")) {
+      const engine::Trace t = engine::load_trace(dir / "traces" / app::trace_file_name(o.instr_id));
+      SCOPED_TRACE(t.agent + " " + t.instr_id);
+      // the building as eval read it (from its files, as the window does), not the generator's
+      // in-memory one: positions round-trip through JSON
+      app::LiveSession s = app::LiveSession::from_trace(app::agent_for_trace(t, app::load_trace_building(t, "")), t);
+      expect_same_steps(s.rerun_steps(), t.steps);
+      // override at the last step with a candidate the trace did not choose
+      const int k = static_cast<int>(t.steps.size()) - 1;
+      const engine::StepRecord& rec = t.steps[static_cast<size_t>(k)];
+      int pick = -1;
+      for (size_t c = 0; c < rec.candidates.size() && pick < 0; ++c)
+        if (static_cast<int>(c) != rec.chosen) pick = static_cast<int>(c);
+      if (pick < 0) continue;
+      const std::string forced = rec.candidates[static_cast<size_t>(pick)].viewpoint;
+      const int b = s.override_step(0, k, forced, 3);
+      const app::Branch& br = s.branch(b);
+      ASSERT_GE(br.trace.steps.size(), static_cast<size_t>(k) + 1);
+      for (int i = 0; i < k; ++i) EXPECT_EQ(br.trace.steps[static_cast<size_t>(i)].viewpoint, t.steps[static_cast<size_t>(i)].viewpoint);
+      EXPECT_EQ(br.trace.steps[static_cast<size_t>(k)].viewpoint, rec.viewpoint);
+      EXPECT_TRUE(br.trace.steps[static_cast<size_t>(k)].forced);
+      EXPECT_EQ(br.trace.steps[static_cast<size_t>(k)].chosen_viewpoint(), forced);
+      if (br.trace.steps.size() > static_cast<size_t>(k) + 1) EXPECT_EQ(br.trace.steps[static_cast<size_t>(k) + 1].viewpoint, forced);
+      EXPECT_EQ(s.branch(0).trace.steps.size(), t.steps.size());  // the recording is kept
+      ++branched;
+    }
+  }
+  EXPECT_GT(branched, 0);
+  // a trace the agent would not have produced is refused, naming the episode
+  engine::Trace bad = engine::load_trace(w.trace_of(0));
+  engine::StepRecord& first = bad.steps.front();
+  ASSERT_GE(first.candidates.size(), 1u);
+  first.chosen = first.chosen == 0 && first.candidates.size() > 1 ? 1 : first.chosen == 0 ? -1 : 0;
+  try {
+    app::LiveSession::from_trace(app::agent_for_trace(bad, app::load_trace_building(bad, "")), bad);
+    ADD_FAILURE() << "a tampered trace replayed";
+  } catch (const sim::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("does not replay at step 0"), std::string::npos) << e.what();
+  }
+}
+
+TEST(GuiCli, TwoResultsSideBySideFlipsFirstUnderXvfbMatchesTheHeadlessFrame) {
+  const World& w = world();
+  app::ResultsSession s(w.results, "", w.results_b);
+  // the flips are diff's, listed first
+  const auto a = engine::load_outcomes(w.results / "outcomes.json"), b = engine::load_outcomes(w.results_b / "outcomes.json");
+  std::vector<std::string> flips;
+  for (const auto& e : engine::diff_outcomes(a, b))
+    if (e.change == engine::OutcomeChange::kFlip) flips.push_back(e.instr_id);
+  ASSERT_FALSE(flips.empty()) << "no outcome flips between the random agent and G,P,M";
+  EXPECT_EQ(s.list().first, flips);
+  const std::vector<int> order = ui::filter_episodes(s.list(), "");
+  for (size_t i = 0; i < flips.size(); ++i) EXPECT_EQ(s.list().outcomes[static_cast<size_t>(order[i])].instr_id, flips[i]);
+  s.open(order.front());
+  ASSERT_NE(s.trace_b(), nullptr);
+  EXPECT_EQ(s.trace_b()->instr_id, s.trace().instr_id);
+  EXPECT_NE(s.trace_b()->agent, s.trace().agent);
+  ASSERT_NE(s.outcome_b(), nullptr);
+  EXPECT_NE(s.outcome_b()->success, s.outcome()->success);
+
+  const fs::path shot = test::test_output_dir() / "gui_compare.png";
+  ASSERT_EQ(gui_screenshot("--results " + w.results.string() + " --results " + w.results_b.string(), shot), 0) << stderr_text();
+  const cv::Mat window = cv::imread(shot.string());
+  ASSERT_EQ(window.cols, 1280);
+  // the same state headlessly: the browser, A's and B's views of the first flip at step 1
+  app::HeadlessRenderer r;
+  app::TraceFrames fa(r, s.trace(), s.building(), s.outcome()), fb(r, *s.trace_b(), s.building(), s.outcome_b());
+  ui::EpisodeView va = fa.view(0), vb = fb.view(0);
+  va.label = s.label_a();
+  vb.label = s.label_b();
+  ui::UiState ui;
+  ui::FrameInput in;
+  in.views[0] = &va;
+  in.views[1] = &vb;
+  in.view_count = 2;
+  in.list = &s.list();
+  const cv::Mat headless = r.render(in, ui);
+  cv::imwrite((test::test_output_dir() / "compare_headless.png").string(), headless);
+  const auto [mean, max] = test::image_diff(window, headless);
+  EXPECT_LE(mean, 1.0) << "max " << max;
+  // both views drawn: their header rows differ (A's and B's labels and agents)
+  const ui::FrameLayout l = ui::frame_layout(in, 1280, 720);
+  ASSERT_EQ(l.view_count, 2);
+  auto rect = [](const ui::PanelRect& p) { return cv::Rect(static_cast<int>(p.x), static_cast<int>(p.y), static_cast<int>(p.w), static_cast<int>(p.h)); };
+  const cv::Rect ha = rect(l.views[0].header), hb = rect(l.views[1].header);
+  cv::Scalar m, sd;
+  cv::meanStdDev(headless(hb), m, sd);
+  EXPECT_GT(sd[0], 10.0);  // B's header is not blank
+  const cv::Rect common(0, 0, std::min(ha.width, hb.width), std::min(ha.height, hb.height));
+  EXPECT_GT(test::image_diff(headless(ha)(common), headless(hb)(common)).first, 1.0);
+}
+
+TEST(GuiCli, MoreThanTwoResultsIsAOneLineError) {
+  const World& w = world();
+  EXPECT_EQ(run("gui --results " + w.results.string() + " --results " + w.results.string() + " --results " + w.results.string(),
+                "DISPLAY=:0"), 1);
+  const std::string err = stderr_text();
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_NE(err.find("--results"), std::string::npos) << err;
 }
