@@ -203,7 +203,8 @@ void bm_eval_oracle(benchmark::State& state) {
 /// frame of its video renders a new panorama).
 struct DebuggerBench {
   std::filesystem::path root, trace_file;
-  engine::Trace trace;
+  engine::Trace trace;                //!< the longest run
+  std::vector<engine::Trace> traces;  //!< every run (a results directory's worth)
   std::shared_ptr<const sim::Building> building;
 
   explicit DebuggerBench(std::shared_ptr<const sim::Building> b) : building(std::move(b)) {
@@ -229,7 +230,8 @@ struct DebuggerBench {
       t.agent = cfg.spec.str();
       t.max_steps = cfg.max_steps;
       while (!agent.done()) t.steps.push_back(agent.step());
-      if (t.steps.size() > trace.steps.size()) trace = std::move(t);
+      if (t.steps.size() > trace.steps.size()) trace = t;
+      traces.push_back(std::move(t));
     }
     trace_file = root / "trace.json";
     engine::save_trace(trace, trace_file);
@@ -262,12 +264,43 @@ void bm_debugger_video(benchmark::State& state, std::shared_ptr<const sim::Build
   HeadlessRenderer r;
   const auto video = d.root / "bench.mp4";
   const int last = static_cast<int>(d.trace.steps.size()) - 1;
-  for (auto _ : state)
-    benchmark::DoNotOptimize(render_trace(r, d.trace, d.building, nullptr, 0, last, {}, video, 2.0,
-                                          std::chrono::steady_clock::now()).frames);
+  RenderTimings sum;
+  for (auto _ : state) {
+    const RenderTimings t = render_trace(r, d.trace, d.building, nullptr, 0, last, {}, video, 2.0, std::chrono::steady_clock::now());
+    sum.draw += t.draw;
+    sum.encode += t.encode;
+    sum.finish += t.finish;
+    sum.frames += t.frames;
+  }
+  // where the wall time goes, per frame: drawing (ray cast, panels, read-back), waiting for the
+  // encoder's queue, finishing the file (x264's look-ahead frames are encoded at the end)
+  const double n = std::max(1, sum.frames);
+  state.counters["draw_ms"] = sum.draw * 1e3 / n;
+  state.counters["wait_ms"] = sum.encode * 1e3 / n;
+  state.counters["finish_ms"] = sum.finish * 1e3 / n;
   state.counters["frames"] = static_cast<double>(last + 1);
   state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * (last + 1),
                                                   benchmark::Counter::kIsRate);
+}
+
+/// `render --results DIR` without a filter: one video per episode, back to back (an episode's
+/// video finishes encoding while the next one draws).
+void bm_debugger_videos(benchmark::State& state, std::shared_ptr<const sim::Building> b) {
+  DebuggerBench& d = debugger_bench(b);
+  HeadlessRenderer r;
+  int frames = 0;
+  for (auto _ : state) {
+    PendingVideo pending;
+    for (size_t i = 0; i < d.traces.size(); ++i) {
+      const engine::Trace& t = d.traces[i];
+      frames += render_trace(r, t, d.building, nullptr, 0, static_cast<int>(t.steps.size()) - 1, {},
+                             d.root / ("bench_" + std::to_string(i) + ".mp4"), 2.0, std::chrono::steady_clock::now(), &pending)
+                    .frames;
+    }
+    pending.wait();
+  }
+  state.counters["episodes"] = static_cast<double>(d.traces.size());
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
 }
 
 /// What `render --trace FILE --step 0` does before its first frame is in memory: read the trace,
@@ -310,6 +343,7 @@ int cmd_bench(int argc, char** argv) {
       ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("debugger/frame_1280x720_same_step", bm_debugger_frame, b)->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("debugger/video_episode_h264_no_png", bm_debugger_video, b)->UseRealTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("debugger/videos_of_12_episodes_h264_no_png", bm_debugger_videos, b)->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("debugger/time_to_first_frame", bm_debugger_first_frame, b)->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

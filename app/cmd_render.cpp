@@ -75,19 +75,21 @@ int render_results(const RenderArgs& a, Clock::time_point t0) {
   try {
     HeadlessRenderer r;
     RenderTimings all;
+    PendingVideo pending;  // episode i's video finishes encoding while episode i+1 draws
     for (size_t i = 0; i < picked.size(); ++i) {
       const engine::Outcome& o = *picked[i];
       const engine::Trace trace = engine::load_trace(dir / "traces" / trace_file_name(o.instr_id));
       if (trace.steps.empty()) continue;
       const RenderTimings t = render_trace(r, trace, load_trace_building(trace, a.buildings), &o, 0, static_cast<int>(trace.steps.size()) - 1, {},
                                            tmp / (trace_file_name(o.instr_id).substr(0, trace_file_name(o.instr_id).size() - 5) + ".mp4"),
-                                           kVideoFps, t0);
+                                           kVideoFps, t0, &pending);
       if (i == 0) all.first_frame = t.first_frame;
       all.frames += t.frames;
       all.encode += t.encode;
       std::printf("[%zu/%zu] %s: %d frames\n", i + 1, picked.size(), o.instr_id.c_str(), t.frames);
       std::fflush(stdout);
     }
+    pending.wait();
     sim::commit_dir(tmp, out);
     all.total = seconds_since(t0);
     print_timings("render", all);

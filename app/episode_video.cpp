@@ -41,7 +41,7 @@ void VideoFile::encode_loop() {
     {
       std::unique_lock<std::mutex> lock(mu_);
       cv_.wait(lock, [&] { return stop_ || !queued_.empty(); });
-      if (queued_.empty()) return;  // stop_ and drained
+      if (queued_.empty()) break;  // stop_ and drained
       frame = queued_.front();
     }
     try {
@@ -57,6 +57,19 @@ void VideoFile::encode_loop() {
     }
     cv_.notify_all();
   }
+  if (!finish_) return;  // dropped: the destructor removes the temp file
+  writer_.release();
+  std::string error;
+  if (error_.empty()) {
+    std::error_code ec;
+    fs::rename(tmp_, out_, ec);
+    if (ec) error = "cannot rename the video into place: " + ec.message();
+  } else {
+    error = "video encoding failed: " + error_;
+  }
+  std::lock_guard<std::mutex> lock(mu_);
+  error_ = error;
+  closed_ = error.empty();
 }
 
 void VideoFile::write(const cv::Mat& bgr) {
@@ -75,31 +88,36 @@ void VideoFile::write(const cv::Mat& bgr) {
   cv_.notify_all();
 }
 
-void VideoFile::close() {
+void VideoFile::close_async() {
   {
-    std::unique_lock<std::mutex> lock(mu_);
-    cv_.wait(lock, [&] { return queued_.empty(); });
+    std::lock_guard<std::mutex> lock(mu_);
+    finish_ = true;
     stop_ = true;
   }
   cv_.notify_all();
-  encoder_.join();
-  writer_.release();
-  if (!error_.empty()) throw sim::Error(out_.string(), "video encoding failed: " + error_);
-  std::error_code ec;
-  fs::rename(tmp_, out_, ec);
-  if (ec) throw sim::Error(out_.string(), "cannot rename the video into place: " + ec.message());
-  closed_ = true;
+}
+
+void VideoFile::wait() {
+  if (encoder_.joinable()) encoder_.join();
+  if (!closed_) throw sim::Error(out_.string(), error_.empty() ? "video not finished" : error_);
+}
+
+void VideoFile::close() {
+  close_async();
+  wait();
 }
 
 RenderTimings render_trace(HeadlessRenderer& r, const engine::Trace& trace, std::shared_ptr<const sim::Building> building,
                            const engine::Outcome* outcome, int first, int last, const fs::path& frames_dir,
-                           const fs::path& video, double fps, Clock::time_point t0) {
+                           const fs::path& video, double fps, Clock::time_point t0, PendingVideo* pending) {
   RenderTimings t;
   TraceFrames frames(r, trace, std::move(building), outcome);
   std::unique_ptr<VideoFile> v;
   if (!video.empty()) v = std::make_unique<VideoFile>(video, r.width(), r.height(), fps);
   for (int k = first; k <= last; ++k) {
+    const auto d0 = Clock::now();
     const cv::Mat img = frames.frame(k, ui::PanoOverlay::kNone, k < last ? k + 1 : -1);
+    t.draw += std::chrono::duration<double>(Clock::now() - d0).count();
     if (k == first) t.first_frame = std::chrono::duration<double>(Clock::now() - t0).count();
     const auto e0 = Clock::now();
     if (!frames_dir.empty()) {
@@ -111,7 +129,15 @@ RenderTimings render_trace(HeadlessRenderer& r, const engine::Trace& trace, std:
     t.encode += std::chrono::duration<double>(Clock::now() - e0).count();
     ++t.frames;
   }
-  if (v) v->close();
+  const auto f0 = Clock::now();
+  if (v && pending) {
+    pending->wait();  // at most one video finishing behind the one being drawn
+    v->close_async();
+    pending->video = std::move(v);
+  } else if (v) {
+    v->close();
+  }
+  t.finish = std::chrono::duration<double>(Clock::now() - f0).count();
   return t;
 }
 

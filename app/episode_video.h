@@ -32,6 +32,10 @@ class VideoFile {
   /// @brief Waits for the queue, finishes the file and renames it into place.
   /// @throws sim::Error naming the video when encoding or the rename failed
   void close();
+  /// @brief Lets the encoder thread finish the file (x264 encodes its look-ahead frames, up to 40,
+  /// only now) and rename it while the caller goes on; wait() then returns or throws as close().
+  void close_async();
+  void wait();
 
   static constexpr int kQueue = 3;  //!< frames in flight: enough to overlap, little memory (2.7 MB each)
 
@@ -42,16 +46,28 @@ class VideoFile {
   std::mutex mu_;
   std::condition_variable cv_;
   std::vector<cv::Mat> free_, queued_;  //!< reused frame buffers; queued_ in order
-  bool stop_ = false, closed_ = false;
+  bool stop_ = false, closed_ = false, finish_ = false;
   std::string error_;                   //!< what the encoder thread caught
   std::thread encoder_;
 };
 
 /// @brief Renders steps [first, last] of `trace` into `frames_dir` (frame_%04d.png; none when
 /// empty) and/or `video` (none when empty) at `fps`; `t0` is when the command started (for
-/// time to first frame).
+/// time to first frame). With `pending`, the video is left finishing there (after waiting for
+/// the one it held); without, it is finished before returning.
+/// @brief Finishing a video overlaps with what comes next (the next episode of `render --results`):
+/// the previous video is waited for when the next one is finished, and at the end.
+struct PendingVideo {
+  std::unique_ptr<VideoFile> video;
+  void wait() {
+    if (video) video->wait();
+    video.reset();
+  }
+};
+
 RenderTimings render_trace(HeadlessRenderer& r, const engine::Trace& trace, std::shared_ptr<const sim::Building> building,
                            const engine::Outcome* outcome, int first, int last, const std::filesystem::path& frames_dir,
-                           const std::filesystem::path& video, double fps, std::chrono::steady_clock::time_point t0);
+                           const std::filesystem::path& video, double fps, std::chrono::steady_clock::time_point t0,
+                           PendingVideo* pending = nullptr);
 
 }  // namespace toponav::app

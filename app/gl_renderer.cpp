@@ -7,6 +7,7 @@
 #include "imgui_impl_opengl3.h"
 #include "imgui_impl_opengl3_loader.h"
 #include "sim/error.h"
+#include "ui/debugger_frame.h"
 
 #ifndef GL_RGB
 #define GL_RGB 0x1907  // not in ImGui's stripped loader
@@ -70,7 +71,8 @@ void GlRenderer::new_frame() { ImGui_ImplOpenGL3_NewFrame(); }
 void GlRenderer::render(int width, int height) {
   ImGui::Render();
   glViewport(0, 0, width, height);
-  glClearColor(0.09f, 0.09f, 0.1f, 1.0f);
+  const auto bg = ui::frame_background();
+  glClearColor(bg[0], bg[1], bg[2], 1.0f);
   glClear(GL_COLOR_BUFFER_BIT);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 }

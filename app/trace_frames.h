@@ -38,7 +38,9 @@ struct RenderTimings {
   int frames = 0;
   double first_frame = 0;  //!< s from the start of the command to the first frame in memory
   double total = 0;        //!< s
-  double encode = 0;       //!< s in PNG / video encoding
+  double encode = 0;       //!< s in PNG encoding and waiting for the video encoder's queue
+  double finish = 0;       //!< s finishing the video (the encoder's last frames, the file)
+  double draw = 0;         //!< s producing frames (panorama, panels, read-back)
 };
 
 }  // namespace toponav::app

@@ -54,6 +54,8 @@ void draw_frame(const FrameInput& in, UiState& ui, float width, float height) {
   set_panel_view(0);
 }
 
+std::array<float, 3> frame_background() { return {kPanelBg.r / 255.0f, kPanelBg.g / 255.0f, kPanelBg.b / 255.0f}; }
+
 void apply_style() {
   ImGui::StyleColorsDark();
   ImGuiStyle& s = ImGui::GetStyle();

@@ -23,6 +23,8 @@ int g_panel_view = 0;
 
 void set_panel_view(int view) { g_panel_view = view; }
 
+// Panels tile the display and the front end clears to kPanelBg (ui::frame_background), so they
+// draw no background of their own: one full-screen layer less for llvmpipe to blend per frame.
 ImDrawList* begin_panel(const char* id, const std::string& title, const PanelRect& r) {
   ImGui::SetNextWindowPos(r.min());
   ImGui::SetNextWindowSize({r.w, r.h});
@@ -34,8 +36,12 @@ ImDrawList* begin_panel(const char* id, const std::string& title, const PanelRec
                ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
                    ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings |
                    ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse |
-                   ImGuiWindowFlags_NoBringToFrontOnFocus);
+                   ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoBackground);
   ImDrawList* dl = ImGui::GetWindowDrawList();
+  // ImGui leaves the border out with the background: draw it as ImGui would
+  dl->PushClipRect(r.min(), r.max());  // the window's own clip rect excludes its border
+  dl->AddRect(r.min(), r.max(), ImGui::GetColorU32(ImGuiCol_Border), 0.0f, 0, ImGui::GetStyle().WindowBorderSize);
+  dl->PopClipRect();
   if (!title.empty()) {
     dl->AddText({r.x + kPanelPad, r.y + 4}, u32(kTitleText), title.c_str());
     dl->AddLine({r.x + kPanelPad, r.y + kTitleHeight}, {r.x + r.w - kPanelPad, r.y + kTitleHeight},
