@@ -321,6 +321,7 @@ void bm_debugger_first_frame(benchmark::State& state, std::shared_ptr<const sim:
 
 int cmd_bench(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
+  keep_frame_buffers_in_heap();  // as `render` does
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   std::shared_ptr<const sim::Building> b;
   try {

@@ -1,7 +1,6 @@
 // toponav render: the debugger's frames without a display (OSMesa). --trace writes one PNG per
 // step (or only --step K) and optionally an H.264 MP4; --results writes one MP4 per episode whose
 // outcome carries --filter's tag. Outputs appear atomically (temp dir / file, then rename).
-#include <malloc.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -45,12 +44,13 @@ int render_one_trace(const RenderArgs& a, Clock::time_point t0) {
   const fs::path tmp = sim::make_temp_dir_for(out);
   try {
     HeadlessRenderer r;
-    RenderTimings t = render_trace(r, trace, load_trace_building(trace, a.buildings), nullptr, first, last, tmp, a.video, kVideoFps, t0);
+    RenderTimings t = render_trace(r, trace, load_trace_building(trace, a.buildings), nullptr, first, last, tmp, a.video, kVideoFps, t0, nullptr, a.tween);
     sim::commit_dir(tmp, out);
     t.total = seconds_since(t0);
     print_timings("render", t);
     std::printf("frames     %s (frame_%04d.png%s)\n", out.c_str(), first, last > first ? " ..." : "");
-    if (!a.video.empty()) std::printf("video      %s (%d frames at %.0f fps)\n", a.video.c_str(), t.frames, kVideoFps);
+    if (!a.video.empty())
+      std::printf("video      %s (%d frames at %.0f fps)\n", a.video.c_str(), t.video_frames, kVideoFps * a.tween);
   } catch (...) {
     std::error_code ec;
     fs::remove_all(tmp, ec);
@@ -82,7 +82,7 @@ int render_results(const RenderArgs& a, Clock::time_point t0) {
       if (trace.steps.empty()) continue;
       const RenderTimings t = render_trace(r, trace, load_trace_building(trace, a.buildings), &o, 0, static_cast<int>(trace.steps.size()) - 1, {},
                                            tmp / (trace_file_name(o.instr_id).substr(0, trace_file_name(o.instr_id).size() - 5) + ".mp4"),
-                                           kVideoFps, t0, &pending);
+                                           kVideoFps, t0, &pending, a.tween);
       if (i == 0) all.first_frame = t.first_frame;
       all.frames += t.frames;
       all.encode += t.encode;
@@ -107,11 +107,9 @@ int render_results(const RenderArgs& a, Clock::time_point t0) {
 
 int cmd_render(const RenderArgs& a) {
   const auto t0 = Clock::now();
-  // Frames, panoramas and the encoder's pictures are megabyte buffers allocated per frame; above
-  // glibc's mmap threshold each one comes back as fresh pages, and the page faults cost more than
-  // drawing the frame. Keep such blocks in the heap for the run.
-  mallopt(M_MMAP_THRESHOLD, 64 << 20);
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  keep_frame_buffers_in_heap();
+  if (a.tween < 1 || a.tween > 30) throw sim::Error("render", "--tween " + std::to_string(a.tween) + " is not in 1..30");
+  if (a.tween > 1 && a.video.empty() && a.results.empty()) throw sim::Error("render", "--tween needs --video or --results");
   if (a.trace.empty() == a.results.empty()) throw sim::Error("render", "give exactly one of --trace FILE or --results DIR");
   if (!a.filter.empty() && a.results.empty()) throw sim::Error("render", "--filter needs --results");
   if (!a.results.empty() && (a.step >= 0 || !a.video.empty()))

@@ -114,6 +114,7 @@ struct RenderArgs {
   int step = -1;            //!< render only this step (a bug report's frame)
   std::string out;          //!< frames folder (--trace) or videos folder (--results)
   std::string video;        //!< --trace: also write this MP4
+  int tween = 1;            //!< video frames per step: 1 + in-between frames along each hop
 };
 int cmd_render(const RenderArgs& a);
 

@@ -1,5 +1,6 @@
 #include "app/episode_video.h"
 
+#include <malloc.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -10,6 +11,11 @@
 namespace toponav::app {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+
+void keep_frame_buffers_in_heap() {
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+}
 
 VideoFile::VideoFile(const fs::path& out, int width, int height, double fps) : out_(out) {
   const fs::path dir = out.parent_path().empty() ? fs::path(".") : out.parent_path();
@@ -109,25 +115,38 @@ void VideoFile::close() {
 
 RenderTimings render_trace(HeadlessRenderer& r, const engine::Trace& trace, std::shared_ptr<const sim::Building> building,
                            const engine::Outcome* outcome, int first, int last, const fs::path& frames_dir,
-                           const fs::path& video, double fps, Clock::time_point t0, PendingVideo* pending) {
+                           const fs::path& video, double fps, Clock::time_point t0, PendingVideo* pending, int tween) {
   RenderTimings t;
   TraceFrames frames(r, trace, std::move(building), outcome);
   std::unique_ptr<VideoFile> v;
-  if (!video.empty()) v = std::make_unique<VideoFile>(video, r.width(), r.height(), fps);
-  for (int k = first; k <= last; ++k) {
+  if (!video.empty()) v = std::make_unique<VideoFile>(video, r.width(), r.height(), fps * tween);
+  // the frames in order: (step, fraction of its hop); in-between ones go to the video only
+  std::vector<std::pair<int, double>> seq;
+  for (int k = first; k <= last; ++k)
+    for (int j = 0; j < (v ? tween : 1); ++j) {
+      const bool moves = k + 1 < frames.steps() && trace.steps[static_cast<size_t>(k)].chosen >= 0;
+      seq.emplace_back(k, moves ? static_cast<double>(j) / tween : 0.0);  // the last step is held
+    }
+  for (size_t i = 0; i < seq.size(); ++i) {
+    const auto [k, hop] = seq[i];
+    const bool own = i == 0 || seq[i - 1].first != k;  // the step's own frame (PNG too)
     const auto d0 = Clock::now();
-    const cv::Mat img = frames.frame(k, ui::PanoOverlay::kNone, k < last ? k + 1 : -1);
+    const int next = i + 1 < seq.size() ? seq[i + 1].first : -1;
+    const cv::Mat img = frames.frame_between(k, hop, next, next >= 0 ? seq[i + 1].second : 0.0);
     t.draw += std::chrono::duration<double>(Clock::now() - d0).count();
-    if (k == first) t.first_frame = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (i == 0) t.first_frame = std::chrono::duration<double>(Clock::now() - t0).count();
     const auto e0 = Clock::now();
-    if (!frames_dir.empty()) {
+    if (own && !frames_dir.empty()) {
       char name[32];
       std::snprintf(name, sizeof name, "frame_%04d.png", k);
       write_png_atomically(img, frames_dir / name);
     }
-    if (v) v->write(img);  // waits only when the encoder is kQueue frames behind
+    if (v) {
+      v->write(img);  // waits only when the encoder is kQueue frames behind
+      ++t.video_frames;
+    }
     t.encode += std::chrono::duration<double>(Clock::now() - e0).count();
-    ++t.frames;
+    t.frames += own ? 1 : 0;
   }
   const auto f0 = Clock::now();
   if (v && pending) {

@@ -17,6 +17,12 @@
 
 namespace toponav::app {
 
+/// @brief Frames, panoramas and the encoder's pictures are megabyte buffers allocated per frame
+/// or per video (x264 allocates its own per encoder); above glibc's mmap threshold each comes
+/// back as fresh pages, and the page faults cost more than drawing the frame. Call once per
+/// process that renders videos: such blocks then stay in the heap for the run.
+void keep_frame_buffers_in_heap();
+
 /// @brief An H.264 MP4 written to a temp file next to `out` and renamed into place by close();
 /// dropped without close(), the temp file is removed.
 class VideoFile {
@@ -54,7 +60,10 @@ class VideoFile {
 /// @brief Renders steps [first, last] of `trace` into `frames_dir` (frame_%04d.png; none when
 /// empty) and/or `video` (none when empty) at `fps`; `t0` is when the command started (for
 /// time to first frame). With `pending`, the video is left finishing there (after waiting for
-/// the one it held); without, it is finished before returning.
+/// the one it held); without, it is finished before returning. `tween` ≥ 1: video frames per
+/// step (`render --tween`): the step's own frame, then tween − 1 in-between frames whose panorama
+/// is seen from points along the hop to the chosen candidate (other panels as the step's); the
+/// last step (and a STOP) is held; the video plays at fps × tween, so it lasts as long.
 /// @brief Finishing a video overlaps with what comes next (the next episode of `render --results`):
 /// the previous video is waited for when the next one is finished, and at the end.
 struct PendingVideo {
@@ -68,6 +77,6 @@ struct PendingVideo {
 RenderTimings render_trace(HeadlessRenderer& r, const engine::Trace& trace, std::shared_ptr<const sim::Building> building,
                            const engine::Outcome* outcome, int first, int last, const std::filesystem::path& frames_dir,
                            const std::filesystem::path& video, double fps, std::chrono::steady_clock::time_point t0,
-                           PendingVideo* pending = nullptr);
+                           PendingVideo* pending = nullptr, int tween = 1);
 
 }  // namespace toponav::app

@@ -111,6 +111,8 @@ int main(int argc, char** argv) {
   rd->add_option("--step", rend.step, "render only step K")->check(CLI::NonNegativeNumber);
   rd->add_option("--out", rend.out, "frames folder (--trace) or videos folder (--results)")->required();
   rd->add_option("--video", rend.video, "--trace: also write this H.264 MP4");
+  rd->add_option("--tween", rend.tween,
+                 "videos: N frames per step, the N-1 in-between ones seen along the hop (played N times faster)");
 
   GuiArgs gui;
   auto* gu = app.add_subcommand("gui", "the debugger in a window");

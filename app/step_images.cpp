@@ -61,21 +61,30 @@ StepImages::~StepImages() {
 
 namespace {
 
-std::string pano_key(const engine::StepRecord& r) {
+std::string pano_key(const engine::StepRecord& r, double hop) {
   char key[160];
-  std::snprintf(key, sizeof key, "%s@%.6f", r.viewpoint.c_str(), r.heading);
+  std::snprintf(key, sizeof key, "%s@%.6f+%.4f", r.viewpoint.c_str(), r.heading, hop);
   return key;
 }
 
 }  // namespace
 
-void StepImages::prefetch(const engine::StepRecord& next) {
+Eigen::Vector3f StepImages::eye(const engine::StepRecord& r, double hop) const {
+  Eigen::Vector3d p = r.position;
+  if (hop > 0.0 && r.chosen >= 0) {
+    const int to = r.candidates[static_cast<size_t>(r.chosen)].index;
+    if (to >= 0 && to < building_->nav.size()) p += hop * (building_->nav.viewpoints[static_cast<size_t>(to)].position - p);
+  }
+  return p.cast<float>();
+}
+
+void StepImages::prefetch(const engine::StepRecord& next, double hop) {
   if (!renderer_) return;
-  const std::string key = pano_key(next);
+  const std::string key = pano_key(next, hop);
   if (key == pano_key_ || (next_.valid() && key == next_key_)) return;
   if (next_.valid()) next_.get();
   next_key_ = key;
-  const Eigen::Vector3f position = next.position.cast<float>();
+  const Eigen::Vector3f position = eye(next, hop);
   const double heading = next.heading;
   next_ = std::async(std::launch::async, [this, position, heading] {
     renderer_->render_panorama_into(next_pano_, position, heading, pano_w_, pano_h_);
@@ -86,13 +95,13 @@ void StepImages::fill(ui::EpisodeView& view, ui::PanoOverlay overlay) {
   const engine::StepRecord& r = view.record();
   view.building = building_.get();
   if (renderer_) {
-    const std::string key = pano_key(r);
+    const std::string key = pano_key(r, view.hop);
     if (pano_key_ != key) {
       if (next_.valid()) {
         next_.get();  // rethrows a render error
         if (next_key_ == key) std::swap(pano_, next_pano_);
       }
-      if (next_key_ != key) renderer_->render_panorama_into(pano_, r.position.cast<float>(), r.heading, pano_w_, pano_h_);
+      if (next_key_ != key) renderer_->render_panorama_into(pano_, eye(r, view.hop), r.heading, pano_w_, pano_h_);
       next_key_.clear();
       gl_.upload_rgb(pano_.rgb.data(), pano_.width, pano_.height, pano_tex_);
       pano_key_ = key;

@@ -31,15 +31,18 @@ class StepImages {
   StepImages(const StepImages&) = delete;
   StepImages& operator=(const StepImages&) = delete;
 
-  /// @brief Fills the image fields of `view` (its trace and step set) for `overlay`.
+  /// @brief Fills the image fields of `view` (its trace, step and hop set) for `overlay`.
   void fill(ui::EpisodeView& view, ui::PanoOverlay overlay);
-  /// @brief Starts ray casting the panorama of `next` on a worker thread, so that the fill() for
-  /// it finds it done (a video renders step k+1's panorama while step k's frame is drawn).
-  void prefetch(const engine::StepRecord& next);
+  /// @brief Starts ray casting the panorama of step `next` (`hop` along its hop, see
+  /// EpisodeView::hop) on a worker thread, so that the fill() for it finds it done (a video
+  /// renders the next frame's panorama while this frame is drawn).
+  void prefetch(const engine::StepRecord& next, double hop = 0.0);
 
   const sim::Building* building() const { return building_.get(); }
 
  private:
+  /// @brief Where the panorama of `r` is seen from, `hop` along its hop.
+  Eigen::Vector3f eye(const engine::StepRecord& r, double hop) const;
   struct FloorMap {
     ui::TopDownMap map;
     ui::Texture texture;

@@ -7,10 +7,11 @@ TraceFrames::TraceFrames(HeadlessRenderer& renderer, const engine::Trace& trace,
     : renderer_(renderer), trace_(trace), outcome_(outcome),
       images_(renderer.gl(), std::move(building), trace.pano_width, trace.pano_height) {}
 
-ui::EpisodeView TraceFrames::view(int k, ui::PanoOverlay overlay) {
+ui::EpisodeView TraceFrames::view(int k, ui::PanoOverlay overlay, double hop) {
   ui::EpisodeView v;
   v.trace = &trace_;
   v.step = k;
+  v.hop = hop;
   v.outcome = outcome_;
   images_.fill(v, overlay);
   return v;
@@ -19,6 +20,17 @@ ui::EpisodeView TraceFrames::view(int k, ui::PanoOverlay overlay) {
 cv::Mat TraceFrames::frame(int k, ui::PanoOverlay overlay, int prefetch) {
   const ui::EpisodeView v = view(k, overlay);
   if (prefetch >= 0 && prefetch < steps()) images_.prefetch(trace_.steps[static_cast<size_t>(prefetch)]);
+  return draw(v, overlay);
+}
+
+cv::Mat TraceFrames::frame_between(int k, double hop, int prefetch, double prefetch_hop) {
+  const ui::EpisodeView v = view(k, ui::PanoOverlay::kNone, hop);
+  if (prefetch >= 0 && prefetch < steps()) images_.prefetch(trace_.steps[static_cast<size_t>(prefetch)], prefetch_hop);
+  return draw(v, ui::PanoOverlay::kNone);
+}
+
+cv::Mat TraceFrames::draw(const ui::EpisodeView& v, ui::PanoOverlay overlay) {
+  const int k = v.step;
   ui::UiState ui;
   ui.step = k;
   ui.overlay = overlay;

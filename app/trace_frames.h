@@ -22,11 +22,15 @@ class TraceFrames {
   /// the renderer's reused buffer (clone() to keep it). `prefetch`: a step whose panorama is ray
   /// cast on a worker thread while this frame draws (the next one of a video); -1 = none.
   cv::Mat frame(int k, ui::PanoOverlay overlay = ui::PanoOverlay::kNone, int prefetch = -1);
+  /// @brief An in-between frame of a video: step k's panels, the panorama `hop` (0..1) along
+  /// the hop to its chosen candidate; `prefetch` / `prefetch_hop` as frame()'s.
+  cv::Mat frame_between(int k, double hop, int prefetch = -1, double prefetch_hop = 0.0);
   int steps() const { return static_cast<int>(trace_.steps.size()); }
   /// @brief The view of step k with its images (for callers composing their own FrameInput).
-  ui::EpisodeView view(int k, ui::PanoOverlay overlay = ui::PanoOverlay::kNone);
+  ui::EpisodeView view(int k, ui::PanoOverlay overlay = ui::PanoOverlay::kNone, double hop = 0.0);
 
  private:
+  cv::Mat draw(const ui::EpisodeView& v, ui::PanoOverlay overlay);
   HeadlessRenderer& renderer_;
   const engine::Trace& trace_;
   const engine::Outcome* outcome_;
@@ -41,6 +45,7 @@ struct RenderTimings {
   double encode = 0;       //!< s in PNG encoding and waiting for the video encoder's queue
   double finish = 0;       //!< s finishing the video (the encoder's last frames, the file)
   double draw = 0;         //!< s producing frames (panorama, panels, read-back)
+  int video_frames = 0;    //!< frames in the video (steps × --tween)
 };
 
 }  // namespace toponav::app

@@ -39,6 +39,9 @@ struct EpisodeView {
   Texture map_texture;
   const engine::Outcome* outcome = nullptr;  //!< the episode's final outcome, when known
   std::string label;                         //!< e.g. "branch 2" or "A: G,P,M"; may be empty
+  /// @brief In-between frame of a video: the panorama is seen this far (0..1) along the hop to
+  /// the chosen candidate, at the step's heading; 0 = at the step's viewpoint.
+  double hop = 0.0;
 
   const engine::StepRecord& record() const { return trace->steps[static_cast<size_t>(step)]; }
   int steps() const { return static_cast<int>(trace->steps.size()); }

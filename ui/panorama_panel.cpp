@@ -36,8 +36,12 @@ float panorama_row(const PanelRect& image, double elevation) {
 void draw_panorama_panel(const EpisodeView& view, UiState& ui, const PanelRect& panel) {
   const engine::StepRecord& r = view.record();
   char title[160];
-  std::snprintf(title, sizeof title, "Panorama   viewpoint %s   heading %.0f deg", short_id(r.viewpoint).c_str(),
-                r.heading * 180.0 / std::numbers::pi);
+  if (view.hop > 0.0 && r.chosen >= 0)
+    std::snprintf(title, sizeof title, "Panorama   moving to %s   %.0f%% of the hop", short_id(r.chosen_viewpoint()).c_str(),
+                  view.hop * 100.0);
+  else
+    std::snprintf(title, sizeof title, "Panorama   viewpoint %s   heading %.0f deg", short_id(r.viewpoint).c_str(),
+                  r.heading * 180.0 / std::numbers::pi);
   ImDrawList* dl = begin_panel("##panorama", title, panel);
   const PanelRect im = panorama_image_rect(panel);
   if (view.panorama.valid()) {

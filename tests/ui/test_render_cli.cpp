@@ -409,3 +409,46 @@ TEST(GuiCli, MoreThanTwoResultsIsAOneLineError) {
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
   EXPECT_NE(err.find("--results"), std::string::npos) << err;
 }
+
+TEST(RenderCli, TweenWritesTheStatedMultipleOfFramesAndKeepsOnePngPerStep) {
+  const World& w = world();
+  // the shortest G,P,M episode that moves (the random agent may stop at once), to keep it quick
+  fs::path trace;
+  size_t steps = 1000;
+  for (const auto& o : engine::load_outcomes(w.results_b / "outcomes.json")) {
+    const fs::path p = w.results_b / "traces" / app::trace_file_name(o.instr_id);
+    const size_t n = engine::load_trace(p).steps.size();
+    if (n >= 2 && n < steps) trace = p, steps = n;
+  }
+  ASSERT_FALSE(trace.empty());
+  const engine::Trace t = engine::load_trace(trace);
+  ASSERT_GE(t.steps.size(), 2u);
+  const fs::path out = test::test_output_dir() / "frames", video = test::test_output_dir() / "tween.mp4";
+  fs::remove_all(out);
+  ASSERT_EQ(run("render --trace " + trace.string() + " --out " + out.string() + " --video " + video.string() + " --tween 3"), 0)
+      << stderr_text();
+  EXPECT_EQ(files_in(out).size(), t.steps.size());  // in-between frames go to the video only
+  EXPECT_EQ(decoded_frames(video), 3 * static_cast<int>(t.steps.size()));
+  cv::VideoCapture cap(video.string());
+  EXPECT_NEAR(cap.get(cv::CAP_PROP_FPS), 6.0, 1e-6);  // 3 × 2 frames/s: as long as without --tween
+  // an in-between frame: step 0's panels, the panorama seen a third of the way along the hop
+  cv::Mat f0, f1, f3;
+  ASSERT_TRUE(cap.read(f0) && cap.read(f1));
+  cap.read(f3);
+  cap.read(f3);  // step 1's own frame
+  cv::imwrite((test::test_output_dir() / "tween_frame1.png").string(), f1);
+  const cv::Mat step0 = cv::imread((out / "frame_0000.png").string());
+  const ui::FrameLayout l = ui::frame_layout(ui::FrameInput{}, 1280, 720);
+  const cv::Rect pano(static_cast<int>(l.views[0].panorama.x), static_cast<int>(l.views[0].panorama.y) + 30,
+                      static_cast<int>(l.views[0].panorama.w), static_cast<int>(l.views[0].panorama.h) - 60);
+  const cv::Rect scores(static_cast<int>(l.views[0].scores.x), static_cast<int>(l.views[0].scores.y),
+                        static_cast<int>(l.views[0].scores.w), static_cast<int>(l.views[0].scores.h));
+  // (both decoded, so both carry the encoder's losses)
+  const double moved = test::image_diff(f1(pano), f0(pano)).first, kept = test::image_diff(f1(scores), f0(scores)).first;
+  EXPECT_GT(moved, 0.5);       // the view moved
+  EXPECT_GT(moved, 4 * kept);  // the decision shown is still step 0's
+  EXPECT_LT(kept, 1.0);
+  EXPECT_GT(test::image_diff(f3(pano), step0(pano)).first, moved);  // step 1's own frame: arrived
+  EXPECT_NE(run("render --trace " + trace.string() + " --out " + (out / "x").string() + " --tween 0"), 0);
+  EXPECT_NE(stderr_text().find("--tween"), std::string::npos);
+}
