@@ -300,6 +300,7 @@ void bm_debugger_videos(benchmark::State& state, std::shared_ptr<const sim::Buil
     pending.wait();
   }
   state.counters["episodes"] = static_cast<double>(d.traces.size());
+  state.counters["frames"] = static_cast<double>(frames) / std::max<double>(1.0, static_cast<double>(state.iterations()));
   state.counters["frames/s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
 }
 
