@@ -12,6 +12,9 @@
 #ifndef GL_RGB
 #define GL_RGB 0x1907  // not in ImGui's stripped loader
 #endif
+#ifndef GL_BGR
+#define GL_BGR 0x80E0  // not in ImGui's stripped loader
+#endif
 #ifndef GL_UNPACK_ALIGNMENT
 #define GL_UNPACK_ALIGNMENT 0x0CF5  // not in ImGui's stripped loader
 #endif
@@ -79,10 +82,9 @@ void GlRenderer::render(int width, int height) {
 
 cv::Mat GlRenderer::read_pixels(int width, int height) {
   finish_();
-  read_rgba_.create(height, width, CV_8UC4);
+  read_bgr_.create(height, width, CV_8UC3);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, read_rgba_.data);
-  cv::cvtColor(read_rgba_, read_bgr_, cv::COLOR_RGBA2BGR);
+  glReadPixels(0, 0, width, height, GL_BGR, GL_UNSIGNED_BYTE, read_bgr_.data);  // OpenCV's order: no conversion pass
   cv::flip(read_bgr_, frame_, 0);  // GL's rows are bottom-up
   return frame_;
 }

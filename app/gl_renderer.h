@@ -40,7 +40,7 @@ class GlRenderer {
 
  private:
   void (*finish_)() = nullptr;  //!< glFinish, absent from ImGui's stripped loader
-  cv::Mat upload_rgba_, read_rgba_, read_bgr_, frame_;  //!< reused buffers (see read_pixels)
+  cv::Mat upload_rgba_, read_bgr_, frame_;  //!< reused buffers (see read_pixels)
 };
 
 }  // namespace toponav::app
