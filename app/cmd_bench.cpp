@@ -29,6 +29,10 @@
 
 #include "sim/panorama_renderer.h"
 #include "sim/ray_scene.h"
+#include "app/episode_video.h"
+#include "app/headless_renderer.h"
+#include "app/trace_frames.h"
+#include "engine/trace.h"
 
 namespace toponav::app {
 namespace {
@@ -305,10 +309,131 @@ void bm_furniture_primary(benchmark::State& state, std::shared_ptr<const sim::Bu
   state.counters["furniture_%"] = hits ? 100.0 * static_cast<double>(furniture) / static_cast<double>(hits) : 0.0;
 }
 
+/// The debugger's bench episode: the bench building written to a temp folder, and the longest
+/// of a few G*,P*,M runs on it saved as a trace there (the agent moves every step, so every
+/// frame of its video renders a new panorama).
+struct DebuggerBench {
+  std::filesystem::path root, trace_file;
+  engine::Trace trace;                //!< the longest run
+  std::vector<engine::Trace> traces;  //!< every run (a results directory's worth)
+  std::shared_ptr<const sim::Building> building;
+
+  explicit DebuggerBench(std::shared_ptr<const sim::Building> b) : building(std::move(b)) {
+    namespace fs = std::filesystem;
+    root = fs::temp_directory_path() / ("toponav_bench_ui_" + std::to_string(::getpid()));
+    fs::remove_all(root);
+    sim::write_building(*building, root / building->id);
+    sim::SimulatorConfig sc;
+    sc.render = false;
+    const sim::Simulator world(building, sc);
+    engine::AgentConfig cfg;
+    cfg.spec = engine::AgentSpec::parse("G*,P*,M");
+    cfg.max_steps = 30;
+    const auto modules = engine::AgentModules::resolve(cfg.spec, nullptr);
+    for (const engine::Episode& e : bench_episodes(*building, 12)) {
+      engine::Agent agent(world, e, 0, cfg, modules);
+      engine::Trace t;
+      t.buildings_root = root.string();
+      t.building = building->id;
+      t.instr_id = agent.instr_id();
+      t.instruction = e.instructions.front();
+      t.episode = e;
+      t.agent = cfg.spec.str();
+      t.max_steps = cfg.max_steps;
+      while (!agent.done()) t.steps.push_back(agent.step());
+      if (t.steps.size() > trace.steps.size()) trace = t;
+      traces.push_back(std::move(t));
+    }
+    trace_file = root / "trace.json";
+    engine::save_trace(trace, trace_file);
+  }
+  ~DebuggerBench() {
+    std::error_code ec;
+    std::filesystem::remove_all(root, ec);
+  }
+};
+
+DebuggerBench& debugger_bench(std::shared_ptr<const sim::Building> b) {
+  static DebuggerBench d(std::move(b));
+  return d;
+}
+
+/// One 1280×720 frame of every panel at the same step: ImGui + llvmpipe + read-back, no ray cast.
+void bm_debugger_frame(benchmark::State& state, std::shared_ptr<const sim::Building> b) {
+  DebuggerBench& d = debugger_bench(b);
+  HeadlessRenderer r;
+  TraceFrames frames(r, d.trace, d.building);
+  frames.frame(0);
+  for (auto _ : state) benchmark::DoNotOptimize(frames.frame(0).data);
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+/// `render --trace --video` without PNGs, per episode: a panorama ray cast, the panels, the
+/// read-back and the H.264 encode of every step, the file finished and renamed.
+void bm_debugger_video(benchmark::State& state, std::shared_ptr<const sim::Building> b) {
+  DebuggerBench& d = debugger_bench(b);
+  HeadlessRenderer r;
+  const auto video = d.root / "bench.mp4";
+  const int last = static_cast<int>(d.trace.steps.size()) - 1;
+  RenderTimings sum;
+  for (auto _ : state) {
+    const RenderTimings t = render_trace(r, d.trace, d.building, nullptr, 0, last, {}, video, 2.0, std::chrono::steady_clock::now());
+    sum.draw += t.draw;
+    sum.encode += t.encode;
+    sum.finish += t.finish;
+    sum.frames += t.frames;
+  }
+  // where the wall time goes, per frame: drawing (ray cast, panels, read-back), waiting for the
+  // encoder's queue, finishing the file (x264's look-ahead frames are encoded at the end)
+  const double n = std::max(1, sum.frames);
+  state.counters["draw_ms"] = sum.draw * 1e3 / n;
+  state.counters["wait_ms"] = sum.encode * 1e3 / n;
+  state.counters["finish_ms"] = sum.finish * 1e3 / n;
+  state.counters["frames"] = static_cast<double>(last + 1);
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * (last + 1),
+                                                  benchmark::Counter::kIsRate);
+}
+
+/// `render --results DIR` without a filter: one video per episode, back to back (an episode's
+/// video finishes encoding while the next one draws).
+void bm_debugger_videos(benchmark::State& state, std::shared_ptr<const sim::Building> b) {
+  DebuggerBench& d = debugger_bench(b);
+  HeadlessRenderer r;
+  int frames = 0;
+  for (auto _ : state) {
+    PendingVideo pending;
+    for (size_t i = 0; i < d.traces.size(); ++i) {
+      const engine::Trace& t = d.traces[i];
+      frames += render_trace(r, t, d.building, nullptr, 0, static_cast<int>(t.steps.size()) - 1, {},
+                             d.root / ("bench_" + std::to_string(i) + ".mp4"), 2.0, std::chrono::steady_clock::now(), &pending)
+                    .frames;
+    }
+    pending.wait();
+  }
+  state.counters["episodes"] = static_cast<double>(d.traces.size());
+  state.counters["frames"] = static_cast<double>(frames) / std::max<double>(1.0, static_cast<double>(state.iterations()));
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+}
+
+/// What `render --trace FILE --step 0` does before its first frame is in memory: read the trace,
+/// load the building (mesh included; no cache), build its Embree scene, set up OSMesa and ImGui,
+/// render the panorama and the frame (plus the unseen warm-up frame).
+void bm_debugger_first_frame(benchmark::State& state, std::shared_ptr<const sim::Building> b) {
+  DebuggerBench& d = debugger_bench(b);
+  for (auto _ : state) {
+    const engine::Trace t = engine::load_trace(d.trace_file);
+    auto building = std::make_shared<const sim::Building>(sim::load_building(std::filesystem::path(t.buildings_root) / t.building));
+    HeadlessRenderer r;
+    TraceFrames frames(r, t, building);
+    benchmark::DoNotOptimize(frames.frame(0).data);
+  }
+}
+
 }  // namespace
 
 int cmd_bench(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
+  keep_frame_buffers_in_heap();  // as `render` does
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   std::shared_ptr<const sim::Building> b;
   try {
@@ -344,6 +469,10 @@ int cmd_bench(int argc, char** argv) {
   // Furniture instancing: Embree scene build and single-thread primary rays, instanced vs flat.
   benchmark::RegisterBenchmark("furniture/scene_build/flat", bm_furniture_scene_build, b)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("furniture/primary_512x256/flat", bm_furniture_primary, b)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("debugger/frame_1280x720_same_step", bm_debugger_frame, b)->UseRealTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("debugger/video_episode_h264_no_png", bm_debugger_video, b)->UseRealTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("debugger/videos_of_12_episodes_h264_no_png", bm_debugger_videos, b)->UseRealTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("debugger/time_to_first_frame", bm_debugger_first_frame, b)->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

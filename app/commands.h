@@ -4,6 +4,7 @@
 /// these; they throw sim::Error (or std::exception) with a one-line reason on bad input.
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace toponav::app {
 
@@ -128,11 +129,13 @@ struct RenderArgs {
   int step = -1;            //!< render only this step (a bug report's frame)
   std::string out;          //!< frames folder (--trace) or videos folder (--results)
   std::string video;        //!< --trace: also write this MP4
+  int tween = 1;            //!< video frames per step: 1 + in-between frames along each hop
 };
 int cmd_render(const RenderArgs& a);
 
 struct GuiArgs {
-  std::string buildings, episodes, trace, results;
+  std::string buildings, episodes, trace;
+  std::vector<std::string> results;  //!< one results directory, or two: A and B side by side (flips first)
   std::string screenshot;  //!< debug/tests: write the window's frame here after `frames` frames, then exit
   int frames = 3;
 };

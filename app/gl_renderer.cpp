@@ -7,7 +7,14 @@
 #include "imgui_impl_opengl3.h"
 #include "imgui_impl_opengl3_loader.h"
 #include "sim/error.h"
+#include "ui/debugger_frame.h"
 
+#ifndef GL_RGB
+#define GL_RGB 0x1907  // not in ImGui's stripped loader
+#endif
+#ifndef GL_BGR
+#define GL_BGR 0x80E0  // not in ImGui's stripped loader
+#endif
 #ifndef GL_UNPACK_ALIGNMENT
 #define GL_UNPACK_ALIGNMENT 0x0CF5  // not in ImGui's stripped loader
 #endif
@@ -41,6 +48,21 @@ void GlRenderer::upload(const cv::Mat& image, ui::Texture& t) {
   t.height = rgba.rows;
 }
 
+void GlRenderer::upload_rgb(const uint8_t* rgb, int width, int height, ui::Texture& t) {
+  GLuint id = static_cast<GLuint>(reinterpret_cast<intptr_t>(t.id));
+  const bool fresh = id == 0;
+  if (fresh) glGenTextures(1, &id);
+  glBindTexture(GL_TEXTURE_2D, id);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, width, height, 0, GL_RGB, GL_UNSIGNED_BYTE, rgb);
+  t.id = reinterpret_cast<ImTextureID>(static_cast<intptr_t>(id));
+  t.width = width;
+  t.height = height;
+}
+
 void GlRenderer::release(ui::Texture& t) {
   GLuint id = static_cast<GLuint>(reinterpret_cast<intptr_t>(t.id));
   if (id) glDeleteTextures(1, &id);
@@ -52,17 +74,17 @@ void GlRenderer::new_frame() { ImGui_ImplOpenGL3_NewFrame(); }
 void GlRenderer::render(int width, int height) {
   ImGui::Render();
   glViewport(0, 0, width, height);
-  glClearColor(0.09f, 0.09f, 0.1f, 1.0f);
+  const auto bg = ui::frame_background();
+  glClearColor(bg[0], bg[1], bg[2], 1.0f);
   glClear(GL_COLOR_BUFFER_BIT);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 }
 
 cv::Mat GlRenderer::read_pixels(int width, int height) {
   finish_();
-  read_rgba_.create(height, width, CV_8UC4);
+  read_bgr_.create(height, width, CV_8UC3);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, read_rgba_.data);
-  cv::cvtColor(read_rgba_, read_bgr_, cv::COLOR_RGBA2BGR);
+  glReadPixels(0, 0, width, height, GL_BGR, GL_UNSIGNED_BYTE, read_bgr_.data);  // OpenCV's order: no conversion pass
   cv::flip(read_bgr_, frame_, 0);  // GL's rows are bottom-up
   return frame_;
 }

@@ -127,13 +127,18 @@ int main(int argc, char** argv) {
   rd->add_option("--step", rend.step, "render only step K")->check(CLI::NonNegativeNumber);
   rd->add_option("--out", rend.out, "frames folder (--trace) or videos folder (--results)")->required();
   rd->add_option("--video", rend.video, "--trace: also write this H.264 MP4");
+  rd->add_option("--tween", rend.tween,
+                 "videos: N frames per step, the N-1 in-between ones seen along the hop (played N times faster)");
 
   GuiArgs gui;
   auto* gu = app.add_subcommand("gui", "the debugger in a window");
   gu->add_option("--buildings", gui.buildings, "folder of building folders (live mode, with --episodes)");
   gu->add_option("--episodes", gui.episodes, "episodes file (live mode)");
   gu->add_option("--trace", gui.trace, "replay a trace");
-  gu->add_option("--results", gui.results, "browse an eval results directory");
+  gu->add_option("--results", gui.results,
+                 "browse an eval results directory; given twice (A, then B), both runs side by side with the "
+                 "episodes whose outcome flips listed first")
+      ->allow_extra_args(false);
   gu->add_option("--screenshot", gui.screenshot, "debug: after --frames frames write the window to this PNG and exit");
   gu->add_option("--frames", gui.frames, "debug: frames to draw before --screenshot")->check(CLI::PositiveNumber);
 
