@@ -1,4 +1,18 @@
-# models/ (tensors, layers, weight files) arrives with the learned-perception issue.
-add_library(toponav_models INTERFACE)
+# models/: tensors, reverse-mode autodiff, layers, losses, Adam and weight files, on Eigen.
+find_package(ZLIB REQUIRED)
+add_library(toponav_models STATIC
+  tensor.cpp
+  autograd.cpp
+  ops.cpp
+  parallel.cpp
+  init.cpp
+  conv.cpp
+  layers.cpp
+  losses.cpp
+  optim.cpp
+  weights_io.cpp
+)
 add_library(toponav::models ALIAS toponav_models)
-target_link_libraries(toponav_models INTERFACE Eigen3::Eigen)
+target_include_directories(toponav_models PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(toponav_models PUBLIC Eigen3::Eigen PRIVATE ZLIB::ZLIB Threads::Threads)
+toponav_warnings(toponav_models)

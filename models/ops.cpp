@@ -1,0 +1,187 @@
+#include "models/ops.h"
+
+#include <cassert>
+#include <cmath>
+
+namespace toponav::models {
+namespace {
+
+int rows_of(const Tensor& t) { return static_cast<int>(t.mat().rows()); }
+int cols_of(const Tensor& t) { return static_cast<int>(t.mat().cols()); }
+
+/// Elementwise unary op whose derivative is a function of the input x and output y.
+template <class F, class D>
+Var unary(const Var& a, F f, D dfdx) {
+  Tensor y(a->value.shape);
+  for (size_t i = 0; i < y.size(); ++i) y[i] = f(a->value[i]);
+  return make_node(std::move(y), {a}, [dfdx](Node& self) {
+    Node& x = *self.parents[0];
+    if (!x.requires_grad) return;
+    Tensor& g = x.grad_buffer();
+    for (size_t i = 0; i < g.size(); ++i) g[i] += self.grad[i] * dfdx(x.value[i], self.value[i]);
+  });
+}
+
+}  // namespace
+
+Var matmul(const Var& a, const Var& b) {
+  assert(cols_of(a->value) == rows_of(b->value));
+  Tensor y({rows_of(a->value), cols_of(b->value)});
+  y.mat().noalias() = a->value.mat() * b->value.mat();
+  return make_node(std::move(y), {a, b}, [](Node& self) {
+    Node& A = *self.parents[0];
+    Node& B = *self.parents[1];
+    const auto g = self.grad.mat();
+    if (A.requires_grad) A.grad_buffer().mat().noalias() += g * B.value.mat().transpose();
+    if (B.requires_grad) B.grad_buffer().mat().noalias() += A.value.mat().transpose() * g;
+  });
+}
+
+Var transpose(const Var& a) {
+  Tensor y({cols_of(a->value), rows_of(a->value)});
+  y.mat() = a->value.mat().transpose();
+  return make_node(std::move(y), {a}, [](Node& self) {
+    Node& A = *self.parents[0];
+    A.grad_buffer().mat() += self.grad.mat().transpose();
+  });
+}
+
+Var add(const Var& a, const Var& b) {
+  assert(a->value.size() == b->value.size());
+  Tensor y = a->value;
+  for (size_t i = 0; i < y.size(); ++i) y[i] += b->value[i];
+  return make_node(std::move(y), {a, b}, [](Node& self) {
+    for (auto& p : self.parents)
+      if (p->requires_grad) {
+        Tensor& g = p->grad_buffer();
+        for (size_t i = 0; i < g.size(); ++i) g[i] += self.grad[i];
+      }
+  });
+}
+
+Var sub(const Var& a, const Var& b) { return add(a, scale(b, -1.0f)); }
+
+Var mul(const Var& a, const Var& b) {
+  assert(a->value.size() == b->value.size());
+  Tensor y = a->value;
+  for (size_t i = 0; i < y.size(); ++i) y[i] *= b->value[i];
+  return make_node(std::move(y), {a, b}, [](Node& self) {
+    Node& A = *self.parents[0];
+    Node& B = *self.parents[1];
+    if (A.requires_grad) {
+      Tensor& g = A.grad_buffer();
+      for (size_t i = 0; i < g.size(); ++i) g[i] += self.grad[i] * B.value[i];
+    }
+    if (B.requires_grad) {
+      Tensor& g = B.grad_buffer();
+      for (size_t i = 0; i < g.size(); ++i) g[i] += self.grad[i] * A.value[i];
+    }
+  });
+}
+
+Var add_row(const Var& a, const Var& row) {
+  assert(static_cast<size_t>(cols_of(a->value)) == row->value.size());
+  Tensor y = a->value;
+  y.mat().rowwise() += row->value.mat(1, static_cast<int>(row->value.size())).row(0);
+  return make_node(std::move(y), {a, row}, [](Node& self) {
+    Node& A = *self.parents[0];
+    Node& R = *self.parents[1];
+    if (A.requires_grad) A.grad_buffer().mat() += self.grad.mat();
+    if (R.requires_grad) R.grad_buffer().mat(1, static_cast<int>(R.value.size())) += self.grad.mat().colwise().sum();
+  });
+}
+
+Var scale(const Var& a, float s) {
+  return unary(a, [s](float x) { return s * x; }, [s](float, float) { return s; });
+}
+
+Var one_minus(const Var& a) {
+  return unary(a, [](float x) { return 1.0f - x; }, [](float, float) { return -1.0f; });
+}
+
+Var relu(const Var& a) {
+  return unary(a, [](float x) { return x > 0.0f ? x : 0.0f; }, [](float x, float) { return x > 0.0f ? 1.0f : 0.0f; });
+}
+
+Var sigmoid(const Var& a) {
+  return unary(a, [](float x) { return 1.0f / (1.0f + std::exp(-x)); }, [](float, float y) { return y * (1.0f - y); });
+}
+
+Var tanh(const Var& a) {
+  return unary(a, [](float x) { return std::tanh(x); }, [](float, float y) { return 1.0f - y * y; });
+}
+
+Var softmax_rows(const Var& a) {
+  Tensor y = a->value;
+  auto m = y.mat();
+  for (int r = 0; r < m.rows(); ++r) {
+    m.row(r).array() -= m.row(r).maxCoeff();
+    m.row(r) = m.row(r).array().exp().matrix();
+    m.row(r) /= m.row(r).sum();
+  }
+  return make_node(std::move(y), {a}, [](Node& self) {
+    const auto s = self.value.mat();
+    const auto g = self.grad.mat();
+    auto ga = self.parents[0]->grad_buffer().mat();
+    for (int r = 0; r < s.rows(); ++r) {
+      const float dot = s.row(r).dot(g.row(r));
+      ga.row(r).array() += s.row(r).array() * (g.row(r).array() - dot);
+    }
+  });
+}
+
+Var slice_cols(const Var& a, int begin, int count) {
+  const int rows = rows_of(a->value);
+  assert(begin >= 0 && begin + count <= cols_of(a->value));
+  Tensor y({rows, count});
+  y.mat() = a->value.mat().middleCols(begin, count);
+  return make_node(std::move(y), {a}, [begin, count](Node& self) {
+    self.parents[0]->grad_buffer().mat().middleCols(begin, count) += self.grad.mat();
+  });
+}
+
+Var concat_cols(const std::vector<Var>& parts) {
+  const int rows = rows_of(parts.at(0)->value);
+  int cols = 0;
+  for (const auto& p : parts) {
+    assert(rows_of(p->value) == rows);
+    cols += cols_of(p->value);
+  }
+  Tensor y({rows, cols});
+  int at = 0;
+  for (const auto& p : parts) {
+    const int c = cols_of(p->value);
+    y.mat().middleCols(at, c) = p->value.mat();
+    at += c;
+  }
+  return make_node(std::move(y), parts, [](Node& self) {
+    int at = 0;
+    for (auto& p : self.parents) {
+      const int c = cols_of(p->value);
+      if (p->requires_grad) p->grad_buffer().mat() += self.grad.mat().middleCols(at, c);
+      at += c;
+    }
+  });
+}
+
+Var reshape(const Var& a, Shape shape) {
+  assert(numel(shape) == a->value.size());
+  Tensor y = Tensor::from(std::move(shape), a->value.data);
+  return make_node(std::move(y), {a}, [](Node& self) {
+    Tensor& g = self.parents[0]->grad_buffer();
+    for (size_t i = 0; i < g.size(); ++i) g[i] += self.grad[i];
+  });
+}
+
+Var sum(const Var& a) {
+  double s = 0.0;
+  for (float v : a->value.data) s += v;
+  return make_node(Tensor::from({1}, {static_cast<float>(s)}), {a}, [](Node& self) {
+    Tensor& g = self.parents[0]->grad_buffer();
+    for (size_t i = 0; i < g.size(); ++i) g[i] += self.grad[0];
+  });
+}
+
+Var mean(const Var& a) { return scale(sum(a), 1.0f / static_cast<float>(a->value.size())); }
+
+}  // namespace toponav::models

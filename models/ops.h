@@ -1,0 +1,44 @@
+#pragma once
+/// @file
+/// @brief Differentiable operations on feature matrices: products, sums, activations, slicing.
+///
+/// Matrices are Tensors seen through `Tensor::mat()` ([leading dims, last dim]).
+#include <vector>
+
+#include "models/autograd.h"
+
+namespace toponav::models {
+
+/// [M, K] · [K, N] → [M, N].
+Var matmul(const Var& a, const Var& b);
+/// [M, N] → [N, M].
+Var transpose(const Var& a);
+/// Elementwise a + b (same shape).
+Var add(const Var& a, const Var& b);
+/// Elementwise a − b (same shape).
+Var sub(const Var& a, const Var& b);
+/// Elementwise a ⊙ b (same shape).
+Var mul(const Var& a, const Var& b);
+/// [M, N] + row vector [N] broadcast over rows (biases).
+Var add_row(const Var& a, const Var& row);
+/// s · a.
+Var scale(const Var& a, float s);
+/// 1 − a (gates).
+Var one_minus(const Var& a);
+Var relu(const Var& a);
+Var sigmoid(const Var& a);
+Var tanh(const Var& a);
+/// Softmax over each row of [M, N].
+Var softmax_rows(const Var& a);
+/// Columns [begin, begin + count) of [M, N].
+Var slice_cols(const Var& a, int begin, int count);
+/// Side-by-side concatenation of matrices with the same number of rows.
+Var concat_cols(const std::vector<Var>& parts);
+/// Same data, new shape (sizes must agree).
+Var reshape(const Var& a, Shape shape);
+/// Sum of all elements → [1].
+Var sum(const Var& a);
+/// Mean of all elements → [1].
+Var mean(const Var& a);
+
+}  // namespace toponav::models

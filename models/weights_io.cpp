@@ -1,0 +1,154 @@
+#include "models/weights_io.h"
+
+#include <zlib.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "models/error.h"
+
+namespace toponav::models {
+namespace {
+
+constexpr size_t kHeader = 8 + 4 + 8 + 4;  // magic, version, size, count
+
+template <class T>
+void put(std::string& out, T v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+
+uint32_t crc_of(const char* data, size_t n) {
+  return static_cast<uint32_t>(crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(data), static_cast<uInt>(n)));
+}
+
+std::string hex(uint32_t v) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "0x%08x", v);
+  return buf;
+}
+
+/// Bounds-checked reader over the checked body of a file.
+struct Reader {
+  const std::string& bytes;
+  size_t at;
+  size_t end;
+  const std::string& where;
+  template <class T>
+  T get() {
+    T v;
+    need(sizeof v);
+    std::memcpy(&v, bytes.data() + at, sizeof v);
+    at += sizeof v;
+    return v;
+  }
+  void need(size_t n) const {
+    if (at + n > end) throw Error(where, "malformed: record at byte " + std::to_string(at) + " runs past the data");
+  }
+};
+
+}  // namespace
+
+void save_weights(const std::filesystem::path& path, const NamedParams& params) {
+  std::string body;
+  std::set<std::string> names;
+  for (const auto& [name, v] : params) {
+    if (!names.insert(name).second) throw Error(path.string(), "duplicate tensor name '" + name + "'");
+    put(body, static_cast<uint32_t>(name.size()));
+    body += name;
+    put(body, static_cast<uint32_t>(v->value.rank()));
+    for (int d : v->value.shape) put(body, static_cast<int32_t>(d));
+    body.append(reinterpret_cast<const char*>(v->value.data.data()), v->value.size() * sizeof(float));
+  }
+  std::string out(kWeightMagic, 8);
+  put(out, kWeightVersion);
+  put(out, static_cast<uint64_t>(kHeader + body.size() + 4));
+  put(out, static_cast<uint32_t>(params.size()));
+  out += body;
+  put(out, crc_of(out.data(), out.size()));
+
+  const auto tmp = path.string() + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    f.write(out.data(), static_cast<std::streamsize>(out.size()));
+    if (!f) throw Error(tmp, "cannot write");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw Error(path.string(), "cannot replace: " + ec.message());
+  }
+}
+
+NamedTensors read_weights(const std::filesystem::path& path) {
+  const std::string where = path.string();
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw Error(where, "cannot open weight file");
+  const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  if (bytes.size() < 8 || bytes.compare(0, 8, kWeightMagic) != 0)
+    throw Error(where, "wrong magic (not a toponav weight file: expected \"" + std::string(kWeightMagic) + "\")");
+  if (bytes.size() < kHeader + 4)
+    throw Error(where, "truncated: " + std::to_string(bytes.size()) + " bytes, shorter than the header");
+  Reader r{bytes, 8, bytes.size(), where};
+  const auto version = r.get<uint32_t>();
+  if (version != kWeightVersion)
+    throw Error(where, "format version " + std::to_string(version) + ", this build reads version " +
+                           std::to_string(kWeightVersion));
+  const auto size = r.get<uint64_t>();
+  if (bytes.size() != size)
+    throw Error(where, (bytes.size() < size ? "truncated: " : "trailing data: ") + std::to_string(bytes.size()) +
+                           " bytes, the header says " + std::to_string(size));
+  uint32_t stored;
+  std::memcpy(&stored, bytes.data() + size - 4, 4);
+  const uint32_t computed = crc_of(bytes.data(), size - 4);
+  if (stored != computed)
+    throw Error(where, "checksum differs: file says " + hex(stored) + ", contents give " + hex(computed));
+
+  r.end = size - 4;
+  NamedTensors out;
+  const auto count = r.get<uint32_t>();
+  for (uint32_t i = 0; i < count; ++i) {
+    const auto len = r.get<uint32_t>();
+    r.need(len);
+    std::string name = bytes.substr(r.at, len);
+    r.at += len;
+    Shape shape(r.get<uint32_t>());
+    for (auto& d : shape) d = r.get<int32_t>();
+    Tensor t(shape);
+    r.need(t.size() * sizeof(float));
+    std::memcpy(t.data.data(), bytes.data() + r.at, t.size() * sizeof(float));
+    r.at += t.size() * sizeof(float);
+    out.emplace_back(std::move(name), std::move(t));
+  }
+  if (r.at != r.end) throw Error(where, "malformed: " + std::to_string(r.end - r.at) + " bytes after the last tensor");
+  return out;
+}
+
+void load_weights(const std::filesystem::path& path, const NamedParams& params) {
+  const std::string where = path.string();
+  NamedTensors file = read_weights(path);
+  std::map<std::string, Tensor*> by_name;
+  for (auto& [name, t] : file) by_name[name] = &t;
+  for (const auto& [name, v] : params) {
+    const auto it = by_name.find(name);
+    if (it == by_name.end()) throw Error(where, "missing tensor '" + name + "'");
+    if (it->second->shape != v->value.shape)
+      throw Error(where, "tensor '" + name + "' has shape " + shape_string(it->second->shape) +
+                             " in the file, the model expects " + shape_string(v->value.shape));
+  }
+  if (file.size() != params.size()) {
+    std::set<std::string> wanted;
+    for (const auto& [name, v] : params) wanted.insert(name);
+    for (const auto& [name, t] : file)
+      if (!wanted.count(name)) throw Error(where, "unexpected tensor '" + name + "' (not in the model)");
+  }
+  for (const auto& [name, v] : params) v->value.data = by_name[name]->data;
+}
+
+}  // namespace toponav::models

@@ -1,0 +1,31 @@
+#pragma once
+/// @file
+/// @brief The versioned weight file: named float tensors with shapes, size and CRC-32 checked.
+///
+/// Layout (little-endian):
+///   "TOPONAVW" (8 bytes) · u32 version (= 1) · u64 total file size in bytes · u32 tensor count ·
+///   per tensor { u32 name length · name bytes · u32 rank · rank × i32 dims · f32 values } ·
+///   u32 CRC-32 (zlib) of every preceding byte.
+/// Every failure throws models::Error with one line naming the file and what differs.
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "models/autograd.h"
+
+namespace toponav::models {
+
+constexpr char kWeightMagic[9] = "TOPONAVW";
+constexpr uint32_t kWeightVersion = 1;
+
+using NamedTensors = std::vector<std::pair<std::string, Tensor>>;
+
+/// Writes the parameters' values atomically (a temporary file beside `path`, then rename).
+void save_weights(const std::filesystem::path& path, const NamedParams& params);
+/// Reads and checks a weight file (size, magic, version, checksum), in file order.
+NamedTensors read_weights(const std::filesystem::path& path);
+/// Reads a weight file into `params`: the file must hold exactly these names with these shapes.
+void load_weights(const std::filesystem::path& path, const NamedParams& params);
+
+}  // namespace toponav::models

@@ -1,0 +1,146 @@
+// The weight file: a round trip restores every value; each kind of damage or mismatch gives
+// exactly one line naming the file and what differs; writes leave no temporary file behind.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "models/error.h"
+#include "models/layers.h"
+#include "models/weights_io.h"
+
+using namespace toponav::models;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path out_dir() {
+  const fs::path d = fs::path(TOPONAV_TEST_OUTPUT) / "models_weights";
+  fs::create_directories(d);
+  return d;
+}
+
+NamedParams model(uint64_t seed, int hidden = 4) {
+  Rng rng(seed);
+  const MLP mlp({3, hidden, 2}, rng);
+  return mlp.params();
+}
+
+std::string bytes_of(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+
+void write_bytes(const fs::path& p, const std::string& b) {
+  std::ofstream f(p, std::ios::binary | std::ios::trunc);
+  f.write(b.data(), static_cast<std::streamsize>(b.size()));
+}
+
+/// The message load_weights throws for `file` into a fresh model, or "" if it loads.
+std::string load_error(const fs::path& file, const NamedParams& into) {
+  try {
+    load_weights(file, into);
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "one line";
+    return e.what();
+  }
+  return "";
+}
+
+/// A saved model of seed 1 at `name`, returned with its bytes.
+std::string saved(const fs::path& path) {
+  save_weights(path, model(1));
+  return bytes_of(path);
+}
+
+}  // namespace
+
+TEST(ModelsWeightsIo, RoundTripRestoresEveryValue) {
+  const fs::path p = out_dir() / "round_trip.tpw";
+  const NamedParams a = model(1), b = model(2);
+  save_weights(p, a);
+  ASSERT_NE(a[0].second->value.data, b[0].second->value.data);
+  load_weights(p, b);
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].first, b[i].first);
+    EXPECT_EQ(a[i].second->value.data, b[i].second->value.data) << a[i].first;
+  }
+  const auto file = read_weights(p);
+  ASSERT_EQ(file.size(), 4u);
+  EXPECT_EQ(file[0].first, "fc0.weight");
+  EXPECT_EQ(file[0].second.shape, (Shape{3, 4}));
+}
+
+TEST(ModelsWeightsIo, AtomicWriteLeavesOnlyTheFile) {
+  const fs::path d = out_dir() / "atomic";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  save_weights(d / "w.tpw", model(1));
+  save_weights(d / "w.tpw", model(2));  // overwrite in place
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(d)) {
+    ++files;
+    EXPECT_EQ(e.path().filename(), "w.tpw");
+  }
+  EXPECT_EQ(files, 1);
+  const NamedParams m = model(3);
+  load_weights(d / "w.tpw", m);
+  EXPECT_EQ(m[0].second->value.data, model(2)[0].second->value.data);
+}
+
+TEST(ModelsWeightsIo, CorruptFilesNameWhatDiffers) {
+  const fs::path p = out_dir() / "corrupt.tpw";
+  const std::string good = saved(p);
+  const std::string where = p.string() + ": ";
+
+  std::string b = good;
+  b[0] = 'X';
+  write_bytes(p, b);
+  EXPECT_EQ(load_error(p, model(2)), where + "wrong magic (not a toponav weight file: expected \"TOPONAVW\")");
+
+  b = good;
+  b[8] = 7;  // version field, little-endian u32 at byte 8
+  write_bytes(p, b);
+  EXPECT_EQ(load_error(p, model(2)), where + "format version 7, this build reads version 1");
+
+  write_bytes(p, good.substr(0, good.size() - 10));
+  EXPECT_EQ(load_error(p, model(2)), where + "truncated: " + std::to_string(good.size() - 10) +
+                                         " bytes, the header says " + std::to_string(good.size()));
+
+  write_bytes(p, good.substr(0, 12));
+  EXPECT_EQ(load_error(p, model(2)), where + "truncated: 12 bytes, shorter than the header");
+
+  b = good;
+  b[b.size() - 20] ^= 0x40;  // a value byte
+  write_bytes(p, b);
+  const std::string msg = load_error(p, model(2));
+  EXPECT_EQ(msg.rfind(where + "checksum differs: file says 0x", 0), 0u) << msg;
+  EXPECT_NE(msg.find(", contents give 0x"), std::string::npos) << msg;
+
+  write_bytes(p, good);
+  EXPECT_EQ(load_error(p, model(2)), "");
+  EXPECT_EQ(load_error(fs::path(out_dir() / "absent.tpw"), model(2)),
+            (out_dir() / "absent.tpw").string() + ": cannot open weight file");
+}
+
+TEST(ModelsWeightsIo, MismatchedModelsNameTheTensor) {
+  const fs::path p = out_dir() / "mismatch.tpw";
+  saved(p);
+  const std::string where = p.string() + ": ";
+
+  EXPECT_EQ(load_error(p, model(2, 5)),
+            where + "tensor 'fc0.weight' has shape [3, 4] in the file, the model expects [3, 5]");
+
+  NamedParams more = model(2);
+  more.emplace_back("extra.bias", parameter(Tensor({2})));
+  EXPECT_EQ(load_error(p, more), where + "missing tensor 'extra.bias'");
+
+  NamedParams fewer = model(2);
+  fewer.pop_back();
+  EXPECT_EQ(load_error(p, fewer), where + "unexpected tensor 'fc1.bias' (not in the model)");
+
+  NamedParams renamed = model(2);
+  renamed[1].first = "fc0.b";
+  EXPECT_EQ(load_error(p, renamed), where + "missing tensor 'fc0.b'");
+}
