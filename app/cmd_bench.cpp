@@ -1,4 +1,4 @@
-// toponav bench: Google Benchmark timings of the renderer (flags such as --benchmark_filter pass
+// toponav bench: Google Benchmark timings of the renderer, generator, agent and models/ (flags such as --benchmark_filter pass
 // through). The building is TOPONAV_BENCH_BUILDING (a building directory) when set, else the
 // first generated train building of seed 0.
 #include <benchmark/benchmark.h>
@@ -27,6 +27,12 @@
 #include <filesystem>
 #include <thread>
 
+#include "models/conv.h"
+#include "models/layers.h"
+#include "models/losses.h"
+#include "models/ops.h"
+#include "models/optim.h"
+#include "models/parallel.h"
 #include "sim/panorama_renderer.h"
 #include "sim/ray_scene.h"
 
@@ -305,6 +311,41 @@ void bm_furniture_primary(benchmark::State& state, std::shared_ptr<const sim::Bu
   state.counters["furniture_%"] = hits ? 100.0 * static_cast<double>(furniture) / static_cast<double>(hits) : 0.0;
 }
 
+
+// ---- models/: training-step costs ---------------------------------------------------------------
+
+/// Conv2d 3×3 (16 → 32 channels, padding 1) forward and backward on a batch of 8 images of
+/// 16×64×128; arg 0 = threads (models::parallel_for over the batch).
+void bm_conv2d_fwd_bwd(benchmark::State& state) {
+  models::set_num_threads(static_cast<int>(state.range(0)));
+  models::Rng rng(0);
+  const models::Conv2d conv(16, 32, {3, 1, 1}, rng);
+  const models::Var x = models::constant(models::init_tensor({8, 16, 64, 128}, 1, 1, models::Init::kXavier, rng));
+  for (auto _ : state) {
+    models::zero_grad({conv.weight, conv.bias});
+    models::backward(models::mean(conv(x)));
+    benchmark::DoNotOptimize(conv.weight->grad.data.data());
+  }
+  models::set_num_threads(0);
+  state.counters["images/s"] = benchmark::Counter(static_cast<double>(state.iterations() * 8), benchmark::Counter::kIsRate);
+}
+
+/// One Adam step of an MLP 512-256-128-2 on a batch of 64 (forward, cross-entropy, backward, update).
+void bm_mlp_step(benchmark::State& state) {
+  models::Rng rng(0);
+  const models::MLP mlp({512, 256, 128, 2}, rng);
+  models::Adam opt(models::values_of(mlp.params()));
+  const models::Var x = models::constant(models::init_tensor({64, 512}, 1, 1, models::Init::kXavier, rng));
+  std::vector<int> y(64);
+  for (size_t i = 0; i < y.size(); ++i) y[i] = static_cast<int>(i % 2);
+  for (auto _ : state) {
+    opt.zero_grad();
+    models::backward(models::cross_entropy(mlp(x), y));
+    opt.step();
+  }
+  state.counters["samples/s"] = benchmark::Counter(static_cast<double>(state.iterations() * 64), benchmark::Counter::kIsRate);
+}
+
 }  // namespace
 
 int cmd_bench(int argc, char** argv) {
@@ -344,6 +385,9 @@ int cmd_bench(int argc, char** argv) {
   // Furniture instancing: Embree scene build and single-thread primary rays, instanced vs flat.
   benchmark::RegisterBenchmark("furniture/scene_build/flat", bm_furniture_scene_build, b)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("furniture/primary_512x256/flat", bm_furniture_primary, b)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("models/conv2d_3x3_16to32_8x64x128_fwd_bwd/threads", bm_conv2d_fwd_bwd)
+      ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("models/mlp_512_256_128_2_batch64_adam_step", bm_mlp_step)->Unit(benchmark::kMillisecond);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

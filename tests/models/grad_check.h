@@ -5,9 +5,9 @@
 // so every output element and every input element matters. With float storage the central
 // difference with step h has truncation error O(h²·f''') and rounding error about
 // ε_float·|terms|/h; h = 1e-2 balances both for values of order one, and the tolerance
-// |analytic − numeric| ≤ kAbsTol + kRelTol·|numeric| (2e-3, 1e-2) sits about ten times above the
-// largest error observed over these tests, while a wrong rule (a dropped term, a wrong sign or
-// factor) errs by O(1). Kinks (ReLU at 0, ties in max-pooling) are kept away from by the inputs.
+// |analytic − numeric| ≤ kAbsTol + kRelTol·|numeric| (5e-4, 5e-3) sits about ten times above the
+// largest error observed over these tests (6e-5, conv and multi-head attention), while a wrong rule
+// (a dropped term, a wrong sign or factor) errs by O(0.01–1). Kinks (ReLU at 0, ties in max-pooling) are kept away from by the inputs.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,8 +22,8 @@
 namespace toponav::models::testing {
 
 constexpr double kStep = 1e-2;
-constexpr double kAbsTol = 2e-3;
-constexpr double kRelTol = 1e-2;
+constexpr double kAbsTol = 5e-4;
+constexpr double kRelTol = 5e-3;
 
 /// A constant of the given shape, standard normal (seeded).
 inline Tensor randn(Shape s, uint64_t seed, double sd = 1.0) {
