@@ -7,6 +7,7 @@ add_library(toponav_models STATIC
   parallel.cpp
   init.cpp
   conv.cpp
+  batch_norm.cpp
   layers.cpp
   losses.cpp
   optim.cpp
