@@ -3,6 +3,7 @@
 #include <zlib.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -91,7 +92,7 @@ NamedTensors read_weights(const std::filesystem::path& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw Error(where, "cannot open weight file");
   const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  if (bytes.size() < 8 || bytes.compare(0, 8, kWeightMagic) != 0)
+  if (bytes.compare(0, std::min<size_t>(8, bytes.size()), kWeightMagic, std::min<size_t>(8, bytes.size())) != 0)
     throw Error(where, "wrong magic (not a toponav weight file: expected \"" + std::string(kWeightMagic) + "\")");
   if (bytes.size() < kHeader + 4)
     throw Error(where, "truncated: " + std::to_string(bytes.size()) + " bytes, shorter than the header");

@@ -110,6 +110,10 @@ TEST(ModelsWeightsIo, CorruptFilesNameWhatDiffers) {
 
   write_bytes(p, good.substr(0, 12));
   EXPECT_EQ(load_error(p, model(2)), where + "truncated: 12 bytes, shorter than the header");
+  write_bytes(p, good.substr(0, 5));
+  EXPECT_EQ(load_error(p, model(2)), where + "truncated: 5 bytes, shorter than the header");
+  write_bytes(p, "");
+  EXPECT_EQ(load_error(p, model(2)), where + "truncated: 0 bytes, shorter than the header");
 
   b = good;
   b[b.size() - 20] ^= 0x40;  // a value byte
