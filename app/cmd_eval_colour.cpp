@@ -16,6 +16,7 @@
 #include "sim/building_io.h"
 #include "sim/colour_baseline.h"
 #include "sim/error.h"
+#include "sim/json_file.h"
 
 namespace toponav::app {
 namespace {
@@ -49,24 +50,6 @@ std::vector<sim::ColourSample> samples_of(const std::string& dir, const sim::Col
   return out;
 }
 
-void write_json_atomically(const nlohmann::json& j, const fs::path& out) {
-  const fs::path dir = out.parent_path().empty() ? fs::path(".") : out.parent_path();
-  fs::create_directories(dir);
-  const fs::path tmp = dir / ("." + out.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                              std::to_string(std::random_device{}()));
-  {
-    std::ofstream f(tmp);
-    f << j.dump(2) << "\n";
-    if (!f) throw sim::Error(out.string(), "cannot write");
-  }
-  std::error_code ec;
-  fs::rename(tmp, out, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw sim::Error(out.string(), "cannot rename temp file into place");
-  }
-}
-
 }  // namespace
 
 int cmd_eval_colour(const EvalColourArgs& a) {
@@ -94,10 +77,10 @@ int cmd_eval_colour(const EvalColourArgs& a) {
       per_class[std::string(1, code)] = {{"train", sc.train}, {"test", sc.test}, {"correct", sc.correct},
                                          {"top1", sc.test ? 100.0 * sc.correct / sc.test : 0.0},
                                          {"mean_rgb", {sc.mean.x(), sc.mean.y(), sc.mean.z()}}};
-    write_json_atomically({{"class_avg_top1", r.class_avg_top1}, {"top1", r.top1},
+    sim::write_json_atomically(a.out, {{"class_avg_top1", r.class_avg_top1}, {"top1", r.top1},
                            {"train_samples", r.train_samples}, {"test_samples", r.test_samples},
                            {"size", a.size}, {"per_class", per_class}},
-                          a.out);
+                          2);
   }
   return 0;
 }

@@ -1,3 +1,4 @@
+#include "sim/json_file.h"
 #include "engine/results_io.h"
 
 #include <cmath>
@@ -14,35 +15,6 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 
 namespace {
-
-/// Writes next to `file` first so the rename stays on one filesystem (atomic).
-void write_atomic(const fs::path& file, const json& j) {
-  const fs::path parent = file.parent_path();
-  if (!parent.empty()) fs::create_directories(parent);
-  const fs::path tmp = fs::path(file).concat(".tmp" + std::to_string(std::random_device{}()));
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw sim::Error(file.string(), "cannot write");
-    out << j.dump(1) << "\n";
-    if (!out) throw sim::Error(file.string(), "write failed");
-  }
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw sim::Error(file.string(), "cannot rename into place");
-  }
-}
-
-json read_json(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw sim::Error(file.string(), "cannot open");
-  try {
-    return json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw sim::Error(file.string(), std::string("malformed JSON: ") + e.what());
-  }
-}
 
 std::string code_string(char c) { return std::string(1, c ? c : '-'); }
 
@@ -110,11 +82,11 @@ void save_results(const std::vector<ResultEntry>& results, const fs::path& file)
     if (r.pred_obj_id) j["predObjId"] = *r.pred_obj_id;
     arr.push_back(std::move(j));
   }
-  write_atomic(file, arr);
+  sim::write_json_atomically(file, arr);
 }
 
 std::vector<ResultEntry> load_results(const fs::path& file) {
-  const json j = read_json(file);
+  const json j = sim::read_json_file(file);
   std::vector<ResultEntry> out;
   std::set<std::string> seen;
   for (const json& e : array_of(file, j)) {
@@ -158,11 +130,11 @@ void save_outcomes(const std::vector<Outcome>& outcomes, const fs::path& file) {
     if (o.goal_object) j["goal_object"] = *o.goal_object;
     arr.push_back(std::move(j));
   }
-  write_atomic(file, arr);
+  sim::write_json_atomically(file, arr);
 }
 
 std::vector<Outcome> load_outcomes(const fs::path& file) {
-  const json j = read_json(file);
+  const json j = sim::read_json_file(file);
   std::vector<Outcome> out;
   std::set<std::string> seen;
   for (const json& e : array_of(file, j)) {
@@ -214,11 +186,11 @@ void save_metrics(const Metrics& m, const std::map<std::string, std::string>& sl
       {"tags", m.tags},
       {"slots", slots},
   };
-  write_atomic(file, j);
+  sim::write_json_atomically(file, j);
 }
 
 MetricsFile load_metrics(const fs::path& file) {
-  const json j = read_json(file);
+  const json j = sim::read_json_file(file);
   const Fields f(file, j, "metrics");
   MetricsFile out;
   Metrics& m = out.metrics;

@@ -1,3 +1,4 @@
+#include "sim/json_file.h"
 #include "engine/trace.h"
 
 #include <cmath>
@@ -236,16 +237,7 @@ void save_trace(const Trace& t, const std::filesystem::path& file) {
 }
 
 Trace load_trace(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw sim::Error(file.string(), "cannot open");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-    throw sim::Error(file.string(), "malformed JSON: " + what);
-  }
+  const json j = sim::read_json_file(file);
   if (!j.is_object() || j.value("format", "") != "toponav-trace") throw sim::Error(file.string(), "not a toponav trace");
   if (j.value("version", 0) != kTraceVersion)
     throw sim::Error(file.string(), "unsupported trace version " + std::to_string(j.value("version", 0)));

@@ -7,6 +7,7 @@ add_library(toponav_sim
   region_codes.cpp
   building.cpp
   building_io.cpp
+  json_file.cpp
   mesh_glb.cpp
   ray_scene.cpp
   layout.cpp
@@ -37,6 +38,7 @@ target_include_directories(toponav_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(toponav_sim PRIVATE TOPONAV_RESOURCE_DIR="${TOPONAV_RESOURCE_DIR}")
 target_link_libraries(toponav_sim
   PUBLIC Eigen3::Eigen
-  PRIVATE embree assimp::assimp nlohmann_json::nlohmann_json Threads::Threads
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE embree assimp::assimp Threads::Threads
           meshoptimizer::meshoptimizer PkgConfig::LIBZIP ${OpenCV_LIBS})
 toponav_warnings(toponav_sim)

@@ -1,3 +1,4 @@
+#include "sim/json_file.h"
 #include "sim/building_io.h"
 
 #include <cstdio>
@@ -17,19 +18,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-json read_json(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw Error(file.string(), "cannot open");
-  try {
-    return json::parse(in);
-  } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    // nlohmann's messages start with "[json.exception.parse_error.101] "; keep the useful part.
-    if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-    throw Error(file.string(), "malformed JSON: " + what);
-  }
-}
 
 void write_text(const fs::path& file, const std::string& text) {
   std::ofstream out(file, std::ios::binary);
@@ -80,7 +68,7 @@ NavGraph load_nav_graph(const fs::path& dir, const std::string& building_id) {
   const fs::path conn_file = dir / "connectivity.json";
   const fs::path label_file = dir / "vp2room_label.json";
   if (!fs::is_directory(dir)) throw Error(dir.string(), "not a building directory");
-  const json conn = read_json(conn_file);
+  const json conn = read_json_file(conn_file);
   if (!conn.is_array()) throw Error(conn_file.string(), "expected a JSON array of viewpoints");
   NavGraph g;
   const size_t n = conn.size();
@@ -109,7 +97,7 @@ NavGraph load_nav_graph(const fs::path& dir, const std::string& building_id) {
                             : std::vector<uint8_t>(n, 0));
   }
   if (fs::exists(label_file)) {
-    const json labels = read_json(label_file);
+    const json labels = read_json_file(label_file);
     if (!labels.is_object() || !labels.contains("pano_info") || !labels["pano_info"].is_object())
       throw Error(label_file.string(), "lacks pano_info");
     const json& info = labels["pano_info"];
@@ -219,7 +207,7 @@ void write_building_json(const Building& b, const fs::path& file) {
 }
 
 void read_building_json(Building& b, const fs::path& file) {
-  const json root = read_json(file);
+  const json root = read_json_file(file);
   try {
     if (!root.is_object() || !root.contains("version"))
       throw Error(file.string(), "lacks a version");

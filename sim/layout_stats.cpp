@@ -1,3 +1,4 @@
+#include "sim/json_file.h"
 #include "sim/layout_stats.h"
 
 #include <algorithm>
@@ -41,25 +42,6 @@ int64_t sum(const CountMap& m) {
 double rel_diff(double generated, double reference) {
   if (reference == 0.0) return generated == 0.0 ? 0.0 : std::nan("");
   return (generated - reference) / reference;
-}
-
-/// Writes text to a temp file next to `file`, then renames it into place.
-void write_atomic(const fs::path& file, const std::string& text) {
-  fs::path parent = file.parent_path();
-  if (!parent.empty()) fs::create_directories(parent);
-  const fs::path tmp = fs::path(file).concat(".tmp" + std::to_string(std::random_device{}()));
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw Error(file.string(), "cannot write");
-    out << text;
-    if (!out) throw Error(file.string(), "write failed");
-  }
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw Error(file.string(), "cannot rename into place");
-  }
 }
 
 json counts_json(const CountMap& m) {
@@ -173,20 +155,11 @@ double total_variation(const CountMap& a, const CountMap& b) {
 }
 
 void save_layout_stats(const LayoutStats& stats, const fs::path& file) {
-  write_atomic(file, stats_json(stats).dump(1) + "\n");
+  write_text_atomically(file, stats_json(stats).dump(1) + "\n");
 }
 
 LayoutStats load_layout_stats(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error(file.string(), "cannot open");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-    throw Error(file.string(), "malformed JSON: " + what);
-  }
+  const json j = read_json_file(file);
   if (!j.is_object() || j.value("format", std::string()) != kFormat)
     throw Error(file.string(), std::string("not a ") + kFormat + " file");
   if (j.value("version", 0) != kLayoutStatsVersion)
@@ -325,7 +298,7 @@ void save_comparison_json(const LayoutComparison& c, const fs::path& file) {
   j["pairs"] = rows(c.pairs);
   j["generated"] = stats_json(c.generated);
   j["reference"] = stats_json(c.reference);
-  write_atomic(file, j.dump(1) + "\n");
+  write_text_atomically(file, j.dump(1) + "\n");
 }
 
 }  // namespace toponav::sim

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "sim/json_file.h"
 #include "sim/error.h"
 #include "sim/mesh_import.h"
 #include "sim/region_codes.h"
@@ -57,19 +58,6 @@ std::string polygon_problem(const std::vector<Vector2d>& poly) {
     }
   if (std::abs(signed_area(poly)) < 1e-6) return "polygon has no area";
   return "";
-}
-
-json parse_file(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw Error(file.string(), "cannot open");
-  try {
-    return json::parse(in);
-  } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    // nlohmann's messages start with "[json.exception.parse_error.101] "; keep the useful part.
-    if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-    throw Error(file.string(), "malformed JSON: " + what);
-  }
 }
 
 double finite_number(const json& j, const std::string& what, const fs::path& file) {
@@ -190,7 +178,7 @@ int region_at(const std::vector<RegionSpec>& regions, const Vector3d& p) {
 }
 
 RegionsFile read_regions_file(const fs::path& file) {
-  const json root = parse_file(file);
+  const json root = read_json_file(file);
   RegionsFile out;
   try {
     if (!root.is_object()) throw Error(file.string(), "expected a JSON object");
