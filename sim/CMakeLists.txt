@@ -27,6 +27,7 @@ add_library(toponav_sim
   room_graph.cpp
   layout_stats.cpp
   mp3d_import.cpp
+  mp3d_format.cpp
   mesh_import.cpp mesh_regions.cpp mesh_load.cpp mesh_viewpoints.cpp mesh_bridge.cpp mesh_export.cpp
   panorama_renderer.cpp materials.cpp sky.cpp room_lights.cpp panorama_cache.cpp colour_baseline.cpp
   object_visibility.cpp

@@ -1,4 +1,5 @@
 #include "sim/json_file.h"
+#include "sim/mp3d_format.h"
 #include "sim/building_io.h"
 
 #include <cstdio>
@@ -26,28 +27,6 @@ void write_text(const fs::path& file, const std::string& text) {
   if (!out) throw Error(file.string(), "write failed");
 }
 
-std::vector<uint8_t> read_bool_array(const json& j, size_t n, const fs::path& file,
-                                     const std::string& what) {
-  if (!j.is_array() || j.size() != n)
-    throw Error(file.string(), what + " must be a boolean array of length " + std::to_string(n));
-  std::vector<uint8_t> out(n);
-  for (size_t i = 0; i < n; ++i) {
-    if (!j[i].is_boolean()) throw Error(file.string(), what + " holds a non-boolean");
-    out[i] = j[i].get<bool>() ? 1 : 0;
-  }
-  return out;
-}
-
-// A decimal integer written as a string; MP3D writes "-1" for a viewpoint in no region.
-bool parse_decimal(const std::string& s, int& out) {
-  const size_t start = (!s.empty() && s[0] == '-') ? 1 : 0;
-  if (s.size() <= start || s.size() > 9) return false;
-  for (size_t i = start; i < s.size(); ++i)
-    if (s[i] < '0' || s[i] > '9') return false;
-  out = std::stoi(s);
-  return true;
-}
-
 json box_json(const Box& b) {
   return {{"min", {b.min.x(), b.min.y(), b.min.z()}}, {"max", {b.max.x(), b.max.y(), b.max.z()}}};
 }
@@ -68,34 +47,7 @@ NavGraph load_nav_graph(const fs::path& dir, const std::string& building_id) {
   const fs::path conn_file = dir / "connectivity.json";
   const fs::path label_file = dir / "vp2room_label.json";
   if (!fs::is_directory(dir)) throw Error(dir.string(), "not a building directory");
-  const json conn = read_json_file(conn_file);
-  if (!conn.is_array()) throw Error(conn_file.string(), "expected a JSON array of viewpoints");
-  NavGraph g;
-  const size_t n = conn.size();
-  std::set<std::string> ids;
-  for (size_t i = 0; i < n; ++i) {
-    const json& e = conn[i];
-    const std::string at = "viewpoint " + std::to_string(i);
-    if (!e.is_object() || !e.contains("image_id") || !e["image_id"].is_string())
-      throw Error(conn_file.string(), at + " lacks a string image_id");
-    Viewpoint vp;
-    vp.id = e["image_id"].get<std::string>();
-    if (!ids.insert(vp.id).second) throw Error(conn_file.string(), "duplicate image_id " + vp.id);
-    const json& pose = e.value("pose", json());
-    if (!pose.is_array() || pose.size() != 16)
-      throw Error(conn_file.string(), vp.id + ": pose must hold 16 numbers");
-    for (const auto& x : pose)
-      if (!x.is_number()) throw Error(conn_file.string(), vp.id + ": pose holds a non-number");
-    vp.position = {pose[3].get<double>(), pose[7].get<double>(), pose[11].get<double>()};
-    vp.included = e.value("included", true);
-    if (e.contains("height") && e["height"].is_number()) vp.height = e["height"].get<double>();
-    g.viewpoints.push_back(vp);
-    g.unobstructed.push_back(
-        read_bool_array(e.value("unobstructed", json()), n, conn_file, vp.id + ": unobstructed"));
-    g.visible.push_back(e.contains("visible")
-                            ? read_bool_array(e["visible"], n, conn_file, vp.id + ": visible")
-                            : std::vector<uint8_t>(n, 0));
-  }
+  NavGraph g = parse_connectivity(read_json_file(conn_file), conn_file);
   if (fs::exists(label_file)) {
     const json labels = read_json_file(label_file);
     if (!labels.is_object() || !labels.contains("pano_info") || !labels["pano_info"].is_object())
@@ -103,23 +55,7 @@ NavGraph load_nav_graph(const fs::path& dir, const std::string& building_id) {
     const json& info = labels["pano_info"];
     if (!info.contains(building_id))
       throw Error(label_file.string(), "pano_info has no entry for building " + building_id);
-    for (const auto& [vid, entry] : info[building_id].items()) {
-      auto idx = g.find(vid);
-      if (!idx) throw Error(label_file.string(), "dangling viewpoint id " + vid);
-      Viewpoint& vp = g.viewpoints[*idx];
-      const std::string code = entry.value("region_label", std::string());
-      const std::string index = entry.value("region_index", std::string());
-      if (code == "-") continue;  // MP3D's "no label"
-      if (!region_code_index(code))
-        throw Error(label_file.string(), vid + ": unknown region code '" + code + "'");
-      if (!parse_decimal(index, vp.region_index))
-        throw Error(label_file.string(), vid + ": region_index '" + index + "' is not a decimal string");
-      if (vp.region_index < 0) {  // in no region
-        vp.region_index = -1;
-        continue;
-      }
-      vp.region_code = code[0];
-    }
+    apply_labels(info[building_id], building_id, label_file, g);
   }
   return g;
 }

@@ -136,7 +136,7 @@ TEST(BuildingIo, DanglingViewpointId) {
   write_file(dir / "vp2room_label.json", labels.dump());
   const std::string e = load_error(dir);
   EXPECT_NE(e.find("vp2room_label.json"), std::string::npos) << e;
-  EXPECT_NE(e.find("dangling viewpoint id not_a_viewpoint"), std::string::npos) << e;
+  EXPECT_NE(e.find("not_a_viewpoint: dangling viewpoint id"), std::string::npos) << e;
 }
 
 TEST(BuildingIo, WrongVersion) {
@@ -156,7 +156,7 @@ TEST(BuildingIo, UnknownRegionCode) {
   panos.begin().value()["region_label"] = "Q";
   write_file(dir / "vp2room_label.json", labels.dump());
   const std::string e = load_error(dir);
-  EXPECT_NE(e.find("unknown region code 'Q'"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown region code \"Q\""), std::string::npos) << e;
 }
 
 TEST(BuildingIo, MatrixOfWrongLength) {
