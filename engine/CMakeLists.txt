@@ -15,6 +15,7 @@ add_library(toponav_engine
   trace.cpp
   evaluation.cpp
   outcome_diff.cpp
+  room_classifier_input.cpp
 )
 add_library(toponav::engine ALIAS toponav_engine)
 target_include_directories(toponav_engine PUBLIC ${PROJECT_SOURCE_DIR})

@@ -12,6 +12,7 @@ add_library(toponav_models STATIC
   losses.cpp
   optim.cpp
   weights_io.cpp
+  room_classifier.cpp
 )
 add_library(toponav::models ALIAS toponav_models)
 target_include_directories(toponav_models PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,67 @@
+#include "engine/room_classifier_input.h"
+
+#include "models/error.h"
+#include "sim/region_codes.h"
+
+namespace toponav::engine {
+
+void write_panorama_input(const sim::RenderOutput& pano, models::Tensor& batch, int index, int roll) {
+  const int h = batch.dim(2), w = batch.dim(3);
+  if (pano.width < w || pano.height < h || pano.width % w != 0 || pano.height % h != 0 ||
+      pano.rgb.size() != static_cast<size_t>(pano.width) * pano.height * 3)
+    throw models::Error("room classifier input", "panorama " + std::to_string(pano.width) + "x" +
+                                                     std::to_string(pano.height) + " is not a multiple of the input " +
+                                                     std::to_string(w) + "x" + std::to_string(h));
+  const int fx = pano.width / w, fy = pano.height / h;
+  const float norm = 1.0f / (255.0f * fx * fy * models::kInputScale);
+  const float offset = models::kInputMean / models::kInputScale;
+  float* out = batch.data.data() + static_cast<size_t>(index) * 3 * h * w;
+  roll = ((roll % w) + w) % w;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      int sum[3] = {0, 0, 0};
+      for (int dy = 0; dy < fy; ++dy) {
+        const uint8_t* p = pano.rgb.data() + (static_cast<size_t>(y * fy + dy) * pano.width + x * fx) * 3;
+        for (int dx = 0; dx < fx; ++dx, p += 3) sum[0] += p[0], sum[1] += p[1], sum[2] += p[2];
+      }
+      const int xo = (x + roll) % w;
+      for (int c = 0; c < 3; ++c) out[(static_cast<size_t>(c) * h + y) * w + xo] = sum[c] * norm - offset;
+    }
+}
+
+models::Tensor panorama_input(const sim::RenderOutput& pano, const models::RoomClassifierConfig& config) {
+  models::Tensor t({1, 3, config.height, config.width});
+  write_panorama_input(pano, t, 0);
+  return t;
+}
+
+ClassDistribution to_region_distribution(const models::RoomClassifier& model, const float* probs) {
+  ClassDistribution d(sim::kNumRegionCodes, 0.0);
+  for (int j = 0; j < model.num_classes(); ++j)
+    if (const auto i = sim::region_code_index(model.classes()[static_cast<size_t>(j)])) d[static_cast<size_t>(*i)] += probs[j];
+  return d;
+}
+
+std::vector<RoomClassification> classify_panoramas(const models::RoomClassifier& model,
+                                                   const std::vector<const sim::RenderOutput*>& panos) {
+  if (panos.empty()) return {};
+  const auto& c = model.config();
+  models::Tensor batch({static_cast<int>(panos.size()), 3, c.height, c.width});
+  for (size_t i = 0; i < panos.size(); ++i) write_panorama_input(*panos[i], batch, static_cast<int>(i));
+  const models::RoomClassifierOutput out = model.forward(batch);
+  const models::Tensor p = models::RoomClassifier::softmax(out.logits);
+  std::vector<RoomClassification> res(panos.size());
+  const int C = model.num_classes(), F = model.feature_dim();
+  for (size_t i = 0; i < panos.size(); ++i) {
+    res[i].distribution = to_region_distribution(model, p.data.data() + i * C);
+    res[i].feature.assign(out.features.data.begin() + static_cast<long>(i * F),
+                          out.features.data.begin() + static_cast<long>((i + 1) * F));
+  }
+  return res;
+}
+
+RoomClassification classify_panorama(const models::RoomClassifier& model, const sim::RenderOutput& pano) {
+  return classify_panoramas(model, {&pano}).front();
+}
+
+}  // namespace toponav::engine

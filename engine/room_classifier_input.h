@@ -1,0 +1,45 @@
+#pragma once
+/// @file
+/// @brief From rendered panoramas to room-classifier inputs and back to region-code
+/// distributions: the glue between sim::PanoramaRenderer and models::RoomClassifier.
+#include <cstdint>
+#include <vector>
+
+#include "engine/perception.h"
+#include "models/room_classifier.h"
+#include "sim/panorama_renderer.h"
+
+namespace toponav::engine {
+
+/// @brief File name of the shipped room classifier inside resources/models/ (app::resources_dir()).
+inline constexpr const char* kRoomClassifierFile = "room_classifier.tnw";
+
+/// @brief Writes the panorama's RGB, box-filtered to width × height and normalised
+/// (models::kInputMean / kInputScale), into image `index` of `batch` [N, 3, height, width].
+/// The source size must be an integer multiple of width × height (512×256 → 128×64 averages
+/// 4×4 blocks). `roll` shifts the columns cyclically by that many output pixels (a heading
+/// change of roll · 360° / width; positive = the view turns left, content moves right).
+/// @throws models::Error on a size mismatch.
+void write_panorama_input(const sim::RenderOutput& pano, models::Tensor& batch, int index, int roll = 0);
+
+/// @brief A [1, 3, H, W] tensor of one panorama for `config`'s input size.
+models::Tensor panorama_input(const sim::RenderOutput& pano, const models::RoomClassifierConfig& config);
+
+/// @brief One camera's perception output.
+struct RoomClassification {
+  ClassDistribution distribution;  //!< over all sim::kNumRegionCodes codes; 0 for codes the model lacks
+  std::vector<float> feature;      //!< [F] penultimate activations (the camera node feature)
+};
+
+/// @brief Runs the classifier on one rendered panorama (any multiple of its input size; the
+/// simulator's 512×256 works for 128×64 and 64×32 models).
+RoomClassification classify_panorama(const models::RoomClassifier& model, const sim::RenderOutput& pano);
+
+/// @brief The same for several panoramas at once (one batched forward pass).
+std::vector<RoomClassification> classify_panoramas(const models::RoomClassifier& model,
+                                                   const std::vector<const sim::RenderOutput*>& panos);
+
+/// @brief Probabilities over the model's classes [C] spread onto all region codes.
+ClassDistribution to_region_distribution(const models::RoomClassifier& model, const float* probs);
+
+}  // namespace toponav::engine
