@@ -12,6 +12,7 @@ add_library(toponav_models STATIC
   losses.cpp
   optim.cpp
   weights_io.cpp
+  room_classifier.cpp
   same_room.cpp
 )
 add_library(toponav::models ALIAS toponav_models)
