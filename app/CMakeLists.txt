@@ -1,5 +1,6 @@
 add_library(toponav_app_commands STATIC
   resources.cpp
+  learned_models.cpp
   cmd_gen.cpp
   cmd_info.cpp
   cmd_import_mp3d.cpp
@@ -15,6 +16,7 @@ add_library(toponav_app_commands STATIC
   cmd_diff.cpp
   cmd_eval.cpp
   cmd_train.cpp
+  cmd_localizer.cpp
   cmd_render.cpp
   cmd_gui.cpp
   gl_renderer.cpp

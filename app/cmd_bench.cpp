@@ -12,6 +12,7 @@
 #include "app/commands.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
+#include "app/learned_models.h"
 #include "app/resources.h"
 #include "engine/agent.h"
 #include "engine/evaluation.h"
@@ -225,7 +226,7 @@ void bm_agent_step(benchmark::State& state, const std::string& spec) {
   cfg.max_steps = 50;
   auto markov = std::make_shared<const engine::TypeMarkovTable>(
       engine::load_type_markov(resources_dir() / "type_markov.json"));
-  const auto modules = engine::AgentModules::resolve(cfg.spec, markov);
+  const auto modules = engine::AgentModules::resolve(cfg.spec, markov, learned_perception_for(cfg.spec));
   size_t e = 0;
   auto agent = std::make_unique<engine::Agent>(world, episodes[e], 0, cfg, modules);
   for (auto _ : state) {
@@ -335,7 +336,7 @@ struct DebuggerBench {
     engine::AgentConfig cfg;
     cfg.spec = engine::AgentSpec::parse("G*,P*,M");
     cfg.max_steps = 30;
-    const auto modules = engine::AgentModules::resolve(cfg.spec, nullptr);
+    const auto modules = engine::AgentModules::resolve(cfg.spec, nullptr, learned_perception_for(cfg.spec));
     for (const engine::Episode& e : bench_episodes(*building, 12)) {
       engine::Agent agent(world, e, 0, cfg, modules);
       engine::Trace t;
@@ -502,7 +503,7 @@ int cmd_bench(int argc, char** argv) {
   benchmark::RegisterBenchmark("gen/plan_and_geometry", bm_generate_geometry)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("gen/navigability", bm_navigability)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("gen/building_with_files", bm_generate_building)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("agent/step/G,P,M", bm_agent_step, std::string("G,P,M"))->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("agent/step/G,P~,M", bm_agent_step, std::string("G,P~,M"))->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("agent/step/G*,P*,M", bm_agent_step, std::string("G*,P*,M"))->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("eval/oracle_G*,P*,M/threads", bm_eval_oracle)
       ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);

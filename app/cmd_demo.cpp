@@ -6,6 +6,7 @@
 
 #include "app/commands.h"
 #include "app/image_output.h"
+#include "app/learned_models.h"
 #include "app/resources.h"
 #include "engine/agent.h"
 #include "engine/metrics.h"
@@ -76,7 +77,7 @@ int cmd_demo(const DemoArgs& a) {
   engine::AgentConfig cfg;
   cfg.spec = engine::AgentSpec::parse("G,P,M");
   auto markov = std::make_shared<const engine::TypeMarkovTable>(engine::load_type_markov(resources_dir() / "type_markov.json"));
-  const engine::AgentModules modules = engine::AgentModules::resolve(cfg.spec, markov);
+  const engine::AgentModules modules = engine::AgentModules::resolve(cfg.spec, markov, learned_perception_for(cfg.spec));
   sim::SimulatorConfig sc;
   sc.render = false;
   engine::Agent agent(sim::Simulator(building, sc), ep, 0, cfg, modules);

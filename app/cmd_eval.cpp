@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "app/commands.h"
+#include "app/learned_models.h"
 #include "app/resources.h"
 #include "engine/evaluation.h"
 #include "sim/error.h"
@@ -24,6 +25,7 @@ int cmd_eval(const EvalArgs& a) {
   if (cfg.agent.spec.subgoal && !cfg.agent.spec.subgoal_oracle)
     cfg.markov = std::make_shared<const engine::TypeMarkovTable>(
         engine::load_type_markov(resources_dir() / "type_markov.json"));
+  cfg.learned = learned_perception_for(cfg.agent.spec);
   const bool tty = ::isatty(2);
   if (!a.quiet && tty)
     cfg.progress = [](int done, int total) {

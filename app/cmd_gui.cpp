@@ -13,6 +13,7 @@
 #include "app/gl_renderer.h"
 #include "app/image_output.h"
 #include "app/live_session.h"
+#include "app/learned_models.h"
 #include "app/resources.h"
 #include "app/results_session.h"
 #include "app/step_images.h"
@@ -59,7 +60,7 @@ engine::Agent make_agent(std::shared_ptr<const sim::Building> b, const engine::E
     markov = std::make_shared<const engine::TypeMarkovTable>(engine::load_type_markov(resources_dir() / "type_markov.json"));
   sim::SimulatorConfig sc;
   sc.render = false;  // the window renders panoramas itself (StepImages), at the trace's size
-  return engine::Agent(sim::Simulator(std::move(b), sc), e, 0, cfg, engine::AgentModules::resolve(cfg.spec, markov));
+  return engine::Agent(sim::Simulator(std::move(b), sc), e, 0, cfg, engine::AgentModules::resolve(cfg.spec, markov, learned_perception_for(cfg.spec)));
 }
 
 }  // namespace

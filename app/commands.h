@@ -114,12 +114,28 @@ struct DiffArgs {
 int cmd_diff(const DiffArgs& a);
 
 struct TrainArgs {
-  std::string what;            //!< markov (perception | localizer | predictor | navigator later)
+  std::string what;            //!< markov | localizer (perception | predictor | navigator later)
   std::string buildings;
   std::string out;
   uint64_t seed = 0;
+  std::string pose = "fourier";  //!< localizer: none | raw | fourier
+  std::string classifier;        //!< localizer: room classifier weights ("" = the shipped one)
+  bool variants = false;         //!< localizer: also train the other two pose variants (<out stem>.<pose>.tnw)
 };
 int cmd_train(const TrainArgs& a);
+/// @brief `train localizer`: the same-room MLP (app/cmd_localizer.cpp).
+int cmd_train_localizer(const TrainArgs& a);
+
+struct EvalLocalizerArgs {
+  std::string buildings;             //!< test buildings
+  std::vector<std::string> weights;  //!< same-room weight files (empty = the shipped one)
+  std::string classifier;            //!< "" = the shipped room classifier
+  uint64_t seed = 0;                 //!< pair sampling
+  std::string out;                   //!< metrics JSON
+  std::string append_md;             //!< optional: append a results table to this markdown file
+  std::string command_line;          //!< for the table's provenance line
+};
+int cmd_eval_localizer(const EvalLocalizerArgs& a);
 
 struct RenderArgs {
   std::string trace;        //!< one trace file

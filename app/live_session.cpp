@@ -1,5 +1,6 @@
 #include "app/live_session.h"
 
+#include "app/learned_models.h"
 #include "app/resources.h"
 #include "engine/type_markov.h"
 #include "sim/error.h"
@@ -27,7 +28,7 @@ engine::Agent agent_for_trace(const engine::Trace& trace, std::shared_ptr<const 
   sim::SimulatorConfig sc;
   sc.render = false;
   return engine::Agent(sim::Simulator(std::move(building), sc), trace.episode, instruction, cfg,
-                       engine::AgentModules::resolve(cfg.spec, markov));
+                       engine::AgentModules::resolve(cfg.spec, markov, learned_perception_for(cfg.spec)));
 }
 
 LiveSession LiveSession::from_trace(engine::Agent agent, const engine::Trace& trace) {

@@ -112,11 +112,24 @@ int main(int argc, char** argv) {
   di->add_option("results_b", df.b, "RESULTS_B")->required();
 
   TrainArgs tr;
-  auto* t = app.add_subcommand("train", "build or train a model (now: markov, the type-Markov predictor table)");
-  t->add_option("what", tr.what, "markov")->required()->check(CLI::IsMember({"markov"}));
+  auto* t = app.add_subcommand("train", "build or train a model: markov (the type-Markov predictor table), localizer (the same-room MLP)");
+  t->add_option("what", tr.what, "markov | localizer")->required()->check(CLI::IsMember({"markov", "localizer"}));
   t->add_option("--buildings", tr.buildings, "train buildings")->required();
   t->add_option("--out", tr.out, "output file")->required();
   t->add_option("--seed", tr.seed, "seed");
+  t->add_option("--pose", tr.pose, "localizer: pose input none | raw | fourier (default fourier, L = 5)")
+      ->check(CLI::IsMember({"none", "raw", "fourier"}));
+  t->add_option("--classifier", tr.classifier, "localizer: room classifier weights (default: resources/models/room_classifier.tnw)");
+  t->add_flag("--variants", tr.variants, "localizer: also train the other two pose variants next to --out (<stem>.<pose>.tnw)");
+
+  EvalLocalizerArgs el;
+  auto* elc = app.add_subcommand("eval-localizer", "same-room accuracy on balanced pairs (same floor, within 10 m) of test buildings");
+  elc->add_option("--buildings", el.buildings, "test buildings")->required();
+  elc->add_option("--weights", el.weights, "same-room weight files (default: resources/models/same_room.tnw)");
+  elc->add_option("--classifier", el.classifier, "room classifier weights (default: resources/models/room_classifier.tnw)");
+  elc->add_option("--seed", el.seed, "pair sampling seed");
+  elc->add_option("--out", el.out, "metrics JSON (same_room_accuracy = the first weights')")->required();
+  elc->add_option("--append-md", el.append_md, "append a results table to this markdown file (docs/results.md)");
 
   RenderArgs rend;
   auto* rd = app.add_subcommand("render", "render the debugger's frames headlessly (PNG per step, MP4)");
@@ -168,6 +181,10 @@ int main(int argc, char** argv) {
     if (*e) return cmd_eval(ev);
     if (*di) return cmd_diff(df);
     if (*t) return cmd_train(tr);
+    if (*elc) {
+      for (int i = 0; i < argc; ++i) el.command_line += (i ? " " : "") + std::string(i ? argv[i] : "toponav");
+      return cmd_eval_localizer(el);
+    }
     if (*rd) return cmd_render(rend);
     if (*gu) return cmd_gui(gui);
   } catch (const std::exception& e) {

@@ -16,6 +16,8 @@ add_library(toponav_engine
   evaluation.cpp
   outcome_diff.cpp
   room_classifier_input.cpp
+  learned_perception.cpp
+  same_room_data.cpp
 )
 add_library(toponav::engine ALIAS toponav_engine)
 target_include_directories(toponav_engine PUBLIC ${PROJECT_SOURCE_DIR})

@@ -10,10 +10,20 @@
 
 namespace toponav::engine {
 
-AgentModules AgentModules::resolve(const AgentSpec& spec, std::shared_ptr<const TypeMarkovTable> markov) {
+AgentModules AgentModules::resolve(const AgentSpec& spec, std::shared_ptr<const TypeMarkovTable> markov,
+                                   std::shared_ptr<const Perception> learned) {
   AgentModules m;
-  m.perception = spec.perception_oracle ? std::shared_ptr<const Perception>(make_ground_truth_perception())
-                                        : std::shared_ptr<const Perception>(make_noisy_oracle_perception());
+  if (spec.perception_oracle) {
+    m.perception = make_ground_truth_perception();
+  } else if (spec.perception_noisy || spec.random) {
+    m.perception = make_noisy_oracle_perception();
+  } else {
+    if (!learned)
+      throw sim::Error("--agent", "'" + spec.str() +
+                                      "' uses the learned perception, but none is loaded (resources/models/room_classifier.tnw "
+                                      "and same_room.tnw); P~ selects the noisy oracle, P* ground truth");
+    m.perception = std::move(learned);
+  }
   if (spec.subgoal) {
     if (spec.subgoal_oracle) {
       m.predictor = make_oracle_predictor();
@@ -50,9 +60,9 @@ Agent::Agent(const sim::Simulator& world, const Episode& episode, size_t instruc
              AgentModules modules)
     : building_(world.building_ptr()), config_(std::move(config)), modules_(std::move(modules)), sim_(world) {
   const sim::Building& b = *building_;
-  if (config_.spec.needs_pixels() && !b.has_geometry())
+  if ((config_.spec.needs_pixels() || modules_.perception->needs_pixels()) && !b.has_geometry())
     throw sim::Error(b.id, "agent '" + config_.spec.str() +
-                               "' needs panoramas (its perception is not P*); this building is graph-only");
+                               "' needs panoramas (its perception is the learned one: neither P* nor P~); this building is graph-only");
   instr_id_ = episode.instr_id(instruction);
   episode_seed_ = sim::hash64(std::to_string(config_.seed) + "/" + instr_id_);
   random_state_ = episode_seed_;

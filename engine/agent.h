@@ -23,9 +23,12 @@ namespace toponav::engine {
 struct AgentModules {
   std::shared_ptr<const Perception> perception;
   std::shared_ptr<const Predictor> predictor;  //!< null without G
-  /// @brief Resolves a spec: P* → ground truth, else the noisy oracle; G* → oracle, G → the
+  /// @brief Resolves a spec: P* → ground truth, P~ → the noisy oracle, otherwise `learned` (the
+  /// learned perception, engine/learned_perception.h; required then); G* → oracle, G → the
   /// type-Markov table (required then), no G → none.
-  static AgentModules resolve(const AgentSpec& spec, std::shared_ptr<const TypeMarkovTable> markov);
+  /// @throws sim::Error("--agent", ...) when a required implementation is missing
+  static AgentModules resolve(const AgentSpec& spec, std::shared_ptr<const TypeMarkovTable> markov,
+                              std::shared_ptr<const Perception> learned = nullptr);
   /// @brief Implementation per slot, for metrics.json and traces.
   std::map<std::string, std::string> slot_names(const AgentSpec& spec) const;
 };

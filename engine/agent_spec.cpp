@@ -23,14 +23,15 @@ AgentSpec AgentSpec::parse(const std::string& spec) {
     if (tok == "G" || tok == "G*") {
       seen = &a.subgoal;
       a.subgoal_oracle = tok == "G*";
-    } else if (tok == "P" || tok == "P*") {
+    } else if (tok == "P" || tok == "P*" || tok == "P~") {
       seen = &a.stop_rule;
       a.perception_oracle = tok == "P*";
+      a.perception_noisy = tok == "P~";
     } else if (tok == "M") {
       seen = &a.map_rule;
     } else {
       throw sim::Error("--agent", "unknown slot '" + tok + "' in '" + spec +
-                                      "' (random | baseline | G, G*, P, P*, M joined by commas)");
+                                      "' (random | baseline | G, G*, P, P*, P~, M joined by commas)");
     }
     if (*seen) throw sim::Error("--agent", "slot '" + tok + "' given twice in '" + spec + "'");
     *seen = true;
@@ -45,7 +46,7 @@ std::string AgentSpec::str() const {
   std::string s;
   auto add = [&](const std::string& t) { s += (s.empty() ? "" : ",") + t; };
   if (subgoal) add(subgoal_oracle ? "G*" : "G");
-  if (stop_rule) add(perception_oracle ? "P*" : "P");
+  if (stop_rule) add(perception_oracle ? "P*" : perception_noisy ? "P~" : "P");
   if (map_rule) add("M");
   return s.empty() ? "baseline" : s;
 }

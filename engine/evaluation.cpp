@@ -45,7 +45,7 @@ std::string file_name(const std::string& instr_id) {
 
 EvalSummary run_eval(const EvalConfig& cfg) {
   const std::vector<Episode> episodes = load_episodes(cfg.episodes);
-  const AgentModules modules = AgentModules::resolve(cfg.agent.spec, cfg.markov);
+  const AgentModules modules = AgentModules::resolve(cfg.agent.spec, cfg.markov, cfg.learned);
   EvalSummary summary;
   summary.slots = modules.slot_names(cfg.agent.spec);
 
@@ -58,7 +58,7 @@ EvalSummary run_eval(const EvalConfig& cfg) {
     auto b = std::make_shared<const sim::Building>(sim::load_building(dir));
     if (cfg.agent.spec.needs_pixels() && !b->has_geometry())
       throw sim::Error(dir.string(), "agent '" + cfg.agent.spec.str() +
-                                         "' needs panoramas (its perception is not P*); this building is graph-only");
+                                         "' needs panoramas (its perception is the learned one: neither P* nor P~); this building is graph-only");
     sim::SimulatorConfig sc;
     sc.render = false;
     World w;

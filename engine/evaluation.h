@@ -21,6 +21,7 @@ struct EvalConfig {
   std::filesystem::path episodes;    //!< episodes file
   AgentConfig agent;
   std::shared_ptr<const TypeMarkovTable> markov;  //!< required for an unstarred G
+  std::shared_ptr<const Perception> learned;      //!< required for an unstarred P (neither P* nor P~)
   int threads = 0;                   //!< 0 = hardware concurrency
   std::filesystem::path out;         //!< results directory (written atomically)
   bool write_traces = true;

@@ -34,7 +34,7 @@ class Perception {
   /// the panorama shows in that direction — the viewpoints in line of sight (`visible`) within
   /// ±30° of the candidate's heading, each weighted by 1 / (1 + distance), the candidate itself
   /// always included. So a view down a hallway shows the kitchen at its end.
-  ClassDistribution classify_view(const sim::Building& b, int from, int to, uint64_t seed) const;
+  virtual ClassDistribution classify_view(const sim::Building& b, int from, int to, uint64_t seed) const;
   /// @brief Scores in [0, 1] that camera at `vp` is in the same room as each of `others`.
   virtual std::vector<double> same_room(const sim::Building& b, int vp, const std::vector<int>& others,
                                         uint64_t seed) const = 0;
@@ -42,6 +42,8 @@ class Perception {
   virtual ClassDistribution observe(const sim::Building& b, int vp, int from, uint64_t seed) const = 0;
   /// @brief Implementation name for traces and metrics.json.
   virtual std::string name() const = 0;
+  /// @brief True when it renders panoramas (so it cannot run on graph-only buildings).
+  virtual bool needs_pixels() const { return false; }
 };
 
 std::unique_ptr<Perception> make_ground_truth_perception();

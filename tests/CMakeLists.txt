@@ -20,6 +20,7 @@ add_executable(toponav_tests
   engine/test_trace.cpp
   engine/test_eval.cpp
   engine/test_outcome_diff.cpp
+  engine/test_learned_perception.cpp
   ui/test_palette.cpp
   ui/test_top_down_map.cpp
   ui/test_panels.cpp

@@ -42,9 +42,11 @@ AgentConfig config(const std::string& spec, int max_steps = 15, uint64_t seed = 
   return c;
 }
 
+// The behaviour tests run the unstarred perception slot with the noisy oracle in place of the
+// learned one (the learned perception has its own tests in test_learned_perception.cpp).
 AgentModules modules(const std::string& spec) {
   auto table = std::make_shared<TypeMarkovTable>();
-  return AgentModules::resolve(AgentSpec::parse(spec), table);
+  return AgentModules::resolve(AgentSpec::parse(spec), table, make_noisy_oracle_perception());
 }
 
 std::vector<StepRecord> run(Agent& a) {
@@ -75,8 +77,13 @@ std::vector<Episode> generated_episodes(int n) {
 }  // namespace
 
 TEST(AgentSpec, ParsesThePaperConfigurations) {
-  for (const char* s : {"random", "baseline", "G", "G,P", "G,M", "G,P,M", "G*", "G,P*", "G,P*,M", "G*,P*,M"})
+  for (const char* s : {"random", "baseline", "G", "G,P", "G,M", "G,P,M", "G*", "G,P*", "G,P*,M", "G*,P*,M", "G,P~,M"})
     EXPECT_EQ(AgentSpec::parse(s).str(), s);
+  EXPECT_TRUE(AgentSpec::parse("G,P~").perception_noisy);
+  EXPECT_FALSE(AgentSpec::parse("G,P~").needs_pixels());
+  EXPECT_THROW(AgentSpec::parse("P,P~"), sim::Error);
+  // an unstarred P without a learned implementation loaded is a one-line error, not a fallback
+  EXPECT_THROW(AgentModules::resolve(AgentSpec::parse("G,P"), std::make_shared<TypeMarkovTable>()), sim::Error);
   EXPECT_TRUE(AgentSpec::parse("G,P*").perception_oracle);
   EXPECT_TRUE(AgentSpec::parse("G").needs_pixels());
   EXPECT_FALSE(AgentSpec::parse("G*,P*,M").needs_pixels());

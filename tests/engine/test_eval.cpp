@@ -91,7 +91,7 @@ EvalConfig config(const std::string& spec, int threads, const fs::path& out) {
 
 TEST(Eval, WritesTheResultsDirectory) {
   const fs::path out = fixture().parent_path() / "results_gpm";
-  const EvalSummary s = run_eval(config("G,P,M", 2, out));
+  const EvalSummary s = run_eval(config("G,P~,M", 2, out));
   EXPECT_GT(s.entries, 20);
   for (const char* f : {"results.json", "outcomes.json", "metrics.json"}) EXPECT_TRUE(fs::exists(out / f)) << f;
   int traces = 0;
@@ -122,7 +122,7 @@ TEST(Eval, WritesTheResultsDirectory) {
   }
   const auto m = load_metrics(out / "metrics.json");
   EXPECT_EQ(m.metrics.episodes, s.entries);
-  EXPECT_EQ(m.slots.at("agent"), "G,P,M");
+  EXPECT_EQ(m.slots.at("agent"), "G,P~,M");
   EXPECT_NE(m.slots.at("perception").find("noisy-oracle"), std::string::npos);
   EXPECT_NE(m.slots.at("prediction").find("type-markov"), std::string::npos);
   // the traces load and replay their trajectories
@@ -133,8 +133,8 @@ TEST(Eval, WritesTheResultsDirectory) {
 
 TEST(Eval, SameSeedSameBytesWhateverTheThreads) {
   const fs::path a = fixture().parent_path() / "det_1", b = fixture().parent_path() / "det_2";
-  run_eval(config("G,P", 1, a));
-  run_eval(config("G,P", 2, b));
+  run_eval(config("G,P~", 1, a));
+  run_eval(config("G,P~", 2, b));
   const auto ta = tree(a), tb = tree(b);
   ASSERT_FALSE(ta.empty());
   EXPECT_TRUE(ta == tb);
@@ -156,12 +156,12 @@ TEST(Eval, BadEpisodesFileIsAOneLineErrorAndWritesNothing) {
   std::ofstream(bad) << "[{\"scan\": \"nowhere\", \"path_id\": \"x\"";
   const fs::path out = fixture().parent_path() / "never";
   fs::remove_all(out);
-  EvalConfig c = config("G,P,M", 1, out);
+  EvalConfig c = config("G,P~,M", 1, out);
   c.episodes = bad;
   EXPECT_THROW(run_eval(c), sim::Error);
   EXPECT_FALSE(fs::exists(out));
   const std::string cmd = std::string(TOPONAV_BINARY) + " eval --buildings " + fixture().string() + " --episodes " +
-                          bad.string() + " --agent G,P,M --out " + out.string() + " 2>" + (out.string() + ".err");
+                          bad.string() + " --agent G,P~,M --out " + out.string() + " 2>" + (out.string() + ".err");
   EXPECT_NE(std::system(cmd.c_str()), 0);
   std::ifstream err(out.string() + ".err");
   std::string text((std::istreambuf_iterator<char>(err)), {});

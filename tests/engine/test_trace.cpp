@@ -28,7 +28,7 @@ Trace sample_trace() {
   for (int v : shortest_path(b->nav, start, viewpoints_of_type(b->nav, 'k'))) e.path.push_back(b->nav.viewpoints[v].id);
   if (e.path.empty()) e.path.push_back(b->nav.viewpoints[start].id);
   AgentConfig c;
-  c.spec = AgentSpec::parse("G,P,M");
+  c.spec = AgentSpec::parse("G,P~,M");
   sim::SimulatorConfig sc;
   sc.render = false;
   const AgentModules m = AgentModules::resolve(c.spec, std::make_shared<TypeMarkovTable>());
