@@ -17,6 +17,7 @@ add_library(toponav_app_commands STATIC
   cmd_eval.cpp
   cmd_train.cpp
   cmd_localizer.cpp
+  cmd_eval_mapping.cpp
   cmd_render.cpp
   cmd_gui.cpp
   gl_renderer.cpp

@@ -137,6 +137,15 @@ struct EvalLocalizerArgs {
 };
 int cmd_eval_localizer(const EvalLocalizerArgs& a);
 
+struct EvalMappingArgs {
+  std::vector<std::string> results;  //!< eval results directories (one table row each)
+  std::string buildings;             //!< replaces the traces' buildings root
+  std::string out;                   //!< metrics JSON
+  std::string append_md;             //!< optional markdown file to append the table to
+  std::string command_line;
+};
+int cmd_eval_mapping(const EvalMappingArgs& a);
+
 struct RenderArgs {
   std::string trace;        //!< one trace file
   std::string results;      //!< or an eval results directory (one video per matching episode)

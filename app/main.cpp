@@ -131,6 +131,13 @@ int main(int argc, char** argv) {
   elc->add_option("--out", el.out, "metrics JSON (same_room_accuracy = the first weights')")->required();
   elc->add_option("--append-md", el.append_md, "append a results table to this markdown file (docs/results.md)");
 
+  EvalMappingArgs em;
+  auto* emc = app.add_subcommand("eval-mapping", "room level of eval runs: rooms created vs visited, purity, fused type accuracy");
+  emc->add_option("--results", em.results, "eval results directories")->required();
+  emc->add_option("--buildings", em.buildings, "replaces the traces' buildings root");
+  emc->add_option("--out", em.out, "metrics JSON")->required();
+  emc->add_option("--append-md", em.append_md, "append the table to this markdown file (docs/results.md)");
+
   RenderArgs rend;
   auto* rd = app.add_subcommand("render", "render the debugger's frames headlessly (PNG per step, MP4)");
   rd->add_option("--trace", rend.trace, "a trace file");
@@ -184,6 +191,10 @@ int main(int argc, char** argv) {
     if (*elc) {
       for (int i = 0; i < argc; ++i) el.command_line += (i ? " " : "") + std::string(i ? argv[i] : "toponav");
       return cmd_eval_localizer(el);
+    }
+    if (*emc) {
+      for (int i = 0; i < argc; ++i) em.command_line += (i ? " " : "") + std::string(i ? argv[i] : "toponav");
+      return cmd_eval_mapping(em);
     }
     if (*rd) return cmd_render(rend);
     if (*gu) return cmd_gui(gui);

@@ -18,6 +18,7 @@ add_library(toponav_engine
   room_classifier_input.cpp
   learned_perception.cpp
   same_room_data.cpp
+  mapping_metrics.cpp
 )
 add_library(toponav::engine ALIAS toponav_engine)
 target_include_directories(toponav_engine PUBLIC ${PROJECT_SOURCE_DIR})

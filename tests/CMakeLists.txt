@@ -21,6 +21,7 @@ add_executable(toponav_tests
   engine/test_eval.cpp
   engine/test_outcome_diff.cpp
   engine/test_learned_perception.cpp
+  engine/test_mapping_metrics.cpp
   ui/test_palette.cpp
   ui/test_top_down_map.cpp
   ui/test_panels.cpp

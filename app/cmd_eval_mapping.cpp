@@ -1,0 +1,81 @@
+// toponav eval-mapping: the room level of eval runs against the buildings (engine/mapping_metrics.h).
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.h"
+#include "engine/mapping_metrics.h"
+#include "engine/trace.h"
+#include "sim/building_io.h"
+#include "sim/error.h"
+
+namespace toponav::app {
+namespace fs = std::filesystem;
+
+int cmd_eval_mapping(const EvalMappingArgs& a) {
+  nlohmann::json runs = nlohmann::json::array();
+  std::string md = "\n| run | perception | episodes | rooms created | rooms visited | purity % | completeness % | fused room type % (rooms) | fused type % (cameras) | single-panorama type % |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& dir : a.results) {
+    const fs::path traces = fs::path(dir) / "traces";
+    if (!fs::is_directory(traces)) throw sim::Error(dir, "not an eval results directory (no traces/)");
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(traces))
+      if (e.path().extension() == ".json") files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    if (files.empty()) throw sim::Error(traces.string(), "no traces");
+    std::map<std::string, sim::NavGraph> navs;
+    engine::MappingTally tally;
+    std::string perception, agent;
+    for (const fs::path& f : files) {
+      const engine::Trace t = engine::load_trace(f);
+      if (t.steps.empty()) continue;
+      const fs::path root = a.buildings.empty() ? fs::path(t.buildings_root) : fs::path(a.buildings);
+      auto it = navs.find(t.building);
+      if (it == navs.end()) it = navs.emplace(t.building, sim::load_nav_graph(root / t.building, t.building)).first;
+      tally.add(t.steps.back().graph, it->second);
+      if (auto s = t.slots.find("perception"); s != t.slots.end()) perception = s->second;
+      agent = t.agent;
+    }
+    const engine::MappingMetrics m = tally.result();
+    nlohmann::json j;
+    j["results"] = dir;
+    j["agent"] = agent;
+    j["perception"] = perception;
+    j["episodes"] = m.episodes;
+    j["rooms_created"] = m.rooms_created;
+    j["rooms_visited"] = m.rooms_visited;
+    j["purity"] = m.purity;
+    j["completeness"] = m.completeness;
+    j["room_type_accuracy"] = m.room_type_accuracy;
+    j["fused_camera_accuracy"] = m.fused_camera_accuracy;
+    j["camera_accuracy"] = m.camera_accuracy;
+    runs.push_back(j);
+    char buf[512];
+    std::snprintf(buf, sizeof buf, "| %s | %s | %d | %.2f | %.2f | %.1f | %.1f | %.1f | %.1f | %.1f |\n", agent.c_str(),
+                  perception.c_str(), m.episodes, m.rooms_created, m.rooms_visited, m.purity, m.completeness,
+                  m.room_type_accuracy, m.fused_camera_accuracy, m.camera_accuracy);
+    md += buf;
+    std::printf("%s", buf);
+  }
+  const fs::path out = a.out;
+  const fs::path tmp = out.string() + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream f(tmp);
+    f << nlohmann::json{{"runs", runs}}.dump(2) << "\n";
+    if (!f) throw sim::Error(out.string(), "cannot write");
+  }
+  fs::rename(tmp, out);
+  if (!a.append_md.empty()) {
+    std::ofstream f(a.append_md, std::ios::app);
+    f << md << "\nCommand: `" << a.command_line << "`\n";
+    if (!f) throw sim::Error(a.append_md, "cannot append");
+  }
+  return 0;
+}
+
+}  // namespace toponav::app
