@@ -15,6 +15,9 @@ add_library(toponav_app_commands STATIC
   cmd_diff.cpp
   cmd_eval.cpp
   cmd_train.cpp
+  cmd_train_perception.cpp
+  cmd_eval_perception.cpp
+  perception_plots.cpp
   cmd_render.cpp
   cmd_gui.cpp
   gl_renderer.cpp

@@ -12,6 +12,7 @@ namespace toponav::app {
 namespace fs = std::filesystem;
 
 int cmd_train(const TrainArgs& a) {
+  if (a.what == "perception") return cmd_train_perception(a);
   if (a.what != "markov") throw sim::Error("train", "unknown model '" + a.what + "'");
   if (!fs::is_directory(a.buildings)) throw sim::Error(a.buildings, "not a folder of buildings");
   std::vector<fs::path> dirs;

@@ -113,13 +113,44 @@ struct DiffArgs {
 };
 int cmd_diff(const DiffArgs& a);
 
+/// @brief `train perception` options beyond DESIGN's (docs/perception.md).
+struct TrainPerceptionArgs {
+  int epochs = 14;
+  std::string size = "128x64";          //!< classifier input WIDTHxHEIGHT (divides 512x256)
+  std::string loss = "focal";           //!< focal (gamma 0.5) | ce
+  float gamma = 0.5f;
+  std::string width = "16,32,64,128";   //!< channels per conv stage
+  int batch = 32;
+  float lr = 2e-3f;
+  float class_weight_power = 0.5f;      //!< class weight ∝ (mean count / count)^power
+  std::string classes;                  //!< region codes kept; "" = models::kDefaultRoomClasses
+  std::string curve;                    //!< loss-curve PNG; "" = WEIGHTS with .loss.png
+  std::string eval_buildings;           //!< optional: score on these after training
+  std::string report;                   //!< optional: JSON with settings, times, scores
+  std::string cache;                    //!< optional: folder caching rendered panorama sets
+  int threads = 2;
+  bool quiet = false;
+};
+
 struct TrainArgs {
-  std::string what;            //!< markov (perception | localizer | predictor | navigator later)
+  std::string what;            //!< markov | perception (localizer | predictor | navigator later)
   std::string buildings;
   std::string out;
   uint64_t seed = 0;
+  TrainPerceptionArgs perception;
 };
 int cmd_train(const TrainArgs& a);
+int cmd_train_perception(const TrainArgs& a);
+
+struct EvalPerceptionArgs {
+  std::string buildings;
+  std::string weights;   //!< folder with room_classifier.tnw, or the file; "" = resources/models
+  std::string out;       //!< metrics.json; pictures beside it (<stem>.per_class.png, <stem>.confusion.png)
+  std::string cache;     //!< optional: folder caching rendered panorama sets
+  int threads = 2;
+  bool quiet = false;
+};
+int cmd_eval_perception(const EvalPerceptionArgs& a);
 
 struct RenderArgs {
   std::string trace;        //!< one trace file

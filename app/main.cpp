@@ -113,10 +113,37 @@ int main(int argc, char** argv) {
 
   TrainArgs tr;
   auto* t = app.add_subcommand("train", "build or train a model (now: markov, the type-Markov predictor table)");
-  t->add_option("what", tr.what, "markov")->required()->check(CLI::IsMember({"markov"}));
+  t->add_option("what", tr.what, "markov | perception")->required()->check(CLI::IsMember({"markov", "perception"}));
   t->add_option("--buildings", tr.buildings, "train buildings")->required();
   t->add_option("--out", tr.out, "output file")->required();
   t->add_option("--seed", tr.seed, "seed");
+  {  // perception (the room classifier); docs/perception.md
+    auto& tp = tr.perception;
+    t->add_option("--epochs", tp.epochs, "perception: epochs")->check(CLI::PositiveNumber);
+    t->add_option("--size", tp.size, "perception: input WIDTHxHEIGHT dividing 512x256 (default 128x64)");
+    t->add_option("--loss", tp.loss, "perception: focal (gamma 0.5) | ce")->check(CLI::IsMember({"focal", "ce"}));
+    t->add_option("--gamma", tp.gamma, "perception: focal loss gamma");
+    t->add_option("--width", tp.width, "perception: channels per conv stage (default 16,32,64,128)");
+    t->add_option("--batch", tp.batch, "perception: batch size")->check(CLI::Range(2, 1024));
+    t->add_option("--lr", tp.lr, "perception: Adam step size (cosine decay)");
+    t->add_option("--class-weight-power", tp.class_weight_power, "perception: class weight = (mean/count)^power");
+    t->add_option("--classes", tp.classes, "perception: region codes kept (default: the shipped list)");
+    t->add_option("--curve", tp.curve, "perception: loss-curve PNG (default: WEIGHTS with .loss.png)");
+    t->add_option("--eval-buildings", tp.eval_buildings, "perception: score on these buildings after training");
+    t->add_option("--report", tp.report, "perception: JSON with settings, times and scores");
+    t->add_option("--cache", tp.cache, "perception: folder caching rendered panorama sets");
+    t->add_option("--threads", tp.threads, "perception: threads for rendering and training")->check(CLI::Range(1, 64));
+    t->add_flag("--quiet", tp.quiet, "perception: no progress");
+  }
+
+  EvalPerceptionArgs evp;
+  auto* ep2 = app.add_subcommand("eval-perception", "score the room classifier on a building set (class-averaged top-1/top-5)");
+  ep2->add_option("--buildings", evp.buildings, "folder of building folders")->required();
+  ep2->add_option("--weights", evp.weights, "folder with room_classifier.tnw, or the file (default: resources/models)");
+  ep2->add_option("--out", evp.out, "metrics.json (pictures beside it)")->required();
+  ep2->add_option("--cache", evp.cache, "folder caching rendered panorama sets");
+  ep2->add_option("--threads", evp.threads, "threads")->check(CLI::Range(1, 64));
+  ep2->add_flag("--quiet", evp.quiet, "no progress");
 
   RenderArgs rend;
   auto* rd = app.add_subcommand("render", "render the debugger's frames headlessly (PNG per step, MP4)");
@@ -168,6 +195,7 @@ int main(int argc, char** argv) {
     if (*e) return cmd_eval(ev);
     if (*di) return cmd_diff(df);
     if (*t) return cmd_train(tr);
+    if (*ep2) return cmd_eval_perception(evp);
     if (*rd) return cmd_render(rend);
     if (*gu) return cmd_gui(gui);
   } catch (const std::exception& e) {

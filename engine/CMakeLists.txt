@@ -16,6 +16,7 @@ add_library(toponav_engine
   evaluation.cpp
   outcome_diff.cpp
   room_classifier_input.cpp
+  room_classifier_data.cpp
 )
 add_library(toponav::engine ALIAS toponav_engine)
 target_include_directories(toponav_engine PUBLIC ${PROJECT_SOURCE_DIR})

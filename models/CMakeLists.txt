@@ -13,6 +13,7 @@ add_library(toponav_models STATIC
   optim.cpp
   weights_io.cpp
   room_classifier.cpp
+  room_classifier_training.cpp
 )
 add_library(toponav::models ALIAS toponav_models)
 target_include_directories(toponav_models PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,60 @@
+// toponav eval-perception: the room classifier scored on the panoramas of every included,
+// labelled viewpoint of a building set (the paper's class-averaged top-1 / top-5), with the
+// per-class accuracy and confusion matrix drawn beside the JSON.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "app/commands.h"
+#include "app/perception_report.h"
+#include "app/resources.h"
+#include "engine/room_classifier_input.h"
+#include "models/parallel.h"
+
+namespace toponav::app {
+namespace fs = std::filesystem;
+
+int cmd_eval_perception(const EvalPerceptionArgs& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  fs::path weights = a.weights.empty() ? resources_dir() / "models" : fs::path(a.weights);
+  if (fs::is_directory(weights)) weights /= engine::kRoomClassifierFile;
+  const models::RoomClassifier model = models::RoomClassifier::load(weights);
+  if (a.out.empty()) throw sim::Error("--out", "missing");
+  if (a.threads < 1) throw sim::Error("--threads", "at least 1");
+  models::set_num_threads(a.threads);
+  const auto& mc = model.config();
+
+  engine::PanoramaSetConfig dc;
+  dc.sizes = {{mc.width, mc.height}};
+  dc.classes = mc.classes;
+  dc.render.threads = a.threads;
+  const bool tty = !a.quiet && ::isatty(2);
+  const engine::PanoramaSet set = engine::cached_panorama_set(a.cache, engine::building_folders(a.buildings), dc, [&](int d, int n) {
+    if (tty) std::fprintf(stderr, "\reval-perception: rendering %d/%d buildings", d, n);
+    if (tty && d == n) std::fprintf(stderr, "\n");
+  });
+  const models::RoomScores s = models::score_room_classifier(model, set.images.front());
+
+  nlohmann::json j = scores_json(s, mc.classes);
+  // The same-room classifier is not part of this model; until it exists the key is null.
+  j["same_room_accuracy"] = nullptr;
+  j["buildings"] = set.building_ids.size();
+  j["building_ids"] = set.building_ids;
+  j["panoramas"] = set.images.front().size();
+  j["classes"] = mc.classes;
+  nlohmann::json dropped = nlohmann::json::object();
+  for (const auto& [code, n] : set.dropped) dropped[std::string(1, code)] = n;
+  j["excluded"] = dropped;  // labelled viewpoints of codes the model does not predict: not scored
+  j["weights"] = fs::weakly_canonical(weights).string();
+  j["input_size"] = std::to_string(mc.width) + "x" + std::to_string(mc.height);
+  j["implementation"] = "room_classifier";
+  const auto [pc, cm] = write_score_images(s, mc.classes, a.out, "room classifier on " + fs::path(a.buildings).filename().string());
+  write_json_file_atomically(j, a.out);
+  std::printf("room classifier: class-averaged top-1 %.1f %%, top-5 %.1f %% (%d panoramas, %zu buildings, %.0f s) -> %s, %s, %s\n",
+              s.class_avg_top1(), s.class_avg_top5(), set.images.front().size(), set.building_ids.size(),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), a.out.c_str(),
+              pc.filename().c_str(), cm.filename().c_str());
+  return 0;
+}
+
+}  // namespace toponav::app

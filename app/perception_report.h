@@ -1,0 +1,95 @@
+#pragma once
+/// @file
+/// @brief Shared by `train perception` and `eval-perception`: size parsing, the scores as JSON
+/// (DESIGN.md keys), pictures beside a JSON file, atomic JSON writes.
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <string>
+
+#include "app/image_output.h"
+#include "app/perception_plots.h"
+#include "engine/room_classifier_data.h"
+#include "models/room_classifier_training.h"
+#include "sim/error.h"
+#include "sim/region_codes.h"
+
+namespace toponav::app {
+
+/// "128x64" → {128, 64}; @throws sim::Error naming `flag`.
+inline std::pair<int, int> parse_size(const std::string& s, const std::string& flag) {
+  const auto x = s.find('x');
+  try {
+    if (x == std::string::npos) throw std::invalid_argument("no x");
+    size_t used = 0;
+    const int w = std::stoi(s.substr(0, x), &used);
+    const int h = std::stoi(s.substr(x + 1));
+    if (w < 1 || h < 1 || w > 4096 || h > 4096) throw std::invalid_argument("range");
+    return {w, h};
+  } catch (const std::exception&) {
+    throw sim::Error(flag, "expected WIDTHxHEIGHT, got '" + s + "'");
+  }
+}
+
+inline void write_json_file_atomically(const nlohmann::json& j, const std::filesystem::path& out) {
+  namespace fs = std::filesystem;
+  const fs::path dir = out.parent_path().empty() ? fs::path(".") : out.parent_path();
+  fs::create_directories(dir);
+  const fs::path tmp = dir / ("." + out.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
+                              std::to_string(std::random_device{}()));
+  {
+    std::ofstream f(tmp);
+    f << j.dump(2) << "\n";
+    if (!f) throw sim::Error(out.string(), "cannot write");
+  }
+  std::error_code ec;
+  fs::rename(tmp, out, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw sim::Error(out.string(), "cannot rename temp file into place");
+  }
+}
+
+/// The DESIGN.md keys of `eval-perception` (rates in percent, unrounded) plus details.
+inline nlohmann::json scores_json(const models::RoomScores& s, const std::string& classes) {
+  nlohmann::json per_class = nlohmann::json::object();
+  for (size_t c = 0; c < classes.size(); ++c) {
+    nlohmann::json row = nlohmann::json::object();
+    for (size_t k = 0; k < classes.size(); ++k)
+      if (s.confusion[c][k]) row[std::string(1, classes[k])] = s.confusion[c][k];
+    per_class[std::string(1, classes[c])] = {
+        {"name", std::string(sim::region_code_name(classes[c]))},
+        {"count", s.count[c]},
+        {"top1", s.count[c] ? nlohmann::json(100.0 * s.top1[c] / s.count[c]) : nlohmann::json(nullptr)},
+        {"top5", s.count[c] ? nlohmann::json(100.0 * s.top5[c] / s.count[c]) : nlohmann::json(nullptr)},
+        {"predicted", row}};
+  }
+  return {{"class_avg_top1", s.class_avg_top1()}, {"class_avg_top5", s.class_avg_top5()},
+          {"top1", s.overall_top1()}, {"per_class", per_class}};
+}
+
+/// Writes <stem>.per_class.png and <stem>.confusion.png beside `json_path`; returns their names.
+inline std::pair<std::filesystem::path, std::filesystem::path> write_score_images(const models::RoomScores& s,
+                                                                                  const std::string& classes,
+                                                                                  const std::filesystem::path& json_path,
+                                                                                  const std::string& title) {
+  std::vector<double> t1, t5;
+  for (size_t c = 0; c < classes.size(); ++c) {
+    t1.push_back(s.count[c] ? 100.0 * s.top1[c] / s.count[c] : 0.0);
+    t5.push_back(s.count[c] ? 100.0 * s.top5[c] / s.count[c] : 0.0);
+  }
+  char head[160];
+  std::snprintf(head, sizeof head, "%s: class-avg top-1 %.1f, top-5 %.1f", title.c_str(), s.class_avg_top1(),
+                s.class_avg_top5());
+  std::filesystem::path stem = json_path;
+  stem.replace_extension();
+  const std::filesystem::path pc = stem.string() + ".per_class.png", cm = stem.string() + ".confusion.png";
+  write_png_atomically(draw_per_class_accuracy(classes, t1, t5, s.count, head), pc);
+  write_png_atomically(draw_confusion_matrix(classes, s.confusion, head), cm);
+  return {pc, cm};
+}
+
+}  // namespace toponav::app

@@ -1,0 +1,217 @@
+#include "engine/room_classifier_data.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+
+#include "models/error.h"
+#include "sim/building_io.h"
+#include "sim/error.h"
+
+namespace toponav::engine {
+namespace fs = std::filesystem;
+
+std::vector<fs::path> building_folders(const fs::path& dir) {
+  if (!fs::is_directory(dir)) throw sim::Error(dir.string(), "not a folder of buildings");
+  std::vector<fs::path> out;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_directory() && e.path().filename().string()[0] != '.') out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  if (out.empty()) throw sim::Error(dir.string(), "no building folders");
+  return out;
+}
+
+void append_panorama(const sim::RenderOutput& pano, int label, models::ImageSet& set) {
+  const int w = set.width, h = set.height;
+  if (w < 1 || h < 1 || pano.width % w != 0 || pano.height % h != 0)
+    throw models::Error("room classifier input", "panorama " + std::to_string(pano.width) + "x" +
+                                                     std::to_string(pano.height) + " is not a multiple of " +
+                                                     std::to_string(w) + "x" + std::to_string(h));
+  const int fx = pano.width / w, fy = pano.height / h;
+  if (set.size() == 0) set.box = fx * fy;
+  if (set.box != fx * fy) throw models::Error("room classifier input", "panoramas of different sizes in one set");
+  const size_t base = set.sums.size();
+  set.sums.resize(base + set.image_values());
+  uint16_t* out = set.sums.data() + base;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      int sum[3] = {0, 0, 0};
+      for (int dy = 0; dy < fy; ++dy) {
+        const uint8_t* p = pano.rgb.data() + (static_cast<size_t>(y * fy + dy) * pano.width + x * fx) * 3;
+        for (int dx = 0; dx < fx; ++dx, p += 3) sum[0] += p[0], sum[1] += p[1], sum[2] += p[2];
+      }
+      for (int c = 0; c < 3; ++c) out[(static_cast<size_t>(c) * h + y) * w + x] = static_cast<uint16_t>(sum[c]);
+    }
+  set.labels.push_back(label);
+}
+
+PanoramaSet render_panorama_set(const std::vector<fs::path>& buildings, const PanoramaSetConfig& config,
+                                const PanoramaSetProgress& progress) {
+  PanoramaSet set;
+  for (const auto& [w, h] : config.sizes) {
+    set.images.emplace_back();
+    set.images.back().width = w;
+    set.images.back().height = h;
+    if (w < 1 || h < 1 || config.render_width % w || config.render_height % h)
+      throw models::Error("room classifier input", std::to_string(w) + "x" + std::to_string(h) + " does not divide the render size " +
+                                                       std::to_string(config.render_width) + "x" +
+                                                       std::to_string(config.render_height));
+  }
+  int done = 0;
+  sim::RenderOutput r;
+  for (const fs::path& dir : buildings) {
+    const sim::Building b = sim::load_building(dir);
+    if (!b.has_geometry()) {
+      std::fprintf(stderr, "toponav: warning: %s has no mesh; skipped\n", dir.c_str());
+      continue;
+    }
+    const int bi = static_cast<int>(set.building_ids.size());
+    set.building_ids.push_back(b.id);
+    const sim::PanoramaRenderer renderer(b, config.render);
+    for (const sim::Viewpoint& v : b.nav.viewpoints) {
+      if (!v.included || v.region_code == 0) continue;
+      const auto k = config.classes.find(v.region_code);
+      if (k == std::string::npos) {
+        ++set.dropped[v.region_code];
+        continue;
+      }
+      renderer.render_panorama_into(r, v.position.cast<float>(), 0.0, config.render_width, config.render_height);
+      for (models::ImageSet& s : set.images) append_panorama(r, static_cast<int>(k), s);
+      set.building.push_back(bi);
+      set.viewpoint.push_back(v.id);
+    }
+    if (progress) progress(++done, static_cast<int>(buildings.size()));
+  }
+  return set;
+}
+
+}  // namespace toponav::engine
+
+namespace toponav::engine {
+namespace {
+
+uint64_t fnv1a(const std::string& s) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+template <class T>
+void put(std::ofstream& f, const T& v) {
+  f.write(reinterpret_cast<const char*>(&v), sizeof v);
+}
+template <class T>
+bool get(std::ifstream& f, T& v) {
+  return static_cast<bool>(f.read(reinterpret_cast<char*>(&v), sizeof v));
+}
+void put_string(std::ofstream& f, const std::string& s) {
+  put(f, static_cast<uint32_t>(s.size()));
+  f.write(s.data(), static_cast<std::streamsize>(s.size()));
+}
+bool get_string(std::ifstream& f, std::string& s) {
+  uint32_t n = 0;
+  if (!get(f, n) || n > (1u << 20)) return false;
+  s.resize(n);
+  return static_cast<bool>(f.read(s.data(), n));
+}
+
+constexpr uint32_t kCacheMagic = 0x54455350;  // "PSET"
+
+bool read_cache(const fs::path& file, const std::string& key, PanoramaSet& set) {
+  std::ifstream f(file, std::ios::binary);
+  uint32_t magic = 0, n_sets = 0, n = 0, n_b = 0, n_drop = 0;
+  std::string k;
+  if (!f || !get(f, magic) || magic != kCacheMagic || !get_string(f, k) || k != key) return false;
+  if (!get(f, n_b) || n_b > 100000) return false;
+  set.building_ids.resize(n_b);
+  for (auto& s : set.building_ids)
+    if (!get_string(f, s)) return false;
+  if (!get(f, n) || n > 10000000) return false;
+  set.building.resize(n);
+  set.viewpoint.resize(n);
+  for (uint32_t i = 0; i < n; ++i)
+    if (!get(f, set.building[i]) || !get_string(f, set.viewpoint[i])) return false;
+  if (!get(f, n_drop) || n_drop > 256) return false;
+  for (uint32_t i = 0; i < n_drop; ++i) {
+    char c = 0;
+    int v = 0;
+    if (!get(f, c) || !get(f, v)) return false;
+    set.dropped[c] = v;
+  }
+  if (!get(f, n_sets) || n_sets > 16) return false;
+  set.images.resize(n_sets);
+  for (auto& s : set.images) {
+    if (!get(f, s.width) || !get(f, s.height) || !get(f, s.box)) return false;
+    s.labels.resize(n);
+    s.sums.resize(static_cast<size_t>(n) * s.image_values());
+    if (!f.read(reinterpret_cast<char*>(s.labels.data()), static_cast<std::streamsize>(n * sizeof(int)))) return false;
+    if (!f.read(reinterpret_cast<char*>(s.sums.data()), static_cast<std::streamsize>(s.sums.size() * sizeof(uint16_t))))
+      return false;
+  }
+  uint32_t end = 0;
+  return get(f, end) && end == kCacheMagic;
+}
+
+void write_cache(const fs::path& file, const std::string& key, const PanoramaSet& set) {
+  const fs::path tmp = file.string() + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    put(f, kCacheMagic);
+    put_string(f, key);
+    put(f, static_cast<uint32_t>(set.building_ids.size()));
+    for (const auto& s : set.building_ids) put_string(f, s);
+    put(f, static_cast<uint32_t>(set.building.size()));
+    for (size_t i = 0; i < set.building.size(); ++i) put(f, set.building[i]), put_string(f, set.viewpoint[i]);
+    put(f, static_cast<uint32_t>(set.dropped.size()));
+    for (const auto& [c, v] : set.dropped) put(f, c), put(f, v);
+    put(f, static_cast<uint32_t>(set.images.size()));
+    for (const auto& s : set.images) {
+      put(f, s.width), put(f, s.height), put(f, s.box);
+      f.write(reinterpret_cast<const char*>(s.labels.data()), static_cast<std::streamsize>(s.labels.size() * sizeof(int)));
+      f.write(reinterpret_cast<const char*>(s.sums.data()), static_cast<std::streamsize>(s.sums.size() * sizeof(uint16_t)));
+    }
+    put(f, kCacheMagic);
+    if (!f) {
+      std::fprintf(stderr, "toponav: warning: cannot write cache %s\n", tmp.c_str());
+      return;
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, file, ec);
+  if (ec) fs::remove(tmp, ec);
+}
+
+}  // namespace
+
+PanoramaSet cached_panorama_set(const fs::path& cache_dir, const std::vector<fs::path>& buildings,
+                                const PanoramaSetConfig& config, const PanoramaSetProgress& progress) {
+  if (cache_dir.empty()) return render_panorama_set(buildings, config, progress);
+  std::string key = "v1 " + std::to_string(config.render_width) + "x" + std::to_string(config.render_height) + " " +
+                    config.classes + " sizes";
+  for (const auto& [w, h] : config.sizes) key += " " + std::to_string(w) + "x" + std::to_string(h);
+  for (const fs::path& b : buildings) {
+    // The folder's path and its building.json's time and size: a regenerated building misses the cache.
+    std::error_code ec;
+    const fs::path j = b / "building.json";
+    const auto t = fs::last_write_time(j, ec).time_since_epoch().count();
+    const auto n = fs::file_size(j, ec);
+    key += " " + fs::weakly_canonical(b).string() + "@" + std::to_string(t) + ":" + std::to_string(ec ? 0 : n);
+  }
+  char name[64];
+  std::snprintf(name, sizeof name, "pset-%016llx.bin", static_cast<unsigned long long>(fnv1a(key)));
+  const fs::path file = cache_dir / name;
+  PanoramaSet set;
+  if (fs::exists(file)) {
+    if (read_cache(file, key, set)) return set;
+    std::fprintf(stderr, "toponav: warning: %s unreadable; rendering again\n", file.c_str());
+    set = {};
+  }
+  set = render_panorama_set(buildings, config, progress);
+  fs::create_directories(cache_dir);
+  write_cache(file, key, set);
+  return set;
+}
+
+}  // namespace toponav::engine
