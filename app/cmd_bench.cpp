@@ -27,7 +27,9 @@
 #include <filesystem>
 #include <thread>
 
+#include "engine/room_classifier_input.h"
 #include "models/conv.h"
+#include "models/room_classifier_training.h"
 #include "models/layers.h"
 #include "models/losses.h"
 #include "models/ops.h"
@@ -469,6 +471,45 @@ void bm_mlp_step(benchmark::State& state) {
   state.counters["samples/s"] = benchmark::Counter(static_cast<double>(state.iterations() * 64), benchmark::Counter::kIsRate);
 }
 
+/// The shipped room classifier (resources/models), or the default architecture when none is shipped.
+models::RoomClassifier bench_room_classifier() {
+  const auto f = resources_dir() / "models" / engine::kRoomClassifierFile;
+  if (std::filesystem::exists(f)) return models::RoomClassifier::load(f);
+  std::fprintf(stderr, "bench: %s missing; timing a fresh default room classifier\n", f.c_str());
+  return models::RoomClassifier(models::RoomClassifierConfig{});
+}
+
+/// Room-classifier inference on one lit 512×256 panorama of the bench building (box filter to
+/// the input size, forward, softmax, spread onto region codes), 1 thread.
+void bm_room_classifier_infer(benchmark::State& state, std::shared_ptr<const sim::Building> b) {
+  models::set_num_threads(1);
+  const models::RoomClassifier model = bench_room_classifier();
+  const sim::PanoramaRenderer r(*b);
+  const sim::RenderOutput pano = r.render_panorama(b->nav.viewpoints.front().position.cast<float>(), 0.0, 512, 256);
+  for (auto _ : state) benchmark::DoNotOptimize(engine::classify_panorama(model, pano).feature.data());
+  models::set_num_threads(0);
+}
+
+/// Room-classifier training throughput (the shipped architecture, batch 32, focal loss, Adam,
+/// augmentation): one epoch over 64 random images per iteration; arg 0 = threads.
+void bm_room_classifier_train(benchmark::State& state) {
+  models::set_num_threads(static_cast<int>(state.range(0)));
+  const models::RoomClassifierConfig cfg = bench_room_classifier().config();
+  models::ImageSet data;
+  data.width = cfg.width, data.height = cfg.height;
+  models::Rng rng(0);
+  for (int i = 0; i < 64; ++i) {
+    for (size_t k = 0; k < data.image_values(); ++k) data.sums.push_back(static_cast<uint16_t>(rng.index(256)));
+    data.labels.push_back(i % cfg.num_classes());
+  }
+  models::RoomClassifier model(cfg, 0);
+  models::RoomTrainConfig t;
+  t.epochs = 1;
+  for (auto _ : state) models::train_room_classifier(model, data, t);
+  models::set_num_threads(0);
+  state.counters["images/s"] = benchmark::Counter(static_cast<double>(state.iterations() * 64), benchmark::Counter::kIsRate);
+}
+
 }  // namespace
 
 int cmd_bench(int argc, char** argv) {
@@ -516,6 +557,10 @@ int cmd_bench(int argc, char** argv) {
   benchmark::RegisterBenchmark("models/conv2d_3x3_16to32_8x64x128_fwd_bwd/threads", bm_conv2d_fwd_bwd)
       ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("models/mlp_512_256_128_2_batch64_adam_step", bm_mlp_step)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("models/room_classifier_infer_512x256_1thread", bm_room_classifier_infer, b)
+      ->UseRealTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("models/room_classifier_train_batch32/threads", bm_room_classifier_train)
+      ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

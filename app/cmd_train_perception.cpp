@@ -43,6 +43,7 @@ int cmd_train_perception(const TrainArgs& a) {
   models::RoomClassifierConfig mc;
   std::tie(mc.width, mc.height) = parse_size(p.size, "--size");
   mc.channels = parse_widths(p.width);
+  mc.stem_stride = p.stem_stride;
   if (!p.classes.empty()) mc.classes = p.classes;
   for (char c : mc.classes)
     if (!sim::region_code_index(c)) throw sim::Error("--classes", std::string("not a region code: '") + c + "'");
@@ -107,6 +108,12 @@ int cmd_train_perception(const TrainArgs& a) {
 
   nlohmann::json report = {{"size", p.size},
                            {"width", p.width},
+                           {"stem_stride", p.stem_stride},
+                           {"params", [&] {
+                              size_t n = 0;
+                              for (const auto& [name, v] : model.params()) n += v->value.size();
+                              return n;
+                            }()},
                            {"loss", p.loss},
                            {"gamma", p.gamma},
                            {"epochs", p.epochs},

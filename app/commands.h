@@ -120,6 +120,7 @@ struct TrainPerceptionArgs {
   std::string loss = "focal";           //!< focal (gamma 0.5) | ce
   float gamma = 0.5f;
   std::string width = "16,32,64,128";   //!< channels per conv stage
+  int stem_stride = 1;                  //!< stride of the first conv
   int batch = 32;
   float lr = 2e-3f;
   float class_weight_power = 0.5f;      //!< class weight ∝ (mean count / count)^power

@@ -124,6 +124,7 @@ int main(int argc, char** argv) {
     t->add_option("--loss", tp.loss, "perception: focal (gamma 0.5) | ce")->check(CLI::IsMember({"focal", "ce"}));
     t->add_option("--gamma", tp.gamma, "perception: focal loss gamma");
     t->add_option("--width", tp.width, "perception: channels per conv stage (default 16,32,64,128)");
+    t->add_option("--stem-stride", tp.stem_stride, "perception: stride of the first conv (default 1)")->check(CLI::Range(1, 4));
     t->add_option("--batch", tp.batch, "perception: batch size")->check(CLI::Range(2, 1024));
     t->add_option("--lr", tp.lr, "perception: Adam step size (cosine decay)");
     t->add_option("--class-weight-power", tp.class_weight_power, "perception: class weight = (mean/count)^power");

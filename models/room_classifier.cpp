@@ -14,8 +14,9 @@ void check_config(const RoomClassifierConfig& c) {
   if (c.channels.empty()) throw Error("room classifier", "no conv stages");
   for (int ch : c.channels)
     if (ch < 1) throw Error("room classifier", "channel widths must be positive");
+  if (c.stem_stride < 1 || c.stem_stride > 4) throw Error("room classifier", "stem stride must be 1..4");
   const int pools = static_cast<int>(c.channels.size()) - 1;
-  if ((c.width >> pools) < 1 || (c.height >> pools) < 1)
+  if ((c.width / c.stem_stride >> pools) < 1 || (c.height / c.stem_stride >> pools) < 1)
     throw Error("room classifier", "input " + std::to_string(c.width) + "x" + std::to_string(c.height) +
                                        " too small for " + std::to_string(pools) + " pooling stages");
   if (c.classes.size() < 2) throw Error("room classifier", "fewer than two classes");
@@ -27,6 +28,7 @@ NamedParams config_tensors(const RoomClassifierConfig& c) {
   std::vector<float> cls;
   for (char code : c.classes) cls.push_back(static_cast<float>(static_cast<unsigned char>(code)));
   return {{"config.input_size", constant(Tensor::from({2}, {float(c.width), float(c.height)}))},
+          {"config.stem_stride", constant(Tensor::from({1}, {float(c.stem_stride)}))},
           {"config.channels", constant(Tensor::from({int(ch.size())}, ch))},
           {"config.classes", constant(Tensor::from({int(cls.size())}, cls))}};
 }
@@ -46,7 +48,7 @@ RoomClassifier::RoomClassifier(RoomClassifierConfig config, uint64_t seed)
         // change of head size leaves the conv initialisation alone.
         int in = 3;
         for (int ch : config_.channels) {
-          convs_.emplace_back(in, ch, Window{3, 1, 1}, rng);
+          convs_.emplace_back(in, ch, Window{3, convs_.empty() ? config_.stem_stride : 1, 1}, rng);
           norms_.emplace_back(ch);
           in = ch;
         }
@@ -60,10 +62,12 @@ RoomClassifier RoomClassifier::load(const std::filesystem::path& file) {
   RoomClassifierConfig c;
   c.channels.clear();
   c.classes.clear();
-  bool size = false, channels = false, classes = false;
+  bool size = false, channels = false, classes = false, stride = false;
   for (const auto& [name, t] : tensors) {
     if (name == "config.input_size" && t.size() == 2) {
       c.width = as_int(t[0], where, name), c.height = as_int(t[1], where, name), size = true;
+    } else if (name == "config.stem_stride" && t.size() == 1) {
+      c.stem_stride = as_int(t[0], where, name), stride = true;
     } else if (name == "config.channels") {
       for (float v : t.data) c.channels.push_back(as_int(v, where, name));
       channels = true;
@@ -76,8 +80,8 @@ RoomClassifier RoomClassifier::load(const std::filesystem::path& file) {
       classes = true;
     }
   }
-  if (!size || !channels || !classes)
-    throw Error(where, "not a room classifier (no config.input_size / config.channels / config.classes)");
+  if (!size || !channels || !classes || !stride)
+    throw Error(where, "not a room classifier (no config.input_size / stem_stride / channels / classes)");
   try {
     check_config(c);
   } catch (const Error& e) {

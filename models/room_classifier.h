@@ -31,6 +31,7 @@ struct RoomClassifierConfig {
   std::vector<int> channels{16, 32, 64, 128};  //!< one stage per entry: conv 3×3 + BatchNorm + ReLU,
                                                //!< then 2×2 max pool after every stage but the last
   std::string classes = kDefaultRoomClasses;   //!< region codes, one char per output, in order
+  int stem_stride = 1;                         //!< stride of the first conv (2 halves the cost of every later stage)
 
   int num_classes() const { return static_cast<int>(classes.size()); }
   int feature_dim() const { return channels.empty() ? 0 : channels.back(); }  //!< F
@@ -46,7 +47,7 @@ struct RoomClassifierOutput {
 inline constexpr float kInputMean = 0.5f;
 inline constexpr float kInputScale = 0.25f;
 
-/// @brief The CNN: stages of conv 3×3 (padding 1) + BatchNorm + ReLU (+ max pool 2×2), global
+/// @brief The CNN: stages of conv 3×3 (padding 1; the first with stem_stride) + BatchNorm + ReLU (+ max pool 2×2), global
 /// average pool → feature [N, F], Linear → logits [N, C].
 class RoomClassifier {
  public:

@@ -29,6 +29,7 @@ add_executable(toponav_tests
   models/test_training.cpp
   models/test_weights_io.cpp
   models/test_batch_norm.cpp
+  models/test_room_classifier.cpp
 )
 target_include_directories(toponav_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(toponav_tests PRIVATE
