@@ -18,6 +18,9 @@ add_library(toponav_app_commands STATIC
   cmd_train.cpp
   cmd_localizer.cpp
   cmd_eval_mapping.cpp
+  cmd_train_perception.cpp
+  cmd_eval_perception.cpp
+  perception_plots.cpp
   cmd_render.cpp
   cmd_gui.cpp
   gl_renderer.cpp

@@ -19,6 +19,7 @@ add_library(toponav_engine
   learned_perception.cpp
   same_room_data.cpp
   mapping_metrics.cpp
+  room_classifier_data.cpp
 )
 add_library(toponav::engine ALIAS toponav_engine)
 target_include_directories(toponav_engine PUBLIC ${PROJECT_SOURCE_DIR})

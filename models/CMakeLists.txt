@@ -14,6 +14,7 @@ add_library(toponav_models STATIC
   weights_io.cpp
   room_classifier.cpp
   same_room.cpp
+  room_classifier_training.cpp
 )
 add_library(toponav::models ALIAS toponav_models)
 target_include_directories(toponav_models PUBLIC ${PROJECT_SOURCE_DIR})
