@@ -14,6 +14,7 @@
 #include "app/image_output.h"
 #include "app/resources.h"
 #include "engine/learned_perception.h"
+#include "engine/room_classifier_data.h"
 #include "engine/same_room_data.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
@@ -37,35 +38,55 @@ fs::path classifier_path(const std::string& given) {
   return given.empty() ? resources_dir() / "models" / engine::kRoomClassifierFile : fs::path(given);
 }
 
-/// Features of every labelled viewpoint of every building, and balanced pairs of each building.
-models::PairSet extract(const models::RoomClassifier& cnn, const std::vector<fs::path>& dirs,
+/// Features of every viewpoint of the classifier's panorama set (engine/room_classifier_data.h:
+/// the same renders, and with `cache` the same cache, as `train perception`), and balanced pairs
+/// of each building.
+models::PairSet extract(const models::RoomClassifier& cnn, const std::vector<fs::path>& dirs, const std::string& cache,
                         const engine::PairSampling& sampling, uint64_t seed, const char* what, int* buildings_used) {
-  models::PairSet set;
-  std::vector<float> feats;
-  const int F = cnn.feature_dim();
+  engine::PanoramaSetConfig pc;
+  pc.sizes = {{cnn.config().width, cnn.config().height}};
+  pc.classes = cnn.classes();
   const auto t0 = std::chrono::steady_clock::now();
-  int used = 0;
-  for (size_t k = 0; k < dirs.size(); ++k) {
-    const sim::Building b = sim::load_building(dirs[k]);
-    if (!b.has_geometry()) throw sim::Error(dirs[k].string(), "graph-only building: the localizer needs panoramas");
-    const std::vector<int> vps = engine::labelled_viewpoints(b);
-    sim::RenderConfig rc;
-    const sim::PanoramaRenderer renderer(b, rc);
-    const std::vector<engine::RoomClassification> out = engine::classify_viewpoints(cnn, renderer, b, vps);
-    const int base = static_cast<int>(set.positions.size());
-    for (size_t i = 0; i < vps.size(); ++i) {
-      feats.insert(feats.end(), out[i].feature.begin(), out[i].feature.end());
-      const auto& p = b.nav.viewpoints[static_cast<size_t>(vps[i])].position;
-      set.positions.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
-    }
-    auto pairs = engine::sample_pairs(b, vps, sampling, sim::hash64(std::to_string(seed) + "/pairs/" + b.id));
-    for (auto& p : pairs) set.pairs.push_back({p.a + base, p.b + base, p.same});
-    used += !pairs.empty();
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::fprintf(stderr, "%s: building %zu/%zu %s: %zu viewpoints, %zu pairs (%.0f s)\n", what, k + 1, dirs.size(),
-                 b.id.c_str(), vps.size(), pairs.size(), s);
+  auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  auto progress = [&](int done, int total) {
+    std::fprintf(stderr, "%s: panoramas of building %d/%d (%.0f s)\n", what, done, total, seconds());
+  };
+  const engine::PanoramaSet ps =
+      cache.empty() ? engine::render_panorama_set(dirs, pc, progress) : engine::cached_panorama_set(cache, dirs, pc, progress);
+  const models::ImageSet& images = ps.images.front();
+  const int n = images.size(), F = cnn.feature_dim();
+  models::PairSet set;
+  std::vector<float> feats(static_cast<size_t>(n) * F);
+  constexpr int kBatch = 32;
+  for (int i = 0; i < n; i += kBatch) {
+    const int m = std::min(kBatch, n - i);
+    models::Tensor batch({m, 3, images.height, images.width});
+    for (int k = 0; k < m; ++k) images.write(i + k, batch, k);
+    const models::RoomClassifierOutput out = cnn.forward(batch);
+    std::copy(out.features.data.begin(), out.features.data.end(), feats.begin() + static_cast<long>(i) * F);
   }
-  set.features = models::Tensor::from({static_cast<int>(set.positions.size()), F}, std::move(feats));
+  std::fprintf(stderr, "%s: features of %d panoramas (%.0f s)\n", what, n, seconds());
+  set.features = models::Tensor::from({n, F}, std::move(feats));
+  set.positions.resize(static_cast<size_t>(n));
+  int used = 0;
+  for (size_t bi = 0; bi < ps.building_ids.size(); ++bi) {
+    const fs::path dir = dirs[bi];
+    const sim::Building b = sim::load_building(dir, false);
+    std::vector<int> rows, vps;  // samples of this building, and their viewpoint indices
+    for (int i = 0; i < n; ++i)
+      if (ps.building[static_cast<size_t>(i)] == static_cast<int>(bi)) {
+        const auto v = b.nav.find(ps.viewpoint[static_cast<size_t>(i)]);
+        if (!v) throw sim::Error(dir.string(), "panorama set names viewpoint " + ps.viewpoint[static_cast<size_t>(i)] + ", not in the building");
+        const auto& p = b.nav.viewpoints[static_cast<size_t>(*v)].position;
+        set.positions[static_cast<size_t>(i)] = {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
+        rows.push_back(i);
+        vps.push_back(*v);
+      }
+    const auto pairs = engine::sample_pairs(b, vps, sampling, sim::hash64(std::to_string(seed) + "/pairs/" + b.id));
+    for (const auto& p : pairs)
+      set.pairs.push_back({rows[static_cast<size_t>(p.a)], rows[static_cast<size_t>(p.b)], p.same});
+    used += !pairs.empty();
+  }
   if (buildings_used) *buildings_used = used;
   return set;
 }
@@ -112,7 +133,7 @@ int cmd_train_localizer(const TrainArgs& a) {
   engine::PairSampling sampling;
   sampling.per_class = 300;
   sampling.far_share = 0.25;  // some far negatives, so pairs beyond 10 m are scored as different
-  const models::PairSet data = extract(cnn, dirs, sampling, a.seed, "train localizer", nullptr);
+  const models::PairSet data = extract(cnn, dirs, a.perception.cache, sampling, a.seed, "train localizer", nullptr);
   std::fprintf(stderr, "train localizer: %zu cameras, %zu balanced pairs from %zu buildings; features of %s\n",
                data.positions.size(), data.pairs.size(), dirs.size(), cnn_file.filename().string().c_str());
   std::vector<PoseInputRun> runs = {{*pose, fs::path(a.out)}};
@@ -161,7 +182,7 @@ int cmd_eval_localizer(const EvalLocalizerArgs& a) {
   sampling.per_class = 300;
   sampling.far_share = 0.0;
   int used = 0;
-  const models::PairSet data = extract(cnn, dirs, sampling, a.seed, "eval localizer", &used);
+  const models::PairSet data = extract(cnn, dirs, a.cache, sampling, a.seed, "eval localizer", &used);
   nlohmann::json j;
   j["buildings"] = used;
   j["pairs"] = data.pairs.size();

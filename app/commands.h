@@ -134,7 +134,6 @@ struct TrainPerceptionArgs {
 };
 
 struct TrainArgs {
-struct TrainArgs {
   std::string what;            //!< markov | perception | localizer (predictor | navigator later)
   std::string buildings;
   std::string out;
@@ -148,11 +147,13 @@ int cmd_train(const TrainArgs& a);
 int cmd_train_perception(const TrainArgs& a);
 /// @brief `train localizer`: the same-room MLP (app/cmd_localizer.cpp).
 int cmd_train_localizer(const TrainArgs& a);
+
 struct EvalLocalizerArgs {
   std::string buildings;             //!< test buildings
   std::vector<std::string> weights;  //!< same-room weight files (empty = the shipped one)
   std::string classifier;            //!< "" = the shipped room classifier
   uint64_t seed = 0;                 //!< pair sampling
+  std::string cache;                 //!< panorama-set cache folder
   std::string out;                   //!< metrics JSON
   std::string append_md;             //!< optional: append a results table to this markdown file
   std::string command_line;          //!< for the table's provenance line

@@ -132,7 +132,7 @@ int main(int argc, char** argv) {
     t->add_option("--curve", tp.curve, "perception: loss-curve PNG (default: WEIGHTS with .loss.png)");
     t->add_option("--eval-buildings", tp.eval_buildings, "perception: score on these buildings after training");
     t->add_option("--report", tp.report, "perception: JSON with settings, times and scores");
-    t->add_option("--cache", tp.cache, "perception: folder caching rendered panorama sets");
+    t->add_option("--cache", tp.cache, "perception, localizer: folder caching rendered panorama sets");
     t->add_option("--threads", tp.threads, "perception: threads for rendering and training")->check(CLI::Range(1, 64));
     t->add_flag("--quiet", tp.quiet, "perception: no progress");
   }
@@ -157,6 +157,7 @@ int main(int argc, char** argv) {
   elc->add_option("--weights", el.weights, "same-room weight files (default: resources/models/same_room.tnw)");
   elc->add_option("--classifier", el.classifier, "room classifier weights (default: resources/models/room_classifier.tnw)");
   elc->add_option("--seed", el.seed, "pair sampling seed");
+  elc->add_option("--cache", el.cache, "folder caching rendered panorama sets (as eval-perception's)");
   elc->add_option("--out", el.out, "metrics JSON (same_room_accuracy = the first weights')")->required();
   elc->add_option("--append-md", el.append_md, "append a results table to this markdown file (docs/results.md)");
 
