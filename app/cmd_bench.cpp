@@ -13,6 +13,8 @@
 #include "sim/building_io.h"
 #include "sim/error.h"
 #include "app/learned_models.h"
+#include "engine/learned_perception.h"
+#include "models/same_room.h"
 #include "app/resources.h"
 #include "engine/agent.h"
 #include "engine/evaluation.h"
@@ -472,6 +474,22 @@ void bm_mlp_step(benchmark::State& state) {
   state.counters["samples/s"] = benchmark::Counter(static_cast<double>(state.iterations() * 64), benchmark::Counter::kIsRate);
 }
 
+/// Same-room scores of one new camera against 16 earlier ones (both orders each, as the agent
+/// scores them; 1 thread): the shipped same-room MLP, or a fresh default one.
+void bm_same_room_scores(benchmark::State& state) {
+  const auto f = resources_dir() / "models" / engine::kSameRoomFile;
+  models::Rng rng(0);
+  const models::SameRoomNet net = std::filesystem::exists(f) ? models::SameRoomNet::load(f) : models::SameRoomNet({}, rng);
+  std::vector<float> feats(static_cast<size_t>(17 * net.config().feature_dim));
+  for (float& v : feats) v = static_cast<float>(rng.normal());
+  std::vector<models::CameraInput> others;
+  for (int i = 1; i <= 16; ++i)
+    others.push_back({feats.data() + static_cast<size_t>(i) * net.config().feature_dim, {float(i), 0.5f * i, 1.5f}});
+  const models::CameraInput here{feats.data(), {0, 0, 1.5f}};
+  for (auto _ : state) benchmark::DoNotOptimize(net.scores(here, others).data());
+  state.counters["pairs/s"] = benchmark::Counter(static_cast<double>(state.iterations() * 16), benchmark::Counter::kIsRate);
+}
+
 /// The shipped room classifier (resources/models), or the default architecture when none is shipped.
 models::RoomClassifier bench_room_classifier() {
   const auto f = resources_dir() / "models" / engine::kRoomClassifierFile;
@@ -558,6 +576,7 @@ int cmd_bench(int argc, char** argv) {
   benchmark::RegisterBenchmark("models/conv2d_3x3_16to32_8x64x128_fwd_bwd/threads", bm_conv2d_fwd_bwd)
       ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("models/mlp_512_256_128_2_batch64_adam_step", bm_mlp_step)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("models/same_room_16_pairs_1thread", bm_same_room_scores)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("models/room_classifier_infer_512x256_1thread", bm_room_classifier_infer, b)
       ->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("models/room_classifier_train_batch32/threads", bm_room_classifier_train)
