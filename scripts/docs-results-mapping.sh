@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Appends to docs/results.md the same-room classifier study (three pose variants on the test
+# buildings) and the mapping measurement (learned P vs the noisy oracle P~ vs ground truth P*).
+# Needs the shipped weights (resources/models/) and test buildings:
+#   toponav gen --split test --seed 0 --out out/buildings/test
+# Usage: scripts/docs-results-mapping.sh [TEST_BUILDINGS [EPISODES_COUNT]]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+B=build/app/toponav
+T=${1:-out/buildings/test}
+N=${2:-40}
+M=resources/models
+mkdir -p out/mapping
+{
+  echo
+  echo "## Same-room classifier and mapping (issue 6; written by \`scripts/docs-results-mapping.sh\`)"
+} >> docs/results.md
+$B eval-localizer --buildings "$T" --weights $M/same_room.tnw --weights $M/same_room.raw.tnw \
+  --weights $M/same_room.none.tnw --cache out/cache --out out/mapping/localizer.json --append-md docs/results.md
+$B episodes --buildings "$T" --task area --count "$N" --seed 0 --out out/mapping/episodes.json
+runs=()
+for spec in "G,P,M" "G,P~,M" "G,P*,M"; do
+  d="out/mapping/$(echo "$spec" | tr ',*~' '_SN')"
+  rm -rf "$d"
+  $B eval --buildings "$T" --episodes out/mapping/episodes.json --agent "$spec" --max-steps 15 --seed 0 --quiet --out "$d"
+  runs+=(--results "$d")
+done
+{
+  echo
+  echo "### Mapping on test episodes ($N Area-Goal episodes of $T, max 15 steps, seed 0)"
+  echo
+  echo "Final scene graph of every entry against the building (docs/engine.md, Mapping): room nodes"
+  echo "created and true regions among the cameras (means per entry), purity and completeness (% of"
+  echo "cameras), fused room-type accuracy (% of room nodes; % of cameras) and the single-panorama"
+  echo "accuracy without fusion."
+} >> docs/results.md
+$B eval-mapping "${runs[@]}" --out out/mapping/mapping.json --append-md docs/results.md
