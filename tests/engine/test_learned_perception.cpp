@@ -169,7 +169,7 @@ TEST(LearnedPerception, CorruptWeightFileIsAOneLineErrorNamingTheFile) {
   const fs::path err = res / "err.txt", out = res / "never";
   const std::string cmd = "TOPONAV_RESOURCES=" + res.string() + " " + std::string(TOPONAV_BINARY) +
                           " eval --buildings " + res.string() + " --episodes " + (res / "none.json").string() +
-                          " --agent G,P,M --out " + out.string() + " 2>" + err.string();
+                          " --agent P,M --out " + out.string() + " 2>" + err.string();
   EXPECT_NE(std::system(cmd.c_str()), 0);
   std::ifstream in(err);
   const std::string text((std::istreambuf_iterator<char>(in)), {});
