@@ -19,10 +19,11 @@
 namespace toponav::models {
 
 /// @brief The region codes the shipped classifier predicts, in output order (MP3D one-letter
-/// codes). Codes too rare in the generated train set to learn are not among them
+/// codes): the 19 codes with >= 1 % of the default train set's labelled panoramas; the rarer
+/// g, r, t, u, w (< 40 panoramas, <= 14 rooms each) are not predicted
 /// (docs/perception.md, "Classes"); a model's own list is `RoomClassifier::classes()`, which is
 /// read from its weight file and is what callers must use.
-inline constexpr const char* kDefaultRoomClasses = "abcdefghijklopstuvwxyz";
+inline constexpr const char* kDefaultRoomClasses = "abcdefhjklmnopsvyzS";
 
 /// @brief Architecture of a room classifier (stored in its weight file).
 struct RoomClassifierConfig {
