@@ -25,6 +25,7 @@ add_executable(toponav_tests
   ui/test_panels.cpp
   ui/test_render_cli.cpp
   app/test_cli.cpp
+  app/test_perception_cli.cpp
   models/test_gradients.cpp
   models/test_training.cpp
   models/test_weights_io.cpp
@@ -35,7 +36,8 @@ target_include_directories(toponav_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(toponav_tests PRIVATE
   TOPONAV_BINARY="$<TARGET_FILE:toponav>"
   TOPONAV_TEST_RESOURCES="${CMAKE_CURRENT_SOURCE_DIR}/resources"
-  TOPONAV_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/test_output")
+  TOPONAV_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/test_output"
+  TOPONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(toponav_tests PRIVATE toponav_app_commands toponav::sim toponav::models toponav::engine toponav::ui
   nlohmann_json::nlohmann_json GTest::gtest_main Threads::Threads)
 add_dependencies(toponav_tests toponav)

@@ -1,0 +1,106 @@
+// train perception / eval-perception through the CLI: a tiny run writes weights, a loss curve and
+// the DESIGN.md metrics keys; a corrupt weight file is a one-line error naming it; the shipped
+// weights reach their recorded accuracy on two held-out test buildings furnished from Debian's
+// real catalogue (the fixture catalogue of the other tests looks different from what they learned).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+  int code;
+  std::string err;
+};
+
+CliRun run(const std::string& args, const std::string& env = "") {
+  const fs::path err_file = fs::path(TOPONAV_TEST_OUTPUT) / "perception_cli" /
+                            (std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".stderr");
+  fs::create_directories(err_file.parent_path());
+  const std::string cmd = env + " " + std::string(TOPONAV_BINARY) + " " + args + " >/dev/null 2>" + err_file.string();
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(err_file);
+  std::string err((std::istreambuf_iterator<char>(in)), {});
+  return {WEXITSTATUS(status), err};
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::path(TOPONAV_TEST_OUTPUT) / "perception_cli" / name;
+  fs::remove_all(p);
+  fs::create_directories(p.parent_path());
+  return p;
+}
+
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream f(p);
+  return nlohmann::json::parse(f);
+}
+
+}  // namespace
+
+TEST(PerceptionCli, TinyTrainAndEvalWriteWeightsCurveAndMetrics) {
+  const fs::path dir = scratch("tiny");
+  ASSERT_EQ(run("gen --split train --count 1 --seed 0 --quiet --out " + (dir / "b").string()).code, 0);
+  const fs::path w = dir / "rc.tnw";
+  const CliRun t = run("train perception --buildings " + (dir / "b").string() + " --out " + w.string() +
+                       " --size 32x16 --width 4,8 --epochs 2 --batch 16 --quiet --report " + (dir / "report.json").string());
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_TRUE(fs::exists(w));
+  EXPECT_TRUE(fs::exists(dir / "rc.loss.png"));
+  const nlohmann::json rep = read_json(dir / "report.json");
+  EXPECT_GT(rep["train_panoramas"].get<int>(), 10);
+  const CliRun e = run("eval-perception --buildings " + (dir / "b").string() + " --weights " + w.string() +
+                       " --quiet --out " + (dir / "m.json").string());
+  ASSERT_EQ(e.code, 0) << e.err;
+  const nlohmann::json m = read_json(dir / "m.json");
+  for (const char* k : {"class_avg_top1", "class_avg_top5", "same_room_accuracy", "per_class", "buildings"})
+    EXPECT_TRUE(m.contains(k)) << k;
+  EXPECT_EQ(m["buildings"].get<int>(), 1);
+  EXPECT_GE(m["class_avg_top5"].get<double>(), m["class_avg_top1"].get<double>());
+  EXPECT_TRUE(fs::exists(dir / "m.per_class.png"));
+  EXPECT_TRUE(fs::exists(dir / "m.confusion.png"));
+}
+
+TEST(PerceptionCli, CorruptWeightsAreOneLineNamingTheFile) {
+  const fs::path dir = scratch("corrupt");
+  fs::create_directories(dir);
+  const fs::path w = dir / "bad.tnw";
+  std::ofstream(w) << "TOPONAVW but not really a weight file";
+  const CliRun e = run("eval-perception --buildings " + dir.string() + " --weights " + w.string() + " --out " +
+                       (dir / "m.json").string());
+  EXPECT_EQ(e.code, 1);
+  EXPECT_EQ(std::count(e.err.begin(), e.err.end(), '\n'), 1) << e.err;
+  EXPECT_NE(e.err.find(w.string()), std::string::npos) << e.err;
+  EXPECT_FALSE(fs::exists(dir / "m.json"));
+}
+
+TEST(PerceptionCli, ShippedWeightsReachRecordedAccuracyOnHeldOutBuildings) {
+  const fs::path catalogue = "/usr/share/sweethome3d/furniture";
+  if (!fs::is_directory(catalogue)) GTEST_SKIP() << catalogue << " missing (scripts/install-deps.sh installs it)";
+  const fs::path check_file = fs::path(TOPONAV_SOURCE_DIR) / "resources/models/room_classifier.check.json";
+  ASSERT_TRUE(fs::exists(check_file)) << "written by scripts/docs-perception.sh";
+  const nlohmann::json check = read_json(check_file);
+  // Debian's catalogue, with a cache of our own in the build tree (never the user's).
+  const std::string env = "TOPONAV_FURNITURE_CATALOGUE=" + catalogue.string() +
+                          " TOPONAV_FURNITURE_CACHE=" + (fs::path(TOPONAV_TEST_OUTPUT) / "real_furniture_cache").string();
+  const fs::path dir = scratch("shipped");
+  const std::string gen = "gen --split " + check["split"].get<std::string>() + " --count " +
+                          std::to_string(check["count"].get<int>()) + " --seed " +
+                          std::to_string(check["seed"].get<int>()) + " --quiet --out " + (dir / "b").string();
+  ASSERT_EQ(run(gen, env).code, 0);
+  const CliRun e = run("eval-perception --quiet --buildings " + (dir / "b").string() + " --out " + (dir / "m.json").string(), env);
+  ASSERT_EQ(e.code, 0) << e.err;
+  const nlohmann::json m = read_json(dir / "m.json");
+  const double tol = check["tolerance"].get<double>();
+  EXPECT_NEAR(m["top1"].get<double>(), check["top1"].get<double>(), tol);
+  EXPECT_NEAR(m["class_avg_top1"].get<double>(), check["class_avg_top1"].get<double>(), tol);
+  EXPECT_EQ(m["panoramas"].get<int>(), check["panoramas"].get<int>());
+}
