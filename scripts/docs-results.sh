@@ -15,6 +15,8 @@ row() {  # spec buildings episodes
 }
 header='| agent | entries | SR | OSR | SPL | SPL-nearest | nav error (m) | wrong-room stop (% of failures) |
 |---|---|---|---|---|---|---|---|'
+# The room-classifier section is written by scripts/docs-perception.sh; keep it.
+keep=$(sed -n '/<!-- perception:begin/,/<!-- perception:end -->/p' docs/results.md 2>/dev/null || true)
 {
   echo "# Agent results"
   echo
@@ -55,4 +57,5 @@ header='| agent | entries | SR | OSR | SPL | SPL-nearest | nav error (m) | wrong
     echo "46); the two halves score alike (97.0 % and 96.9 %), but the figure is not from held-out text."
   fi
 } > docs/results.md
+if [ -n "$keep" ]; then printf '\n%s\n' "$keep" >> docs/results.md; fi
 echo "wrote docs/results.md"

@@ -1,0 +1,101 @@
+#!/usr/bin/env bash
+# The room classifier end to end (docs/perception.md): default train buildings, the study
+# (input size, loss, width) scored on held-out test buildings, the shipped weights
+# resources/models/room_classifier.tnw with its loss curve, the evaluation images, the check
+# figure the test suite compares against, and the "Room classifier" section of docs/results.md.
+# Usage: scripts/docs-perception.sh [--no-study]     (needs jq; uses the real furniture catalogue)
+#   WORK=/tmp/toponav-perception  scratch folder (buildings, rendered-set cache, study reports)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+T=${TOPONAV:-build/app/toponav}
+W=${WORK:-/tmp/toponav-perception}
+STUDY=1
+[ "${1:-}" = --no-study ] && STUDY=0
+TEST_SEED=7 TEST_COUNT=12   # test split, a seed never used in training (training: train split, seed 0)
+SHIP_ARGS=(--size 128x64 --stem-stride 2 --width 16,32,64,128 --loss focal --epochs 14 --seed 0)
+STUDY_EPOCHS=6
+mkdir -p "$W/study"
+[ -d "$W/train" ] || $T gen --split train --seed 0 --quiet --out "$W/train"
+[ -d "$W/test" ] || $T gen --split test --count $TEST_COUNT --seed $TEST_SEED --quiet --out "$W/test"
+
+study() {  # name, then train options
+  local name=$1; shift
+  [ -f "$W/study/$name.json" ] && return 0
+  $T train perception --buildings "$W/train" --out "$W/study/$name.tnw" --eval-buildings "$W/test" \
+    --cache "$W/cache" --report "$W/study/$name.json" --epochs $STUDY_EPOCHS --seed 0 --quiet "$@"
+}
+if [ $STUDY = 1 ]; then
+  study size64_focal_w16 --size 64x32 --width 16,32,64,128
+  study size128s2_focal_w16 --size 128x64 --stem-stride 2 --width 16,32,64,128
+  study size128_focal_w16 --size 128x64 --width 16,32,64,128
+  study size128s2_ce_w16 --size 128x64 --stem-stride 2 --width 16,32,64,128 --loss ce
+  study size128s2_focal_w8 --size 128x64 --stem-stride 2 --width 8,16,32,64
+  study size128s2_focal_w24 --size 128x64 --stem-stride 2 --width 24,48,96,192
+fi
+
+# The shipped weights: the whole training, data generation included, timed from an empty cache.
+mkdir -p resources/models
+load_before=$(cut -d' ' -f1 /proc/loadavg)
+start=$(date +%s)
+rm -rf "$W/ship_train"
+$T gen --split train --seed 0 --quiet --out "$W/ship_train"
+$T train perception --buildings "$W/ship_train" --out resources/models/room_classifier.tnw \
+  --curve docs/images/perception_loss.png --report "$W/ship.json" "${SHIP_ARGS[@]}"
+total=$(( $(date +%s) - start ))
+load_after=$(cut -d' ' -f1 /proc/loadavg)
+cmp -s "$W/ship_train" "$W/train" 2>/dev/null || true
+$T eval-perception --buildings "$W/test" --cache "$W/cache" --out "$W/metrics.json"
+cp "$W/metrics.per_class.png" docs/images/perception_per_class.png
+cp "$W/metrics.confusion.png" docs/images/perception_confusion.png
+
+# The check figure of tests/app/test_perception_cli.cpp: the first two test buildings of the same seed.
+rm -rf "$W/check"
+$T gen --split test --count 2 --seed $TEST_SEED --quiet --out "$W/check"
+$T eval-perception --buildings "$W/check" --out "$W/check.json" --quiet
+jq --argjson seed $TEST_SEED '{split: "test", seed: $seed, count: 2, panoramas, top1, class_avg_top1,
+  tolerance: 3.0, note: "written by scripts/docs-perception.sh; tolerance in percentage points, for another compiler or Embree ISA"}' \
+  "$W/check.json" > resources/models/room_classifier.check.json
+
+# docs/results.md: replace the section between the markers (or append it).
+sec="$W/section.md"
+{
+  echo "<!-- perception:begin (scripts/docs-perception.sh) -->"
+  echo "## Room classifier (docs/perception.md)"
+  echo
+  echo "Class-averaged over the $(jq -r '.classes | length' "$W/metrics.json") classes kept (\`$(jq -r .classes "$W/metrics.json")\`);"
+  echo "test: $(jq .buildings "$W/metrics.json") buildings of \`gen --split test --count $TEST_COUNT --seed $TEST_SEED\`, $(jq .panoramas "$W/metrics.json") panoramas"
+  echo "($(jq '[.excluded[]] | add // 0' "$W/metrics.json") labelled viewpoints of the dropped codes not scored). Target: top-1 >= 70, top-5 >= 90."
+  echo
+  echo "**Shipped** (\`train perception ${SHIP_ARGS[*]}\`): class-averaged top-1 **$(jq '.class_avg_top1*10|round/10' "$W/metrics.json")**,"
+  echo "top-5 **$(jq '.class_avg_top5*10|round/10' "$W/metrics.json")**, top-1 over all panoramas $(jq '.top1*10|round/10' "$W/metrics.json")."
+  echo "Training including data generation: ${total} s wall on 2 threads (load average ${load_before} before, ${load_after} after;"
+  echo "render $(jq '.render_seconds|round' "$W/ship.json") s, optimisation $(jq '.train_seconds|round' "$W/ship.json") s, $(jq '.images_per_second|round' "$W/ship.json") images/s)."
+  echo
+  if ls "$W"/study/*.json >/dev/null 2>&1; then
+    echo "**Study** ($STUDY_EPOCHS epochs each, seed 0, same test buildings; times on the shared machine):"
+    echo
+    echo "| input | stem stride | widths | params | loss | class-avg top-1 | class-avg top-5 | top-1 | train s | images/s |"
+    echo "|---|---|---|---|---|---|---|---|---|---|"
+    for f in "$W"/study/*.json; do
+      jq -r '"| \(.size) | \(.stem_stride) | \(.width) | \(.params) | \(.loss) | \(.eval.class_avg_top1*10|round/10) | \(.eval.class_avg_top5*10|round/10) | \(.eval.top1*10|round/10) | \(.train_seconds|round) | \(.images_per_second|round) |"' "$f"
+    done
+    echo
+  fi
+  echo "| class | test panoramas | top-1 | top-5 |"
+  echo "|---|---|---|---|"
+  jq -r '.per_class | to_entries[] | "| \(.key) \(.value.name) | \(.value.count) | \(if .value.top1 == null then "–" else (.value.top1*10|round/10) end) | \(if .value.top5 == null then "–" else (.value.top5*10|round/10) end) |"' "$W/metrics.json"
+  echo
+  echo "![loss](images/perception_loss.png)"
+  echo "![per class](images/perception_per_class.png)"
+  echo "![confusion](images/perception_confusion.png)"
+  echo "<!-- perception:end -->"
+} > "$sec"
+python3 - "$sec" <<'PY'
+import re, sys
+sec = open(sys.argv[1]).read()
+doc = open("docs/results.md").read()
+pat = re.compile(r"<!-- perception:begin.*?<!-- perception:end -->\n", re.S)
+doc = pat.sub(lambda m: sec, doc) if pat.search(doc) else doc.rstrip("\n") + "\n\n" + sec
+open("docs/results.md", "w").write(doc)
+PY
+echo "wrote resources/models/room_classifier.tnw, docs/results.md (Room classifier), resources/models/room_classifier.check.json"
