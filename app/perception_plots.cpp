@@ -13,6 +13,10 @@ namespace {
 const cv::Scalar kInk(40, 40, 40), kGrid(225, 225, 225), kBlue(200, 120, 40), kOrange(40, 150, 240);
 
 void text(cv::Mat& m, const std::string& s, cv::Point p, double scale = 0.45, const cv::Scalar& c = kInk, int thick = 1) {
+  // Shrink a line that would run off the image (long titles).
+  int base = 0;
+  const int w = cv::getTextSize(s, cv::FONT_HERSHEY_SIMPLEX, scale, thick, &base).width;
+  if (p.x + w > m.cols - 4) scale *= static_cast<double>(m.cols - 4 - p.x) / w;
   cv::putText(m, s, p, cv::FONT_HERSHEY_SIMPLEX, scale, c, thick, cv::LINE_AA);
 }
 

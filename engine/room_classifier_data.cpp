@@ -188,8 +188,8 @@ void write_cache(const fs::path& file, const std::string& key, const PanoramaSet
 PanoramaSet cached_panorama_set(const fs::path& cache_dir, const std::vector<fs::path>& buildings,
                                 const PanoramaSetConfig& config, const PanoramaSetProgress& progress) {
   if (cache_dir.empty()) return render_panorama_set(buildings, config, progress);
-  std::string key = "v1 " + std::to_string(config.render_width) + "x" + std::to_string(config.render_height) + " " +
-                    config.classes + " sizes";
+  std::string key = "v1 ";
+  key += std::to_string(config.render_width) + "x" + std::to_string(config.render_height) + " " + config.classes + " sizes";
   for (const auto& [w, h] : config.sizes) key += " " + std::to_string(w) + "x" + std::to_string(h);
   for (const fs::path& b : buildings) {
     // The folder's path and its building.json's time and size: a regenerated building misses the cache.
@@ -197,7 +197,12 @@ PanoramaSet cached_panorama_set(const fs::path& cache_dir, const std::vector<fs:
     const fs::path j = b / "building.json";
     const auto t = fs::last_write_time(j, ec).time_since_epoch().count();
     const auto n = fs::file_size(j, ec);
-    key += " " + fs::weakly_canonical(b).string() + "@" + std::to_string(t) + ":" + std::to_string(ec ? 0 : n);
+    key += " ";
+    key += fs::weakly_canonical(b).string();
+    key += '@';
+    key += std::to_string(t);
+    key += ':';
+    key += std::to_string(ec ? 0 : n);
   }
   char name[64];
   std::snprintf(name, sizeof name, "pset-%016llx.bin", static_cast<unsigned long long>(fnv1a(key)));

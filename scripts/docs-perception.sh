@@ -13,7 +13,7 @@ STUDY=1
 [ "${1:-}" = --no-study ] && STUDY=0
 TEST_SEED=7 TEST_COUNT=12   # test split, a seed never used in training (training: train split, seed 0)
 SHIP_ARGS=(--size 128x64 --stem-stride 2 --width 16,32,64,128 --loss focal --epochs 14 --seed 0)
-STUDY_EPOCHS=6
+STUDY_EPOCHS=4
 mkdir -p "$W/study"
 [ -d "$W/train" ] || $T gen --split train --seed 0 --quiet --out "$W/train"
 [ -d "$W/test" ] || $T gen --split test --count $TEST_COUNT --seed $TEST_SEED --quiet --out "$W/test"
@@ -27,7 +27,6 @@ study() {  # name, then train options
 if [ $STUDY = 1 ]; then
   study size64_focal_w16 --size 64x32 --width 16,32,64,128
   study size128s2_focal_w16 --size 128x64 --stem-stride 2 --width 16,32,64,128
-  study size128_focal_w16 --size 128x64 --width 16,32,64,128
   study size128s2_ce_w16 --size 128x64 --stem-stride 2 --width 16,32,64,128 --loss ce
   study size128s2_focal_w8 --size 128x64 --stem-stride 2 --width 8,16,32,64
   study size128s2_focal_w24 --size 128x64 --stem-stride 2 --width 24,48,96,192
@@ -43,7 +42,6 @@ $T train perception --buildings "$W/ship_train" --out resources/models/room_clas
   --curve docs/images/perception_loss.png --report "$W/ship.json" "${SHIP_ARGS[@]}"
 total=$(( $(date +%s) - start ))
 load_after=$(cut -d' ' -f1 /proc/loadavg)
-cmp -s "$W/ship_train" "$W/train" 2>/dev/null || true
 $T eval-perception --buildings "$W/test" --cache "$W/cache" --out "$W/metrics.json"
 cp "$W/metrics.per_class.png" docs/images/perception_per_class.png
 cp "$W/metrics.confusion.png" docs/images/perception_confusion.png
