@@ -1,22 +1,24 @@
 #!/usr/bin/env bash
-# Appends to docs/results.md the same-room classifier study (three pose variants on the test
+# Writes into docs/results.md (between mapping:begin/end markers, replacing an earlier run) the same-room classifier study (three pose variants on the test
 # buildings) and the mapping measurement (learned P vs the noisy oracle P~ vs ground truth P*).
-# Needs the shipped weights (resources/models/) and test buildings:
-#   toponav gen --split test --seed 0 --out out/buildings/test
+# Needs the shipped weights (resources/models/) and the held-out test buildings of the room
+# classifier (scripts/docs-perception.sh: test split, seed 7, never used in training):
+#   toponav gen --split test --count 12 --seed 7 --out out/buildings/test7
 # Usage: scripts/docs-results-mapping.sh [TEST_BUILDINGS [EPISODES_COUNT]]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=build/app/toponav
-T=${1:-out/buildings/test}
+T=${1:-out/buildings/test7}
 N=${2:-40}
 M=resources/models
 mkdir -p out/mapping
+sec=out/mapping/section.md
 {
-  echo
+  echo "<!-- mapping:begin (written by scripts/docs-results-mapping.sh) -->"
   echo "## Same-room classifier and mapping (issue 6; written by \`scripts/docs-results-mapping.sh\`)"
-} >> docs/results.md
+} > $sec
 $B eval-localizer --buildings "$T" --weights $M/same_room.tnw --weights $M/same_room.raw.tnw \
-  --weights $M/same_room.none.tnw --cache out/cache --out out/mapping/localizer.json --append-md docs/results.md
+  --weights $M/same_room.none.tnw --cache out/cache --out out/mapping/localizer.json --append-md $sec
 $B episodes --buildings "$T" --task area --count "$N" --seed 0 --out out/mapping/episodes.json
 runs=()
 for spec in "G,P,M" "G,P~,M" "G,P*,M"; do
@@ -33,5 +35,16 @@ done
   echo "created and true regions among the cameras (means per entry), purity and completeness (% of"
   echo "cameras), fused room-type accuracy (% of room nodes; % of cameras) and the single-panorama"
   echo "accuracy without fusion."
-} >> docs/results.md
-$B eval-mapping "${runs[@]}" --out out/mapping/mapping.json --append-md docs/results.md
+} >> $sec
+$B eval-mapping "${runs[@]}" --out out/mapping/mapping.json --append-md $sec
+echo "<!-- mapping:end -->" >> $sec
+# docs/results.md: replace the section between the markers (or append it).
+python3 - "$sec" <<'PY'
+import re, sys
+sec = open(sys.argv[1]).read()
+doc = open("docs/results.md").read()
+pat = re.compile(r"<!-- mapping:begin.*?<!-- mapping:end -->\n", re.S)
+doc = pat.sub(lambda m: sec, doc) if pat.search(doc) else doc.rstrip("\n") + "\n\n" + sec
+open("docs/results.md", "w").write(doc)
+PY
+echo "wrote docs/results.md (Same-room classifier and mapping)"

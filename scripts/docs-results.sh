@@ -17,6 +17,8 @@ header='| agent | entries | SR | OSR | SPL | SPL-nearest | nav error (m) | wrong
 |---|---|---|---|---|---|---|---|'
 # The room-classifier section is written by scripts/docs-perception.sh; keep it.
 keep=$(sed -n '/<!-- perception:begin/,/<!-- perception:end -->/p' docs/results.md 2>/dev/null || true)
+# ... and the same-room / mapping section of scripts/docs-results-mapping.sh.
+keep_mapping=$(sed -n '/<!-- mapping:begin/,/<!-- mapping:end -->/p' docs/results.md 2>/dev/null || true)
 {
   echo "# Agent results"
   echo
@@ -58,4 +60,5 @@ keep=$(sed -n '/<!-- perception:begin/,/<!-- perception:end -->/p' docs/results.
   fi
 } > docs/results.md
 if [ -n "$keep" ]; then printf '\n%s\n' "$keep" >> docs/results.md; fi
+if [ -n "$keep_mapping" ]; then printf '\n%s\n' "$keep_mapping" >> docs/results.md; fi
 echo "wrote docs/results.md"
