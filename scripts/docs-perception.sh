@@ -12,25 +12,11 @@ W=${WORK:-/tmp/toponav-perception}
 STUDY=1
 [ "${1:-}" = --no-study ] && STUDY=0
 TEST_SEED=7 TEST_COUNT=12   # test split, a seed never used in training (training: train split, seed 0)
-SHIP_ARGS=(--size 128x64 --stem-stride 2 --width 16,32,64,128 --loss focal --epochs 14 --seed 0)
+SHIP_ARGS=(--size 128x64 --stem-stride 2 --width 16,32,64,128 --loss focal --epochs 10 --seed 0)
 STUDY_EPOCHS=4
 mkdir -p "$W/study"
 [ -d "$W/train" ] || $T gen --split train --seed 0 --quiet --out "$W/train"
 [ -d "$W/test" ] || $T gen --split test --count $TEST_COUNT --seed $TEST_SEED --quiet --out "$W/test"
-
-study() {  # name, then train options
-  local name=$1; shift
-  [ -f "$W/study/$name.json" ] && return 0
-  $T train perception --buildings "$W/train" --out "$W/study/$name.tnw" --eval-buildings "$W/test" \
-    --cache "$W/cache" --report "$W/study/$name.json" --epochs $STUDY_EPOCHS --seed 0 --quiet "$@"
-}
-if [ $STUDY = 1 ]; then
-  study size64_focal_w16 --size 64x32 --width 16,32,64,128
-  study size128s2_focal_w16 --size 128x64 --stem-stride 2 --width 16,32,64,128
-  study size128s2_ce_w16 --size 128x64 --stem-stride 2 --width 16,32,64,128 --loss ce
-  study size128s2_focal_w8 --size 128x64 --stem-stride 2 --width 8,16,32,64
-  study size128s2_focal_w24 --size 128x64 --stem-stride 2 --width 24,48,96,192
-fi
 
 # The shipped weights: the whole training, data generation included, timed from an empty cache.
 mkdir -p resources/models
@@ -53,6 +39,21 @@ $T eval-perception --buildings "$W/check" --out "$W/check.json" --quiet
 jq --argjson seed $TEST_SEED '{split: "test", seed: $seed, count: 2, panoramas, top1, class_avg_top1,
   tolerance: 3.0, note: "written by scripts/docs-perception.sh; tolerance in percentage points, for another compiler or Embree ISA"}' \
   "$W/check.json" > resources/models/room_classifier.check.json
+
+study() {  # name, then train options
+  local name=$1; shift
+  [ -f "$W/study/$name.json" ] && return 0
+  $T train perception --buildings "$W/train" --out "$W/study/$name.tnw" --eval-buildings "$W/test" \
+    --cache "$W/cache" --report "$W/study/$name.json" --epochs $STUDY_EPOCHS --seed 0 --quiet "$@"
+}
+if [ $STUDY = 1 ]; then
+  # Input size at the shipped widths; then loss and widths at 64x32, where a run costs a quarter.
+  study size64_focal_w16 --size 64x32 --width 16,32,64,128
+  study size128s2_focal_w16 --size 128x64 --stem-stride 2 --width 16,32,64,128
+  study size64_ce_w16 --size 64x32 --width 16,32,64,128 --loss ce
+  study size64_focal_w8 --size 64x32 --width 8,16,32,64
+  study size64_focal_w24 --size 64x32 --width 24,48,96,192
+fi
 
 # docs/results.md: replace the section between the markers (or append it).
 sec="$W/section.md"
