@@ -72,3 +72,26 @@ TEST(LocalizerCli, TrainsDeterministicallyDrawsTheCurveAndEvaluates) {
   EXPECT_NE(bad.err.find((dir / "bad.tnw").string()), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(dir / "never.json"));
 }
+
+TEST(LocalizerCli, ShippedWeightsReachRecordedAccuracyOnHeldOutBuildings) {
+  const fs::path catalogue = "/usr/share/sweethome3d/furniture";
+  if (!fs::is_directory(catalogue)) GTEST_SKIP() << catalogue << " missing (scripts/install-deps.sh installs it)";
+  const fs::path check_file = fs::path(TOPONAV_SOURCE_DIR) / "resources/models/same_room.check.json";
+  ASSERT_TRUE(fs::exists(check_file)) << "recorded with the shipped weights (resources/models/README.md)";
+  const nlohmann::json check = read_json(check_file);
+  // Debian's catalogue, with a cache of our own in the build tree (never the user's).
+  const std::string env = "TOPONAV_FURNITURE_CATALOGUE=" + catalogue.string() +
+                          " TOPONAV_FURNITURE_CACHE=" + (fs::path(TOPONAV_TEST_OUTPUT) / "real_furniture_cache").string();
+  const fs::path dir = fs::path(TOPONAV_TEST_OUTPUT) / "localizer_cli" / "shipped";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string gen = "gen --split " + check["split"].get<std::string>() + " --count " +
+                          std::to_string(check["count"].get<int>()) + " --seed " +
+                          std::to_string(check["seed"].get<int>()) + " --quiet --out " + (dir / "b").string();
+  ASSERT_EQ(run(gen, env).code, 0);
+  const CliRun e = run("eval-localizer --buildings " + (dir / "b").string() + " --out " + (dir / "m.json").string(), env);
+  ASSERT_EQ(e.code, 0) << e.err;
+  const nlohmann::json m = read_json(dir / "m.json");
+  EXPECT_EQ(m["pairs"].get<int>(), check["pairs"].get<int>());
+  EXPECT_NEAR(m["same_room_accuracy"].get<double>(), check["same_room_accuracy"].get<double>(), check["tolerance"].get<double>());
+}
