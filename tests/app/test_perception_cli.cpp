@@ -99,8 +99,11 @@ TEST(PerceptionCli, ShippedWeightsReachRecordedAccuracyOnHeldOutBuildings) {
   const CliRun e = run("eval-perception --quiet --buildings " + (dir / "b").string() + " --out " + (dir / "m.json").string(), env);
   ASSERT_EQ(e.code, 0) << e.err;
   const nlohmann::json m = read_json(dir / "m.json");
-  const double tol = check["tolerance"].get<double>();
-  EXPECT_NEAR(m["top1"].get<double>(), check["top1"].get<double>(), tol);
-  EXPECT_NEAR(m["class_avg_top1"].get<double>(), check["class_avg_top1"].get<double>(), tol);
+  // On the build that wrote the figures they are met exactly (rendering and inference are
+  // deterministic); the tolerances allow a few panoramas to flip on another compiler or ISA.
+  EXPECT_NEAR(m["top1"].get<double>(), check["top1"].get<double>(), check["tolerance"].get<double>());
+  EXPECT_NEAR(m["class_avg_top1"].get<double>(), check["class_avg_top1"].get<double>(),
+              check["class_avg_tolerance"].get<double>());
+  EXPECT_GT(m["top1"].get<double>(), 3.0 * 100.0 / 19.0);  // far above chance, whatever the file says
   EXPECT_EQ(m["panoramas"].get<int>(), check["panoramas"].get<int>());
 }
