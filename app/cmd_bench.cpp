@@ -12,6 +12,9 @@
 #include "app/commands.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
+#include "app/learned_models.h"
+#include "engine/learned_perception.h"
+#include "models/same_room.h"
 #include "app/resources.h"
 #include "engine/agent.h"
 #include "engine/evaluation.h"
@@ -27,7 +30,9 @@
 #include <filesystem>
 #include <thread>
 
+#include "engine/room_classifier_input.h"
 #include "models/conv.h"
+#include "models/room_classifier_training.h"
 #include "models/layers.h"
 #include "models/losses.h"
 #include "models/ops.h"
@@ -225,7 +230,7 @@ void bm_agent_step(benchmark::State& state, const std::string& spec) {
   cfg.max_steps = 50;
   auto markov = std::make_shared<const engine::TypeMarkovTable>(
       engine::load_type_markov(resources_dir() / "type_markov.json"));
-  const auto modules = engine::AgentModules::resolve(cfg.spec, markov);
+  const auto modules = engine::AgentModules::resolve(cfg.spec, markov, learned_perception_for(cfg.spec));
   size_t e = 0;
   auto agent = std::make_unique<engine::Agent>(world, episodes[e], 0, cfg, modules);
   for (auto _ : state) {
@@ -335,7 +340,7 @@ struct DebuggerBench {
     engine::AgentConfig cfg;
     cfg.spec = engine::AgentSpec::parse("G*,P*,M");
     cfg.max_steps = 30;
-    const auto modules = engine::AgentModules::resolve(cfg.spec, nullptr);
+    const auto modules = engine::AgentModules::resolve(cfg.spec, nullptr, learned_perception_for(cfg.spec));
     for (const engine::Episode& e : bench_episodes(*building, 12)) {
       engine::Agent agent(world, e, 0, cfg, modules);
       engine::Trace t;
@@ -469,6 +474,61 @@ void bm_mlp_step(benchmark::State& state) {
   state.counters["samples/s"] = benchmark::Counter(static_cast<double>(state.iterations() * 64), benchmark::Counter::kIsRate);
 }
 
+/// Same-room scores of one new camera against 16 earlier ones (both orders each, as the agent
+/// scores them; 1 thread): the shipped same-room MLP, or a fresh default one.
+void bm_same_room_scores(benchmark::State& state) {
+  const auto f = resources_dir() / "models" / engine::kSameRoomFile;
+  models::Rng rng(0);
+  const models::SameRoomNet net = std::filesystem::exists(f) ? models::SameRoomNet::load(f) : models::SameRoomNet({}, rng);
+  std::vector<float> feats(static_cast<size_t>(17 * net.config().feature_dim));
+  for (float& v : feats) v = static_cast<float>(rng.normal());
+  std::vector<models::CameraInput> others;
+  for (int i = 1; i <= 16; ++i)
+    others.push_back({feats.data() + static_cast<size_t>(i) * net.config().feature_dim, {float(i), 0.5f * i, 1.5f}});
+  const models::CameraInput here{feats.data(), {0, 0, 1.5f}};
+  for (auto _ : state) benchmark::DoNotOptimize(net.scores(here, others).data());
+  state.counters["pairs/s"] = benchmark::Counter(static_cast<double>(state.iterations() * 16), benchmark::Counter::kIsRate);
+}
+
+/// The shipped room classifier (resources/models), or the default architecture when none is shipped.
+models::RoomClassifier bench_room_classifier() {
+  const auto f = resources_dir() / "models" / engine::kRoomClassifierFile;
+  if (std::filesystem::exists(f)) return models::RoomClassifier::load(f);
+  std::fprintf(stderr, "bench: %s missing; timing a fresh default room classifier\n", f.c_str());
+  return models::RoomClassifier(models::RoomClassifierConfig{});
+}
+
+/// Room-classifier inference on one lit 512×256 panorama of the bench building (box filter to
+/// the input size, forward, softmax, spread onto region codes), 1 thread.
+void bm_room_classifier_infer(benchmark::State& state, std::shared_ptr<const sim::Building> b) {
+  models::set_num_threads(1);
+  const models::RoomClassifier model = bench_room_classifier();
+  const sim::PanoramaRenderer r(*b);
+  const sim::RenderOutput pano = r.render_panorama(b->nav.viewpoints.front().position.cast<float>(), 0.0, 512, 256);
+  for (auto _ : state) benchmark::DoNotOptimize(engine::classify_panorama(model, pano).feature.data());
+  models::set_num_threads(0);
+}
+
+/// Room-classifier training throughput (the shipped architecture, batch 32, focal loss, Adam,
+/// augmentation): one epoch over 64 random images per iteration; arg 0 = threads.
+void bm_room_classifier_train(benchmark::State& state) {
+  models::set_num_threads(static_cast<int>(state.range(0)));
+  const models::RoomClassifierConfig cfg = bench_room_classifier().config();
+  models::ImageSet data;
+  data.width = cfg.width, data.height = cfg.height;
+  models::Rng rng(0);
+  for (int i = 0; i < 64; ++i) {
+    for (size_t k = 0; k < data.image_values(); ++k) data.sums.push_back(static_cast<uint16_t>(rng.index(256)));
+    data.labels.push_back(i % cfg.num_classes());
+  }
+  models::RoomClassifier model(cfg, 0);
+  models::RoomTrainConfig t;
+  t.epochs = 1;
+  for (auto _ : state) models::train_room_classifier(model, data, t);
+  models::set_num_threads(0);
+  state.counters["images/s"] = benchmark::Counter(static_cast<double>(state.iterations() * 64), benchmark::Counter::kIsRate);
+}
+
 }  // namespace
 
 int cmd_bench(int argc, char** argv) {
@@ -502,7 +562,7 @@ int cmd_bench(int argc, char** argv) {
   benchmark::RegisterBenchmark("gen/plan_and_geometry", bm_generate_geometry)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("gen/navigability", bm_navigability)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("gen/building_with_files", bm_generate_building)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("agent/step/G,P,M", bm_agent_step, std::string("G,P,M"))->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("agent/step/G,P~,M", bm_agent_step, std::string("G,P~,M"))->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("agent/step/G*,P*,M", bm_agent_step, std::string("G*,P*,M"))->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("eval/oracle_G*,P*,M/threads", bm_eval_oracle)
       ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
@@ -516,6 +576,11 @@ int cmd_bench(int argc, char** argv) {
   benchmark::RegisterBenchmark("models/conv2d_3x3_16to32_8x64x128_fwd_bwd/threads", bm_conv2d_fwd_bwd)
       ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("models/mlp_512_256_128_2_batch64_adam_step", bm_mlp_step)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("models/same_room_16_pairs_1thread", bm_same_room_scores)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("models/room_classifier_infer_512x256_1thread", bm_room_classifier_infer, b)
+      ->UseRealTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("models/room_classifier_train_batch32/threads", bm_room_classifier_train)
+      ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

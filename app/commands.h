@@ -113,13 +113,71 @@ struct DiffArgs {
 };
 int cmd_diff(const DiffArgs& a);
 
+/// @brief `train perception` options beyond DESIGN's (docs/perception.md).
+struct TrainPerceptionArgs {
+  int epochs = 14;
+  std::string size = "128x64";          //!< classifier input WIDTHxHEIGHT (divides 512x256)
+  std::string loss = "focal";           //!< focal (gamma 0.5) | ce
+  float gamma = 0.5f;
+  std::string width = "16,32,64,128";   //!< channels per conv stage
+  int stem_stride = 1;                  //!< stride of the first conv
+  int batch = 32;
+  float lr = 2e-3f;
+  float class_weight_power = 0.5f;      //!< class weight ∝ (mean count / count)^power
+  std::string classes;                  //!< region codes kept; "" = models::kDefaultRoomClasses
+  std::string curve;                    //!< loss-curve PNG; "" = WEIGHTS with .loss.png
+  std::string eval_buildings;           //!< optional: score on these after training
+  std::string report;                   //!< optional: JSON with settings, times, scores
+  std::string cache;                    //!< optional: folder caching rendered panorama sets
+  int threads = 2;
+  bool quiet = false;
+};
+
 struct TrainArgs {
-  std::string what;            //!< markov (perception | localizer | predictor | navigator later)
+  std::string what;            //!< markov | perception | localizer (predictor | navigator later)
   std::string buildings;
   std::string out;
   uint64_t seed = 0;
+  TrainPerceptionArgs perception;
+  std::string pose = "fourier";  //!< localizer: none | raw | fourier
+  std::string classifier;        //!< localizer: room classifier weights ("" = the shipped one)
+  bool variants = false;         //!< localizer: also train the other two pose variants (<out stem>.<pose>.tnw)
 };
 int cmd_train(const TrainArgs& a);
+int cmd_train_perception(const TrainArgs& a);
+/// @brief `train localizer`: the same-room MLP (app/cmd_localizer.cpp).
+int cmd_train_localizer(const TrainArgs& a);
+
+struct EvalLocalizerArgs {
+  std::string buildings;             //!< test buildings
+  std::vector<std::string> weights;  //!< same-room weight files (empty = the shipped one)
+  std::string classifier;            //!< "" = the shipped room classifier
+  uint64_t seed = 0;                 //!< pair sampling
+  std::string cache;                 //!< panorama-set cache folder
+  std::string out;                   //!< metrics JSON
+  std::string append_md;             //!< optional: append a results table to this markdown file
+  std::string command_line;          //!< for the table's provenance line
+};
+int cmd_eval_localizer(const EvalLocalizerArgs& a);
+
+struct EvalMappingArgs {
+  std::vector<std::string> results;  //!< eval results directories (one table row each)
+  std::string buildings;             //!< replaces the traces' buildings root
+  std::string out;                   //!< metrics JSON
+  std::string append_md;             //!< optional markdown file to append the table to
+  std::string command_line;
+};
+int cmd_eval_mapping(const EvalMappingArgs& a);
+
+struct EvalPerceptionArgs {
+  std::string buildings;
+  std::string weights;   //!< folder with room_classifier.tnw, or the file; "" = resources/models
+  std::string out;       //!< metrics.json; pictures beside it (<stem>.per_class.png, <stem>.confusion.png)
+  std::string cache;     //!< optional: folder caching rendered panorama sets
+  int threads = 2;
+  bool quiet = false;
+};
+int cmd_eval_perception(const EvalPerceptionArgs& a);
 
 struct RenderArgs {
   std::string trace;        //!< one trace file

@@ -112,11 +112,61 @@ int main(int argc, char** argv) {
   di->add_option("results_b", df.b, "RESULTS_B")->required();
 
   TrainArgs tr;
-  auto* t = app.add_subcommand("train", "build or train a model (now: markov, the type-Markov predictor table)");
-  t->add_option("what", tr.what, "markov")->required()->check(CLI::IsMember({"markov"}));
+  auto* t = app.add_subcommand("train", "build or train a model: markov (the type-Markov predictor table), perception (the room classifier), localizer (the same-room MLP)");
+  t->add_option("what", tr.what, "markov | perception | localizer")->required()->check(CLI::IsMember({"markov", "perception", "localizer"}));
   t->add_option("--buildings", tr.buildings, "train buildings")->required();
   t->add_option("--out", tr.out, "output file")->required();
   t->add_option("--seed", tr.seed, "seed");
+  {  // perception (the room classifier); docs/perception.md
+    auto& tp = tr.perception;
+    t->add_option("--epochs", tp.epochs, "perception: epochs")->check(CLI::PositiveNumber);
+    t->add_option("--size", tp.size, "perception: input WIDTHxHEIGHT dividing 512x256 (default 128x64)");
+    t->add_option("--loss", tp.loss, "perception: focal (gamma 0.5) | ce")->check(CLI::IsMember({"focal", "ce"}));
+    t->add_option("--gamma", tp.gamma, "perception: focal loss gamma");
+    t->add_option("--width", tp.width, "perception: channels per conv stage (default 16,32,64,128)");
+    t->add_option("--stem-stride", tp.stem_stride, "perception: stride of the first conv (default 1)")->check(CLI::Range(1, 4));
+    t->add_option("--batch", tp.batch, "perception: batch size")->check(CLI::Range(2, 1024));
+    t->add_option("--lr", tp.lr, "perception: Adam step size (cosine decay)");
+    t->add_option("--class-weight-power", tp.class_weight_power, "perception: class weight = (mean/count)^power");
+    t->add_option("--classes", tp.classes, "perception: region codes kept (default: the shipped list)");
+    t->add_option("--curve", tp.curve, "perception: loss-curve PNG (default: WEIGHTS with .loss.png)");
+    t->add_option("--eval-buildings", tp.eval_buildings, "perception: score on these buildings after training");
+    t->add_option("--report", tp.report, "perception: JSON with settings, times and scores");
+    t->add_option("--cache", tp.cache, "perception, localizer: folder caching rendered panorama sets");
+    t->add_option("--threads", tp.threads, "perception: threads for rendering and training")->check(CLI::Range(1, 64));
+    t->add_flag("--quiet", tp.quiet, "perception: no progress");
+  }
+
+  t->add_option("--pose", tr.pose, "localizer: pose input none | raw | fourier (default fourier, L = 5)")
+      ->check(CLI::IsMember({"none", "raw", "fourier"}));
+  t->add_option("--classifier", tr.classifier, "localizer: room classifier weights (default: resources/models/room_classifier.tnw)");
+  t->add_flag("--variants", tr.variants, "localizer: also train the other two pose variants next to --out (<stem>.<pose>.tnw)");
+
+  EvalPerceptionArgs evp;
+  auto* ep2 = app.add_subcommand("eval-perception", "score the room classifier on a building set (class-averaged top-1/top-5)");
+  ep2->add_option("--buildings", evp.buildings, "folder of building folders")->required();
+  ep2->add_option("--weights", evp.weights, "folder with room_classifier.tnw, or the file (default: resources/models)");
+  ep2->add_option("--out", evp.out, "metrics.json (pictures beside it)")->required();
+  ep2->add_option("--cache", evp.cache, "folder caching rendered panorama sets");
+  ep2->add_option("--threads", evp.threads, "threads")->check(CLI::Range(1, 64));
+  ep2->add_flag("--quiet", evp.quiet, "no progress");
+
+  EvalLocalizerArgs el;
+  auto* elc = app.add_subcommand("eval-localizer", "same-room accuracy on balanced pairs (same floor, within 10 m) of test buildings");
+  elc->add_option("--buildings", el.buildings, "test buildings")->required();
+  elc->add_option("--weights", el.weights, "same-room weight files (default: resources/models/same_room.tnw)");
+  elc->add_option("--classifier", el.classifier, "room classifier weights (default: resources/models/room_classifier.tnw)");
+  elc->add_option("--seed", el.seed, "pair sampling seed");
+  elc->add_option("--cache", el.cache, "folder caching rendered panorama sets (as eval-perception's)");
+  elc->add_option("--out", el.out, "metrics JSON (same_room_accuracy = the first weights')")->required();
+  elc->add_option("--append-md", el.append_md, "append a results table to this markdown file (docs/results.md)");
+
+  EvalMappingArgs em;
+  auto* emc = app.add_subcommand("eval-mapping", "room level of eval runs: rooms created vs visited, purity, fused type accuracy");
+  emc->add_option("--results", em.results, "eval results directories")->required();
+  emc->add_option("--buildings", em.buildings, "replaces the traces' buildings root");
+  emc->add_option("--out", em.out, "metrics JSON")->required();
+  emc->add_option("--append-md", em.append_md, "append the table to this markdown file (docs/results.md)");
 
   RenderArgs rend;
   auto* rd = app.add_subcommand("render", "render the debugger's frames headlessly (PNG per step, MP4)");
@@ -168,6 +218,15 @@ int main(int argc, char** argv) {
     if (*e) return cmd_eval(ev);
     if (*di) return cmd_diff(df);
     if (*t) return cmd_train(tr);
+    if (*elc) {
+      for (int i = 0; i < argc; ++i) el.command_line += (i ? " " : "") + std::string(i ? argv[i] : "toponav");
+      return cmd_eval_localizer(el);
+    }
+    if (*emc) {
+      for (int i = 0; i < argc; ++i) em.command_line += (i ? " " : "") + std::string(i ? argv[i] : "toponav");
+      return cmd_eval_mapping(em);
+    }
+    if (*ep2) return cmd_eval_perception(evp);
     if (*rd) return cmd_render(rend);
     if (*gu) return cmd_gui(gui);
   } catch (const std::exception& e) {
