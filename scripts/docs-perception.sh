@@ -37,7 +37,8 @@ rm -rf "$W/check"
 $T gen --split test --count 2 --seed $TEST_SEED --quiet --out "$W/check"
 $T eval-perception --buildings "$W/check" --out "$W/check.json" --quiet
 jq --argjson seed $TEST_SEED '{split: "test", seed: $seed, count: 2, panoramas, top1, class_avg_top1,
-  tolerance: 3.0, note: "written by scripts/docs-perception.sh; tolerance in percentage points, for another compiler or Embree ISA"}' \
+  tolerance: 3.0, class_avg_tolerance: 6.0,
+  note: "written by scripts/docs-perception.sh; tolerances in percentage points (top-1: ~3 of 112 panoramas; class average: one or two panoramas of a small class), for another compiler or Embree ISA"}' \
   "$W/check.json" > resources/models/room_classifier.check.json
 
 study() {  # name, then train options
