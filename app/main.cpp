@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
   di->add_option("results_b", df.b, "RESULTS_B")->required();
 
   TrainArgs tr;
-  auto* t = app.add_subcommand("train", "build or train a model (now: markov, the type-Markov predictor table)");
+  auto* t = app.add_subcommand("train", "build or train a model: markov (the type-Markov predictor table), perception (the room classifier)");
   t->add_option("what", tr.what, "markov | perception")->required()->check(CLI::IsMember({"markov", "perception"}));
   t->add_option("--buildings", tr.buildings, "train buildings")->required();
   t->add_option("--out", tr.out, "output file")->required();
