@@ -73,7 +73,7 @@ int cmd_demo(const DemoArgs& a) {
   const engine::Episode& ep = episodes.front();
   auto building = std::make_shared<const sim::Building>(sim::load_building(buildings / "test" / ep.scan));
 
-  // The default agent: every slot on, unstarred (stand-ins until the learned models land).
+  // The default agent: every slot on, unstarred (learned perception; G is still the type-Markov stand-in).
   engine::AgentConfig cfg;
   cfg.spec = engine::AgentSpec::parse("G,P,M");
   auto markov = std::make_shared<const engine::TypeMarkovTable>(engine::load_type_markov(resources_dir() / "type_markov.json"));
@@ -84,8 +84,8 @@ int cmd_demo(const DemoArgs& a) {
 
   std::printf("episode    %s in building %s: \"%s\" (goal: %s)\n", agent.instr_id().c_str(), ep.scan.c_str(),
               ep.instructions.front().c_str(), type_name(agent.goal()).c_str());
-  std::printf("agent      %s (perception: noisy oracle, prediction: type-Markov; both labelled stand-ins)\n",
-              cfg.spec.str().c_str());
+  std::printf("agent      %s (perception: %s; prediction: %s)\n", cfg.spec.str().c_str(),
+              modules.perception->name().c_str(), modules.predictor ? modules.predictor->name().c_str() : "none");
   engine::Trace trace;
   while (!agent.done()) {
     const engine::StepRecord r = agent.step();
