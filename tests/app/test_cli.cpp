@@ -7,26 +7,15 @@
 #include <fstream>
 #include <string>
 
+#include "tests/app/cli_run.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int code;
-  std::string err;
-};
+using toponav::test::CliRun;
 
-CliRun run(const std::string& args) {
-  // one stderr file per test: ctest runs tests in parallel processes
-  const fs::path err_file = fs::path(TOPONAV_TEST_OUTPUT) / "cli" /
-                            (std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".stderr");
-  fs::create_directories(err_file.parent_path());
-  const std::string cmd = std::string(TOPONAV_BINARY) + " " + args + " >/dev/null 2>" + err_file.string();
-  const int status = std::system(cmd.c_str());
-  std::ifstream in(err_file);
-  std::string err((std::istreambuf_iterator<char>(in)), {});
-  return {WEXITSTATUS(status), err};
-}
+CliRun run(const std::string& args) { return toponav::test::run_toponav("cli", args); }
 
 int lines(const std::string& s) {
   int n = 0;

@@ -9,26 +9,16 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "tests/app/cli_run.h"
 #include "models/room_classifier.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int code;
-  std::string err;
-};
+using toponav::test::CliRun;
 
-CliRun run(const std::string& args, const std::string& env = "") {
-  const fs::path err_file = fs::path(TOPONAV_TEST_OUTPUT) / "localizer_cli" /
-                            (std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".stderr");
-  fs::create_directories(err_file.parent_path());
-  const std::string cmd = env + " " + std::string(TOPONAV_BINARY) + " " + args + " >/dev/null 2>" + err_file.string();
-  const int status = std::system(cmd.c_str());
-  std::ifstream in(err_file);
-  return {WEXITSTATUS(status), std::string((std::istreambuf_iterator<char>(in)), {})};
-}
+CliRun run(const std::string& args, const std::string& env = "") { return toponav::test::run_toponav("localizer_cli", args, env); }
 
 std::string bytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -12,25 +12,15 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "tests/app/cli_run.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int code;
-  std::string err;
-};
+using toponav::test::CliRun;
 
-CliRun run(const std::string& args, const std::string& env = "") {
-  const fs::path err_file = fs::path(TOPONAV_TEST_OUTPUT) / "perception_cli" /
-                            (std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".stderr");
-  fs::create_directories(err_file.parent_path());
-  const std::string cmd = env + " " + std::string(TOPONAV_BINARY) + " " + args + " >/dev/null 2>" + err_file.string();
-  const int status = std::system(cmd.c_str());
-  std::ifstream in(err_file);
-  std::string err((std::istreambuf_iterator<char>(in)), {});
-  return {WEXITSTATUS(status), err};
-}
+CliRun run(const std::string& args, const std::string& env = "") { return toponav::test::run_toponav("perception_cli", args, env); }
 
 fs::path scratch(const std::string& name) {
   const fs::path p = fs::path(TOPONAV_TEST_OUTPUT) / "perception_cli" / name;
