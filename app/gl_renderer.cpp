@@ -31,36 +31,33 @@ GlRenderer::GlRenderer(GlProcLoader loader) {
 
 GlRenderer::~GlRenderer() { ImGui_ImplOpenGL3_Shutdown(); }
 
-void GlRenderer::upload(const cv::Mat& image, ui::Texture& t) {
-  cv::Mat& rgba = upload_rgba_;
-  cv::cvtColor(image, rgba, image.channels() == 4 ? cv::COLOR_BGRA2RGBA : cv::COLOR_BGR2RGBA);
-  GLuint id = static_cast<GLuint>(reinterpret_cast<intptr_t>(t.id));
-  const bool fresh = id == 0;
-  if (fresh) glGenTextures(1, &id);
-  glBindTexture(GL_TEXTURE_2D, id);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, rgba.cols, rgba.rows, 0, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data);
-  t.id = reinterpret_cast<ImTextureID>(static_cast<intptr_t>(id));
-  t.width = rgba.cols;
-  t.height = rgba.rows;
-}
+namespace {
 
-void GlRenderer::upload_rgb(const uint8_t* rgb, int width, int height, ui::Texture& t) {
+/// (Re)fills texture t (created on first use) with width × height pixels of `format`.
+void fill_texture(const void* pixels, int width, int height, GLenum format, ui::Texture& t) {
   GLuint id = static_cast<GLuint>(reinterpret_cast<intptr_t>(t.id));
-  const bool fresh = id == 0;
-  if (fresh) glGenTextures(1, &id);
+  if (id == 0) glGenTextures(1, &id);
   glBindTexture(GL_TEXTURE_2D, id);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, width, height, 0, GL_RGB, GL_UNSIGNED_BYTE, rgb);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, width, height, 0, format, GL_UNSIGNED_BYTE, pixels);
   t.id = reinterpret_cast<ImTextureID>(static_cast<intptr_t>(id));
   t.width = width;
   t.height = height;
+}
+
+}  // namespace
+
+void GlRenderer::upload(const cv::Mat& image, ui::Texture& t) {
+  cv::Mat& rgba = upload_rgba_;
+  cv::cvtColor(image, rgba, image.channels() == 4 ? cv::COLOR_BGRA2RGBA : cv::COLOR_BGR2RGBA);
+  fill_texture(rgba.data, rgba.cols, rgba.rows, GL_RGBA, t);
+}
+
+void GlRenderer::upload_rgb(const uint8_t* rgb, int width, int height, ui::Texture& t) {
+  fill_texture(rgb, width, height, GL_RGB, t);
 }
 
 void GlRenderer::release(ui::Texture& t) {
