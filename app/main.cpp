@@ -5,10 +5,12 @@
 #include <exception>
 
 #include "app/commands.h"
+#include "models/allocator.h"
 
 using namespace toponav::app;
 
 int main(int argc, char** argv) {
+  toponav::models::keep_freed_memory();  // before any thread: training is 4-5x faster (models/allocator.h)
   if (argc >= 2 && std::string(argv[1]) == "bench") return cmd_bench(argc - 1, argv + 1);
 
   CLI::App app{"toponav: a visual debugger for topological-map navigation agents"};

@@ -4,6 +4,7 @@ add_library(toponav_models STATIC
   tensor.cpp
   autograd.cpp
   ops.cpp
+  allocator.cpp
   parallel.cpp
   init.cpp
   conv.cpp

@@ -35,6 +35,7 @@ add_executable(toponav_tests
   models/test_batch_norm.cpp
   models/test_same_room.cpp
   models/test_room_classifier.cpp
+  models/test_allocator.cpp
 )
 target_include_directories(toponav_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(toponav_tests PRIVATE

@@ -1,0 +1,42 @@
+// keep_freed_memory: a freed multi-MB block is reused, not unmapped and faulted in again.
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+
+#include <cstring>
+#include <memory>
+
+#include "models/allocator.h"
+
+namespace {
+
+long minor_faults() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_minflt;
+}
+
+// Allocates, touches every page of and frees a block of `bytes`; returns the page faults it took.
+long faults_of_one_block(size_t bytes) {
+  const long before = minor_faults();
+  {
+    std::unique_ptr<char[]> block(new char[bytes]);
+    std::memset(block.get(), 1, bytes);
+    volatile char sink = block[bytes / 2];
+    (void)sink;
+  }
+  return minor_faults() - before;
+}
+
+TEST(Allocator, FreedBlocksAreReusedWithoutPageFaults) {
+#if !defined(__GLIBC__)
+  GTEST_SKIP() << "glibc only";
+#endif
+  toponav::models::keep_freed_memory();
+  const size_t bytes = 8u << 20;  // 2048 pages of 4 KB: above glibc's default mmap threshold
+  faults_of_one_block(bytes);    // first use may grow the heap
+  const long again = faults_of_one_block(bytes);
+  // Without the setting glibc maps and unmaps the block each time: >= 2048 faults per use.
+  EXPECT_LT(again, 256) << "a freed 8 MB block was unmapped and faulted in again";
+}
+
+}  // namespace
