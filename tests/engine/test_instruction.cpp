@@ -111,7 +111,7 @@ TEST(Instruction, ParsesHowPeopleWrite) {
   };
   const Case cases[] = {
       {"Go to the bathroom on the second floor and clean the sink", 'a', "sink"},
-      {"Walk into the family room and wipe the lamp", 'f', ""},
+      {"Walk into the family room and wipe the lamp", 'f', "floor lamp"},
       {"Go to the master bedroom and make the bed", 'b', "bed"},
       {"Head into the powder room and check the toilet", 'a', "toilet"},
       {"go to the washroom", 'a', ""},
@@ -146,7 +146,7 @@ TEST(Instruction, ParsesHowPeopleWrite) {
       {"Go to the hallway near the study and clean the console table", 'h', "console table"},
       {"Go to the bathroom with the granite sink and take down the picture", 'a', ""},
       {"Walk past the kitchen and enter the pantry", 'c', ""},
-      {"Go to the room with the piano", 0, ""},
+      {"Go to the room with the piano", 0, "piano"},
   };
   for (const Case& c : cases) {
     const engine::InstructionGoal g = parse_instruction(c.text);
