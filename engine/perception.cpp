@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/same_room_data.h"
 #include "sim/region_codes.h"
 #include "sim/rng.h"
 
@@ -130,23 +131,42 @@ class NoisyOracle final : public Perception {
     for (double& x : p) x /= sum;
     return p;
   }
+  /// One decision error per camera (probability kSameRoomError), not per pair: flipping pairs
+  /// independently makes a camera scored against many earlier ones merge almost surely. An
+  /// erring camera either splits from its true room (every same-room score low) or merges with
+  /// a nearby different room (one camera on its floor within kPairRange scored high), whichever
+  /// is possible, evenly when both are.
   std::vector<double> same_room(const sim::Building& b, int vp, const std::vector<int>& others,
                                 uint64_t seed) const override {
-    std::vector<double> s;
     const int r = b.nav.viewpoints[vp].region_index;
-    for (int o : others) {
+    std::vector<bool> same(others.size());
+    std::vector<size_t> true_room, near_other;
+    for (size_t i = 0; i < others.size(); ++i) {
+      const auto& o = b.nav.viewpoints[others[i]];
+      same[i] = r >= 0 && o.region_index == r;
+      if (same[i]) true_room.push_back(i);
+      else if (viewpoint_floor(b, others[i]) == viewpoint_floor(b, vp) &&
+               (o.position - b.nav.viewpoints[vp].position).norm() <= kPairRange)
+        near_other.push_back(i);
+    }
+    sim::Rng decision(sim::hash64("same/" + std::to_string(seed) + "/" + b.nav.viewpoints[vp].id));
+    if (decision.chance(kSameRoomError)) {
+      const bool merge = !near_other.empty() && (true_room.empty() || decision.chance(0.5));
+      for (size_t i : true_room) same[i] = false;
+      if (merge) same[near_other[static_cast<size_t>(decision.range(0, static_cast<int>(near_other.size()) - 1))]] = true;
+    }
+    std::vector<double> s;
+    for (size_t i = 0; i < others.size(); ++i) {
       sim::Rng rng(sim::hash64("same/" + std::to_string(seed) + "/" + b.nav.viewpoints[vp].id + "/" +
-                               b.nav.viewpoints[o].id));
-      bool same = r >= 0 && b.nav.viewpoints[o].region_index == r;
-      if (rng.chance(kSameRoomError)) same = !same;
-      s.push_back(std::clamp((same ? 0.8 : 0.2) + rng.uniform(-0.15, 0.15), 0.0, 1.0));
+                               b.nav.viewpoints[others[i]].id));
+      s.push_back(std::clamp((same[i] ? 0.8 : 0.2) + rng.uniform(-0.15, 0.15), 0.0, 1.0));
     }
     return s;
   }
   std::string name() const override { return "noisy-oracle (stand-in for the learned classifiers)"; }
 
  private:
-  static constexpr double kSameRoomError = 0.12;  //!< flip rate of the same-room decision
+  static constexpr double kSameRoomError = 0.12;  //!< share of wrong same-room decisions
 };
 
 }  // namespace

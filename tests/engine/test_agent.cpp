@@ -234,6 +234,39 @@ TEST(Agent, ForcedActionBranchesTheAgent) {
   EXPECT_THROW(branch.step(std::string("not-a-candidate")), sim::Error);
 }
 
+TEST(Perception, NoisyOracleErrsOnTwelvePercentOfMappingDecisionsHoweverManyCameras) {
+  // The noisy oracle's same-room error is per decision (join the best-scoring earlier camera when
+  // > 0.5): a camera scored against many earlier ones must not merge more often than against few.
+  const auto& b = *generated();
+  const auto noisy = make_noisy_oracle_perception();
+  std::vector<int> labelled;
+  for (int v = 0; v < b.nav.size(); ++v)
+    if (b.nav.viewpoints[v].region_index >= 0) labelled.push_back(v);
+  ASSERT_GE(labelled.size(), 12u);
+  for (size_t k : {size_t{2}, size_t{10}}) {
+    int decisions = 0, wrong = 0;
+    for (uint64_t seed = 0; seed < 40; ++seed)
+      for (size_t i = k; i < labelled.size(); ++i) {
+        const int vp = labelled[i];
+        const std::vector<int> others(labelled.begin() + static_cast<long>(i - k), labelled.begin() + static_cast<long>(i));
+        const std::vector<double> s = noisy->same_room(b, vp, others, seed);
+        ASSERT_EQ(s.size(), others.size());
+        int best = -1;
+        double top = 0.5;
+        bool has_same = false;
+        for (size_t j = 0; j < others.size(); ++j) {
+          has_same = has_same || b.nav.viewpoints[others[j]].region_index == b.nav.viewpoints[vp].region_index;
+          if (s[j] > top) top = s[j], best = others[j];
+        }
+        const bool right = has_same ? best >= 0 && b.nav.viewpoints[best].region_index == b.nav.viewpoints[vp].region_index
+                                    : best < 0;
+        ++decisions;
+        wrong += !right;
+      }
+    EXPECT_NEAR(static_cast<double>(wrong) / decisions, 0.12, 0.04) << k << " earlier cameras, " << decisions << " decisions";
+  }
+}
+
 TEST(Perception, NoisyOracleIsCalibratedToSeventyPercentWithSimilarErrors) {
   // The matrix itself: 70 % on the diagonal of every row, rows sum to one.
   const auto& m = noisy_confusion_matrix();
