@@ -17,6 +17,7 @@ add_library(toponav_app_commands STATIC
   cmd_eval.cpp
   cmd_train.cpp
   cmd_localizer.cpp
+  same_room_eval.cpp
   cmd_eval_mapping.cpp
   cmd_train_perception.cpp
   cmd_eval_perception.cpp

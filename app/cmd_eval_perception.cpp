@@ -8,6 +8,8 @@
 #include "app/commands.h"
 #include "app/perception_report.h"
 #include "app/resources.h"
+#include "app/same_room_eval.h"
+#include "engine/learned_perception.h"
 #include "engine/room_classifier_input.h"
 #include "models/parallel.h"
 
@@ -34,10 +36,30 @@ int cmd_eval_perception(const EvalPerceptionArgs& a) {
     if (tty && d == n) std::fprintf(stderr, "\n");
   });
   const models::RoomScores s = models::score_room_classifier(model, set.images.front());
+  std::string same_room_line;
 
   nlohmann::json j = scores_json(s, mc.classes);
-  // The same-room classifier is not part of this model; until it exists the key is null.
+  // same_room_accuracy: the same-room classifier stored beside the room classifier, on balanced
+  // pairs of these panoramas (the eval-localizer protocol); null when there is none that reads
+  // this classifier's features.
+  const fs::path same_room_file = weights.parent_path() / engine::kSameRoomFile;
   j["same_room_accuracy"] = nullptr;
+  j["same_room_weights"] = nullptr;
+  if (fs::exists(same_room_file)) {
+    const models::SameRoomNet net = models::SameRoomNet::load(same_room_file);
+    if (net.config().feature_dim == model.feature_dim()) {
+      int used = 0;
+      const models::PairSet pairs = camera_pairs(model, set, engine::building_folders(a.buildings),
+                                                 evaluation_sampling(), 0, &used);
+      const PairScores ps = score_pairs(net, pairs);
+      j["same_room_accuracy"] = ps.accuracy;
+      j["same_room_pairs"] = pairs.pairs.size();
+      j["same_room_weights"] = fs::weakly_canonical(same_room_file).string();
+      char line[96];
+      std::snprintf(line, sizeof line, " same-room %.1f %% on %zu pairs,", ps.accuracy, pairs.pairs.size());
+      same_room_line = line;
+    }
+  }
   j["buildings"] = set.building_ids.size();
   j["building_ids"] = set.building_ids;
   j["panoramas"] = set.images.front().size();
@@ -50,8 +72,8 @@ int cmd_eval_perception(const EvalPerceptionArgs& a) {
   j["implementation"] = "room_classifier";
   const auto [pc, cm] = write_score_images(s, mc.classes, a.out, "room classifier on " + fs::path(a.buildings).filename().string());
   write_json_file_atomically(j, a.out);
-  std::printf("room classifier: class-averaged top-1 %.1f %%, top-5 %.1f %% (%d panoramas, %zu buildings, %.0f s) -> %s, %s, %s\n",
-              s.class_avg_top1(), s.class_avg_top5(), set.images.front().size(), set.building_ids.size(),
+  std::printf("room classifier: class-averaged top-1 %.1f %%, top-5 %.1f %%,%s (%d panoramas, %zu buildings, %.0f s) -> %s, %s, %s\n",
+              s.class_avg_top1(), s.class_avg_top5(), same_room_line.c_str(), set.images.front().size(), set.building_ids.size(),
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), a.out.c_str(),
               pc.filename().c_str(), cm.filename().c_str());
   return 0;

@@ -1,6 +1,5 @@
 // toponav train localizer / eval-localizer: the same-room classifier on the shipped room
 // classifier's features (engine/learned_perception.h, models/same_room.h).
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -12,27 +11,17 @@
 
 #include "app/commands.h"
 #include "app/image_output.h"
+#include "app/perception_report.h"
 #include "app/resources.h"
+#include "app/same_room_eval.h"
 #include "engine/learned_perception.h"
 #include "engine/room_classifier_data.h"
 #include "engine/same_room_data.h"
-#include "sim/building_io.h"
 #include "sim/error.h"
-#include "sim/rng.h"
 
 namespace toponav::app {
 namespace fs = std::filesystem;
 namespace {
-
-std::vector<fs::path> building_dirs(const std::string& root) {
-  if (!fs::is_directory(root)) throw sim::Error(root, "not a folder of buildings");
-  std::vector<fs::path> dirs;
-  for (const auto& e : fs::directory_iterator(root))
-    if (e.is_directory() && e.path().filename().string()[0] != '.') dirs.push_back(e.path());
-  std::sort(dirs.begin(), dirs.end());
-  if (dirs.empty()) throw sim::Error(root, "no buildings");
-  return dirs;
-}
 
 fs::path classifier_path(const std::string& given) {
   return given.empty() ? resources_dir() / "models" / engine::kRoomClassifierFile : fs::path(given);
@@ -53,41 +42,8 @@ models::PairSet extract(const models::RoomClassifier& cnn, const std::vector<fs:
   };
   const engine::PanoramaSet ps =
       cache.empty() ? engine::render_panorama_set(dirs, pc, progress) : engine::cached_panorama_set(cache, dirs, pc, progress);
-  const models::ImageSet& images = ps.images.front();
-  const int n = images.size(), F = cnn.feature_dim();
-  models::PairSet set;
-  std::vector<float> feats(static_cast<size_t>(n) * F);
-  constexpr int kBatch = 32;
-  for (int i = 0; i < n; i += kBatch) {
-    const int m = std::min(kBatch, n - i);
-    models::Tensor batch({m, 3, images.height, images.width});
-    for (int k = 0; k < m; ++k) images.write(i + k, batch, k);
-    const models::RoomClassifierOutput out = cnn.forward(batch);
-    std::copy(out.features.data.begin(), out.features.data.end(), feats.begin() + static_cast<long>(i) * F);
-  }
-  std::fprintf(stderr, "%s: features of %d panoramas (%.0f s)\n", what, n, seconds());
-  set.features = models::Tensor::from({n, F}, std::move(feats));
-  set.positions.resize(static_cast<size_t>(n));
-  int used = 0;
-  for (size_t bi = 0; bi < ps.building_ids.size(); ++bi) {
-    const fs::path dir = dirs[bi];
-    const sim::Building b = sim::load_building(dir, false);
-    std::vector<int> rows, vps;  // samples of this building, and their viewpoint indices
-    for (int i = 0; i < n; ++i)
-      if (ps.building[static_cast<size_t>(i)] == static_cast<int>(bi)) {
-        const auto v = b.nav.find(ps.viewpoint[static_cast<size_t>(i)]);
-        if (!v) throw sim::Error(dir.string(), "panorama set names viewpoint " + ps.viewpoint[static_cast<size_t>(i)] + ", not in the building");
-        const auto& p = b.nav.viewpoints[static_cast<size_t>(*v)].position;
-        set.positions[static_cast<size_t>(i)] = {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
-        rows.push_back(i);
-        vps.push_back(*v);
-      }
-    const auto pairs = engine::sample_pairs(b, vps, sampling, sim::hash64(std::to_string(seed) + "/pairs/" + b.id));
-    for (const auto& p : pairs)
-      set.pairs.push_back({rows[static_cast<size_t>(p.a)], rows[static_cast<size_t>(p.b)], p.same});
-    used += !pairs.empty();
-  }
-  if (buildings_used) *buildings_used = used;
+  models::PairSet set = camera_pairs(cnn, ps, dirs, sampling, seed, buildings_used);
+  std::fprintf(stderr, "%s: features of %d panoramas (%.0f s)\n", what, ps.images.front().size(), seconds());
   return set;
 }
 
@@ -125,7 +81,7 @@ fs::path with_suffix(const fs::path& p, const std::string& suffix) {
 }  // namespace
 
 int cmd_train_localizer(const TrainArgs& a) {
-  const std::vector<fs::path> dirs = building_dirs(a.buildings);
+  const std::vector<fs::path> dirs = engine::building_folders(a.buildings);
   const auto pose = models::parse_pose_input(a.pose);
   if (!pose) throw sim::Error("--pose", "'" + a.pose + "' is not none | raw | fourier");
   const fs::path cnn_file = classifier_path(a.classifier);
@@ -165,7 +121,7 @@ int cmd_train_localizer(const TrainArgs& a) {
 }
 
 int cmd_eval_localizer(const EvalLocalizerArgs& a) {
-  const std::vector<fs::path> dirs = building_dirs(a.buildings);
+  const std::vector<fs::path> dirs = engine::building_folders(a.buildings);
   std::vector<fs::path> weights;
   if (a.weights.empty()) weights.push_back(resources_dir() / "models" / engine::kSameRoomFile);
   for (const std::string& w : a.weights) weights.push_back(w);
@@ -178,9 +134,7 @@ int cmd_eval_localizer(const EvalLocalizerArgs& a) {
       throw sim::Error(weights[i].string(), "expects " + std::to_string(nets[i].config().feature_dim) +
                                                 " features per camera, " + cnn_file.string() + " gives " +
                                                 std::to_string(cnn.feature_dim()));
-  engine::PairSampling sampling;  // evaluation protocol: same floor, within 10 m, balanced
-  sampling.per_class = 300;
-  sampling.far_share = 0.0;
+  const engine::PairSampling sampling = evaluation_sampling();  // same floor, within 10 m, balanced
   int used = 0;
   const models::PairSet data = extract(cnn, dirs, a.cache, sampling, a.seed, "eval localizer", &used);
   nlohmann::json j;
@@ -190,23 +144,14 @@ int cmd_eval_localizer(const EvalLocalizerArgs& a) {
   j["classifier"] = cnn_file.filename().string();
   nlohmann::json variants = nlohmann::json::array();
   for (size_t i = 0; i < nets.size(); ++i) {
-    int right_same = 0, right_diff = 0, same = 0;
-    const int F = nets[i].config().feature_dim;
-    for (const auto& p : data.pairs) {
-      const models::CameraInput ca{data.features.data.data() + static_cast<size_t>(p.a) * F, data.positions[static_cast<size_t>(p.a)]};
-      const models::CameraInput cb{data.features.data.data() + static_cast<size_t>(p.b) * F, data.positions[static_cast<size_t>(p.b)]};
-      const bool said_same = nets[i].score(ca, cb) > 0.5;
-      if (p.same > 0.5f) ++same, right_same += said_same;
-      else right_diff += !said_same;
-    }
-    const int diff = static_cast<int>(data.pairs.size()) - same;
-    const double acc = data.pairs.empty() ? 0.0 : 100.0 * (right_same + right_diff) / static_cast<double>(data.pairs.size());
+    const PairScores sc = score_pairs(nets[i], data);
+    const double acc = sc.accuracy;
     nlohmann::json v;
     v["weights"] = weights[i].filename().string();
     v["pose"] = models::pose_input_name(nets[i].config().pose);
     v["accuracy"] = acc;
-    v["same_room_recall"] = same ? 100.0 * right_same / same : 0.0;
-    v["different_room_recall"] = diff ? 100.0 * right_diff / diff : 0.0;
+    v["same_room_recall"] = sc.same_room_recall;
+    v["different_room_recall"] = sc.different_room_recall;
     variants.push_back(v);
     std::printf("%-28s %-8s accuracy %.2f %%  (same %.1f %%, different %.1f %%)  on %zu pairs\n",
                 weights[i].filename().string().c_str(), v["pose"].get<std::string>().c_str(), acc,
@@ -214,14 +159,7 @@ int cmd_eval_localizer(const EvalLocalizerArgs& a) {
   }
   j["same_room_accuracy"] = variants.empty() ? 0.0 : variants[0]["accuracy"].get<double>();
   j["variants"] = variants;
-  const fs::path out = a.out;
-  const fs::path tmp = out.string() + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream f(tmp);
-    f << j.dump(2) << "\n";
-    if (!f) throw sim::Error(out.string(), "cannot write");
-  }
-  fs::rename(tmp, out);
+  write_json_file_atomically(j, a.out);
   if (!a.append_md.empty()) {
     std::ostringstream md;
     md << "\n### Same-room classifier (" << used << " test buildings, " << data.pairs.size() << " pairs)\n\n"

@@ -2,12 +2,8 @@
 /// @file
 /// @brief Shared by `train perception` and `eval-perception`: size parsing, the scores as JSON
 /// (DESIGN.md keys), pictures beside a JSON file, atomic JSON writes.
-#include <unistd.h>
-
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <string>
 
 #include "app/image_output.h"
@@ -15,6 +11,7 @@
 #include "engine/room_classifier_data.h"
 #include "models/room_classifier_training.h"
 #include "sim/error.h"
+#include "sim/json_file.h"
 #include "sim/region_codes.h"
 
 namespace toponav::app {
@@ -34,23 +31,9 @@ inline std::pair<int, int> parse_size(const std::string& s, const std::string& f
   }
 }
 
+/// Atomic JSON with indent 2 (sim/json_file.h), creating the folder.
 inline void write_json_file_atomically(const nlohmann::json& j, const std::filesystem::path& out) {
-  namespace fs = std::filesystem;
-  const fs::path dir = out.parent_path().empty() ? fs::path(".") : out.parent_path();
-  fs::create_directories(dir);
-  const fs::path tmp = dir / ("." + out.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                              std::to_string(std::random_device{}()));
-  {
-    std::ofstream f(tmp);
-    f << j.dump(2) << "\n";
-    if (!f) throw sim::Error(out.string(), "cannot write");
-  }
-  std::error_code ec;
-  fs::rename(tmp, out, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw sim::Error(out.string(), "cannot rename temp file into place");
-  }
+  sim::write_json_atomically(out, j, 2);  // creates the folder
 }
 
 /// The DESIGN.md keys of `eval-perception` (rates in percent, unrounded) plus details.

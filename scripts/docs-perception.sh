@@ -18,28 +18,38 @@ mkdir -p "$W/study"
 [ -d "$W/train" ] || $T gen --split train --seed 0 --quiet --out "$W/train"
 [ -d "$W/test" ] || $T gen --split test --count $TEST_COUNT --seed $TEST_SEED --quiet --out "$W/test"
 
-# The shipped weights: the whole training, data generation included, timed from an empty cache.
+# The shipped weights: the whole training — buildings, renders, the room classifier, then the
+# same-room classifier on its features (sharing the rendered set) — timed from an empty cache.
 mkdir -p resources/models
 load_before=$(cut -d' ' -f1 /proc/loadavg)
 start=$(date +%s)
-rm -rf "$W/ship_train"
+rm -rf "$W/ship_train" "$W/ship_cache"
 $T gen --split train --seed 0 --quiet --out "$W/ship_train"
-$T train perception --buildings "$W/ship_train" --out resources/models/room_classifier.tnw \
+$T train perception --buildings "$W/ship_train" --out resources/models/room_classifier.tnw --cache "$W/ship_cache" \
   --curve docs/images/perception_loss.png --report "$W/ship.json" "${SHIP_ARGS[@]}"
+perception_done=$(date +%s)
+$T train localizer --buildings "$W/ship_train" --out resources/models/same_room.tnw --cache "$W/ship_cache" \
+  --seed 0 --variants
 total=$(( $(date +%s) - start ))
+localizer_s=$(( $(date +%s) - perception_done ))
 load_after=$(cut -d' ' -f1 /proc/loadavg)
 $T eval-perception --buildings "$W/test" --cache "$W/cache" --out "$W/metrics.json"
 cp "$W/metrics.per_class.png" docs/images/perception_per_class.png
 cp "$W/metrics.confusion.png" docs/images/perception_confusion.png
 
-# The check figure of tests/app/test_perception_cli.cpp: the first two test buildings of the same seed.
+# The check figures of tests/app/test_perception_cli.cpp and test_localizer_cli.cpp: the first two
+# test buildings of the same seed.
 rm -rf "$W/check"
 $T gen --split test --count 2 --seed $TEST_SEED --quiet --out "$W/check"
 $T eval-perception --buildings "$W/check" --out "$W/check.json" --quiet
-jq --argjson seed $TEST_SEED '{split: "test", seed: $seed, count: 2, panoramas, top1, class_avg_top1,
+jq --argjson seed $TEST_SEED '{split: "test", seed: $seed, count: 2, panoramas, top1, class_avg_top1, same_room_accuracy,
   tolerance: 3.0, class_avg_tolerance: 6.0,
-  note: "written by scripts/docs-perception.sh; tolerances in percentage points (top-1: ~3 of 112 panoramas; class average: one or two panoramas of a small class), for another compiler or Embree ISA"}' \
+  note: "written by scripts/docs-perception.sh; tolerances in percentage points (top-1: ~3 of 112 panoramas; class average: one or two panoramas of a small class; same-room: ~7 of 232 pairs), for another compiler or Embree ISA"}' \
   "$W/check.json" > resources/models/room_classifier.check.json
+$T eval-localizer --buildings "$W/check" --out "$W/check_localizer.json"
+jq --argjson seed $TEST_SEED '{split: "test", seed: $seed, count: 2, pairs, same_room_accuracy, tolerance: 3.0,
+  note: "written by scripts/docs-perception.sh: eval-localizer with the shipped same_room.tnw and room_classifier.tnw on gen --split test --count 2 --seed 7 (Debian furniture catalogue); tolerance in percentage points (7 of 232 pairs), for another compiler or Embree ISA"}' \
+  "$W/check_localizer.json" > resources/models/same_room.check.json
 
 study() {  # name, then train options
   local name=$1; shift
@@ -68,8 +78,10 @@ sec="$W/section.md"
   echo
   echo "**Shipped** (\`train perception ${SHIP_ARGS[*]}\`): class-averaged top-1 **$(jq '.class_avg_top1*10|round/10' "$W/metrics.json")**,"
   echo "top-5 **$(jq '.class_avg_top5*10|round/10' "$W/metrics.json")**, top-1 over all panoramas $(jq '.top1*10|round/10' "$W/metrics.json")."
-  echo "Training including data generation: ${total} s wall on 2 threads (load average ${load_before} before, ${load_after} after;"
-  echo "render $(jq '.render_seconds|round' "$W/ship.json") s, optimisation $(jq '.train_seconds|round' "$W/ship.json") s, $(jq '.images_per_second|round' "$W/ship.json") images/s)."
+  echo "Whole training, data generation and the same-room classifier included: ${total} s wall on 2 threads"
+  echo "(load average ${load_before} before, ${load_after} after; room classifier: render $(jq '.render_seconds|round' "$W/ship.json") s,"
+  echo "optimisation $(jq '.train_seconds|round' "$W/ship.json") s at $(jq '.images_per_second|round' "$W/ship.json") images/s; \`train localizer --variants\` ${localizer_s} s)."
+  echo "Same-room accuracy of the shipped pair on the same test panoramas: $(jq '.same_room_accuracy*10|round/10' "$W/metrics.json") % ($(jq .same_room_pairs "$W/metrics.json") pairs)."
   echo
   if ls "$W"/study/*.json >/dev/null 2>&1; then
     echo "**Study** ($STUDY_EPOCHS epochs each, seed 0, same test buildings; times on the shared machine):"
@@ -98,4 +110,4 @@ pat = re.compile(r"<!-- perception:begin.*?<!-- perception:end -->\n", re.S)
 doc = pat.sub(lambda m: sec, doc) if pat.search(doc) else doc.rstrip("\n") + "\n\n" + sec
 open("docs/results.md", "w").write(doc)
 PY
-echo "wrote resources/models/room_classifier.tnw, docs/results.md (Room classifier), resources/models/room_classifier.check.json"
+echo "wrote resources/models/room_classifier.tnw, same_room*.tnw, both check files and docs/results.md (Room classifier)"

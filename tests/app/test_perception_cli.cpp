@@ -54,6 +54,7 @@ TEST(PerceptionCli, TinyTrainAndEvalWriteWeightsCurveAndMetrics) {
   for (const char* k : {"class_avg_top1", "class_avg_top5", "same_room_accuracy", "per_class", "buildings"})
     EXPECT_TRUE(m.contains(k)) << k;
   EXPECT_EQ(m["buildings"].get<int>(), 1);
+  EXPECT_TRUE(m["same_room_accuracy"].is_null()) << "no same_room.tnw beside " << w;  // documented: null then
   EXPECT_GE(m["class_avg_top5"].get<double>(), m["class_avg_top1"].get<double>());
   EXPECT_TRUE(fs::exists(dir / "m.per_class.png"));
   EXPECT_TRUE(fs::exists(dir / "m.confusion.png"));
@@ -96,4 +97,7 @@ TEST(PerceptionCli, ShippedWeightsReachRecordedAccuracyOnHeldOutBuildings) {
               check["class_avg_tolerance"].get<double>());
   EXPECT_GT(m["top1"].get<double>(), 3.0 * 100.0 / 19.0);  // far above chance, whatever the file says
   EXPECT_EQ(m["panoramas"].get<int>(), check["panoramas"].get<int>());
+  // The shipped same-room classifier beside it, on pairs of the same panoramas.
+  ASSERT_TRUE(m["same_room_accuracy"].is_number()) << m.dump();
+  EXPECT_NEAR(m["same_room_accuracy"].get<double>(), check["same_room_accuracy"].get<double>(), check["tolerance"].get<double>());
 }
