@@ -56,7 +56,7 @@ int cmd_eval_perception(const EvalPerceptionArgs& a) {
       j["same_room_pairs"] = pairs.pairs.size();
       j["same_room_weights"] = fs::weakly_canonical(same_room_file).string();
       char line[96];
-      std::snprintf(line, sizeof line, " same-room %.1f %% on %zu pairs,", ps.accuracy, pairs.pairs.size());
+      std::snprintf(line, sizeof line, ", same-room %.1f %% on %zu pairs", ps.accuracy, pairs.pairs.size());
       same_room_line = line;
     }
   }
@@ -72,7 +72,7 @@ int cmd_eval_perception(const EvalPerceptionArgs& a) {
   j["implementation"] = "room_classifier";
   const auto [pc, cm] = write_score_images(s, mc.classes, a.out, "room classifier on " + fs::path(a.buildings).filename().string());
   write_json_file_atomically(j, a.out);
-  std::printf("room classifier: class-averaged top-1 %.1f %%, top-5 %.1f %%,%s (%d panoramas, %zu buildings, %.0f s) -> %s, %s, %s\n",
+  std::printf("room classifier: class-averaged top-1 %.1f %%, top-5 %.1f %%%s (%d panoramas, %zu buildings, %.0f s) -> %s, %s, %s\n",
               s.class_avg_top1(), s.class_avg_top5(), same_room_line.c_str(), set.images.front().size(), set.building_ids.size(),
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), a.out.c_str(),
               pc.filename().c_str(), cm.filename().c_str());

@@ -3,21 +3,24 @@
 # (input size, loss, width) scored on held-out test buildings, the shipped weights
 # resources/models/room_classifier.tnw with its loss curve, the evaluation images, the check
 # figure the test suite compares against, and the "Room classifier" section of docs/results.md.
-# Usage: scripts/docs-perception.sh [--no-study]     (needs jq; uses the real furniture catalogue)
+# Usage: scripts/docs-perception.sh [--no-study | --sections-only]   (needs jq; real furniture catalogue)
+#   --sections-only: rewrite the docs/results.md section from an earlier run's WORK folder
 #   WORK=/tmp/toponav-perception  scratch folder (buildings, rendered-set cache, study reports)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 T=${TOPONAV:-build/app/toponav}
 W=${WORK:-/tmp/toponav-perception}
-STUDY=1
+STUDY=1 TRAIN=1
 [ "${1:-}" = --no-study ] && STUDY=0
+[ "${1:-}" = --sections-only ] && STUDY=0 TRAIN=0
 TEST_SEED=7 TEST_COUNT=12   # test split, a seed never used in training (training: train split, seed 0)
-SHIP_ARGS=(--size 128x64 --stem-stride 2 --width 16,32,64,128 --loss focal --epochs 10 --seed 0)
-STUDY_EPOCHS=4
+SHIP_ARGS=(--size 128x64 --stem-stride 2 --width 32,64,128,256 --loss focal --epochs 20 --seed 0)
+STUDY_EPOCHS=20  # the shipped schedule; the shipped run is the study's size128s2_focal_w32 row
 mkdir -p "$W/study"
 [ -d "$W/train" ] || $T gen --split train --seed 0 --quiet --out "$W/train"
 [ -d "$W/test" ] || $T gen --split test --count $TEST_COUNT --seed $TEST_SEED --quiet --out "$W/test"
 
+if [ $TRAIN = 1 ]; then
 # The shipped weights: the whole training — buildings, renders, the room classifier, then the
 # same-room classifier on its features (sharing the rendered set) — timed from an empty cache.
 mkdir -p resources/models
@@ -33,9 +36,11 @@ $T train localizer --buildings "$W/ship_train" --out resources/models/same_room.
 total=$(( $(date +%s) - start ))
 localizer_s=$(( $(date +%s) - perception_done ))
 load_after=$(cut -d' ' -f1 /proc/loadavg)
+printf 'total=%s\nlocalizer_s=%s\nload_before=%s\nload_after=%s\n' "$total" "$localizer_s" "$load_before" "$load_after" > "$W/timing.env"
 $T eval-perception --buildings "$W/test" --cache "$W/cache" --out "$W/metrics.json"
 cp "$W/metrics.per_class.png" docs/images/perception_per_class.png
 cp "$W/metrics.confusion.png" docs/images/perception_confusion.png
+jq -s '.[0] + {eval: .[1]}' "$W/ship.json" "$W/metrics.json" > "$W/study/size128s2_focal_w32.json"
 
 # The check figures of tests/app/test_perception_cli.cpp and test_localizer_cli.cpp: the first two
 # test buildings of the same seed.
@@ -50,6 +55,7 @@ $T eval-localizer --buildings "$W/check" --out "$W/check_localizer.json"
 jq --argjson seed $TEST_SEED '{split: "test", seed: $seed, count: 2, pairs, same_room_accuracy, tolerance: 3.0,
   note: "written by scripts/docs-perception.sh: eval-localizer with the shipped same_room.tnw and room_classifier.tnw on gen --split test --count 2 --seed 7 (Debian furniture catalogue); tolerance in percentage points (7 of 232 pairs), for another compiler or Embree ISA"}' \
   "$W/check_localizer.json" > resources/models/same_room.check.json
+fi
 
 study() {  # name, then train options
   local name=$1; shift
@@ -58,15 +64,16 @@ study() {  # name, then train options
     --cache "$W/cache" --report "$W/study/$name.json" --epochs $STUDY_EPOCHS --seed 0 --quiet "$@"
 }
 if [ $STUDY = 1 ]; then
-  # Input size at the shipped widths; then loss and widths at 64x32, where a run costs a quarter.
+  # At the shipped schedule: input size, loss, then widths at 128x64 with a stride-2 stem.
   study size64_focal_w16 --size 64x32 --width 16,32,64,128
+  study size64_focal_w32 --size 64x32 --width 32,64,128,256
   study size128s2_focal_w16 --size 128x64 --stem-stride 2 --width 16,32,64,128
-  study size64_ce_w16 --size 64x32 --width 16,32,64,128 --loss ce
-  study size64_focal_w8 --size 64x32 --width 8,16,32,64
-  study size64_focal_w24 --size 64x32 --width 24,48,96,192
+  study size128s2_ce_w16 --size 128x64 --stem-stride 2 --width 16,32,64,128 --loss ce
+  study size128s2_focal_w8 --size 128x64 --stem-stride 2 --width 8,16,32,64
 fi
 
 # docs/results.md: replace the section between the markers (or append it).
+. "$W/timing.env"
 sec="$W/section.md"
 {
   echo "<!-- perception:begin (scripts/docs-perception.sh) -->"
@@ -110,4 +117,8 @@ pat = re.compile(r"<!-- perception:begin.*?<!-- perception:end -->\n", re.S)
 doc = pat.sub(lambda m: sec, doc) if pat.search(doc) else doc.rstrip("\n") + "\n\n" + sec
 open("docs/results.md", "w").write(doc)
 PY
-echo "wrote resources/models/room_classifier.tnw, same_room*.tnw, both check files and docs/results.md (Room classifier)"
+if [ $TRAIN = 1 ]; then
+  echo "wrote resources/models/room_classifier.tnw, same_room*.tnw, both check files and docs/results.md (Room classifier)"
+else
+  echo "wrote docs/results.md (Room classifier) from $W"
+fi

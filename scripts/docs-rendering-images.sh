@@ -2,11 +2,11 @@
 # Regenerates the pictures of docs/rendering.md: one lit 1024×512 panorama per room type of the
 # first three default test buildings of seed 1 (the viewpoint nearest its room's centre), plus
 # the depth and region ids of the kitchen view.
-# Usage: scripts/docs-rendering-images.sh [TYPES]   (default: "k b a l o d"; needs jq)
+# Usage: scripts/docs-rendering-images.sh [TYPES]   (default: "k b a l o d f v n"; needs jq)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=${TOPONAV:-build/app/toponav}
-types=${1:-"k b a l o d"}
+types=${1:-"k b a l o d f v n"}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 $B gen --split test --count 3 --seed 1 --quiet --out "$tmp/b"

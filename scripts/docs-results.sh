@@ -22,14 +22,15 @@ keep_mapping=$(sed -n '/<!-- mapping:begin/,/<!-- mapping:end -->/p' docs/result
 {
   echo "# Agent results"
   echo
-  echo "Written by \`scripts/docs-results.sh\`. Max 15 steps, seed 0. The unstarred slots are the"
-  echo "labelled stand-ins (noisy perception oracle, type-Markov predictor) until the learned models land;"
-  echo "numbers are for checking the loop and the rules, not for comparison with the paper."
+  echo "Written by \`scripts/docs-results.sh\`. Max 15 steps, seed 0. P is the learned perception"
+  echo "(room classifier and same-room classifier of resources/models/), \`P~\` the noisy oracle, \`P*\`"
+  echo "ground truth; G is still the labelled stand-in for the learned predictor (the type-Markov table)."
+  echo "Numbers are for checking the loop and the rules, not for comparison with the paper."
   echo
   echo "## Area-Goal, default test buildings (out/episodes/test_area.json: 100 episodes, 1–3 instructions each)"
   echo
   echo "$header"
-  for s in random baseline G G,P G,M G,P,M G*,P*,M G,P*,M P*,M; do
+  for s in random baseline G G,P G,M G,P,M G,P~,M G*,P*,M G,P*,M P*,M; do
     row "$s" out/buildings/test out/episodes/test_area.json
   done
   echo
@@ -37,7 +38,7 @@ keep_mapping=$(sed -n '/<!-- mapping:begin/,/<!-- mapping:end -->/p' docs/result
   echo
   $B episodes --buildings out/buildings/test --task object --count 100 --seed 0 --out "$tmp/object.json" 2>/dev/null
   echo "$header"
-  for s in random G,P,M G*,P*,M; do row "$s" out/buildings/test "$tmp/object.json"; done
+  for s in random G,P,M G,P~,M G*,P*,M; do row "$s" out/buildings/test "$tmp/object.json"; done
   if [ $# -ge 1 ]; then
     echo
     echo "## Area-Goal on the 72 real MP3D layouts (graph-only, perfect perception; 500 episodes, seed 0)"
