@@ -11,6 +11,7 @@
 #include "app/same_room_eval.h"
 #include "engine/learned_perception.h"
 #include "engine/room_classifier_input.h"
+#include "models/error.h"
 #include "models/parallel.h"
 
 namespace toponav::app {
@@ -47,7 +48,14 @@ int cmd_eval_perception(const EvalPerceptionArgs& a) {
   j["same_room_weights"] = nullptr;
   if (fs::exists(same_room_file)) {
     const models::SameRoomNet net = models::SameRoomNet::load(same_room_file);
-    if (net.config().feature_dim == model.feature_dim()) {
+    bool matches = net.config().feature_dim == model.feature_dim();
+    try {
+      if (matches) models::check_feature_source(net, same_room_file, weights);
+    } catch (const models::Error& e) {
+      matches = false;
+      std::fprintf(stderr, "eval-perception: same_room_accuracy is null: %s\n", e.what());
+    }
+    if (matches) {
       int used = 0;
       const models::PairSet pairs = camera_pairs(model, set, engine::building_folders(a.buildings),
                                                  evaluation_sampling(), 0, &used);

@@ -17,6 +17,7 @@
 #include "engine/learned_perception.h"
 #include "engine/room_classifier_data.h"
 #include "engine/same_room_data.h"
+#include "models/weights_io.h"
 #include "sim/error.h"
 
 namespace toponav::app {
@@ -86,6 +87,7 @@ int cmd_train_localizer(const TrainArgs& a) {
   if (!pose) throw sim::Error("--pose", "'" + a.pose + "' is not none | raw | fourier");
   const fs::path cnn_file = classifier_path(a.classifier);
   const models::RoomClassifier cnn = models::RoomClassifier::load(cnn_file);
+  const uint32_t source = models::weights_checksum(cnn_file);  // recorded in every file written
   engine::PairSampling sampling;
   sampling.per_class = 300;
   sampling.far_share = 0.25;  // some far negatives, so pairs beyond 10 m are scored as different
@@ -104,11 +106,12 @@ int cmd_train_localizer(const TrainArgs& a) {
     opt.seed = a.seed;
     std::vector<float> curve;
     const auto t0 = std::chrono::steady_clock::now();
-    const models::SameRoomNet net = models::train_same_room(data, c, opt, &curve, [&](int epoch, float loss) {
+    models::SameRoomNet net = models::train_same_room(data, c, opt, &curve, [&](int epoch, float loss) {
       std::fprintf(stderr, "train localizer [%s pose]: epoch %d/%d  BCE %.4f\n", models::pose_input_name(run.pose).c_str(),
                    epoch + 1, opt.epochs, loss);
     });
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    net.set_feature_source(source);
     net.save(run.out);
     const fs::path png = with_suffix(run.out, "_loss.png");
     write_png_atomically(loss_plot(curve, "same-room BCE per epoch (" + models::pose_input_name(run.pose) + " pose, seed " +
@@ -134,6 +137,7 @@ int cmd_eval_localizer(const EvalLocalizerArgs& a) {
       throw sim::Error(weights[i].string(), "expects " + std::to_string(nets[i].config().feature_dim) +
                                                 " features per camera, " + cnn_file.string() + " gives " +
                                                 std::to_string(cnn.feature_dim()));
+  for (size_t i = 0; i < nets.size(); ++i) models::check_feature_source(nets[i], weights[i], cnn_file);
   const engine::PairSampling sampling = evaluation_sampling();  // same floor, within 10 m, balanced
   int used = 0;
   const models::PairSet data = extract(cnn, dirs, a.cache, sampling, a.seed, "eval localizer", &used);

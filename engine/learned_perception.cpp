@@ -143,6 +143,7 @@ std::shared_ptr<const Perception> load_learned_perception(const std::filesystem:
                                                           const std::filesystem::path& same_room_file) {
   auto cnn = std::make_shared<const models::RoomClassifier>(models::RoomClassifier::load(classifier_file));
   auto mlp = std::make_shared<const models::SameRoomNet>(models::SameRoomNet::load(same_room_file));
+  models::check_feature_source(*mlp, same_room_file, classifier_file);
   const std::string label = "learned (room classifier " + classifier_file.filename().string() + ", same-room " +
                             same_room_file.filename().string() + " " +
                             models::pose_input_name(mlp->config().pose) + " pose)";

@@ -81,6 +81,13 @@ class SameRoomNet {
   /// Scores of `a` against each of `others`, batched.
   std::vector<double> scores(const CameraInput& a, const std::vector<CameraInput>& others) const;
 
+  /// The room classifier whose features this net was trained on: that weight file's checksum
+  /// (models::weights_checksum), stored in the file as tensor "features_of"; empty for files
+  /// written before it was recorded. Features of another classifier make the scores meaningless
+  /// even at the same width.
+  std::optional<uint32_t> feature_source() const { return feature_source_; }
+  void set_feature_source(uint32_t checksum) { feature_source_ = checksum; }
+
   /// Sets the standardisation from training features [V, feature_dim].
   void set_normalisation(const Tensor& features);
   /// Trainable parameters (Adam's list); the standardisation is not among them.
@@ -92,7 +99,13 @@ class SameRoomNet {
   SameRoomConfig config_;
   MLP mlp_;
   Var mean_, inv_std_, meta_;  //!< [feature_dim], [feature_dim], architecture numbers
+  std::optional<uint32_t> feature_source_;
 };
+
+/// @brief Throws models::Error ("<same_room_file>: ...", one line) when `net` records a feature
+/// source and `classifier_file` is not it.
+void check_feature_source(const SameRoomNet& net, const std::filesystem::path& same_room_file,
+                          const std::filesystem::path& classifier_file);
 
 /// @brief A labelled pair of rows of a feature table.
 struct LabelledPair {

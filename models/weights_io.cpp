@@ -131,6 +131,16 @@ NamedTensors read_weights(const std::filesystem::path& path) {
   return out;
 }
 
+uint32_t weights_checksum(const std::filesystem::path& path) {
+  read_weights(path);  // every check first
+  std::ifstream f(path, std::ios::binary);
+  f.seekg(-4, std::ios::end);
+  uint32_t stored = 0;
+  f.read(reinterpret_cast<char*>(&stored), 4);
+  if (!f) throw Error(path.string(), "cannot read its checksum");
+  return stored;
+}
+
 void load_weights(const std::filesystem::path& path, const NamedParams& params) {
   const std::string where = path.string();
   NamedTensors file = read_weights(path);

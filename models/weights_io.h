@@ -25,6 +25,8 @@ using NamedTensors = std::vector<std::pair<std::string, Tensor>>;
 void save_weights(const std::filesystem::path& path, const NamedParams& params);
 /// Reads and checks a weight file (size, magic, version, checksum), in file order.
 NamedTensors read_weights(const std::filesystem::path& path);
+/// The CRC-32 stored at the end of a (fully checked) weight file: a fingerprint of its contents.
+uint32_t weights_checksum(const std::filesystem::path& path);
 /// Reads a weight file into `params`: the file must hold exactly these names with these shapes.
 void load_weights(const std::filesystem::path& path, const NamedParams& params);
 

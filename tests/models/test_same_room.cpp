@@ -7,7 +7,9 @@
 #include <fstream>
 
 #include "models/error.h"
+#include "models/room_classifier.h"
 #include "models/same_room.h"
+#include "models/weights_io.h"
 
 using namespace toponav::models;
 
@@ -146,6 +148,45 @@ TEST(SameRoom, WeightFileRoundTripAndCorruptFile) {
   } catch (const Error& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find(path.string()), std::string::npos) << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SameRoom, RecordsTheRoomClassifierItsFeaturesCameFrom) {
+  const auto dir = std::filesystem::temp_directory_path() / "toponav_same_room_source_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  // Two room classifiers of the same architecture (same feature width), different weights.
+  RoomClassifierConfig rc;
+  rc.width = 16;
+  rc.height = 8;
+  rc.channels = {4, 8};
+  RoomClassifier(rc, 1).save(dir / "a.tnw");
+  RoomClassifier(rc, 2).save(dir / "b.tnw");
+  SameRoomTraining opt;
+  opt.epochs = 1;
+  SameRoomNet net = train_same_room(toy_pairs(3, 100), small_config(PoseInput::kFourier), opt);
+  const auto legacy = dir / "legacy.tnw";
+  net.save(legacy);  // no source recorded: accepted with any classifier
+  EXPECT_FALSE(SameRoomNet::load(legacy).feature_source());
+  EXPECT_NO_THROW(check_feature_source(SameRoomNet::load(legacy), legacy, dir / "b.tnw"));
+
+  net.set_feature_source(weights_checksum(dir / "a.tnw"));
+  const auto path = dir / "sr.tnw";
+  net.save(path);
+  const SameRoomNet back = SameRoomNet::load(path);
+  ASSERT_TRUE(back.feature_source());
+  EXPECT_EQ(*back.feature_source(), weights_checksum(dir / "a.tnw"));
+  EXPECT_EQ(flat_weights(back), flat_weights(net));
+  EXPECT_NO_THROW(check_feature_source(back, path, dir / "a.tnw"));
+  try {
+    check_feature_source(back, path, dir / "b.tnw");
+    FAIL() << "features of another classifier accepted";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(path.string()), std::string::npos) << msg;
+    EXPECT_NE(msg.find("another room classifier"), std::string::npos) << msg;
     EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
   }
   std::filesystem::remove_all(dir);
