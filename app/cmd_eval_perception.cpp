@@ -49,6 +49,9 @@ int cmd_eval_perception(const EvalPerceptionArgs& a) {
   if (fs::exists(same_room_file)) {
     const models::SameRoomNet net = models::SameRoomNet::load(same_room_file);
     bool matches = net.config().feature_dim == model.feature_dim();
+    if (!matches)
+      std::fprintf(stderr, "eval-perception: same_room_accuracy is null: %s reads %d features per camera, %s gives %d\n",
+                   same_room_file.string().c_str(), net.config().feature_dim, weights.string().c_str(), model.feature_dim());
     try {
       if (matches) models::check_feature_source(net, same_room_file, weights);
     } catch (const models::Error& e) {

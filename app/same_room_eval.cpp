@@ -28,7 +28,11 @@ models::PairSet camera_pairs(const models::RoomClassifier& cnn, const engine::Pa
   set.positions.resize(static_cast<size_t>(n));
   int used = 0;
   for (size_t bi = 0; bi < ps.building_ids.size(); ++bi) {
-    const std::filesystem::path& dir = dirs.at(bi);
+    // The set skips buildings without a mesh, so its k-th building is not dirs[k]: find the folder.
+    const auto it = std::find_if(dirs.begin(), dirs.end(),
+                                 [&](const std::filesystem::path& d) { return d.filename() == ps.building_ids[bi]; });
+    if (it == dirs.end()) throw sim::Error(ps.building_ids[bi], "building of the panorama set is in none of the folders given");
+    const std::filesystem::path& dir = *it;
     const sim::Building b = sim::load_building(dir, false);
     std::vector<int> rows, vps;  // samples of this building, and their viewpoint indices
     for (int i = 0; i < n; ++i)

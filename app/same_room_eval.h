@@ -14,7 +14,8 @@
 
 namespace toponav::app {
 
-/// @brief Features of every panorama of `ps` (rendered from `dirs`, in that order) and balanced
+/// @brief Features of every panorama of `ps` (rendered from `dirs`; each building's folder is the
+/// one named by its id) and balanced
 /// pairs of each building drawn by `sampling` from `seed`. `buildings_used`: buildings that gave
 /// at least one pair. @throws sim::Error when the set names a viewpoint the building lacks.
 models::PairSet camera_pairs(const models::RoomClassifier& cnn, const engine::PanoramaSet& ps,

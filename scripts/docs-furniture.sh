@@ -6,8 +6,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 T=${TOPONAV:-build/app/toponav}
-dir=$($T furniture-cache 2>&1 | sed -n 's/.* in \(\/.*\)$/\1/p' | tail -1)
-[ -f "$dir/index.json" ] || { echo "docs-furniture: no furniture cache index (got '$dir')" >&2; exit 1; }
+msg=$($T furniture-cache 2>&1) || { echo "docs-furniture: $msg" >&2; exit 1; }
+dir=$(echo "$msg" | sed -n 's/.* in \(\/.*\)$/\1/p' | tail -1)
+[ -f "$dir/index.json" ] || { echo "docs-furniture: no furniture cache index in '$msg'" >&2; exit 1; }
 out=docs/furniture.md
 tmp=$(mktemp)
 {
@@ -23,7 +24,7 @@ tmp=$(mktemp)
   echo
   echo "| room | required | optional (p = 0.6 each) | must end up with (one of each group) |"
   echo "|---|---|---|---|"
-  jq -r '.rooms | to_entries[] | "| \(.key) | \(.value.required | join(", ")) | \(.value.optional | join(", ")) | \((.value.minimum // [.value.required]) | map(join(" or ")) | join("; ")) |"' resources/furniture_classes.json
+  jq -r '.rooms | to_entries[] | "| \(.key) | \(.value.required | join(", ")) | \(.value.optional | join(", ")) | \((.value.minimum // (.value.required | map([.]))) | map(join(" or ")) | join("; ")) |"' resources/furniture_classes.json
   echo
   echo "## Models"
   echo
@@ -36,5 +37,6 @@ tmp=$(mktemp)
     | select($M[.] != null) | $M[.] as $m
     | "| \($cls) | \(.) | \($m.name) | \($m.creator) | \($m.license) |"' resources/furniture_classes.json
 } > "$tmp"
+chmod 644 "$tmp"
 mv "$tmp" "$out"
 echo "wrote $out"

@@ -11,8 +11,12 @@ cd "$(dirname "$0")/.."
 T=${TOPONAV:-build/app/toponav}
 W=${WORK:-/tmp/toponav-perception}
 STUDY=1 TRAIN=1
-[ "${1:-}" = --no-study ] && STUDY=0
-[ "${1:-}" = --sections-only ] && STUDY=0 TRAIN=0
+case "${1:-}" in
+  "") ;;
+  --no-study) STUDY=0 ;;
+  --sections-only) STUDY=0 TRAIN=0 ;;
+  *) echo "docs-perception.sh: unknown argument '$1' (--no-study | --sections-only)" >&2; exit 2 ;;
+esac
 TEST_SEED=7 TEST_COUNT=12   # test split, a seed never used in training (training: train split, seed 0)
 SHIP_ARGS=(--size 128x64 --stem-stride 2 --width 32,64,128,256 --loss focal --epochs 20 --seed 0)
 STUDY_EPOCHS=20  # the shipped schedule; the shipped run is the study's size128s2_focal_w32 row
@@ -32,7 +36,7 @@ $T train perception --buildings "$W/ship_train" --out resources/models/room_clas
   --curve docs/images/perception_loss.png --report "$W/ship.json" "${SHIP_ARGS[@]}"
 perception_done=$(date +%s)
 $T train localizer --buildings "$W/ship_train" --out resources/models/same_room.tnw --cache "$W/ship_cache" \
-  --seed 0 --variants
+  --classifier resources/models/room_classifier.tnw --seed 0 --variants
 total=$(( $(date +%s) - start ))
 localizer_s=$(( $(date +%s) - perception_done ))
 load_after=$(cut -d' ' -f1 /proc/loadavg)
@@ -57,9 +61,9 @@ jq --argjson seed $TEST_SEED '{split: "test", seed: $seed, count: 2, pairs, same
   "$W/check_localizer.json" > resources/models/same_room.check.json
 fi
 
-study() {  # name, then train options
+study() {  # name, then train options; a result of another schedule is redone
   local name=$1; shift
-  [ -f "$W/study/$name.json" ] && return 0
+  [ -f "$W/study/$name.json" ] && [ "$(jq .epochs "$W/study/$name.json")" = "$STUDY_EPOCHS" ] && return 0
   $T train perception --buildings "$W/train" --out "$W/study/$name.tnw" --eval-buildings "$W/test" \
     --cache "$W/cache" --report "$W/study/$name.json" --epochs $STUDY_EPOCHS --seed 0 --quiet "$@"
 }
@@ -73,22 +77,35 @@ if [ $STUDY = 1 ]; then
 fi
 
 # docs/results.md: replace the section between the markers (or append it).
+for f in timing.env ship.json metrics.json; do
+  [ -f "$W/$f" ] || { echo "docs-perception.sh: $W/$f missing (run without --sections-only first)" >&2; exit 1; }
+done
 . "$W/timing.env"
+# Every figure the section quotes, read first: a missing one stops the script before the doc changes.
+num() { jq -e "$1" "$2"; }
+n_classes=$(num '.classes | length' "$W/metrics.json"); classes=$(jq -re .classes "$W/metrics.json")
+n_buildings=$(num .buildings "$W/metrics.json"); n_panoramas=$(num .panoramas "$W/metrics.json")
+n_excluded=$(jq -e '[.excluded[]] | add // 0' "$W/metrics.json")
+top1=$(num '.class_avg_top1*10|round/10' "$W/metrics.json"); top5=$(num '.class_avg_top5*10|round/10' "$W/metrics.json")
+top1_all=$(num '.top1*10|round/10' "$W/metrics.json")
+render_s=$(num '.render_seconds|round' "$W/ship.json"); train_s=$(num '.train_seconds|round' "$W/ship.json")
+ips=$(num '.images_per_second|round' "$W/ship.json")
+same_room=$(num '.same_room_accuracy*10|round/10' "$W/metrics.json"); same_pairs=$(num .same_room_pairs "$W/metrics.json")
 sec="$W/section.md"
 {
   echo "<!-- perception:begin (scripts/docs-perception.sh) -->"
   echo "## Room classifier (docs/perception.md)"
   echo
-  echo "Class-averaged over the $(jq -r '.classes | length' "$W/metrics.json") classes kept (\`$(jq -r .classes "$W/metrics.json")\`);"
-  echo "test: $(jq .buildings "$W/metrics.json") buildings of \`gen --split test --count $TEST_COUNT --seed $TEST_SEED\`, $(jq .panoramas "$W/metrics.json") panoramas"
-  echo "($(jq '[.excluded[]] | add // 0' "$W/metrics.json") labelled viewpoints of the dropped codes not scored). Target: top-1 >= 70, top-5 >= 90."
+  echo "Class-averaged over the $n_classes classes kept (\`$classes\`);"
+  echo "test: $n_buildings buildings of \`gen --split test --count $TEST_COUNT --seed $TEST_SEED\`, $n_panoramas panoramas"
+  echo "($n_excluded labelled viewpoints of the dropped codes not scored). Target: top-1 >= 70, top-5 >= 90."
   echo
-  echo "**Shipped** (\`train perception ${SHIP_ARGS[*]}\`): class-averaged top-1 **$(jq '.class_avg_top1*10|round/10' "$W/metrics.json")**,"
-  echo "top-5 **$(jq '.class_avg_top5*10|round/10' "$W/metrics.json")**, top-1 over all panoramas $(jq '.top1*10|round/10' "$W/metrics.json")."
+  echo "**Shipped** (\`train perception ${SHIP_ARGS[*]}\`): class-averaged top-1 **$top1**,"
+  echo "top-5 **$top5**, top-1 over all panoramas $top1_all."
   echo "Whole training, data generation and the same-room classifier included: ${total} s wall on 2 threads"
-  echo "(load average ${load_before} before, ${load_after} after; room classifier: render $(jq '.render_seconds|round' "$W/ship.json") s,"
-  echo "optimisation $(jq '.train_seconds|round' "$W/ship.json") s at $(jq '.images_per_second|round' "$W/ship.json") images/s; \`train localizer --variants\` ${localizer_s} s)."
-  echo "Same-room accuracy of the shipped pair on the same test panoramas: $(jq '.same_room_accuracy*10|round/10' "$W/metrics.json") % ($(jq .same_room_pairs "$W/metrics.json") pairs)."
+  echo "(load average ${load_before} before, ${load_after} after; room classifier: render $render_s s,"
+  echo "optimisation $train_s s at $ips images/s; \`train localizer --variants\` ${localizer_s} s)."
+  echo "Same-room accuracy of the shipped pair on the same test panoramas: $same_room % ($same_pairs pairs)."
   echo
   if ls "$W"/study/*.json >/dev/null 2>&1; then
     echo "**Study** ($STUDY_EPOCHS epochs each, seed 0, same test buildings; times on the shared machine):"

@@ -10,7 +10,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 row() {  # spec buildings episodes
   local line
-  line=$($B eval --buildings "$2" --episodes "$3" --agent "$1" --max-steps 15 --seed 0 --quiet --out "$tmp/r" 2>/dev/null)
+  line=$($B eval --buildings "$2" --episodes "$3" --agent "$1" --max-steps 15 --seed 0 --quiet --out "$tmp/r")
   echo "$line" | awk -v s="$1" '{printf "| `%s` | %s | %s | %s | %s | %s | %s | %s |\n", s, $2, $4, $6, $8, $10, $12, $17}'
 }
 header='| agent | entries | SR | OSR | SPL | SPL-nearest | nav error (m) | wrong-room stop (% of failures) |
@@ -59,7 +59,8 @@ keep_mapping=$(sed -n '/<!-- mapping:begin/,/<!-- mapping:end -->/p' docs/result
     echo "The parser's word lists were written while reading errors on half of these scans (23 of"
     echo "46); the two halves score alike (97.0 % and 96.9 %), but the figure is not from held-out text."
   fi
-} > docs/results.md
-if [ -n "$keep" ]; then printf '\n%s\n' "$keep" >> docs/results.md; fi
-if [ -n "$keep_mapping" ]; then printf '\n%s\n' "$keep_mapping" >> docs/results.md; fi
+} > "$tmp/results.md"
+if [ -n "$keep" ]; then printf '\n%s\n' "$keep" >> "$tmp/results.md"; fi
+if [ -n "$keep_mapping" ]; then printf '\n%s\n' "$keep_mapping" >> "$tmp/results.md"; fi
+mv "$tmp/results.md" docs/results.md  # only a complete file replaces the old one
 echo "wrote docs/results.md"

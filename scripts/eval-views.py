@@ -29,4 +29,6 @@ for f in glob.glob(root+'/traces/*.json'):
             pred=max(v,key=v.get)
             n+=1; ok+=pred==truth; same_as_here+=pred==here
             if truth!=here: n_cross+=1; ok_cross+=pred==truth
+if n == 0:
+    sys.exit(f"{root}: no candidate views in the traces")
 print(f"{root}: views {n}, right {100*ok/n:.1f} %, = current room type {100*same_as_here/n:.1f} %; views into another room {n_cross}, right {100*ok_cross/max(1,n_cross):.1f} %")

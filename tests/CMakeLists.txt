@@ -29,6 +29,7 @@ add_executable(toponav_tests
   ui/test_render_cli.cpp
   app/test_cli.cpp
   app/test_perception_cli.cpp
+  app/test_same_room_eval.cpp
   models/test_gradients.cpp
   models/test_training.cpp
   models/test_weights_io.cpp

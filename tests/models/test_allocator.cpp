@@ -3,7 +3,6 @@
 #include <sys/resource.h>
 
 #include <cstring>
-#include <memory>
 
 #include "models/allocator.h"
 
@@ -18,12 +17,10 @@ long minor_faults() {
 // Allocates, touches every page of and frees a block of `bytes`; returns the page faults it took.
 long faults_of_one_block(size_t bytes) {
   const long before = minor_faults();
-  {
-    std::unique_ptr<char[]> block(new char[bytes]);
-    std::memset(block.get(), 1, bytes);
-    volatile char sink = block[bytes / 2];
-    (void)sink;
-  }
+  char* volatile block = new char[bytes];  // volatile: the compiler may not elide the block
+  std::memset(block, 1, bytes);
+  asm volatile("" : : "r"(block) : "memory");
+  delete[] block;
   return minor_faults() - before;
 }
 
@@ -33,7 +30,8 @@ TEST(Allocator, FreedBlocksAreReusedWithoutPageFaults) {
 #endif
   toponav::models::keep_freed_memory();
   const size_t bytes = 8u << 20;  // 2048 pages of 4 KB: above glibc's default mmap threshold
-  faults_of_one_block(bytes);    // first use may grow the heap
+  // The first use maps fresh pages (the heap grows): proof that the block is really touched.
+  EXPECT_GE(faults_of_one_block(bytes), 1000) << "the 8 MB block was not allocated and touched";
   const long again = faults_of_one_block(bytes);
   // Without the setting glibc maps and unmaps the block each time: >= 2048 faults per use.
   EXPECT_LT(again, 256) << "a freed 8 MB block was unmapped and faulted in again";
