@@ -3,6 +3,8 @@
 // (The debugger window replaces the printout when the ui lands.)
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "app/commands.h"
 #include "app/image_output.h"
@@ -12,6 +14,7 @@
 #include "engine/metrics.h"
 #include "engine/trace.h"
 #include "sim/building_io.h"
+#include "sim/layout_generator.h"
 #include "sim/panorama_renderer.h"
 #include "sim/region_codes.h"
 #include "ui/top_down_map.h"
@@ -45,6 +48,25 @@ std::string top3(const engine::ClassDistribution& p) {
   return s;
 }
 
+std::string file_text(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+/// Whether the first building of the default test split in `test_dir` is what this build
+/// generates (its building.json and connectivity.json, byte for byte): sets made by an older
+/// generator or furniture table are reused silently otherwise. Costs one generation (~0.2 s).
+bool test_set_is_current(const fs::path& test_dir) {
+  const sim::Building b = sim::generate_building("test", 0, 0);
+  const fs::path tmp = sim::make_temp_dir_for(test_dir / ".current");
+  sim::write_building(b, tmp);
+  bool same = true;
+  for (const char* f : {"building.json", "connectivity.json"})
+    same = same && file_text(tmp / f) == file_text(test_dir / b.id / f);
+  fs::remove_all(tmp);
+  return same;
+}
+
 }  // namespace
 
 int cmd_demo(const DemoArgs& a) {
@@ -58,6 +80,11 @@ int cmd_demo(const DemoArgs& a) {
     g.out = (buildings / split).string();
     cmd_gen(g);
   }
+  if (!test_set_is_current(buildings / "test"))
+    std::fprintf(stderr,
+                 "demo: warning: %s was made by another version of the generator or its furniture table (its first "
+                 "building differs from what this build generates); delete %s and %s to regenerate\n",
+                 (buildings / "test").c_str(), buildings.c_str(), (root / "episodes").c_str());
   const fs::path episodes_file = root / "episodes" / "test_area.json";
   if (!fs::exists(episodes_file)) {
     fs::create_directories(episodes_file.parent_path());

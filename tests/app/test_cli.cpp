@@ -101,3 +101,21 @@ TEST(Cli, CorruptBuildingIsAOneLineErrorNamingTheFile) {
   EXPECT_EQ(lines(r.err), 1) << r.err;
   EXPECT_FALSE(fs::exists(out.parent_path() / "never.png"));
 }
+
+TEST(Cli, DemoRunsAndWarnsWhenItsSetsComeFromAnotherGenerator) {
+  const fs::path dir = scratch("demo");
+  const CliRun first = run("demo --out " + dir.string());
+  ASSERT_EQ(first.code, 0) << first.err;
+  EXPECT_TRUE(fs::exists(dir / "demo" / "0_0" / "trace.json"));
+  EXPECT_TRUE(fs::exists(dir / "demo" / "0_0" / "map.png"));
+  EXPECT_EQ(first.err.find("another version of the generator"), std::string::npos) << first.err;
+  // Sets the current generator would not make (here: every test building's graph file altered).
+  int altered = 0;
+  for (const auto& e : fs::directory_iterator(dir / "buildings" / "test"))
+    if (fs::exists(e.path() / "connectivity.json")) std::ofstream(e.path() / "connectivity.json", std::ios::app) << "\n", ++altered;
+  ASSERT_GT(altered, 0);
+  const CliRun second = run("demo --out " + dir.string());
+  EXPECT_EQ(second.code, 0) << second.err;
+  EXPECT_NE(second.err.find("another version of the generator"), std::string::npos) << second.err;
+  EXPECT_NE(second.err.find("to regenerate\n"), std::string::npos) << second.err;  // one line, saying what to do
+}
