@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "engine/room_classifier_input.h"
 #include "models/error.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
@@ -24,26 +25,11 @@ std::vector<fs::path> building_folders(const fs::path& dir) {
 }
 
 void append_panorama(const sim::RenderOutput& pano, int label, models::ImageSet& set) {
-  const int w = set.width, h = set.height;
-  if (w < 1 || h < 1 || pano.width % w != 0 || pano.height % h != 0)
-    throw models::Error("room classifier input", "panorama " + std::to_string(pano.width) + "x" +
-                                                     std::to_string(pano.height) + " is not a multiple of " +
-                                                     std::to_string(w) + "x" + std::to_string(h));
-  const int fx = pano.width / w, fy = pano.height / h;
-  if (set.size() == 0) set.box = fx * fy;
-  if (set.box != fx * fy) throw models::Error("room classifier input", "panoramas of different sizes in one set");
-  const size_t base = set.sums.size();
-  set.sums.resize(base + set.image_values());
-  uint16_t* out = set.sums.data() + base;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      int sum[3] = {0, 0, 0};
-      for (int dy = 0; dy < fy; ++dy) {
-        const uint8_t* p = pano.rgb.data() + (static_cast<size_t>(y * fy + dy) * pano.width + x * fx) * 3;
-        for (int dx = 0; dx < fx; ++dx, p += 3) sum[0] += p[0], sum[1] += p[1], sum[2] += p[2];
-      }
-      for (int c = 0; c < 3; ++c) out[(static_cast<size_t>(c) * h + y) * w + x] = static_cast<uint16_t>(sum[c]);
-    }
+  const std::vector<int> sums = box_sums(pano, set.width, set.height);  // checks the sizes
+  const int box = (pano.width / set.width) * (pano.height / set.height);
+  if (set.size() == 0) set.box = box;
+  if (set.box != box) throw models::Error("room classifier input", "panoramas of different sizes in one set");
+  for (int v : sums) set.sums.push_back(static_cast<uint16_t>(v));  // <= 255 · box: fits for box <= 257
   set.labels.push_back(label);
 }
 

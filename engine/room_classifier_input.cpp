@@ -5,18 +5,14 @@
 
 namespace toponav::engine {
 
-void write_panorama_input(const sim::RenderOutput& pano, models::Tensor& batch, int index, int roll) {
-  const int h = batch.dim(2), w = batch.dim(3);
-  if (pano.width < w || pano.height < h || pano.width % w != 0 || pano.height % h != 0 ||
+std::vector<int> box_sums(const sim::RenderOutput& pano, int w, int h) {
+  if (w < 1 || h < 1 || pano.width < w || pano.height < h || pano.width % w != 0 || pano.height % h != 0 ||
       pano.rgb.size() != static_cast<size_t>(pano.width) * pano.height * 3)
     throw models::Error("room classifier input", "panorama " + std::to_string(pano.width) + "x" +
                                                      std::to_string(pano.height) + " is not a multiple of the input " +
                                                      std::to_string(w) + "x" + std::to_string(h));
   const int fx = pano.width / w, fy = pano.height / h;
-  const float norm = 1.0f / (255.0f * fx * fy * models::kInputScale);
-  const float offset = models::kInputMean / models::kInputScale;
-  float* out = batch.data.data() + static_cast<size_t>(index) * 3 * h * w;
-  roll = ((roll % w) + w) % w;
+  std::vector<int> out(static_cast<size_t>(3) * h * w);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       int sum[3] = {0, 0, 0};
@@ -24,9 +20,22 @@ void write_panorama_input(const sim::RenderOutput& pano, models::Tensor& batch, 
         const uint8_t* p = pano.rgb.data() + (static_cast<size_t>(y * fy + dy) * pano.width + x * fx) * 3;
         for (int dx = 0; dx < fx; ++dx, p += 3) sum[0] += p[0], sum[1] += p[1], sum[2] += p[2];
       }
-      const int xo = (x + roll) % w;
-      for (int c = 0; c < 3; ++c) out[(static_cast<size_t>(c) * h + y) * w + xo] = sum[c] * norm - offset;
+      for (int c = 0; c < 3; ++c) out[(static_cast<size_t>(c) * h + y) * w + x] = sum[c];
     }
+  return out;
+}
+
+void write_panorama_input(const sim::RenderOutput& pano, models::Tensor& batch, int index, int roll) {
+  const int h = batch.dim(2), w = batch.dim(3);
+  const std::vector<int> sums = box_sums(pano, w, h);
+  const float norm = 1.0f / (255.0f * (pano.width / w) * (pano.height / h) * models::kInputScale);
+  const float offset = models::kInputMean / models::kInputScale;
+  float* out = batch.data.data() + static_cast<size_t>(index) * 3 * h * w;
+  roll = ((roll % w) + w) % w;
+  for (int c = 0; c < 3; ++c)
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        out[(static_cast<size_t>(c) * h + y) * w + (x + roll) % w] = sums[(static_cast<size_t>(c) * h + y) * w + x] * norm - offset;
 }
 
 models::Tensor panorama_input(const sim::RenderOutput& pano, const models::RoomClassifierConfig& config) {

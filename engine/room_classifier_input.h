@@ -14,6 +14,12 @@ namespace toponav::engine {
 /// @brief File name of the shipped room classifier inside resources/models/ (app::resources_dir()).
 inline constexpr const char* kRoomClassifierFile = "room_classifier.tnw";
 
+/// @brief The panorama's RGB box-filtered to width × height as sums of 8-bit values, planar
+/// [3, height, width] (each value sums (pano.width / width) · (pano.height / height) pixels). The
+/// one filter behind write_panorama_input (inference) and the training sets' stored sums.
+/// @throws models::Error when the panorama is not an integer multiple of width × height.
+std::vector<int> box_sums(const sim::RenderOutput& pano, int width, int height);
+
 /// @brief Writes the panorama's RGB, box-filtered to width × height and normalised
 /// (models::kInputMean / kInputScale), into image `index` of `batch` [N, 3, height, width].
 /// The source size must be an integer multiple of width × height (512×256 → 128×64 averages

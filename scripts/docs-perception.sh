@@ -126,14 +126,7 @@ sec="$W/section.md"
   echo "![confusion](images/perception_confusion.png)"
   echo "<!-- perception:end -->"
 } > "$sec"
-python3 - "$sec" <<'PY'
-import re, sys
-sec = open(sys.argv[1]).read()
-doc = open("docs/results.md").read()
-pat = re.compile(r"<!-- perception:begin.*?<!-- perception:end -->\n", re.S)
-doc = pat.sub(lambda m: sec, doc) if pat.search(doc) else doc.rstrip("\n") + "\n\n" + sec
-open("docs/results.md", "w").write(doc)
-PY
+scripts/replace-doc-section.py perception "$sec" docs/results.md
 if [ $TRAIN = 1 ]; then
   echo "wrote resources/models/room_classifier.tnw, same_room*.tnw, both check files and docs/results.md (Room classifier)"
 else

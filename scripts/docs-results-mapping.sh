@@ -39,12 +39,5 @@ done
 $B eval-mapping "${runs[@]}" --out out/mapping/mapping.json --append-md $sec
 echo "<!-- mapping:end -->" >> $sec
 # docs/results.md: replace the section between the markers (or append it).
-python3 - "$sec" <<'PY'
-import re, sys
-sec = open(sys.argv[1]).read()
-doc = open("docs/results.md").read()
-pat = re.compile(r"<!-- mapping:begin.*?<!-- mapping:end -->\n", re.S)
-doc = pat.sub(lambda m: sec, doc) if pat.search(doc) else doc.rstrip("\n") + "\n\n" + sec
-open("docs/results.md", "w").write(doc)
-PY
+scripts/replace-doc-section.py mapping "$sec" docs/results.md
 echo "wrote docs/results.md (Same-room classifier and mapping)"

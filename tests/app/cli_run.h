@@ -27,4 +27,18 @@ inline CliRun run_toponav(const std::string& folder, const std::string& args, co
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, std::string((std::istreambuf_iterator<char>(in)), {})};
 }
 
+/// Debian's real furniture catalogue (what the shipped weights were trained on), or "" when it is
+/// not installed.
+inline std::filesystem::path real_furniture_catalogue() {
+  const std::filesystem::path c = "/usr/share/sweethome3d/furniture";
+  return std::filesystem::is_directory(c) ? c : std::filesystem::path();
+}
+
+/// Environment prefix for run_toponav: the real catalogue, with a furniture cache of the tests'
+/// own in the build tree (never the user's).
+inline std::string real_furniture_env() {
+  return "TOPONAV_FURNITURE_CATALOGUE=" + real_furniture_catalogue().string() +
+         " TOPONAV_FURNITURE_CACHE=" + (std::filesystem::path(TOPONAV_TEST_OUTPUT) / "real_furniture_cache").string();
+}
+
 }  // namespace toponav::test

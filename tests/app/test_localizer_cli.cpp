@@ -64,14 +64,12 @@ TEST(LocalizerCli, TrainsDeterministicallyDrawsTheCurveAndEvaluates) {
 }
 
 TEST(LocalizerCli, ShippedWeightsReachRecordedAccuracyOnHeldOutBuildings) {
-  const fs::path catalogue = "/usr/share/sweethome3d/furniture";
-  if (!fs::is_directory(catalogue)) GTEST_SKIP() << catalogue << " missing (scripts/install-deps.sh installs it)";
+  if (toponav::test::real_furniture_catalogue().empty())
+    GTEST_SKIP() << "Debian's furniture catalogue missing (scripts/install-deps.sh installs it)";
   const fs::path check_file = fs::path(TOPONAV_SOURCE_DIR) / "resources/models/same_room.check.json";
   ASSERT_TRUE(fs::exists(check_file)) << "recorded with the shipped weights (resources/models/README.md)";
   const nlohmann::json check = read_json(check_file);
-  // Debian's catalogue, with a cache of our own in the build tree (never the user's).
-  const std::string env = "TOPONAV_FURNITURE_CATALOGUE=" + catalogue.string() +
-                          " TOPONAV_FURNITURE_CACHE=" + (fs::path(TOPONAV_TEST_OUTPUT) / "real_furniture_cache").string();
+  const std::string env = toponav::test::real_furniture_env();
   const fs::path dir = fs::path(TOPONAV_TEST_OUTPUT) / "localizer_cli" / "shipped";
   fs::remove_all(dir);
   fs::create_directories(dir);
