@@ -18,7 +18,9 @@ find_package(embree 3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
-find_package(benchmark REQUIRED)
+if(TOPONAV_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)  # only app/bench/ links it
+endif()
 
 # Where toponav finds resources/ at run time (overridable with TOPONAV_RESOURCES).
 set(TOPONAV_RESOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/resources")
@@ -27,6 +29,7 @@ function(toponav_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter)
 endfunction()
 
+add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(models)
 add_subdirectory(engine)

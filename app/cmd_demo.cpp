@@ -7,15 +7,15 @@
 #include <iterator>
 
 #include "app/commands.h"
-#include "app/image_output.h"
+#include "ui/image_output.h"
 #include "app/learned_models.h"
 #include "app/resources.h"
 #include "engine/agent.h"
 #include "engine/metrics.h"
 #include "engine/trace.h"
 #include "sim/building_io.h"
-#include "sim/layout_generator.h"
-#include "sim/panorama_renderer.h"
+#include "sim/procgen/generator.h"
+#include "sim/render/panorama_renderer.h"
 #include "sim/region_codes.h"
 #include "ui/top_down_map.h"
 
@@ -103,8 +103,7 @@ int cmd_demo(const DemoArgs& a) {
   // The default agent: every slot on, unstarred (learned perception; G is still the type-Markov stand-in).
   engine::AgentConfig cfg;
   cfg.spec = engine::AgentSpec::parse("G,P,M");
-  auto markov = std::make_shared<const engine::TypeMarkovTable>(engine::load_type_markov(resources_dir() / "type_markov.json"));
-  const engine::AgentModules modules = engine::AgentModules::resolve(cfg.spec, markov, learned_perception_for(cfg.spec));
+  const engine::AgentModules modules = shipped_modules(cfg.spec);
   sim::SimulatorConfig sc;
   sc.render = false;
   engine::Agent agent(sim::Simulator(building, sc), ep, 0, cfg, modules);
@@ -113,7 +112,7 @@ int cmd_demo(const DemoArgs& a) {
               ep.instructions.front().c_str(), type_name(agent.goal()).c_str());
   std::printf("agent      %s (perception: %s; prediction: %s)\n", cfg.spec.str().c_str(),
               modules.perception->name().c_str(), modules.predictor ? modules.predictor->name().c_str() : "none");
-  engine::Trace trace;
+  engine::Trace trace = engine::trace_header(buildings / "test", ep, 0, cfg, modules.slot_names(cfg.spec));
   while (!agent.done()) {
     const engine::StepRecord r = agent.step();
     const std::string action = r.stopped() ? "STOP" : "-> " + r.chosen_viewpoint().substr(0, 8);
@@ -138,17 +137,7 @@ int cmd_demo(const DemoArgs& a) {
 
   const fs::path out = root / "demo" / agent.instr_id();
   fs::create_directories(out);
-  trace.buildings_root = fs::absolute(buildings / "test").lexically_normal().string();
-  trace.building = ep.scan;
-  trace.instr_id = agent.instr_id();
-  trace.instruction = ep.instructions.front();
-  trace.episode = ep;
-  trace.agent = cfg.spec.str();
-  trace.slots = modules.slot_names(cfg.spec);
-  trace.max_steps = cfg.max_steps;
-  trace.top_k = cfg.top_k;
-  for (int v : agent.trajectory()) trace.trajectory.push_back(building->nav.viewpoints[v].id);
-  trace.stopped = agent.stopped();
+  engine::record_result(trace, agent);
   engine::save_trace(trace, out / "trace.json");
   std::printf("trace      %s\n", (out / "trace.json").c_str());
 
@@ -161,15 +150,15 @@ int cmd_demo(const DemoArgs& a) {
       if (std::find(p.viewpoints.begin(), p.viewpoints.end(), agent.trajectory()[i]) == p.viewpoints.end()) continue;
       cv::line(map.image, p.to_pixel(va.position), p.to_pixel(vb.position), cv::Scalar(20, 20, 220), 3, cv::LINE_AA);
     }
-  write_png_atomically(map.image, out / "map.png");
+  ui::write_png_atomically(map.image, out / "map.png");
   std::printf("map        %s (the agent's path in red)\n", (out / "map.png").c_str());
   if (building->has_geometry()) {
     const sim::PanoramaRenderer renderer(*building);
     const auto& start = building->nav.viewpoints[agent.trajectory().front()];
     const auto& end = building->nav.viewpoints[agent.trajectory().back()];
-    write_png_atomically(rgb_image(renderer.render_panorama(start.position.cast<float>(), ep.heading, 1024, 512)),
+    ui::write_png_atomically(ui::rgb_image(renderer.render_panorama(start.position.cast<float>(), ep.heading, 1024, 512)),
                          out / "pano_start.png");
-    write_png_atomically(rgb_image(renderer.render_panorama(end.position.cast<float>(), agent.headings().back(), 1024, 512)),
+    ui::write_png_atomically(ui::rgb_image(renderer.render_panorama(end.position.cast<float>(), agent.headings().back(), 1024, 512)),
                          out / "pano_end.png");
     std::printf("panoramas  %s, %s\n", (out / "pano_start.png").c_str(), (out / "pano_end.png").c_str());
   }

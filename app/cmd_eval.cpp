@@ -22,9 +22,7 @@ int cmd_eval(const EvalArgs& a) {
   cfg.agent.seed = a.seed;
   cfg.threads = a.threads;
   cfg.out = a.out;
-  if (cfg.agent.spec.subgoal && !cfg.agent.spec.subgoal_oracle)
-    cfg.markov = std::make_shared<const engine::TypeMarkovTable>(
-        engine::load_type_markov(resources_dir() / "type_markov.json"));
+  cfg.markov = type_markov_for(cfg.agent.spec);
   cfg.learned = learned_perception_for(cfg.agent.spec);
   const bool tty = ::isatty(2);
   if (!a.quiet && tty)

@@ -14,7 +14,7 @@
 
 #include "app/commands.h"
 #include "sim/building_io.h"
-#include "sim/colour_baseline.h"
+#include "sim/render/colour_baseline.h"
 #include "sim/error.h"
 #include "sim/json_file.h"
 

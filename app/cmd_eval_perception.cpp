@@ -8,7 +8,7 @@
 #include "app/commands.h"
 #include "app/perception_report.h"
 #include "app/resources.h"
-#include "app/same_room_eval.h"
+#include "engine/same_room_eval.h"
 #include "engine/learned_perception.h"
 #include "engine/room_classifier_input.h"
 #include "models/error.h"
@@ -60,9 +60,9 @@ int cmd_eval_perception(const EvalPerceptionArgs& a) {
     }
     if (matches) {
       int used = 0;
-      const models::PairSet pairs = camera_pairs(model, set, engine::building_folders(a.buildings),
-                                                 evaluation_sampling(), 0, &used);
-      const PairScores ps = score_pairs(net, pairs);
+      const models::PairSet pairs = engine::camera_pairs(model, set, engine::building_folders(a.buildings),
+                                                 engine::evaluation_sampling(), 0, &used);
+      const engine::PairScores ps = engine::score_pairs(net, pairs);
       j["same_room_accuracy"] = ps.accuracy;
       j["same_room_pairs"] = pairs.pairs.size();
       j["same_room_weights"] = fs::weakly_canonical(same_room_file).string();

@@ -5,8 +5,8 @@
 #include <cstdio>
 
 #include "app/commands.h"
-#include "sim/furniture_cache.h"
-#include "sim/furniture_table.h"
+#include "sim/furniture/cache.h"
+#include "sim/furniture/table.h"
 
 namespace toponav::app {
 namespace fs = std::filesystem;

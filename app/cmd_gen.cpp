@@ -12,7 +12,7 @@
 #include "app/commands.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
-#include "sim/layout_generator.h"
+#include "sim/procgen/generator.h"
 
 namespace toponav::app {
 namespace fs = std::filesystem;

@@ -8,7 +8,7 @@
 #include "app/commands.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
-#include "sim/mesh_import.h"
+#include "sim/import/mesh_import.h"
 
 namespace toponav::app {
 namespace fs = std::filesystem;

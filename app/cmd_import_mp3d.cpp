@@ -2,7 +2,7 @@
 #include <cstdio>
 
 #include "app/commands.h"
-#include "sim/mp3d_import.h"
+#include "sim/import/mp3d_import.h"
 
 namespace toponav::app {
 

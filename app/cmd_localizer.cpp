@@ -10,10 +10,10 @@
 #include <sstream>
 
 #include "app/commands.h"
-#include "app/image_output.h"
+#include "ui/image_output.h"
 #include "app/perception_report.h"
 #include "app/resources.h"
-#include "app/same_room_eval.h"
+#include "engine/same_room_eval.h"
 #include "engine/learned_perception.h"
 #include "engine/room_classifier_data.h"
 #include "engine/same_room_data.h"
@@ -43,7 +43,7 @@ models::PairSet extract(const models::RoomClassifier& cnn, const std::vector<fs:
   };
   const engine::PanoramaSet ps =
       cache.empty() ? engine::render_panorama_set(dirs, pc, progress) : engine::cached_panorama_set(cache, dirs, pc, progress);
-  models::PairSet set = camera_pairs(cnn, ps, dirs, sampling, seed, buildings_used);
+  models::PairSet set = engine::camera_pairs(cnn, ps, dirs, sampling, seed, buildings_used);
   std::fprintf(stderr, "%s: features of %d panoramas (%.0f s)\n", what, ps.images.front().size(), seconds());
   return set;
 }
@@ -114,7 +114,7 @@ int cmd_train_localizer(const TrainArgs& a) {
     net.set_feature_source(source);
     net.save(run.out);
     const fs::path png = with_suffix(run.out, "_loss.png");
-    write_png_atomically(loss_plot(curve, "same-room BCE per epoch (" + models::pose_input_name(run.pose) + " pose, seed " +
+    ui::write_png_atomically(loss_plot(curve, "same-room BCE per epoch (" + models::pose_input_name(run.pose) + " pose, seed " +
                                               std::to_string(a.seed) + ")"),
                          png);
     std::fprintf(stderr, "train localizer: train accuracy %.1f %%, %.1f s -> %s, %s\n", 100.0 * models::pair_accuracy(net, data),
@@ -138,7 +138,7 @@ int cmd_eval_localizer(const EvalLocalizerArgs& a) {
                                                 " features per camera, " + cnn_file.string() + " gives " +
                                                 std::to_string(cnn.feature_dim()));
   for (size_t i = 0; i < nets.size(); ++i) models::check_feature_source(nets[i], weights[i], cnn_file);
-  const engine::PairSampling sampling = evaluation_sampling();  // same floor, within 10 m, balanced
+  const engine::PairSampling sampling = engine::evaluation_sampling();  // same floor, within 10 m, balanced
   int used = 0;
   const models::PairSet data = extract(cnn, dirs, a.cache, sampling, a.seed, "eval localizer", &used);
   nlohmann::json j;
@@ -148,7 +148,7 @@ int cmd_eval_localizer(const EvalLocalizerArgs& a) {
   j["classifier"] = cnn_file.filename().string();
   nlohmann::json variants = nlohmann::json::array();
   for (size_t i = 0; i < nets.size(); ++i) {
-    const PairScores sc = score_pairs(nets[i], data);
+    const engine::PairScores sc = engine::score_pairs(nets[i], data);
     const double acc = sc.accuracy;
     nlohmann::json v;
     v["weights"] = weights[i].filename().string();

@@ -3,7 +3,7 @@
 #include <string>
 
 #include "app/commands.h"
-#include "app/image_output.h"
+#include "ui/image_output.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
 #include "ui/top_down_map.h"
@@ -25,7 +25,7 @@ int cmd_map(const MapArgs& a) {
       throw sim::Error(a.building, problem);
     }
   }
-  write_png_atomically(ui::draw_top_down_map(b, cfg).image, a.out);
+  ui::write_png_atomically(ui::draw_top_down_map(b, cfg).image, a.out);
   return 0;
 }
 

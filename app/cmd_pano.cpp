@@ -4,10 +4,10 @@
 #include <string>
 
 #include "app/commands.h"
-#include "app/image_output.h"
+#include "ui/image_output.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
-#include "sim/panorama_renderer.h"
+#include "sim/render/panorama_renderer.h"
 
 namespace toponav::app {
 namespace {
@@ -49,11 +49,11 @@ int cmd_pano(const PanoArgs& a) {
       renderer.render_panorama(b.nav.viewpoints[*vp].position.cast<float>(), a.heading_deg * kDegToRad,
                                width, height, a.elevation_deg * kDegToRad);
   cv::Mat image;
-  if (a.kind == "rgb") image = rgb_image(r);
-  else if (a.kind == "depth") image = depth_image(r);
-  else if (a.kind == "region") image = id_image(r.region, r.width, r.height);
-  else image = id_image(r.object, r.width, r.height);
-  write_png_atomically(image, a.out);
+  if (a.kind == "rgb") image = ui::rgb_image(r);
+  else if (a.kind == "depth") image = ui::depth_image(r);
+  else if (a.kind == "region") image = ui::id_image(r.region, r.width, r.height);
+  else image = ui::id_image(r.object, r.width, r.height);
+  ui::write_png_atomically(image, a.out);
   return 0;
 }
 

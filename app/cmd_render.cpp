@@ -10,10 +10,10 @@
 #include <random>
 
 #include "app/commands.h"
-#include "app/episode_video.h"
-#include "app/image_output.h"
-#include "app/results_session.h"
-#include "app/trace_frames.h"
+#include "app/debugger/episode_video.h"
+#include "ui/image_output.h"
+#include "app/debugger/results_session.h"
+#include "app/debugger/trace_frames.h"
 #include "engine/results_io.h"
 #include "sim/building_io.h"
 #include "sim/error.h"

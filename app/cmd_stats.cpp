@@ -3,7 +3,7 @@
 
 #include "app/commands.h"
 #include "app/resources.h"
-#include "sim/layout_stats.h"
+#include "sim/room_graph_stats.h"
 
 namespace toponav::app {
 

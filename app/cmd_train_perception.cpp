@@ -97,7 +97,7 @@ int cmd_train_perception(const TrainArgs& a) {
   std::snprintf(title, sizeof title, "room classifier %s, %s, widths %s, seed %llu: training loss", p.size.c_str(),
                 p.loss == "focal" ? "focal (gamma 0.5)" : "cross-entropy", p.width.c_str(),
                 static_cast<unsigned long long>(a.seed));
-  write_png_atomically(draw_loss_curve(log.batch_loss, log.epoch_loss, title), curve);
+  ui::write_png_atomically(ui::draw_loss_curve(log.batch_loss, log.epoch_loss, title), curve);
   const double total_s = seconds_since(t_start);
   std::fprintf(stderr, "train perception: -> %s (%zu params, F = %d, %d classes) and %s; total %.0f s (render %.0f s, train %.0f s)\n",
                a.out.c_str(), [&] {

@@ -11,7 +11,14 @@ using namespace toponav::app;
 
 int main(int argc, char** argv) {
   toponav::models::keep_freed_memory();  // before any thread: training is 4-5x faster (models/allocator.h)
-  if (argc >= 2 && std::string(argv[1]) == "bench") return cmd_bench(argc - 1, argv + 1);
+  if (argc >= 2 && std::string(argv[1]) == "bench") {
+#ifdef TOPONAV_HAVE_BENCH
+    return cmd_bench(argc - 1, argv + 1);
+#else
+    std::fprintf(stderr, "toponav: bench: this build has no benchmarks (configured with TOPONAV_BUILD_BENCHMARKS=OFF)\n");
+    return 2;
+#endif
+  }
 
   CLI::App app{"toponav: a visual debugger for topological-map navigation agents"};
   app.require_subcommand(1);

@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "app/image_output.h"
-#include "app/perception_plots.h"
+#include "ui/image_output.h"
+#include "ui/perception_plots.h"
 #include "engine/room_classifier_data.h"
 #include "models/room_classifier_training.h"
 #include "sim/error.h"
@@ -70,8 +70,8 @@ inline std::pair<std::filesystem::path, std::filesystem::path> write_score_image
   std::filesystem::path stem = json_path;
   stem.replace_extension();
   const std::filesystem::path pc = stem.string() + ".per_class.png", cm = stem.string() + ".confusion.png";
-  write_png_atomically(draw_per_class_accuracy(classes, t1, t5, s.count, head), pc);
-  write_png_atomically(draw_confusion_matrix(classes, s.confusion, head), cm);
+  ui::write_png_atomically(ui::draw_per_class_accuracy(classes, t1, t5, s.count, head), pc);
+  ui::write_png_atomically(ui::draw_confusion_matrix(classes, s.confusion, head), cm);
   return {pc, cm};
 }
 

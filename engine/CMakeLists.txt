@@ -20,6 +20,7 @@ add_library(toponav_engine
   same_room_data.cpp
   mapping_metrics.cpp
   room_classifier_data.cpp
+  same_room_eval.cpp
 )
 add_library(toponav::engine ALIAS toponav_engine)
 target_include_directories(toponav_engine PUBLIC ${PROJECT_SOURCE_DIR})

@@ -87,6 +87,12 @@ Agent::Agent(const sim::Simulator& world, const Episode& episode, size_t instruc
   map_.visits[o.viewpoint_index] = 1;
 }
 
+std::vector<std::string> Agent::trajectory_ids() const {
+  std::vector<std::string> ids;
+  for (int v : trajectory_) ids.push_back(building_->nav.viewpoints[static_cast<size_t>(v)].id);
+  return ids;
+}
+
 StepRecord Agent::step(const std::optional<std::string>& forced) {
   if (done_) throw sim::Error(instr_id_, "step after the episode ended");
   const sim::Building& b = *building_;

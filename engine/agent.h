@@ -66,11 +66,14 @@ class Agent {
   int steps() const { return steps_; }
   const std::vector<int>& trajectory() const { return trajectory_; }
   const std::vector<double>& headings() const { return headings_; }
+  /// @brief The trajectory as viewpoint ids, start first.
+  std::vector<std::string> trajectory_ids() const;
   std::optional<int> grounded_object() const { return grounded_; }
   const std::string& instr_id() const { return instr_id_; }
   const SceneGraph& graph() const { return graph_; }
   const sim::Observation& observation() const { return sim_.current(); }
   const AgentConfig& config() const { return config_; }
+  const AgentModules& modules() const { return modules_; }
   char goal() const { return goal_; }
 
  private:

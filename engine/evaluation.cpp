@@ -83,7 +83,7 @@ EvalSummary run_eval(const EvalConfig& cfg) {
         const Episode& e = episodes[jobs[j].episode];
         const World& w = worlds.at(e.scan);
         Agent agent(*w.sim, e, jobs[j].instruction, cfg.agent, modules);
-        Trace t;
+        Trace t = cfg.write_traces ? trace_header(root, e, jobs[j].instruction, cfg.agent, summary.slots) : Trace{};
         while (!agent.done()) t.steps.push_back(agent.step());
         const sim::NavGraph& g = w.sim->building().nav;
         EpisodeRun run;
@@ -97,21 +97,7 @@ EvalSummary run_eval(const EvalConfig& cfg) {
         for (size_t s = 0; s < run.trajectory.size(); ++s)
           r.result.trajectory.push_back({g.viewpoints[run.trajectory[s]].id, agent.headings()[s], 0.0});
         if (cfg.write_traces) {
-          t.buildings_root = root.string();
-          t.building = e.scan;
-          t.instr_id = run.instr_id;
-          t.instruction = e.instructions[jobs[j].instruction];
-          t.episode = e;
-          t.agent = cfg.agent.spec.str();
-          t.slots = summary.slots;
-          t.max_steps = cfg.agent.max_steps;
-          t.top_k = cfg.agent.top_k;
-          t.seed = cfg.agent.seed;
-          t.pano_width = cfg.agent.pano_width;
-          t.pano_height = cfg.agent.pano_height;
-          for (const auto& p : r.result.trajectory) t.trajectory.push_back(p.viewpoint);
-          t.stopped = run.stopped;
-          t.grounded_object = run.pred_obj_id;
+          record_result(t, agent);
           r.trace = trace_json(t);
         }
       } catch (const std::exception& ex) {

@@ -23,7 +23,7 @@
 #include "engine/room_classifier_input.h"
 #include "models/room_classifier.h"
 #include "models/same_room.h"
-#include "sim/panorama_renderer.h"
+#include "sim/render/panorama_renderer.h"
 
 namespace toponav::engine {
 

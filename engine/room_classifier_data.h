@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "models/room_classifier_training.h"
-#include "sim/panorama_renderer.h"
+#include "sim/render/panorama_renderer.h"
 
 namespace toponav::engine {
 

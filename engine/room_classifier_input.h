@@ -7,7 +7,7 @@
 
 #include "engine/perception.h"
 #include "models/room_classifier.h"
-#include "sim/panorama_renderer.h"
+#include "sim/render/panorama_renderer.h"
 
 namespace toponav::engine {
 

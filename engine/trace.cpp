@@ -224,6 +224,30 @@ std::string trace_json(const Trace& t) {
   return j.dump() + "\n";
 }
 
+Trace trace_header(const std::filesystem::path& buildings_root, const Episode& episode, size_t instruction,
+                   const AgentConfig& config, std::map<std::string, std::string> slots) {
+  Trace t;
+  t.buildings_root = std::filesystem::absolute(buildings_root).lexically_normal().string();
+  t.building = episode.scan;
+  t.instr_id = episode.instr_id(instruction);
+  t.instruction = instruction < episode.instructions.size() ? episode.instructions[instruction] : "";
+  t.episode = episode;
+  t.agent = config.spec.str();
+  t.slots = std::move(slots);
+  t.max_steps = config.max_steps;
+  t.top_k = config.top_k;
+  t.seed = config.seed;
+  t.pano_width = config.pano_width;
+  t.pano_height = config.pano_height;
+  return t;
+}
+
+void record_result(Trace& t, const Agent& agent) {
+  t.trajectory = agent.trajectory_ids();
+  t.stopped = agent.stopped();
+  t.grounded_object = agent.grounded_object();
+}
+
 void save_trace(const Trace& t, const std::filesystem::path& file) {
   const std::string text = trace_json(t);
   const auto tmp = file.string() + ".tmp";

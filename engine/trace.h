@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/agent.h"
 #include "engine/episode.h"
 #include "engine/step_record.h"
 
@@ -33,6 +34,14 @@ struct Trace {
   bool stopped = false;
   std::optional<int> grounded_object;
 };
+
+/// @brief The one builder of a trace's header (everything but the steps and the result) for
+/// instruction `instruction` of `episode`, run by an agent with `config` whose slots are `slots`
+/// (AgentModules::slot_names). `buildings_root` is made absolute and normal.
+Trace trace_header(const std::filesystem::path& buildings_root, const Episode& episode, size_t instruction,
+                   const AgentConfig& config, std::map<std::string, std::string> slots);
+/// @brief Fills the result fields of `t` (trajectory ids, stopped, grounded object) from a finished agent.
+void record_result(Trace& t, const Agent& agent);
 
 /// @brief Writes a trace (JSON; probabilities rounded to 5 significant digits) atomically.
 void save_trace(const Trace& t, const std::filesystem::path& file);

@@ -19,5 +19,5 @@ add_library(toponav_models STATIC
 )
 add_library(toponav::models ALIAS toponav_models)
 target_include_directories(toponav_models PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(toponav_models PUBLIC Eigen3::Eigen PRIVATE ZLIB::ZLIB Threads::Threads)
+target_link_libraries(toponav_models PUBLIC toponav::core Eigen3::Eigen PRIVATE ZLIB::ZLIB Threads::Threads)
 toponav_warnings(toponav_models)

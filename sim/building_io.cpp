@@ -1,6 +1,7 @@
 #include "sim/json_file.h"
-#include "sim/mp3d_format.h"
+#include "sim/import/mp3d_format.h"
 #include "sim/building_io.h"
+#include "sim/mesh_glb.h"
 
 #include <cstdio>
 #include <fstream>

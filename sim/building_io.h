@@ -29,11 +29,6 @@ void write_building(const Building& building, const std::filesystem::path& dir);
 /// @brief Writes `b.nav` as connectivity.json / vp2room_label.json into an existing folder.
 void write_nav_files(const Building& b, const std::filesystem::path& dir);
 
-/// @brief Writes / reads the mesh as glTF binary (assimp). Region, object, material and flags
-/// survive through mesh names "r<region>_o<object>_f<flags>" and material names.
-void write_mesh_glb(const TriangleMesh& mesh, const std::filesystem::path& file);
-TriangleMesh read_mesh_glb(const std::filesystem::path& file);
-
 /// @brief Replaces `final_dir` by `tmp_dir` (rename; the old one removed after).
 void commit_dir(const std::filesystem::path& tmp_dir, const std::filesystem::path& final_dir);
 /// @brief A fresh temp dir next to `final_dir` (same filesystem, so rename is atomic).

@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 #include <tuple>
 
+#include "sim/mesh_glb.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
 

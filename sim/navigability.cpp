@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <queue>
 
-#include "sim/geometry_builder.h"
+#include "sim/procgen/geometry_builder.h"
 #include "sim/ray_scene.h"
 #include "sim/rng.h"
 

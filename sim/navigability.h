@@ -2,7 +2,7 @@
 /// @file
 /// @brief Viewpoints on free floor and the `unobstructed` / `visible` matrices by ray casting.
 #include "sim/building.h"
-#include "sim/layout.h"
+#include "sim/procgen/layout.h"
 
 namespace toponav::sim {
 

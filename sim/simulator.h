@@ -9,8 +9,8 @@
 
 #include "sim/building.h"
 #include "sim/object_visibility.h"
-#include "sim/panorama_cache.h"
-#include "sim/panorama_renderer.h"
+#include "sim/render/panorama_cache.h"
+#include "sim/render/panorama_renderer.h"
 
 namespace toponav::sim {
 

@@ -3,16 +3,16 @@ include(GoogleTest)
 
 add_executable(toponav_tests
   sim/test_building_io.cpp
-  sim/test_generator.cpp
+  sim/procgen/test_generator.cpp
   sim/test_navigability.cpp
   sim/test_room_graph.cpp
-  sim/test_mp3d_import.cpp
-  sim/test_mesh_import.cpp
-  sim/test_panorama_renderer.cpp
-  sim/test_render_golden.cpp sim/test_room_lights.cpp sim/test_materials.cpp sim/test_panorama_cache.cpp
-  sim/test_colour_baseline.cpp
+  sim/import/test_mp3d_import.cpp
+  sim/import/test_mesh_import.cpp
+  sim/render/test_panorama_renderer.cpp
+  sim/render/test_render_golden.cpp sim/render/test_room_lights.cpp sim/render/test_materials.cpp sim/render/test_panorama_cache.cpp
+  sim/render/test_colour_baseline.cpp
   sim/test_simulator.cpp
-  sim/test_furniture.cpp
+  sim/furniture/test_furniture.cpp
   engine/test_episodes.cpp
   engine/test_instruction.cpp
   engine/test_metrics.cpp
@@ -26,10 +26,10 @@ add_executable(toponav_tests
   ui/test_palette.cpp
   ui/test_top_down_map.cpp
   ui/test_panels.cpp
-  ui/test_render_cli.cpp
+  app/debugger/test_render_cli.cpp
   app/test_cli.cpp
   app/test_perception_cli.cpp
-  app/test_same_room_eval.cpp
+  engine/test_same_room_eval.cpp
   models/test_gradients.cpp
   models/test_training.cpp
   models/test_weights_io.cpp

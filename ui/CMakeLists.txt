@@ -7,7 +7,7 @@ pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 add_library(toponav_ui
   palette.cpp
   top_down_map.cpp
-  layout.cpp
+  frame_layout.cpp
   draw_util.cpp
   header_panel.cpp
   panorama_panel.cpp
@@ -19,6 +19,7 @@ add_library(toponav_ui
   episode_browser_panel.cpp
   config_panel.cpp
   debugger_frame.cpp
+  perception_plots.cpp
 )
 add_library(toponav::ui ALIAS toponav_ui)
 target_include_directories(toponav_ui PUBLIC ${PROJECT_SOURCE_DIR})

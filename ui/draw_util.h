@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "engine/perception.h"
-#include "ui/layout.h"
+#include "ui/frame_layout.h"
 #include "ui/palette.h"
 
 namespace toponav::ui {

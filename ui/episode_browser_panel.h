@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "ui/episode_view.h"
-#include "ui/layout.h"
+#include "ui/frame_layout.h"
 
 namespace toponav::ui {
 

@@ -2,7 +2,7 @@
 /// @file
 /// @brief The header every frame carries: instruction, goal, agent spec, step k/N, outcome so far.
 #include "ui/episode_view.h"
-#include "ui/layout.h"
+#include "ui/frame_layout.h"
 
 namespace toponav::ui {
 

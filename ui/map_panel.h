@@ -4,7 +4,7 @@
 /// the path so far, the episode's shortest path, the goal rooms' viewpoints, the predicted
 /// subgoal and the agent drawn over it.
 #include "ui/episode_view.h"
-#include "ui/layout.h"
+#include "ui/frame_layout.h"
 
 namespace toponav::ui {
 

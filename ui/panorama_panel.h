@@ -4,7 +4,7 @@
 /// navigable candidate marked at its heading, coloured by its action score; the agent's heading,
 /// the chosen and the teacher's action; optional depth / region overlays.
 #include "ui/episode_view.h"
-#include "ui/layout.h"
+#include "ui/frame_layout.h"
 
 namespace toponav::ui {
 

@@ -3,7 +3,7 @@
 /// @brief Perception panel: top-k room classes of the current view, the fused distribution of its
 /// room, and same-room scores against earlier cameras (with the 0.5 joining threshold).
 #include "ui/episode_view.h"
-#include "ui/layout.h"
+#include "ui/frame_layout.h"
 
 namespace toponav::ui {
 

@@ -7,7 +7,7 @@
 
 #include "engine/step_record.h"
 #include "ui/episode_view.h"
-#include "ui/layout.h"
+#include "ui/frame_layout.h"
 
 namespace toponav::ui {
 

@@ -3,7 +3,7 @@
 /// @brief Timeline: scrub, play/pause, step forward/back, jump to start/end; keyboard shortcuts
 /// (←/→ step, Home/End jump, Space play/pause). Changes only ui.step / ui.playing.
 #include "ui/episode_view.h"
-#include "ui/layout.h"
+#include "ui/frame_layout.h"
 
 namespace toponav::ui {
 

@@ -9,7 +9,7 @@
 #include "engine/agent.h"
 #include "engine/geodesic.h"
 #include "engine/metrics.h"
-#include "sim/layout_generator.h"
+#include "sim/procgen/generator.h"
 #include "tests/engine/toy_building.h"
 
 using namespace toponav;

@@ -16,7 +16,7 @@
 #include "engine/instruction.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
-#include "sim/layout_generator.h"
+#include "sim/procgen/generator.h"
 #include "sim/object_visibility.h"
 
 using namespace toponav;

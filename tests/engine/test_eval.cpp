@@ -15,7 +15,7 @@
 #include "engine/results_io.h"
 #include "engine/trace.h"
 #include "sim/building_io.h"
-#include "sim/layout_generator.h"
+#include "sim/procgen/generator.h"
 
 using namespace toponav;
 using namespace toponav::engine;

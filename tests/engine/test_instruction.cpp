@@ -5,7 +5,7 @@
 
 #include "engine/instruction.h"
 #include "sim/error.h"
-#include "sim/furniture.h"
+#include "sim/furniture/placement.h"
 #include "sim/region_codes.h"
 
 using namespace toponav;

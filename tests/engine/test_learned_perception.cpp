@@ -14,7 +14,7 @@
 #include "engine/trace.h"
 #include "models/error.h"
 #include "sim/error.h"
-#include "sim/layout_generator.h"
+#include "sim/procgen/generator.h"
 #include "sim/region_codes.h"
 #include "tests/engine/toy_building.h"
 

@@ -15,7 +15,7 @@
 #include "engine/metrics.h"
 #include "engine/results_io.h"
 #include "sim/error.h"
-#include "sim/layout_generator.h"
+#include "sim/procgen/generator.h"
 #include "sim/object_visibility.h"
 
 using namespace toponav;

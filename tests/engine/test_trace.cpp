@@ -8,7 +8,7 @@
 #include "engine/agent.h"
 #include "engine/geodesic.h"
 #include "engine/trace.h"
-#include "sim/layout_generator.h"
+#include "sim/procgen/generator.h"
 
 using namespace toponav;
 using namespace toponav::engine;

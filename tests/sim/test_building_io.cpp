@@ -8,7 +8,7 @@
 
 #include "sim/building_io.h"
 #include "sim/error.h"
-#include "sim/layout_generator.h"
+#include "sim/procgen/generator.h"
 
 using namespace toponav::sim;
 namespace fs = std::filesystem;

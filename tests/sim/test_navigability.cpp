@@ -2,7 +2,7 @@
 // link floors.
 #include <gtest/gtest.h>
 
-#include "sim/geometry_builder.h"
+#include "sim/procgen/geometry_builder.h"
 #include "sim/navigability.h"
 
 using namespace toponav::sim;

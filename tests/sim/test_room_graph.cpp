@@ -7,7 +7,7 @@
 #include <unistd.h>
 
 #include "sim/error.h"
-#include "sim/layout_stats.h"
+#include "sim/room_graph_stats.h"
 #include "sim/room_graph.h"
 
 namespace fs = std::filesystem;

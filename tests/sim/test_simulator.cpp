@@ -5,7 +5,7 @@
 
 #include "sim/building_io.h"
 #include "sim/error.h"
-#include "sim/layout_generator.h"
+#include "sim/procgen/generator.h"
 #include "sim/simulator.h"
 
 using namespace toponav::sim;

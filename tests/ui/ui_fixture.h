@@ -12,7 +12,7 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
-#include "app/headless_renderer.h"
+#include "app/debugger/headless_renderer.h"
 #include "engine/perception.h"
 #include "engine/trace.h"
 #include "tests/engine/toy_building.h"

@@ -1,0 +1,79 @@
+#include "sim/furniture/library.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "sim/error.h"
+#include "sim/furniture/cache.h"
+#include "sim/furniture/catalogue.h"
+
+namespace toponav::sim {
+namespace fs = std::filesystem;
+
+FurnitureLibrary::FurnitureLibrary(FurnitureTable table) : table_(std::move(table)) {}
+
+FurnitureLibrary::FurnitureLibrary(FurnitureTable table, std::vector<FurnitureModel> models)
+    : table_(std::move(table)) {
+  for (FurnitureModel& m : models) {
+    const std::string id = m.id;
+    models_.emplace(id, std::move(m));
+  }
+}
+
+FurnitureLibrary FurnitureLibrary::from_cache(FurnitureTable table, const fs::path& catalogue_dir,
+                                              const fs::path& cache_root) {
+  FurnitureCacheConfig cfg;
+  cfg.catalogue_dir = catalogue_dir;
+  cfg.root = cache_root;
+  cfg.model_ids = table.model_ids();
+  const fs::path dir = furniture_cache_dir(cfg);
+  FurnitureCacheIndex index;
+  if (fs::exists(dir / "index.json")) {
+    index = read_furniture_cache_index(dir);
+  } else {
+    std::fprintf(stderr, "toponav: building the furniture cache %s (once) ...\n", dir.string().c_str());
+    const auto t0 = std::chrono::steady_clock::now();
+    index = build_furniture_cache(cfg);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::fprintf(stderr, "toponav: furniture cache: %zu models in %.1f s\n", index.models.size(), s);
+  }
+  std::vector<FurnitureModel> models;
+  for (const CachedModelInfo& info : index.models) models.push_back(load_cached_model(index, info));
+  return FurnitureLibrary(std::move(table), std::move(models));
+}
+
+const FurnitureLibrary& FurnitureLibrary::shared() {
+  static const FurnitureLibrary lib = [] {
+    FurnitureTable table = default_furniture_table();
+    const fs::path catalogue = default_catalogue_dir();
+    if (catalogue_files(catalogue).empty()) {
+      std::fprintf(stderr,
+                   "toponav: warning: no furniture catalogue in %s (install sweethome3d-furniture); "
+                   "furniture is drawn as boxes\n",
+                   catalogue.string().c_str());
+      return FurnitureLibrary(std::move(table));
+    }
+    return from_cache(std::move(table), catalogue, default_furniture_cache_dir());
+  }();
+  return lib;
+}
+
+const FurnitureModel* FurnitureLibrary::find(const std::string& id) const {
+  const auto it = models_.find(id);
+  return it == models_.end() ? nullptr : &it->second;
+}
+
+std::vector<const std::vector<std::string>*> FurnitureLibrary::available_variants(const std::string& cls,
+                                                                                 bool fallback) const {
+  std::vector<const std::vector<std::string>*> out;
+  const auto it = table_.classes.find(cls);
+  if (it == table_.classes.end()) return out;
+  for (const auto& v : fallback ? it->second.fallback : it->second.variants) {
+    bool ok = true;
+    for (const std::string& id : v) ok = ok && find(id);
+    if (ok) out.push_back(&v);
+  }
+  return out;
+}
+
+}  // namespace toponav::sim

@@ -1,0 +1,454 @@
+// `toponav render` and `toponav gui` end to end on a generated building: frames per step, a
+// decodable video of one frame per step, --step, --results --filter, gui --results under Xvfb
+// (screenshot compared to the headless frame), and the no-display message. Plus live mode:
+// an override produces a branch whose first own step is the chosen candidate.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <fstream>
+#include <opencv2/videoio.hpp>
+#include <sys/wait.h>
+
+#include "app/debugger/live_session.h"
+#include "app/resources.h"
+#include "app/debugger/results_session.h"
+#include "app/debugger/trace_frames.h"
+#include "engine/evaluation.h"
+#include "engine/geodesic.h"
+#include "engine/outcome_diff.h"
+#include "engine/results_io.h"
+#include "sim/building_io.h"
+#include "sim/error.h"
+#include "sim/region_codes.h"
+#include "sim/procgen/generator.h"
+#include "ui/episode_browser_panel.h"
+#include "tests/ui/ui_fixture.h"
+
+using namespace toponav;
+namespace fs = std::filesystem;
+
+namespace {
+
+int run(const std::string& args, const std::string& env = "") {
+  const std::string cmd = env + " " + TOPONAV_BINARY + " " + args + " > /dev/null 2> " +
+                          (test::test_output_dir() / "cli_stderr.txt").string();
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string stderr_text() {
+  std::ifstream f(test::test_output_dir() / "cli_stderr.txt");
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+/// A generated building, three episodes on it and a results directory of the random agent
+/// (short runs fail in several ways, so tags to filter exist), made once per test process.
+struct World {
+  fs::path root = test::test_output_dir() / "world";
+  fs::path buildings = root / "buildings", results = root / "results";
+  fs::path results_b = root / "results_b";  //!< G*,P*,M (oracle perception and subgoals) with 15 steps: outcomes flip against the random agent's
+  std::shared_ptr<const sim::Building> building;
+  std::vector<engine::Episode> episodes;
+  std::vector<engine::Outcome> outcomes;
+  World() {
+    fs::remove_all(root);
+    // the first building of the test split that generates (the generator is being reworked; any
+    // building with geometry serves)
+    for (int k = 0; !building && k < 10; ++k) {
+      try {
+        building = std::make_shared<const sim::Building>(sim::generate_building("test", 21, k));
+      } catch (const sim::Error&) {
+      }
+    }
+    if (!building) throw std::runtime_error("no test building generates");
+    sim::write_building(*building, buildings / building->id);
+    const char goals[] = {'k', 'b', 'a', 'l', 'h', 'o'};
+    for (int i = 0; episodes.size() < 4 && i < 200; ++i) {
+      const char goal = goals[i % 6];
+      const int start = (i * 7) % building->nav.size();
+      const auto targets = engine::viewpoints_of_type(building->nav, goal);
+      if (targets.empty() || building->nav.viewpoints[start].region_code == goal) continue;
+      engine::Episode e;
+      e.scan = building->id;
+      e.path_id = "g" + std::to_string(i);
+      e.instructions = {std::string("go to the ") + std::string(sim::region_code_name(goal))};
+      e.goal_region_label = goal;
+      for (int v : engine::shortest_path(building->nav, start, targets)) e.path.push_back(building->nav.viewpoints[v].id);
+      episodes.push_back(e);
+    }
+    engine::save_episodes(episodes, root / "episodes.json");
+    engine::EvalConfig ec;
+    ec.buildings = buildings;
+    ec.episodes = root / "episodes.json";
+    ec.agent.spec = engine::AgentSpec::parse("random");
+    ec.agent.max_steps = 5;
+    ec.threads = 1;
+    ec.out = results;
+    engine::run_eval(ec);
+    outcomes = engine::load_outcomes(results / "outcomes.json");
+    ec.agent.spec = engine::AgentSpec::parse("G*,P*,M");
+    ec.agent.max_steps = 15;
+    ec.markov = std::make_shared<const engine::TypeMarkovTable>(engine::load_type_markov(app::resources_dir() / "type_markov.json"));
+    ec.out = results_b;
+    engine::run_eval(ec);
+  }
+  fs::path trace_of(int i) const { return results / "traces" / app::trace_file_name(outcomes[static_cast<size_t>(i)].instr_id); }
+};
+
+World& world() {
+  static World w;
+  return w;
+}
+
+std::vector<fs::path> files_in(const fs::path& dir) {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+int decoded_frames(const fs::path& video) {
+  cv::VideoCapture cap(video.string());
+  if (!cap.isOpened()) return -1;
+  int n = 0;
+  cv::Mat f;
+  while (cap.read(f)) {
+    EXPECT_EQ(f.cols, 1280);
+    EXPECT_EQ(f.rows, 720);
+    ++n;
+  }
+  return n;
+}
+
+/// Runs `gui ARGS --screenshot shot --frames 3` on a private Xvfb display; the exit code.
+int gui_screenshot(const std::string& args, const fs::path& shot) {
+  if (std::system("command -v Xvfb > /dev/null") != 0) {
+    ADD_FAILURE() << "Xvfb not installed (scripts/install-deps.sh installs it)";
+    return -1;
+  }
+  // a display of our own, numbered by pid so parallel test processes don't collide
+  const std::string display = ":" + std::to_string(100 + getpid() % 400);
+  const pid_t xvfb = fork();
+  if (xvfb == 0) {
+    execlp("Xvfb", "Xvfb", display.c_str(), "-screen", "0", "1280x720x24", "+extension", "GLX", "-nolisten", "tcp", nullptr);
+    _exit(127);
+  }
+  fs::remove(shot);
+  int rc = -1;
+  for (int attempt = 0; attempt < 20 && rc != 0; ++attempt) {  // until Xvfb accepts clients
+    usleep(250 * 1000);
+    rc = run("gui " + args + " --screenshot " + shot.string() + " --frames 3", "DISPLAY=" + display);
+  }
+  kill(xvfb, SIGTERM);
+  waitpid(xvfb, nullptr, 0);
+  return rc;
+}
+
+}  // namespace
+
+TEST(RenderCli, OnePngPerStepAndAVideoOfOneFramePerStep) {
+  const World& w = world();
+  const engine::Trace t = engine::load_trace(w.trace_of(0));
+  const fs::path out = test::test_output_dir() / "frames", video = test::test_output_dir() / "episode.mp4";
+  fs::remove_all(out);
+  ASSERT_EQ(run("render --trace " + w.trace_of(0).string() + " --out " + out.string() + " --video " + video.string()), 0)
+      << stderr_text();
+  EXPECT_EQ(files_in(out).size(), t.steps.size());  // the folder holds only the frames
+  EXPECT_EQ(decoded_frames(video), static_cast<int>(t.steps.size()));
+  const cv::Mat f0 = cv::imread((out / "frame_0000.png").string());
+  EXPECT_EQ(f0.cols, 1280);
+  EXPECT_EQ(f0.rows, 720);
+  // --step K renders exactly that frame, the same pixels as the full run
+  const fs::path one = test::test_output_dir() / "one";
+  fs::remove_all(one);
+  const int k = static_cast<int>(t.steps.size()) - 1;
+  ASSERT_EQ(run("render --trace " + w.trace_of(0).string() + " --step " + std::to_string(k) + " --out " + one.string()), 0);
+  const auto files = files_in(one);
+  ASSERT_EQ(files.size(), 1u);
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%04d.png", k);
+  EXPECT_EQ(files[0].filename(), name);
+  EXPECT_EQ(test::image_diff(cv::imread(files[0].string()), cv::imread((out / name).string())).second, 0);
+  // a step past the end is a one-line error and writes nothing
+  EXPECT_NE(run("render --trace " + w.trace_of(0).string() + " --step 99 --out " + (one / "x").string()), 0);
+  EXPECT_FALSE(fs::exists(one / "x"));
+}
+
+TEST(RenderCli, ResultsFilterRendersOneVideoPerTaggedEpisode) {
+  const World& w = world();
+  std::map<std::string, int> counts;
+  for (const auto& o : w.outcomes)
+    for (const auto& tag : o.tags) ++counts[tag];
+  ASSERT_FALSE(counts.empty()) << "the random agent's runs carry no tags";
+  const std::string tag = counts.begin()->first;
+  const fs::path out = test::test_output_dir() / "videos";
+  fs::remove_all(out);
+  ASSERT_EQ(run("render --results " + w.results.string() + " --filter " + tag + " --out " + out.string()), 0) << stderr_text();
+  const auto files = files_in(out);
+  EXPECT_EQ(static_cast<int>(files.size()), counts[tag]);
+  for (const auto& o : w.outcomes) {
+    const bool tagged = std::find(o.tags.begin(), o.tags.end(), tag) != o.tags.end();
+    const fs::path v = out / (o.instr_id + ".mp4");
+    EXPECT_EQ(fs::exists(v), tagged) << o.instr_id;
+    if (tagged) EXPECT_EQ(decoded_frames(v), static_cast<int>(engine::load_trace(w.results / "traces" / app::trace_file_name(o.instr_id)).steps.size()));
+  }
+  EXPECT_NE(run("render --results " + w.results.string() + " --filter no_such_tag --out " + out.string()), 0);
+  EXPECT_NE(stderr_text().find("unknown --filter tag"), std::string::npos);
+}
+
+TEST(GuiCli, WithoutADisplaySaysSoAndPointsToRender) {
+  EXPECT_EQ(run("gui --trace " + world().trace_of(0).string(), "env -u DISPLAY -u WAYLAND_DISPLAY"), 1);
+  const std::string err = stderr_text();
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_NE(err.find("render"), std::string::npos) << err;
+}
+
+TEST(GuiCli, ResultsWindowUnderXvfbMatchesTheHeadlessFrame) {
+  const World& w = world();
+  const fs::path shot = test::test_output_dir() / "gui_results.png";
+  const int rc = gui_screenshot("--results " + w.results.string(), shot);
+  ASSERT_EQ(rc, 0) << stderr_text();
+  const cv::Mat window = cv::imread(shot.string());
+  ASSERT_EQ(window.cols, 1280);
+  ASSERT_EQ(window.rows, 720);
+  // the same state headlessly: the browser sidebar and the first episode at step 1
+  app::ResultsSession s(w.results);
+  s.open(0);
+  app::HeadlessRenderer r;
+  app::TraceFrames frames(r, s.trace(), s.building(), s.outcome());
+  const ui::EpisodeView v = frames.view(0);
+  ui::UiState ui;
+  ui::FrameInput in;
+  in.views[0] = &v;
+  in.list = &s.list();
+  const cv::Mat headless = r.render(in, ui);
+  const auto [mean, max] = test::image_diff(window, headless);
+  if (mean > 1.0) cv::imwrite((test::test_output_dir() / "gui_results_headless.png").string(), headless);
+  EXPECT_LE(mean, 1.0) << "max " << max;
+}
+
+TEST(LiveSession, OverrideProducesABranchWhoseFirstStepIsTheChosenCandidate) {
+  const World& w = world();
+  engine::AgentConfig cfg;
+  cfg.spec = engine::AgentSpec::parse("G*,P*,M");
+  sim::SimulatorConfig sc;
+  sc.render = false;
+  engine::Agent agent(sim::Simulator(w.building, sc), w.episodes.front(), 0, cfg,
+                      engine::AgentModules::resolve(cfg.spec, nullptr));
+  engine::Trace header;
+  header.building = w.building->id;
+  header.episode = w.episodes.front();
+  app::LiveSession live(agent, header);
+  ASSERT_TRUE(live.step(0));
+  ASSERT_TRUE(live.step(0));
+  const engine::StepRecord& own = live.branch(0).trace.steps[1];
+  ASSERT_GE(own.candidates.size(), 1u);
+  // a candidate other than the agent's own choice
+  const int pick = own.chosen == 0 && own.candidates.size() > 1 ? 1 : 0;
+  const std::string forced = own.candidates[static_cast<size_t>(pick)].viewpoint;
+  const int b = live.override_step(0, 1, forced);
+  ASSERT_EQ(live.size(), 2);
+  const app::Branch& br = live.branch(b);
+  EXPECT_EQ(br.parent, 0);
+  EXPECT_EQ(br.fork_step, 1);
+  ASSERT_GE(br.trace.steps.size(), 2u);
+  EXPECT_EQ(br.trace.steps[0].viewpoint, live.branch(0).trace.steps[0].viewpoint);  // shared prefix
+  EXPECT_TRUE(br.trace.steps[1].forced);
+  EXPECT_EQ(br.trace.steps[1].chosen_viewpoint(), forced);
+  if (br.trace.steps.size() > 2) EXPECT_EQ(br.trace.steps[2].viewpoint, forced);
+  EXPECT_TRUE(br.agent.done());  // continued to the end
+  // the original branch is untouched
+  EXPECT_EQ(live.branch(0).trace.steps.size(), 2u);
+  EXPECT_THROW(live.override_step(0, 1, "no-such-viewpoint"), sim::Error);
+  EXPECT_EQ(live.size(), 2);
+  // both continuations side by side, headlessly (written for a person to look at)
+  app::HeadlessRenderer r;
+  app::TraceFrames fa(r, live.branch(0).trace, w.building), fb(r, br.trace, w.building);
+  const ui::EpisodeView va = fa.view(1), vb = fb.view(1);
+  ui::UiState ui;
+  ui.step = 1;
+  ui::FrameInput in;
+  in.views[0] = &va;
+  in.views[1] = &vb;
+  in.view_count = 2;
+  const cv::Mat img = r.render(in, ui);
+  cv::imwrite((test::test_output_dir() / "live_side_by_side.png").string(), img);
+  cv::Scalar mean, sd;
+  cv::meanStdDev(img, mean, sd);
+  EXPECT_GT(sd[0], 10.0);  // not a blank frame
+}
+
+namespace {
+
+/// The re-run's records equal the trace's, up to the precision traces keep.
+void expect_same_steps(const std::vector<engine::StepRecord>& got, const std::vector<engine::StepRecord>& want) {
+  ASSERT_EQ(got.size(), want.size());
+  for (size_t i = 0; i < got.size(); ++i) {
+    SCOPED_TRACE("step " + std::to_string(i));
+    EXPECT_EQ(got[i].viewpoint, want[i].viewpoint);
+    EXPECT_EQ(got[i].chosen, want[i].chosen);
+    EXPECT_EQ(got[i].teacher, want[i].teacher);
+    EXPECT_EQ(got[i].room, want[i].room);
+    EXPECT_EQ(got[i].graph.rooms.size(), want[i].graph.rooms.size());
+    EXPECT_NEAR(engine::trace_round(got[i].stop_prob), want[i].stop_prob, 1e-9);
+    ASSERT_EQ(got[i].candidates.size(), want[i].candidates.size());
+    for (size_t c = 0; c < got[i].candidates.size(); ++c) {
+      EXPECT_EQ(got[i].candidates[c].viewpoint, want[i].candidates[c].viewpoint);
+      EXPECT_EQ(got[i].candidates[c].masked, want[i].candidates[c].masked);
+      EXPECT_NEAR(engine::trace_round(got[i].candidates[c].prob), want[i].candidates[c].prob, 1e-9);
+    }
+  }
+}
+
+}  // namespace
+
+TEST(ReplayBranching, ReRunFromTheTraceEqualsItAndAnOverrideBranchesFromStepK) {
+  const World& w = world();
+  int branched = 0;
+  for (const fs::path& dir : {w.results, w.results_b}) {
+    for (const auto& o : engine::load_outcomes(dir / "outcomes.json")) {
+      const engine::Trace t = engine::load_trace(dir / "traces" / app::trace_file_name(o.instr_id));
+      SCOPED_TRACE(t.agent + " " + t.instr_id);
+      // the building as eval read it (from its files, as the window does), not the generator's
+      // in-memory one: positions round-trip through JSON
+      app::LiveSession s = app::LiveSession::from_trace(app::agent_for_trace(t, app::load_trace_building(t, "")), t);
+      expect_same_steps(s.rerun_steps(), t.steps);
+      // override at the last step with a candidate the trace did not choose
+      const int k = static_cast<int>(t.steps.size()) - 1;
+      const engine::StepRecord& rec = t.steps[static_cast<size_t>(k)];
+      int pick = -1;
+      for (size_t c = 0; c < rec.candidates.size() && pick < 0; ++c)
+        if (static_cast<int>(c) != rec.chosen) pick = static_cast<int>(c);
+      if (pick < 0) continue;
+      const std::string forced = rec.candidates[static_cast<size_t>(pick)].viewpoint;
+      const int b = s.override_step(0, k, forced, 3);
+      const app::Branch& br = s.branch(b);
+      ASSERT_GE(br.trace.steps.size(), static_cast<size_t>(k) + 1);
+      for (int i = 0; i < k; ++i) EXPECT_EQ(br.trace.steps[static_cast<size_t>(i)].viewpoint, t.steps[static_cast<size_t>(i)].viewpoint);
+      EXPECT_EQ(br.trace.steps[static_cast<size_t>(k)].viewpoint, rec.viewpoint);
+      EXPECT_TRUE(br.trace.steps[static_cast<size_t>(k)].forced);
+      EXPECT_EQ(br.trace.steps[static_cast<size_t>(k)].chosen_viewpoint(), forced);
+      if (br.trace.steps.size() > static_cast<size_t>(k) + 1) EXPECT_EQ(br.trace.steps[static_cast<size_t>(k) + 1].viewpoint, forced);
+      EXPECT_EQ(s.branch(0).trace.steps.size(), t.steps.size());  // the recording is kept
+      ++branched;
+    }
+  }
+  EXPECT_GT(branched, 0);
+  // a trace the agent would not have produced is refused, naming the episode
+  engine::Trace bad = engine::load_trace(w.trace_of(0));
+  engine::StepRecord& first = bad.steps.front();
+  ASSERT_GE(first.candidates.size(), 1u);
+  first.chosen = first.chosen == 0 && first.candidates.size() > 1 ? 1 : first.chosen == 0 ? -1 : 0;
+  try {
+    app::LiveSession::from_trace(app::agent_for_trace(bad, app::load_trace_building(bad, "")), bad);
+    ADD_FAILURE() << "a tampered trace replayed";
+  } catch (const sim::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("does not replay at step 0"), std::string::npos) << e.what();
+  }
+}
+
+TEST(GuiCli, TwoResultsSideBySideFlipsFirstUnderXvfbMatchesTheHeadlessFrame) {
+  const World& w = world();
+  app::ResultsSession s(w.results, "", w.results_b);
+  // the flips are diff's, listed first
+  const auto a = engine::load_outcomes(w.results / "outcomes.json"), b = engine::load_outcomes(w.results_b / "outcomes.json");
+  std::vector<std::string> flips;
+  for (const auto& e : engine::diff_outcomes(a, b))
+    if (e.change == engine::OutcomeChange::kFlip) flips.push_back(e.instr_id);
+  ASSERT_FALSE(flips.empty()) << "no outcome flips between the random agent and G*,P*,M";
+  EXPECT_EQ(s.list().first, flips);
+  const std::vector<int> order = ui::filter_episodes(s.list(), "");
+  for (size_t i = 0; i < flips.size(); ++i) EXPECT_EQ(s.list().outcomes[static_cast<size_t>(order[i])].instr_id, flips[i]);
+  s.open(order.front());
+  ASSERT_NE(s.trace_b(), nullptr);
+  EXPECT_EQ(s.trace_b()->instr_id, s.trace().instr_id);
+  EXPECT_NE(s.trace_b()->agent, s.trace().agent);
+  ASSERT_NE(s.outcome_b(), nullptr);
+  EXPECT_NE(s.outcome_b()->success, s.outcome()->success);
+
+  const fs::path shot = test::test_output_dir() / "gui_compare.png";
+  ASSERT_EQ(gui_screenshot("--results " + w.results.string() + " --results " + w.results_b.string(), shot), 0) << stderr_text();
+  const cv::Mat window = cv::imread(shot.string());
+  ASSERT_EQ(window.cols, 1280);
+  // the same state headlessly: the browser, A's and B's views of the first flip at step 1
+  app::HeadlessRenderer r;
+  app::TraceFrames fa(r, s.trace(), s.building(), s.outcome()), fb(r, *s.trace_b(), s.building(), s.outcome_b());
+  ui::EpisodeView va = fa.view(0), vb = fb.view(0);
+  va.label = s.label_a();
+  vb.label = s.label_b();
+  ui::UiState ui;
+  ui::FrameInput in;
+  in.views[0] = &va;
+  in.views[1] = &vb;
+  in.view_count = 2;
+  in.list = &s.list();
+  const cv::Mat headless = r.render(in, ui);
+  cv::imwrite((test::test_output_dir() / "compare_headless.png").string(), headless);
+  const auto [mean, max] = test::image_diff(window, headless);
+  EXPECT_LE(mean, 1.0) << "max " << max;
+  // both views drawn: their header rows differ (A's and B's labels and agents)
+  const ui::FrameLayout l = ui::frame_layout(in, 1280, 720);
+  ASSERT_EQ(l.view_count, 2);
+  auto rect = [](const ui::PanelRect& p) { return cv::Rect(static_cast<int>(p.x), static_cast<int>(p.y), static_cast<int>(p.w), static_cast<int>(p.h)); };
+  const cv::Rect ha = rect(l.views[0].header), hb = rect(l.views[1].header);
+  cv::Scalar m, sd;
+  cv::meanStdDev(headless(hb), m, sd);
+  EXPECT_GT(sd[0], 10.0);  // B's header is not blank
+  const cv::Rect common(0, 0, std::min(ha.width, hb.width), std::min(ha.height, hb.height));
+  EXPECT_GT(test::image_diff(headless(ha)(common), headless(hb)(common)).first, 1.0);
+}
+
+TEST(GuiCli, MoreThanTwoResultsIsAOneLineError) {
+  const World& w = world();
+  EXPECT_EQ(run("gui --results " + w.results.string() + " --results " + w.results.string() + " --results " + w.results.string(),
+                "DISPLAY=:0"), 1);
+  const std::string err = stderr_text();
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_NE(err.find("--results"), std::string::npos) << err;
+}
+
+TEST(RenderCli, TweenWritesTheStatedMultipleOfFramesAndKeepsOnePngPerStep) {
+  const World& w = world();
+  // the shortest G*,P*,M episode that moves (the random agent may stop at once), to keep it quick
+  fs::path trace;
+  size_t steps = 1000;
+  for (const auto& o : engine::load_outcomes(w.results_b / "outcomes.json")) {
+    const fs::path p = w.results_b / "traces" / app::trace_file_name(o.instr_id);
+    const size_t n = engine::load_trace(p).steps.size();
+    if (n >= 2 && n < steps) trace = p, steps = n;
+  }
+  ASSERT_FALSE(trace.empty());
+  const engine::Trace t = engine::load_trace(trace);
+  ASSERT_GE(t.steps.size(), 2u);
+  const fs::path out = test::test_output_dir() / "frames", video = test::test_output_dir() / "tween.mp4";
+  fs::remove_all(out);
+  ASSERT_EQ(run("render --trace " + trace.string() + " --out " + out.string() + " --video " + video.string() + " --tween 3"), 0)
+      << stderr_text();
+  EXPECT_EQ(files_in(out).size(), t.steps.size());  // in-between frames go to the video only
+  EXPECT_EQ(decoded_frames(video), 3 * static_cast<int>(t.steps.size()));
+  cv::VideoCapture cap(video.string());
+  EXPECT_NEAR(cap.get(cv::CAP_PROP_FPS), 6.0, 1e-6);  // 3 × 2 frames/s: as long as without --tween
+  // an in-between frame: step 0's panels, the panorama seen a third of the way along the hop
+  cv::Mat f0, f1, f3;
+  ASSERT_TRUE(cap.read(f0) && cap.read(f1));
+  cap.read(f3);
+  cap.read(f3);  // step 1's own frame
+  cv::imwrite((test::test_output_dir() / "tween_frame1.png").string(), f1);
+  const cv::Mat step0 = cv::imread((out / "frame_0000.png").string());
+  const ui::FrameLayout l = ui::frame_layout(ui::FrameInput{}, 1280, 720);
+  const cv::Rect pano(static_cast<int>(l.views[0].panorama.x), static_cast<int>(l.views[0].panorama.y) + 30,
+                      static_cast<int>(l.views[0].panorama.w), static_cast<int>(l.views[0].panorama.h) - 60);
+  const cv::Rect scores(static_cast<int>(l.views[0].scores.x), static_cast<int>(l.views[0].scores.y),
+                        static_cast<int>(l.views[0].scores.w), static_cast<int>(l.views[0].scores.h));
+  // (both decoded, so both carry the encoder's losses)
+  const double moved = test::image_diff(f1(pano), f0(pano)).first, kept = test::image_diff(f1(scores), f0(scores)).first;
+  EXPECT_GT(moved, 0.5);       // the view moved
+  EXPECT_GT(moved, 4 * kept);  // the decision shown is still step 0's
+  EXPECT_LT(kept, 1.0);
+  EXPECT_GT(test::image_diff(f3(pano), step0(pano)).first, moved);  // step 1's own frame: arrived
+  EXPECT_NE(run("render --trace " + trace.string() + " --out " + (out / "x").string() + " --tween 0"), 0);
+  EXPECT_NE(stderr_text().find("--tween"), std::string::npos);
+}
