@@ -56,8 +56,8 @@ std::string file_text(const fs::path& f) {
 /// Whether the first building of the default test split in `test_dir` is what this build
 /// generates (its building.json and connectivity.json, byte for byte): sets made by an older
 /// generator or furniture table are reused silently otherwise. Costs one generation (~0.2 s).
-bool test_set_is_current(const fs::path& test_dir) {
-  const sim::Building b = sim::generate_building("test", 0, 0);
+bool test_set_is_current(const fs::path& test_dir, const sim::FurnitureLibrary& furniture) {
+  const sim::Building b = sim::generate_building("test", 0, 0, furniture);
   const fs::path tmp = sim::make_temp_dir_for(test_dir / ".current");
   sim::write_building(b, tmp);
   bool same = true;
@@ -80,7 +80,7 @@ int cmd_demo(const DemoArgs& a) {
     g.out = (buildings / split).string();
     cmd_gen(g);
   }
-  if (!test_set_is_current(buildings / "test"))
+  if (!test_set_is_current(buildings / "test", *load_furniture_library()))
     std::fprintf(stderr,
                  "demo: warning: %s was made by another version of the generator or its furniture table (its first "
                  "building differs from what this build generates); delete %s and %s to regenerate\n",
@@ -98,7 +98,7 @@ int cmd_demo(const DemoArgs& a) {
   }
   const std::vector<engine::Episode> episodes = engine::load_episodes(episodes_file);
   const engine::Episode& ep = episodes.front();
-  auto building = std::make_shared<const sim::Building>(sim::load_building(buildings / "test" / ep.scan));
+  auto building = std::make_shared<const sim::Building>(sim::load_building(buildings / "test" / ep.scan, true, furniture_textures()));
 
   // The default agent: every slot on, unstarred (learned perception; G is still the type-Markov stand-in).
   engine::AgentConfig cfg;

@@ -14,6 +14,7 @@ namespace toponav::app {
 
 int cmd_eval(const EvalArgs& a) {
   engine::EvalConfig cfg;
+  cfg.textures = furniture_textures();
   cfg.buildings = a.buildings;
   cfg.episodes = a.episodes;
   cfg.agent.spec = engine::AgentSpec::parse(a.agent);

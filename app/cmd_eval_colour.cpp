@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/resources.h"
 #include "sim/building_io.h"
 #include "sim/render/colour_baseline.h"
 #include "sim/error.h"
@@ -35,8 +36,9 @@ std::vector<sim::ColourSample> samples_of(const std::string& dir, const sim::Col
   if (buildings.empty()) throw sim::Error(dir, "no building folders");
   std::vector<sim::ColourSample> out;
   int done = 0;
+  const auto textures = furniture_textures();
   for (const fs::path& p : buildings) {
-    const sim::Building b = sim::load_building(p);
+    const sim::Building b = sim::load_building(p, true, textures);
     if (!b.has_geometry()) {
       std::fprintf(stderr, "toponav: warning: %s has no mesh; skipped\n", p.c_str());
       continue;

@@ -28,6 +28,7 @@ int cmd_eval_perception(const EvalPerceptionArgs& a) {
   const auto& mc = model.config();
 
   engine::PanoramaSetConfig dc;
+  dc.textures = furniture_textures();
   dc.sizes = {{mc.width, mc.height}};
   dc.classes = mc.classes;
   dc.render.threads = a.threads;

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "app/commands.h"
+#include "app/resources.h"
 #include "sim/furniture/cache.h"
 #include "sim/furniture/table.h"
 
@@ -12,10 +13,11 @@ namespace toponav::app {
 namespace fs = std::filesystem;
 
 int cmd_furniture_cache(const FurnitureCacheArgs& a) {
+  const sim::FurnitureConfig furniture = furniture_config();
   sim::FurnitureCacheConfig cfg;
-  cfg.catalogue_dir = a.catalogue.empty() ? sim::default_catalogue_dir() : fs::path(a.catalogue);
-  cfg.root = a.out.empty() ? sim::default_furniture_cache_dir() : fs::path(a.out);
-  cfg.model_ids = sim::default_furniture_table().model_ids();
+  cfg.catalogue_dir = a.catalogue.empty() ? furniture.catalogue : fs::path(a.catalogue);
+  cfg.root = a.out.empty() ? furniture.cache : fs::path(a.out);
+  cfg.model_ids = sim::load_furniture_table(furniture.table).model_ids();
   const fs::path dir = sim::furniture_cache_dir(cfg);
   if (!a.force && fs::exists(dir / "index.json")) {
     const auto index = sim::read_furniture_cache_index(dir);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/resources.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
 #include "sim/procgen/generator.h"
@@ -21,6 +22,8 @@ int cmd_gen(const GenArgs& a) {
   const int count = a.count > 0 ? a.count : sim::default_split_count(a.split);
   const fs::path out = a.out;
   if (fs::exists(out) && !fs::is_directory(out)) throw sim::Error(out.string(), "exists and is not a folder");
+  // Before anything is written: without the catalogue the buildings would differ under the same ids.
+  const std::shared_ptr<const sim::FurnitureLibrary> furniture = load_furniture_library();
   // Build everything in a staging folder beside OUT, then move each building in: OUT only ever
   // holds complete building folders.
   const fs::path staging = sim::make_temp_dir_for(out);
@@ -33,7 +36,7 @@ int cmd_gen(const GenArgs& a) {
   auto worker = [&] {
     for (int k = next++; k < count; k = next++) {
       try {
-        const sim::Building b = sim::generate_building(a.split, a.seed, k);
+        const sim::Building b = sim::generate_building(a.split, a.seed, k, *furniture);
         sim::write_building(b, staging / b.id);
         ids[k] = b.id;
       } catch (const std::exception& e) {

@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "app/commands.h"
+#include "app/resources.h"
 #include "app/debugger/gui_session.h"
 #include "app/debugger/window.h"
 #include "engine/trace.h"
@@ -24,13 +25,14 @@ int cmd_gui(const GuiArgs& a) {
     return 1;
   }
   // Data first: a bad input fails before a window opens.
-  GuiSession session = !a.results.empty() ? GuiSession::results(a.results, a.buildings)
+  const auto textures = furniture_textures();
+  GuiSession session = !a.results.empty() ? GuiSession::results(a.results, a.buildings, textures)
                        : !a.trace.empty() ? [&] {
                            engine::Trace t = engine::load_trace(a.trace);
                            if (t.steps.empty()) throw sim::Error(a.trace, "trace has no steps");
-                           return GuiSession::replay(std::move(t), a.buildings);
+                           return GuiSession::replay(std::move(t), a.buildings, textures);
                          }()
-                                          : GuiSession::live(a.buildings, a.episodes);
+                                          : GuiSession::live(a.buildings, a.episodes, textures);
   WindowOptions o;
   o.screenshot = a.screenshot;
   o.frames = a.frames;

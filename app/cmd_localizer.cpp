@@ -34,6 +34,7 @@ fs::path classifier_path(const std::string& given) {
 models::PairSet extract(const models::RoomClassifier& cnn, const std::vector<fs::path>& dirs, const std::string& cache,
                         const engine::PairSampling& sampling, uint64_t seed, const char* what, int* buildings_used) {
   engine::PanoramaSetConfig pc;
+  pc.textures = furniture_textures();
   pc.sizes = {{cnn.config().width, cnn.config().height}};
   pc.classes = cnn.classes();
   const auto t0 = std::chrono::steady_clock::now();

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "app/commands.h"
+#include "app/resources.h"
 #include "ui/image_output.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
@@ -39,7 +40,7 @@ int cmd_pano(const PanoArgs& a) {
   if (a.kind != "rgb" && a.kind != "depth" && a.kind != "region" && a.kind != "object")
     throw sim::Error("--kind", "expected rgb, depth, region or object, got '" + a.kind + "'");
 
-  const sim::Building b = sim::load_building(a.building);
+  const sim::Building b = sim::load_building(a.building, true, furniture_textures());
   const auto vp = b.nav.find(a.viewpoint);
   if (!vp) throw sim::Error(a.building, "viewpoint '" + a.viewpoint + "' not found");
   if (!b.has_geometry()) throw sim::Error(a.building, "no mesh: graph-only building");

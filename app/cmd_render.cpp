@@ -10,6 +10,7 @@
 #include <random>
 
 #include "app/commands.h"
+#include "app/resources.h"
 #include "app/debugger/episode_video.h"
 #include "ui/image_output.h"
 #include "app/debugger/results_session.h"
@@ -44,7 +45,7 @@ int render_one_trace(const RenderArgs& a, Clock::time_point t0) {
   const fs::path tmp = sim::make_temp_dir_for(out);
   try {
     HeadlessRenderer r;
-    RenderTimings t = render_trace(r, trace, load_trace_building(trace, a.buildings), nullptr, first, last, tmp, a.video, kVideoFps, t0, nullptr, a.tween);
+    RenderTimings t = render_trace(r, trace, load_trace_building(trace, a.buildings, furniture_textures()), nullptr, first, last, tmp, a.video, kVideoFps, t0, nullptr, a.tween);
     sim::commit_dir(tmp, out);
     t.total = seconds_since(t0);
     print_timings("render", t);
@@ -80,7 +81,7 @@ int render_results(const RenderArgs& a, Clock::time_point t0) {
       const engine::Outcome& o = *picked[i];
       const engine::Trace trace = engine::load_trace(dir / "traces" / trace_file_name(o.instr_id));
       if (trace.steps.empty()) continue;
-      const RenderTimings t = render_trace(r, trace, load_trace_building(trace, a.buildings), &o, 0, static_cast<int>(trace.steps.size()) - 1, {},
+      const RenderTimings t = render_trace(r, trace, load_trace_building(trace, a.buildings, furniture_textures()), &o, 0, static_cast<int>(trace.steps.size()) - 1, {},
                                            tmp / (trace_file_name(o.instr_id).substr(0, trace_file_name(o.instr_id).size() - 5) + ".mp4"),
                                            kVideoFps, t0, &pending, a.tween);
       if (i == 0) all.first_frame = t.first_frame;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "app/commands.h"
+#include "app/resources.h"
 #include "app/perception_report.h"
 #include "models/parallel.h"
 
@@ -62,6 +63,7 @@ int cmd_train_perception(const TrainArgs& a) {
   models::set_num_threads(p.threads);
 
   engine::PanoramaSetConfig dc;
+  dc.textures = furniture_textures();
   dc.sizes = {{mc.width, mc.height}};
   dc.classes = mc.classes;
   dc.render.threads = p.threads;

@@ -55,7 +55,7 @@ EvalSummary run_eval(const EvalConfig& cfg) {
     if (worlds.count(e.scan)) continue;
     const fs::path dir = cfg.buildings / e.scan;
     if (!fs::is_directory(dir)) throw sim::Error(dir.string(), "building of episode " + e.path_id + " not found");
-    auto b = std::make_shared<const sim::Building>(sim::load_building(dir));
+    auto b = std::make_shared<const sim::Building>(sim::load_building(dir, true, cfg.textures));
     if (cfg.agent.spec.needs_pixels() && !b->has_geometry())
       throw sim::Error(dir.string(), "agent '" + cfg.agent.spec.str() +
                                          "' needs panoramas (its perception is the learned one: neither P* nor P~); this building is graph-only");

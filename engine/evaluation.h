@@ -22,6 +22,7 @@ struct EvalConfig {
   AgentConfig agent;
   std::shared_ptr<const TypeMarkovTable> markov;  //!< required for an unstarred G
   std::shared_ptr<const Perception> learned;      //!< required for an unstarred P (neither P* nor P~)
+  std::shared_ptr<sim::TextureStore> textures;    //!< where the buildings' furniture textures resolve
   int threads = 0;                   //!< 0 = hardware concurrency
   std::filesystem::path out;         //!< results directory (written atomically)
   bool write_traces = true;

@@ -48,7 +48,7 @@ PanoramaSet render_panorama_set(const std::vector<fs::path>& buildings, const Pa
   int done = 0;
   sim::RenderOutput r;
   for (const fs::path& dir : buildings) {
-    const sim::Building b = sim::load_building(dir);
+    const sim::Building b = sim::load_building(dir, true, config.textures);
     if (!b.has_geometry()) {
       std::fprintf(stderr, "toponav: warning: %s has no mesh; skipped\n", dir.c_str());
       continue;

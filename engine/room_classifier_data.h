@@ -24,6 +24,7 @@ struct PanoramaSetConfig {
   std::vector<std::pair<int, int>> sizes{{128, 64}};  //!< input sizes (width, height) to produce
   int render_width = 512, render_height = 256;        //!< px, rendered, then box-filtered to each size
   sim::RenderConfig render;                           //!< lit, as the simulator renders
+  std::shared_ptr<sim::TextureStore> textures;        //!< where the buildings' furniture textures resolve
   std::string classes = models::kDefaultRoomClasses;  //!< codes kept; others are counted in `dropped`
 };
 

@@ -50,8 +50,6 @@ add_library(toponav_sim
 )
 add_library(toponav::sim ALIAS toponav_sim)
 target_include_directories(toponav_sim PUBLIC ${PROJECT_SOURCE_DIR})
-# The furniture table is a resource (resources/furniture_classes.json), found as the app finds it.
-target_compile_definitions(toponav_sim PRIVATE TOPONAV_RESOURCE_DIR="${TOPONAV_RESOURCE_DIR}")
 target_link_libraries(toponav_sim
   PUBLIC toponav::core Eigen3::Eigen
   PUBLIC nlohmann_json::nlohmann_json

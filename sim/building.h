@@ -5,11 +5,14 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace toponav::sim {
+
+class TextureStore;
 
 /// @brief Axis-aligned box in the world frame (z-up, metres).
 struct Box {
@@ -78,11 +81,11 @@ struct Object {
 /// @brief A surface material: name, diffuse albedo (linear RGB, 0..1), and optionally an image
 /// texture (modulating the albedo through the mesh's UVs) or a procedural pattern.
 ///
-/// Texture images: `TextureStore::shared().find(material.texture)` (sim/texture_store.h) gives
-/// the decoded RGB8 image of a key, loaded once per process and shared; nullptr when the key's
-/// file is missing (shade with the albedo alone then). Furniture keys look like
-/// "furniture/<hash>.png" and resolve in the furniture cache (sim/furniture_cache.h), so a
-/// building's mesh.glb stays small and loads anywhere; its textures show where the same cache is.
+/// Texture images: `mesh.textures->find(material.texture)` (sim/render/texture_store.h) gives
+/// the decoded RGB8 image of a key, loaded once per store; nullptr when the key's file is missing
+/// (shade with the albedo alone then). Furniture keys look like "furniture/<hash>.png" and resolve
+/// in the furniture cache (sim/furniture/cache.h), so a building's mesh.glb stays small and loads
+/// anywhere; its textures show where the same cache is.
 /// UVs address an image with (0, 0) at its bottom-left corner and v growing upwards (OBJ and
 /// OpenGL convention: pixel column u·W, row (1 − v)·H from the top), and repeat outside [0, 1].
 struct Material {
@@ -136,6 +139,10 @@ struct TriangleMesh {
   std::vector<Material> materials;
   std::vector<MeshModel> models;        //!< furniture models used by instances
   std::vector<MeshInstance> instances;  //!< placements, in the order they were added
+  /// Where the materials' texture keys resolve: set by whoever made the mesh (the furniture
+  /// library's store, or the one passed to load_building), never written to mesh.glb. nullptr:
+  /// only absolute-path keys resolve (the renderer then uses a store of its own).
+  std::shared_ptr<TextureStore> textures;
 
   size_t num_triangles() const { return triangles.size(); }
   /// @brief Appends a quad (v0,v1,v2,v3 counter-clockwise seen from the front). Its UVs are

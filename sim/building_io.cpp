@@ -190,7 +190,7 @@ void read_building_json(Building& b, const fs::path& file) {
 
 }  // namespace
 
-Building load_building(const fs::path& dir_in, bool load_mesh) {
+Building load_building(const fs::path& dir_in, bool load_mesh, std::shared_ptr<TextureStore> textures) {
   fs::path dir = dir_in;
   if (dir.filename().empty()) dir = dir.parent_path();  // tolerate a trailing slash
   Building b;
@@ -201,7 +201,10 @@ Building load_building(const fs::path& dir_in, bool load_mesh) {
     read_building_json(b, bj);
     const fs::path glb = dir / "mesh.glb";
     if (!fs::exists(glb)) throw Error(glb.string(), "missing mesh (building.json names a mesh building)");
-    if (load_mesh) b.mesh = read_mesh_glb(glb);
+    if (load_mesh) {
+      b.mesh = read_mesh_glb(glb);
+      b.mesh->textures = std::move(textures);
+    }
   }
   return b;
 }

@@ -20,7 +20,10 @@ NavGraph load_nav_graph(const std::filesystem::path& dir, const std::string& bui
 /// @brief Loads a building directory. building.json and mesh.glb are read when building.json
 /// exists (then mesh.glb must exist too); otherwise the building is graph-only.
 /// @param load_mesh false skips reading mesh.glb (regions and objects are still read)
-Building load_building(const std::filesystem::path& dir, bool load_mesh = true);
+/// @param textures set as the mesh's TriangleMesh::textures: where its furniture texture keys
+/// resolve (the app's furniture cache); nullptr renders furniture without its image textures
+Building load_building(const std::filesystem::path& dir, bool load_mesh = true,
+                       std::shared_ptr<TextureStore> textures = nullptr);
 
 /// @brief Writes `building` as DIR (= parent/<id>) atomically: a temp dir next to it, then rename.
 /// An existing DIR is replaced only after the new one is complete.

@@ -1,6 +1,14 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Every test furnishes from the tiny fixture catalogue (tests/resources/furniture, made by
+# scripts/make-furniture-fixture.py) into a cache in the build tree: no test needs the 120 MB
+# sweethome3d-furniture package, and none touches the user's cache. Library-level tests pass these
+# paths explicitly (tests/sim/furniture_fixture.h); the CLI tests get them through the environment,
+# which only the app reads.
+set(TOPONAV_TEST_FURNITURE_CATALOGUE "${CMAKE_CURRENT_SOURCE_DIR}/resources/furniture")
+set(TOPONAV_TEST_FURNITURE_CACHE "${CMAKE_CURRENT_BINARY_DIR}/furniture_cache")
+
 add_executable(toponav_tests
   sim/test_building_io.cpp
   sim/procgen/test_generator.cpp
@@ -43,16 +51,15 @@ target_compile_definitions(toponav_tests PRIVATE
   TOPONAV_BINARY="$<TARGET_FILE:toponav>"
   TOPONAV_TEST_RESOURCES="${CMAKE_CURRENT_SOURCE_DIR}/resources"
   TOPONAV_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/test_output"
+  TOPONAV_TEST_FURNITURE_CATALOGUE="${TOPONAV_TEST_FURNITURE_CATALOGUE}"
+  TOPONAV_TEST_FURNITURE_CACHE="${TOPONAV_TEST_FURNITURE_CACHE}"
   TOPONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(toponav_tests PRIVATE toponav_app_commands toponav::sim toponav::models toponav::engine toponav::ui
   nlohmann_json::nlohmann_json GTest::gtest_main Threads::Threads)
 add_dependencies(toponav_tests toponav)
 toponav_warnings(toponav_tests)
-# Every test furnishes from the tiny fixture catalogue (tests/resources/furniture, made by
-# scripts/make-furniture-fixture.py) into a cache in the build tree: no test needs the 120 MB
-# sweethome3d-furniture package, and none touches the user's cache.
 set(TOPONAV_TEST_FURNITURE_ENV
-  "TOPONAV_FURNITURE_CATALOGUE=${CMAKE_CURRENT_SOURCE_DIR}/resources/furniture"
-  "TOPONAV_FURNITURE_CACHE=${CMAKE_CURRENT_BINARY_DIR}/furniture_cache")
+  "TOPONAV_FURNITURE_CATALOGUE=${TOPONAV_TEST_FURNITURE_CATALOGUE}"
+  "TOPONAV_FURNITURE_CACHE=${TOPONAV_TEST_FURNITURE_CACHE}")
 gtest_discover_tests(toponav_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "${TOPONAV_TEST_FURNITURE_ENV}")

@@ -50,13 +50,16 @@ namespace {
 
 constexpr int kWidth = 512, kHeight = 256;
 
-std::shared_ptr<const sim::Building> bench_building() {
+/// The furniture every generated bench building is furnished from (loaded once by cmd_bench).
+using Furniture = std::shared_ptr<const sim::FurnitureLibrary>;
+
+std::shared_ptr<const sim::Building> bench_building(const Furniture& furniture) {
   if (const char* dir = std::getenv("TOPONAV_BENCH_BUILDING"); dir && *dir) {
-    auto b = std::make_shared<sim::Building>(sim::load_building(dir));
+    auto b = std::make_shared<sim::Building>(sim::load_building(dir, true, furniture->textures()));
     if (!b->has_geometry()) throw sim::Error(dir, "no mesh: graph-only building");
     return b;
   }
-  return std::make_shared<sim::Building>(sim::generate_building("train", 0, 0));
+  return std::make_shared<sim::Building>(sim::generate_building("train", 0, 0, *furniture));
 }
 
 /// Camera positions: every included viewpoint, so the figure averages over views.
@@ -152,21 +155,21 @@ void bm_scene_build(benchmark::State& state, std::shared_ptr<const sim::Building
 }
 
 /// Plan + geometry of a generated building (no viewpoints); iterations walk over k.
-void bm_generate_geometry(benchmark::State& state) {
+void bm_generate_geometry(benchmark::State& state, Furniture furniture) {
   int k = 0;
   for (auto _ : state) {
-    const sim::Layout L = sim::generate_layout("train", 0, k++ % 61);
-    sim::Building b = sim::build_geometry(L);
+    const sim::Layout L = sim::generate_layout("train", 0, k++ % 61, 0, *furniture);
+    sim::Building b = sim::build_geometry(L, *furniture);
     benchmark::DoNotOptimize(b.mesh->num_triangles());
   }
 }
 
 /// Viewpoint placement and the unobstructed / visible matrices by ray casting, per building.
-void bm_navigability(benchmark::State& state) {
+void bm_navigability(benchmark::State& state, Furniture furniture) {
   std::vector<std::pair<sim::Layout, sim::Building>> plans;
   for (int k = 0; k < 16; ++k) {
-    sim::Layout L = sim::generate_layout("train", 0, k);
-    sim::Building b = sim::build_geometry(L);
+    sim::Layout L = sim::generate_layout("train", 0, k, 0, *furniture);
+    sim::Building b = sim::build_geometry(L, *furniture);
     plans.emplace_back(std::move(L), std::move(b));
   }
   size_t i = 0;
@@ -178,12 +181,12 @@ void bm_navigability(benchmark::State& state) {
 }
 
 /// The whole of `gen` for one building: plan, geometry, navigability (with retries), files.
-void bm_generate_building(benchmark::State& state) {
+void bm_generate_building(benchmark::State& state, Furniture furniture) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("toponav_bench_" + std::to_string(::getpid()));
   int k = 0;
   for (auto _ : state) {
-    const sim::Building b = sim::generate_building("train", 0, k++ % 61);
+    const sim::Building b = sim::generate_building("train", 0, k++ % 61, *furniture);
     sim::write_building(b, dir / b.id);
   }
   std::error_code ec;
@@ -191,9 +194,9 @@ void bm_generate_building(benchmark::State& state) {
 }
 
 /// A building of the default test split with at least `rooms` rooms (the 30-room graph).
-std::shared_ptr<const sim::Building> building_with_rooms(int rooms) {
+std::shared_ptr<const sim::Building> building_with_rooms(int rooms, const Furniture& furniture) {
   for (int k = 0;; ++k) {
-    auto b = std::make_shared<const sim::Building>(sim::generate_building("test", 0, k));
+    auto b = std::make_shared<const sim::Building>(sim::generate_building("test", 0, k, *furniture));
     if (static_cast<int>(b->regions.size()) >= rooms || k > 200) return b;
   }
 }
@@ -219,8 +222,8 @@ std::vector<engine::Episode> bench_episodes(const sim::Building& b, int count) {
 }
 
 /// One agent step (perceive, map, predict, navigate, act; no rendering) on a ≥ 30-room building.
-void bm_agent_step(benchmark::State& state, const std::string& spec) {
-  const auto b = building_with_rooms(30);
+void bm_agent_step(benchmark::State& state, const std::string& spec, Furniture furniture) {
+  const auto b = building_with_rooms(30, furniture);
   sim::SimulatorConfig sc;
   sc.render = false;
   const sim::Simulator world(b, sc);
@@ -245,13 +248,13 @@ void bm_agent_step(benchmark::State& state, const std::string& spec) {
 }
 
 /// `toponav eval` with oracle perception (G*,P*,M; no rendering), traces and files included.
-void bm_eval_oracle(benchmark::State& state) {
+void bm_eval_oracle(benchmark::State& state, Furniture furniture) {
   namespace fs = std::filesystem;
   const fs::path root = fs::temp_directory_path() / ("toponav_bench_eval_" + std::to_string(::getpid()));
   fs::remove_all(root);
   std::vector<engine::Episode> all;
   for (int k = 0; k < 4; ++k) {
-    const sim::Building b = sim::generate_building("test", 0, k);
+    const sim::Building b = sim::generate_building("test", 0, k, *furniture);
     sim::write_building(b, root / "buildings" / b.id);
     const auto eps = bench_episodes(b, 100);
     all.insert(all.end(), eps.begin(), eps.end());
@@ -425,7 +428,8 @@ void bm_debugger_first_frame(benchmark::State& state, std::shared_ptr<const sim:
   DebuggerBench& d = debugger_bench(b);
   for (auto _ : state) {
     const engine::Trace t = engine::load_trace(d.trace_file);
-    auto building = std::make_shared<const sim::Building>(sim::load_building(std::filesystem::path(t.buildings_root) / t.building));
+    auto building = std::make_shared<const sim::Building>(sim::load_building(std::filesystem::path(t.buildings_root) / t.building, true,
+                                                                                      b->mesh->textures));
     HeadlessRenderer r;
     TraceFrames frames(r, t, building);
     benchmark::DoNotOptimize(frames.frame(0).data);
@@ -528,8 +532,10 @@ int cmd_bench(int argc, char** argv) {
   keep_frame_buffers_in_heap();  // as `render` does
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   std::shared_ptr<const sim::Building> b;
+  Furniture furniture;
   try {
-    b = bench_building();
+    furniture = load_furniture_library();
+    b = bench_building(furniture);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "toponav: %s\n", e.what());
     return 1;
@@ -551,12 +557,12 @@ int cmd_bench(int argc, char** argv) {
   benchmark::RegisterBenchmark("primary/raw_intersect16/threads", bm_raw_intersect16, b)
       ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("renderer_build", bm_scene_build, b)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("gen/plan_and_geometry", bm_generate_geometry)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("gen/navigability", bm_navigability)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("gen/building_with_files", bm_generate_building)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("agent/step/G,P~,M", bm_agent_step, std::string("G,P~,M"))->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("agent/step/G*,P*,M", bm_agent_step, std::string("G*,P*,M"))->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("eval/oracle_G*,P*,M/threads", bm_eval_oracle)
+  benchmark::RegisterBenchmark("gen/plan_and_geometry", bm_generate_geometry, furniture)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("gen/navigability", bm_navigability, furniture)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("gen/building_with_files", bm_generate_building, furniture)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("agent/step/G,P~,M", bm_agent_step, std::string("G,P~,M"), furniture)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("agent/step/G*,P*,M", bm_agent_step, std::string("G*,P*,M"), furniture)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("eval/oracle_G*,P*,M/threads", bm_eval_oracle, furniture)
       ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
   // Furniture instancing: Embree scene build and single-thread primary rays, instanced vs flat.
   benchmark::RegisterBenchmark("furniture/scene_build/flat", bm_furniture_scene_build, b)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);

@@ -12,28 +12,32 @@
 namespace toponav::app {
 namespace fs = std::filesystem;
 
-GuiSession GuiSession::replay(engine::Trace trace, const std::string& buildings_override) {
+GuiSession GuiSession::replay(engine::Trace trace, const std::string& buildings_override,
+                              std::shared_ptr<sim::TextureStore> textures) {
   GuiSession s;
   if (trace.steps.empty()) throw sim::Error(trace.instr_id, "trace has no steps");
-  s.building_ = load_trace_building(trace, buildings_override);
+  s.building_ = load_trace_building(trace, buildings_override, std::move(textures));
   s.replay_ = std::move(trace);
   return s;
 }
 
-GuiSession GuiSession::results(const std::vector<std::string>& dirs, const std::string& buildings_override) {
+GuiSession GuiSession::results(const std::vector<std::string>& dirs, const std::string& buildings_override,
+                               std::shared_ptr<sim::TextureStore> textures) {
   GuiSession s;
-  s.results_ = std::make_unique<ResultsSession>(dirs.at(0), buildings_override, dirs.size() > 1 ? dirs[1] : "");
+  s.results_ = std::make_unique<ResultsSession>(dirs.at(0), buildings_override, dirs.size() > 1 ? dirs[1] : "",
+                                              std::move(textures));
   if (s.results_->list().outcomes.empty()) throw sim::Error(dirs[0], "no episodes");
   s.results_->open(ui::filter_episodes(s.results_->list(), "").front());  // with two runs: the first flip
   return s;
 }
 
-GuiSession GuiSession::live(const std::string& buildings, const std::string& episodes_file) {
+GuiSession GuiSession::live(const std::string& buildings, const std::string& episodes_file,
+                            std::shared_ptr<sim::TextureStore> textures) {
   GuiSession s;
   const auto episodes = engine::load_episodes(episodes_file);
   if (episodes.empty()) throw sim::Error(episodes_file, "no episodes");
   s.live_episode_ = episodes.front();
-  s.building_ = std::make_shared<const sim::Building>(sim::load_building(fs::path(buildings) / s.live_episode_.scan));
+  s.building_ = std::make_shared<const sim::Building>(sim::load_building(fs::path(buildings) / s.live_episode_.scan, true, std::move(textures)));
   engine::Agent agent = live_agent(s.building_, s.live_episode_, "G,P,M", 15, 3);
   engine::Trace header = engine::trace_header(fs::path(buildings), s.live_episode_, 0, agent.config(),
                                               agent.modules().slot_names(agent.config().spec));

@@ -32,12 +32,16 @@ struct ShownTraces {
 class GuiSession {
  public:
   /// @brief Replay of one trace. @throws sim::Error on an empty trace or a missing building
-  static GuiSession replay(engine::Trace trace, const std::string& buildings_override);
+  /// `textures` (every factory): where the buildings' furniture textures resolve.
+  static GuiSession replay(engine::Trace trace, const std::string& buildings_override,
+                           std::shared_ptr<sim::TextureStore> textures);
   /// @brief Results browser of `dirs` (one run, or A and B). @throws sim::Error on no episodes
-  static GuiSession results(const std::vector<std::string>& dirs, const std::string& buildings_override);
+  static GuiSession results(const std::vector<std::string>& dirs, const std::string& buildings_override,
+                            std::shared_ptr<sim::TextureStore> textures);
   /// @brief Live mode on the first episode of `episodes_file`: agent `G,P,M`, 15 steps, top-3,
   /// stepped once. @throws sim::Error on a bad episodes file or building
-  static GuiSession live(const std::string& buildings, const std::string& episodes_file);
+  static GuiSession live(const std::string& buildings, const std::string& episodes_file,
+                         std::shared_ptr<sim::TextureStore> textures);
 
   /// @brief The traces to draw this frame.
   ShownTraces shown();

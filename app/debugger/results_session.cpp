@@ -14,8 +14,8 @@ std::string trace_file_name(const std::string& instr_id) {
 }
 
 ResultsSession::ResultsSession(const std::filesystem::path& dir, std::string buildings_override,
-                               const std::filesystem::path& compare_dir)
-    : dir_(dir), buildings_(std::move(buildings_override)), compare_dir_(compare_dir) {
+                               const std::filesystem::path& compare_dir, std::shared_ptr<sim::TextureStore> textures)
+    : dir_(dir), buildings_(std::move(buildings_override)), textures_(std::move(textures)), compare_dir_(compare_dir) {
   list_.outcomes = engine::load_outcomes(dir / "outcomes.json");
   list_.metrics = engine::load_metrics(dir / "metrics.json").metrics;
   if (compare_dir_.empty()) return;
@@ -49,7 +49,7 @@ void ResultsSession::open(int i) {
   engine::Trace t = engine::load_trace(dir_ / "traces" / trace_file_name(list_.outcomes.at(static_cast<size_t>(i)).instr_id));
   const std::string key = (buildings_.empty() ? t.buildings_root : buildings_) + "/" + t.building;
   if (key != building_key_) {
-    building_ = load_trace_building(t, buildings_);
+    building_ = load_trace_building(t, buildings_, textures_);
     building_key_ = key;
   }
   trace_ = std::move(t);

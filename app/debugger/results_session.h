@@ -21,8 +21,9 @@ class ResultsSession {
   /// episodes whose outcome flips between the runs first (engine::diff_outcomes, as `toponav
   /// diff`), carries B's outcomes, and open() also loads B's trace of the episode.
   /// @throws sim::Error on a missing or malformed outcomes.json / metrics.json
+  /// `textures` resolves the buildings' furniture textures (nullptr: drawn without them).
   ResultsSession(const std::filesystem::path& dir, std::string buildings_override = "",
-                 const std::filesystem::path& compare_dir = {});
+                 const std::filesystem::path& compare_dir = {}, std::shared_ptr<sim::TextureStore> textures = nullptr);
 
   const ui::EpisodeList& list() const { return list_; }
   /// @brief Loads episode `i` (index into list().outcomes) and its building (cached by id).
@@ -44,6 +45,7 @@ class ResultsSession {
  private:
   std::filesystem::path dir_;
   std::string buildings_;
+  std::shared_ptr<sim::TextureStore> textures_;
   ui::EpisodeList list_;
   int current_ = -1;
   engine::Trace trace_;

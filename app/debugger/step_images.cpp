@@ -9,7 +9,8 @@
 namespace toponav::app {
 namespace fs = std::filesystem;
 
-std::shared_ptr<const sim::Building> load_trace_building(const engine::Trace& trace, const std::string& buildings_override) {
+std::shared_ptr<const sim::Building> load_trace_building(const engine::Trace& trace, const std::string& buildings_override,
+                                                         std::shared_ptr<sim::TextureStore> textures) {
   const fs::path root = buildings_override.empty() ? fs::path(trace.buildings_root) : fs::path(buildings_override);
   const fs::path dir = root / trace.building;
   if (!fs::exists(dir / "connectivity.json")) {
@@ -22,7 +23,7 @@ std::shared_ptr<const sim::Building> load_trace_building(const engine::Trace& tr
   const std::string key = fs::absolute(dir).lexically_normal().string();
   for (const auto& [k, b] : cache)
     if (k == key) return b;
-  auto b = std::make_shared<const sim::Building>(sim::load_building(dir));
+  auto b = std::make_shared<const sim::Building>(sim::load_building(dir, true, std::move(textures)));
   if (cache.size() >= 4) cache.erase(cache.begin());
   cache.emplace_back(key, b);
   return b;

@@ -20,8 +20,10 @@ namespace toponav::app {
 /// @brief The building a trace names: `<buildings_override or trace root>/<building id>/`.
 /// Returns null (with a warning on stderr) when it does not exist, so the panels show placeholders.
 /// The last few buildings are cached, so the episodes of one building load it once.
+/// `textures` resolves its furniture textures (sim::load_building).
 /// @throws sim::Error when it exists but cannot be read
-std::shared_ptr<const sim::Building> load_trace_building(const engine::Trace& trace, const std::string& buildings_override);
+std::shared_ptr<const sim::Building> load_trace_building(const engine::Trace& trace, const std::string& buildings_override,
+                                                         std::shared_ptr<sim::TextureStore> textures);
 
 class StepImages {
  public:

@@ -3,7 +3,6 @@
 #include <meshoptimizer.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -94,18 +93,6 @@ json info_json(const CachedModelInfo& m) {
 }
 
 }  // namespace
-
-fs::path default_furniture_cache_dir() {
-  if (const char* env = std::getenv("TOPONAV_FURNITURE_CACHE"); env && *env) return env;
-  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return fs::path(xdg) / "toponav" / "furniture";
-  if (const char* home = std::getenv("HOME"); home && *home) return fs::path(home) / ".cache" / "toponav" / "furniture";
-  return fs::temp_directory_path() / "toponav-furniture";
-}
-
-fs::path default_catalogue_dir() {
-  if (const char* env = std::getenv("TOPONAV_FURNITURE_CATALOGUE"); env && *env) return env;
-  return "/usr/share/sweethome3d/furniture";
-}
 
 fs::path furniture_cache_dir(const FurnitureCacheConfig& cfg) {
   const auto files = catalogue_files(cfg.catalogue_dir);

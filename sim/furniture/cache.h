@@ -3,7 +3,7 @@
 /// @brief The furniture model cache: catalogue models decimated and normalised once, shared by
 /// every building.
 ///
-/// Layout of a cache root (default ~/.cache/toponav/furniture, see default_furniture_cache_dir):
+/// Layout of a cache root (the app's default: ~/.cache/toponav/furniture, see app/resources.h):
 ///
 ///     <root>/textures/<16 hex>.png   texture images, ≤ max_texture_px a side, named by content
 ///                                    (key "furniture/<16 hex>.png"; any cache version shares them)
@@ -50,15 +50,6 @@ struct FurnitureCacheIndex {
   std::vector<CachedModelInfo> models;     //!< sorted by id
   std::vector<std::string> missing;        //!< ids asked for but found in no catalogue
 };
-
-/// @brief TOPONAV_FURNITURE_CACHE, else $XDG_CACHE_HOME/toponav/furniture, else
-/// ~/.cache/toponav/furniture: per user, outside every buildings root (a `gen` output folder
-/// holds building folders only) and shared by all of them.
-std::filesystem::path default_furniture_cache_dir();
-
-/// @brief TOPONAV_FURNITURE_CATALOGUE, else /usr/share/sweethome3d/furniture (Debian's
-/// sweethome3d-furniture).
-std::filesystem::path default_catalogue_dir();
 
 /// @brief <root>/<key> for a config (reads each catalogue's properties to hash them).
 /// @throws Error when the catalogue folder holds no .sh3f file

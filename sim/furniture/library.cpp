@@ -6,14 +6,16 @@
 #include "sim/error.h"
 #include "sim/furniture/cache.h"
 #include "sim/furniture/catalogue.h"
+#include "sim/render/texture_store.h"
 
 namespace toponav::sim {
 namespace fs = std::filesystem;
 
 FurnitureLibrary::FurnitureLibrary(FurnitureTable table) : table_(std::move(table)) {}
 
-FurnitureLibrary::FurnitureLibrary(FurnitureTable table, std::vector<FurnitureModel> models)
-    : table_(std::move(table)) {
+FurnitureLibrary::FurnitureLibrary(FurnitureTable table, std::vector<FurnitureModel> models,
+                                   std::shared_ptr<TextureStore> textures)
+    : table_(std::move(table)), textures_(std::move(textures)) {
   for (FurnitureModel& m : models) {
     const std::string id = m.id;
     models_.emplace(id, std::move(m));
@@ -39,23 +41,14 @@ FurnitureLibrary FurnitureLibrary::from_cache(FurnitureTable table, const fs::pa
   }
   std::vector<FurnitureModel> models;
   for (const CachedModelInfo& info : index.models) models.push_back(load_cached_model(index, info));
-  return FurnitureLibrary(std::move(table), std::move(models));
+  return FurnitureLibrary(std::move(table), std::move(models), std::make_shared<TextureStore>(cache_root));
 }
 
-const FurnitureLibrary& FurnitureLibrary::shared() {
-  static const FurnitureLibrary lib = [] {
-    FurnitureTable table = default_furniture_table();
-    const fs::path catalogue = default_catalogue_dir();
-    if (catalogue_files(catalogue).empty()) {
-      std::fprintf(stderr,
-                   "toponav: warning: no furniture catalogue in %s (install sweethome3d-furniture); "
-                   "furniture is drawn as boxes\n",
-                   catalogue.string().c_str());
-      return FurnitureLibrary(std::move(table));
-    }
-    return from_cache(std::move(table), catalogue, default_furniture_cache_dir());
-  }();
-  return lib;
+FurnitureLibrary FurnitureLibrary::load(const FurnitureConfig& config) {
+  if (catalogue_files(config.catalogue).empty())
+    throw Error(config.catalogue.string(),
+                "no furniture catalogue (.sh3f) here: install the Debian package sweethome3d-furniture");
+  return from_cache(load_furniture_table(config.table), config.catalogue, config.cache);
 }
 
 const FurnitureModel* FurnitureLibrary::find(const std::string& id) const {

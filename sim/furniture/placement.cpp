@@ -21,24 +21,16 @@ Rect interior(const Layout& L, const LayoutRoom& r) {
 
 }  // namespace
 
-const RoomFurniture& room_furniture(char code) {
-  static const std::map<char, RoomFurniture> lists = [] {
-    const FurnitureTable& t = default_furniture_table();
-    std::map<char, RoomFurniture> out;
-    auto spec = [&](const std::string& cls) {
-      const FurnitureClass& c = t.get_class(cls);
-      return FurnitureSpec{cls, c.box.x(), c.box.y(), c.box.z(), c.against_wall};
-    };
-    for (const auto& [code, program] : t.rooms) {
-      RoomFurniture& rf = out[code];
-      for (const auto& cls : program.required) rf.required.push_back(spec(cls));
-      for (const auto& cls : program.optional) rf.optional.push_back(spec(cls));
-    }
-    return out;
-  }();
-  static const RoomFurniture empty;
-  auto it = lists.find(code);
-  return it == lists.end() ? empty : it->second;
+RoomFurniture room_furniture(const FurnitureTable& t, char code) {
+  auto spec = [&](const std::string& cls) {
+    const FurnitureClass& c = t.get_class(cls);
+    return FurnitureSpec{cls, c.box.x(), c.box.y(), c.box.z(), c.against_wall};
+  };
+  RoomFurniture rf;
+  const RoomProgram& program = t.room(code);
+  for (const auto& cls : program.required) rf.required.push_back(spec(cls));
+  for (const auto& cls : program.optional) rf.optional.push_back(spec(cls));
+  return rf;
 }
 
 void add_windows(Layout& L, Rng& rng) {
@@ -208,8 +200,6 @@ std::vector<Spot> free_spots(const Rect& in, const std::vector<Rect>& blocked, c
 }
 
 }  // namespace
-
-void place_furniture(Layout& L, Rng& rng) { place_furniture(L, rng, FurnitureLibrary::shared()); }
 
 void place_furniture(Layout& L, Rng& rng, const FurnitureLibrary& lib) {
   const FurnitureTable& table = lib.table();

@@ -27,8 +27,8 @@ struct RoomFurniture {
   std::vector<FurnitureSpec> required;
   std::vector<FurnitureSpec> optional;
 };
-/// @brief The default furniture table's list for a room type (empty for unlisted types).
-const RoomFurniture& room_furniture(char code);
+/// @brief The list of a room type in table `t` (empty for unlisted types).
+RoomFurniture room_furniture(const FurnitureTable& t, char code);
 
 /// @brief Adds windows (1–2 per exterior wall piece of indoor rooms) to L.openings.
 void add_windows(Layout& L, Rng& rng);
@@ -41,8 +41,6 @@ void add_windows(Layout& L, Rng& rng);
 /// fallback ones, smallest first, then the same under tighter clearances (see furniture.cpp).
 /// Fills L.objects (ids 0..n-1).
 void place_furniture(Layout& L, Rng& rng, const FurnitureLibrary& lib);
-/// @brief As above with FurnitureLibrary::shared().
-void place_furniture(Layout& L, Rng& rng);
 
 /// @brief True when every room holds its type's minimum set (RoomProgram::minimum).
 bool has_minimum_furniture(const Layout& L, const FurnitureTable& table);

@@ -1,6 +1,5 @@
 #include "sim/furniture/table.h"
 
-#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -83,17 +82,6 @@ FurnitureTable load_furniture_table(const std::filesystem::path& file) {
     if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
     throw Error(file.string(), "bad furniture table: " + what);
   }
-  return t;
-}
-
-std::filesystem::path default_furniture_table_file() {
-  if (const char* env = std::getenv("TOPONAV_RESOURCES"); env && *env)
-    return std::filesystem::path(env) / "furniture_classes.json";
-  return std::filesystem::path(TOPONAV_RESOURCE_DIR) / "furniture_classes.json";
-}
-
-const FurnitureTable& default_furniture_table() {
-  static const FurnitureTable t = load_furniture_table(default_furniture_table_file());
   return t;
 }
 

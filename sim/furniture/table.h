@@ -51,11 +51,4 @@ struct FurnitureTable {
 /// @throws Error naming the file
 FurnitureTable load_furniture_table(const std::filesystem::path& file);
 
-/// @brief resources/furniture_classes.json (TOPONAV_RESOURCES overrides the source tree's
-/// resources/ folder, as for the app), loaded once per process. @throws Error when unreadable
-const FurnitureTable& default_furniture_table();
-
-/// @brief The path default_furniture_table() reads.
-std::filesystem::path default_furniture_table_file();
-
 }  // namespace toponav::sim

@@ -244,10 +244,6 @@ std::string generated_building_id(const std::string& split, uint64_t seed, int k
   return id;
 }
 
-Layout generate_layout(const std::string& split, uint64_t seed, int k, int attempt) {
-  return generate_layout(split, seed, k, attempt, FurnitureLibrary::shared());
-}
-
 Layout generate_layout(const std::string& split, uint64_t seed, int k, int attempt, const FurnitureLibrary& lib) {
   default_split_count(split);  // validates the split
   Rng rng(hash64("layout/" + split + "/" + std::to_string(seed) + "/" + std::to_string(k) + "/" +
@@ -590,10 +586,6 @@ Layout generate_layout(const std::string& split, uint64_t seed, int k, int attem
   add_windows(L, rng);
   place_furniture(L, rng, lib);
   return L;
-}
-
-Building generate_building(const std::string& split, uint64_t seed, int k) {
-  return generate_building(split, seed, k, FurnitureLibrary::shared());
 }
 
 Building generate_building(const std::string& split, uint64_t seed, int k, const FurnitureLibrary& lib) {

@@ -1,6 +1,8 @@
 #pragma once
 /// @file
-/// @brief The procedural building generator: a pure function of (split, seed, k).
+/// @brief The procedural building generator: a pure function of (split, seed, k) and its one
+/// explicit input, the FurnitureLibrary (table, models and texture store; see library.h). It reads
+/// no environment variable and no process-wide state.
 #include <cstdint>
 #include <string>
 
@@ -19,17 +21,14 @@ std::string generated_building_id(const std::string& split, uint64_t seed, int k
 
 /// @brief The plan of building k (room program, rectangles, openings, flights, furniture).
 /// `attempt` > 0 draws a different plan for the same (split, seed, k) (used when a plan fails).
-Layout generate_layout(const std::string& split, uint64_t seed, int k, int attempt = 0);
-/// @brief As above, furnished from `lib` (the default uses FurnitureLibrary::shared()).
+/// Furnished from `lib`.
 Layout generate_layout(const std::string& split, uint64_t seed, int k, int attempt, const FurnitureLibrary& lib);
 
 /// @brief The full building: plan → mesh → viewpoints → navigability. Retries the plan (with
 /// attempt = 1, 2, ...) until every room holds its minimum furniture, the navigation graph is
 /// connected and every room has a viewpoint. Throws sim::Error if no attempt succeeds (never
-/// seen in practice). Furnished from FurnitureLibrary::shared(): the buildings of a
-/// (split, seed, k) are the same wherever the same catalogue (or none) is installed.
-Building generate_building(const std::string& split, uint64_t seed, int k);
-/// @brief As above, furnished from `lib`.
+/// seen in practice). Furnished from `lib`: the buildings of a (split, seed, k) are the same
+/// wherever the same library is passed; the mesh's texture store is lib.textures().
 Building generate_building(const std::string& split, uint64_t seed, int k, const FurnitureLibrary& lib);
 
 }  // namespace toponav::sim

@@ -189,10 +189,9 @@ Building build_geometry(const Layout& L, const FurnitureLibrary& lib) {
     for (const auto& [model, world_T_model] : parts)
       m.add_instance(mesh_model(m, *model), world_T_model, o.region, o.id);
   }
+  m.textures = lib.textures();
   b.mesh = std::move(m);
   return b;
 }
-
-Building build_geometry(const Layout& L) { return build_geometry(L, FurnitureLibrary::shared()); }
 
 }  // namespace toponav::sim

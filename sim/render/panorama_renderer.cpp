@@ -184,7 +184,7 @@ struct PanoramaRenderer::Camera {
 struct PanoramaRenderer::MaterialInfo {
   Eigen::Vector3f albedo;                   //!< linear RGB
   Pattern pattern = Pattern::kPlain;
-  const TextureImage* texture = nullptr;    //!< owned by the process-wide TextureStore
+  const TextureImage* texture = nullptr;    //!< owned by textures_
 };
 
 /// One primary hit, as the shading functions see it.
@@ -204,9 +204,11 @@ PanoramaRenderer::PanoramaRenderer(const Building& building, RenderConfig config
   tris_.resize(m.num_triangles());
   for (size_t t = 0; t < m.num_triangles(); ++t)
     tris_[t] = {m.tri_region[t], m.tri_object[t], m.tri_material[t], 0};
+  // A mesh without a store still shows absolute-path textures (a store with no furniture root).
+  textures_ = m.textures ? m.textures : std::make_shared<TextureStore>(std::filesystem::path());
   for (const Material& mat : m.materials) {
     MaterialInfo mi{mat.albedo, material_pattern(mat), nullptr};
-    if (config_.textures && !mat.texture.empty()) mi.texture = TextureStore::shared().find(mat.texture);
+    if (config_.textures && !mat.texture.empty()) mi.texture = textures_->find(mat.texture);
     textured_ = textured_ || mi.texture;
     materials_.push_back(mi);
   }

@@ -161,6 +161,7 @@ class PanoramaRenderer {
   std::vector<PatternVariant> variants_;
   std::vector<std::array<Eigen::Vector2f, 3>> tri_uv_;  //!< UVs of each triangle's corners; empty untextured
   bool textured_ = false;                    //!< some material resolved to an image texture
+  std::shared_ptr<TextureStore> textures_;   //!< the mesh's store (owns the images materials_ point to)
   SkyParams sky_;
   float scene_extent_ = 1.0f;                //!< m: bounding-box diagonal (sun ray length)
   std::vector<uint8_t> to_srgb_;             //!< linear [0,1] → sRGB byte lookup table (plain)

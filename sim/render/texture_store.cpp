@@ -11,14 +11,10 @@ namespace fs = std::filesystem;
 
 TextureStore::TextureStore(fs::path furniture_root) : furniture_root_(std::move(furniture_root)) {}
 
-TextureStore& TextureStore::shared() {
-  static TextureStore store(default_furniture_cache_dir());
-  return store;
-}
-
 fs::path TextureStore::file_of(const std::string& key) const {
   if (key.empty()) return {};
-  if (const fs::path f = furniture_texture_file(furniture_root_, key); !f.empty()) return f;
+  if (const fs::path f = furniture_texture_file(furniture_root_, key); !f.empty())
+    return furniture_root_.empty() ? fs::path() : f;  // no furniture root: never a relative path
   const fs::path p(key);
   return p.is_absolute() ? p : fs::path();
 }

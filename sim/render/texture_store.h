@@ -1,6 +1,11 @@
 #pragma once
 /// @file
-/// @brief Texture images by key (Material::texture), decoded once per process and shared.
+/// @brief Texture images by key (Material::texture), decoded once per store.
+///
+/// A store is an explicit input, never a process-wide one: a FurnitureLibrary owns the store of
+/// its cache root and sets it on every mesh it furnishes (TriangleMesh::textures); load_building
+/// sets the store its caller passes. The renderer reads the mesh's store, so the simulator and
+/// the engine render textures without knowing where they live.
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -26,11 +31,8 @@ struct TextureImage {
 /// store's lifetime.
 class TextureStore {
  public:
-  /// @param furniture_root the furniture cache root that "furniture/" keys live in
+  /// @param furniture_root the furniture cache root that "furniture/" keys live in ("" = none)
   explicit TextureStore(std::filesystem::path furniture_root);
-
-  /// @brief The store of default_furniture_cache_dir(), shared by the whole process.
-  static TextureStore& shared();
 
   /// @brief The image of `key`, or nullptr when the key is empty, its file is missing or does not
   /// decode (a warning is printed once per key: the renderer then shades with the albedo).

@@ -56,6 +56,19 @@ TEST(Cli, GenOntoAFileFailsAndWritesNothing) {
   EXPECT_EQ(content, "keep me");
 }
 
+TEST(Cli, GenWithoutTheFurnitureCatalogueSaysSoInOneLineAndWritesNothing) {
+  // Boxes instead of the catalogue's models would be other buildings under the same ids.
+  const fs::path out = scratch("gen_no_catalogue");
+  const fs::path missing = fs::path(TOPONAV_TEST_OUTPUT) / "cli" / "no_such_catalogue";
+  const CliRun r = toponav::test::run_toponav("cli", "gen --split test --count 1 --quiet --out " + out.string(),
+                                              "TOPONAV_FURNITURE_CATALOGUE=" + missing.string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(missing.string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("sweethome3d-furniture"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(Cli, GenInfoMapPanoEndToEnd) {
   const fs::path out = scratch("e2e");
   ASSERT_EQ(run("gen --split test --count 1 --seed 5 --quiet --out " + out.string()).code, 0);

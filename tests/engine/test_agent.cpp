@@ -11,6 +11,7 @@
 #include "engine/metrics.h"
 #include "sim/procgen/generator.h"
 #include "tests/engine/toy_building.h"
+#include "tests/sim/furniture_fixture.h"
 
 using namespace toponav;
 using namespace toponav::engine;
@@ -57,7 +58,7 @@ std::vector<StepRecord> run(Agent& a) {
 
 // A generated building with geometry (for the noisy perception, which stands for pixels).
 std::shared_ptr<const sim::Building> generated() {
-  static auto b = std::make_shared<const sim::Building>(sim::generate_building("test", 21, 2));
+  static auto b = std::make_shared<const sim::Building>(sim::generate_building("test", 21, 2, toponav::test::fixture_furniture()));
   return b;
 }
 

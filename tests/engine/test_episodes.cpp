@@ -18,6 +18,7 @@
 #include "sim/error.h"
 #include "sim/procgen/generator.h"
 #include "sim/object_visibility.h"
+#include "tests/sim/furniture_fixture.h"
 
 using namespace toponav;
 using engine::Episode;
@@ -43,7 +44,7 @@ void spit(const fs::path& p, const std::string& text) { std::ofstream(p, std::io
 std::vector<std::string> write_test_buildings(const fs::path& dir) {
   std::vector<std::string> ids;
   for (int k = 0; k < 3; ++k) {
-    const sim::Building b = sim::generate_building("test", 11, k);
+    const sim::Building b = sim::generate_building("test", 11, k, toponav::test::fixture_furniture());
     sim::write_building(b, dir / b.id);
     ids.push_back(b.id);
   }
@@ -302,7 +303,7 @@ TEST(EpisodeGenerator, ObjectEpisodesEndNearAViewpointSeeingTheTarget) {
 
 TEST(EpisodeGenerator, ObjectTaskRefusesGraphOnlyBuildings) {
   const fs::path dir = scratch("graph_only");
-  sim::Building b = sim::generate_building("test", 11, 0);
+  sim::Building b = sim::generate_building("test", 11, 0, toponav::test::fixture_furniture());
   b.mesh.reset();
   sim::write_building(b, dir / "buildings" / b.id);
   EXPECT_FALSE(engine::load_episode_sites(dir / "buildings", engine::Task::kArea).empty());

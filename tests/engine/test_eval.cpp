@@ -16,6 +16,7 @@
 #include "engine/trace.h"
 #include "sim/building_io.h"
 #include "sim/procgen/generator.h"
+#include "tests/sim/furniture_fixture.h"
 
 using namespace toponav;
 using namespace toponav::engine;
@@ -30,7 +31,7 @@ const fs::path& fixture() {
     fs::remove_all(r);
     fs::create_directories(r);
     for (int k = 0; k < 2; ++k) {
-      const sim::Building b = sim::generate_building("test", 31, k);
+      const sim::Building b = sim::generate_building("test", 31, k, toponav::test::fixture_furniture());
       sim::write_building(b, r / b.id);
     }
     return r;

@@ -7,6 +7,7 @@
 #include "sim/error.h"
 #include "sim/furniture/placement.h"
 #include "sim/region_codes.h"
+#include "tests/sim/furniture_fixture.h"
 
 using namespace toponav;
 using engine::parse_instruction;
@@ -37,7 +38,7 @@ TEST(Instruction, KnowsEveryFurnitureClass) {
   const std::vector<std::string> known = engine::object_classes();
   const std::set<std::string> classes(known.begin(), known.end());
   for (const sim::RegionCode& rc : sim::kRegionCodes) {
-    const sim::RoomFurniture& f = sim::room_furniture(rc.code);
+    const sim::RoomFurniture& f = sim::room_furniture(test::shipped_furniture_table(), rc.code);
     for (const auto* list : {&f.required, &f.optional})
       for (const sim::FurnitureSpec& spec : *list) {
         EXPECT_TRUE(classes.count(spec.cls)) << spec.cls;

@@ -17,6 +17,7 @@
 #include "sim/procgen/generator.h"
 #include "sim/region_codes.h"
 #include "tests/engine/toy_building.h"
+#include "tests/sim/furniture_fixture.h"
 
 using namespace toponav;
 using namespace toponav::engine;
@@ -25,7 +26,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::shared_ptr<const sim::Building> generated() {
-  static auto b = std::make_shared<const sim::Building>(sim::generate_building("test", 21, 2));
+  static auto b = std::make_shared<const sim::Building>(sim::generate_building("test", 21, 2, toponav::test::fixture_furniture()));
   return b;
 }
 

@@ -17,6 +17,7 @@
 #include "sim/error.h"
 #include "sim/procgen/generator.h"
 #include "sim/object_visibility.h"
+#include "tests/sim/furniture_fixture.h"
 
 using namespace toponav;
 using namespace toponav::engine;
@@ -313,7 +314,7 @@ TEST(Metrics, ObjectGoalOutcomes) {
 }
 
 TEST(Metrics, ObjectGoalsOnAGeneratedBuilding) {
-  const sim::Building b = sim::generate_building("test", 4, 1);
+  const sim::Building b = sim::generate_building("test", 4, 1, toponav::test::fixture_furniture());
   const auto visible = sim::visible_objects(b);
   const ScoringContext ctx(b, visible);
   int checked = 0;

@@ -9,6 +9,7 @@
 #include "engine/geodesic.h"
 #include "engine/trace.h"
 #include "sim/procgen/generator.h"
+#include "tests/sim/furniture_fixture.h"
 
 using namespace toponav;
 using namespace toponav::engine;
@@ -17,7 +18,7 @@ namespace fs = std::filesystem;
 namespace {
 
 Trace sample_trace() {
-  auto b = std::make_shared<const sim::Building>(sim::generate_building("test", 8, 0));
+  auto b = std::make_shared<const sim::Building>(sim::generate_building("test", 8, 0, toponav::test::fixture_furniture()));
   Episode e;
   e.scan = b->id;
   e.path_id = "t1";

@@ -9,6 +9,7 @@
 #include "sim/building_io.h"
 #include "sim/error.h"
 #include "sim/procgen/generator.h"
+#include "tests/sim/furniture_fixture.h"
 
 using namespace toponav::sim;
 namespace fs = std::filesystem;
@@ -23,7 +24,7 @@ fs::path scratch(const std::string& name) {
 }
 
 const Building& sample() {
-  static const Building b = generate_building("val", 2, 0);
+  static const Building b = generate_building("val", 2, 0, toponav::test::fixture_furniture());
   return b;
 }
 

@@ -4,6 +4,7 @@
 
 #include "sim/procgen/geometry_builder.h"
 #include "sim/navigability.h"
+#include "sim/furniture/library.h"
 
 using namespace toponav::sim;
 
@@ -79,7 +80,7 @@ bool any_edge(const NavGraph& g, int ra, int rb) {
 
 Building built(bool leaf_passable) {
   const Layout L = fixture();
-  Building b = build_geometry(L);
+  Building b = build_geometry(L, FurnitureLibrary{});
   // a closed door leaf in C's doorway (5 cm thick, the doorway's size)
   Box leaf;
   leaf.min = {2.0, -0.03, 0.0};

@@ -7,13 +7,14 @@
 #include "sim/error.h"
 #include "sim/procgen/generator.h"
 #include "sim/simulator.h"
+#include "tests/sim/furniture_fixture.h"
 
 using namespace toponav::sim;
 namespace fs = std::filesystem;
 
 namespace {
 std::shared_ptr<const Building> sample() {
-  static auto b = std::make_shared<const Building>(generate_building("test", 4, 1));
+  static auto b = std::make_shared<const Building>(generate_building("test", 4, 1, toponav::test::fixture_furniture()));
   return b;
 }
 }  // namespace

@@ -26,6 +26,7 @@
 #include "sim/procgen/generator.h"
 #include "ui/episode_browser_panel.h"
 #include "tests/ui/ui_fixture.h"
+#include "tests/sim/furniture_fixture.h"
 
 using namespace toponav;
 namespace fs = std::filesystem;
@@ -59,7 +60,7 @@ struct World {
     // building with geometry serves)
     for (int k = 0; !building && k < 10; ++k) {
       try {
-        building = std::make_shared<const sim::Building>(sim::generate_building("test", 21, k));
+        building = std::make_shared<const sim::Building>(sim::generate_building("test", 21, k, toponav::test::fixture_furniture()));
       } catch (const sim::Error&) {
       }
     }
@@ -82,6 +83,7 @@ struct World {
     engine::save_episodes(episodes, root / "episodes.json");
     engine::EvalConfig ec;
     ec.buildings = buildings;
+    ec.textures = toponav::test::fixture_furniture().textures();
     ec.episodes = root / "episodes.json";
     ec.agent.spec = engine::AgentSpec::parse("random");
     ec.agent.max_steps = 5;
@@ -314,7 +316,7 @@ TEST(ReplayBranching, ReRunFromTheTraceEqualsItAndAnOverrideBranchesFromStepK) {
       SCOPED_TRACE(t.agent + " " + t.instr_id);
       // the building as eval read it (from its files, as the window does), not the generator's
       // in-memory one: positions round-trip through JSON
-      app::LiveSession s = app::LiveSession::from_trace(app::agent_for_trace(t, app::load_trace_building(t, "")), t);
+      app::LiveSession s = app::LiveSession::from_trace(app::agent_for_trace(t, app::load_trace_building(t, "", toponav::test::fixture_furniture().textures())), t);
       expect_same_steps(s.rerun_steps(), t.steps);
       // override at the last step with a candidate the trace did not choose
       const int k = static_cast<int>(t.steps.size()) - 1;
@@ -343,7 +345,7 @@ TEST(ReplayBranching, ReRunFromTheTraceEqualsItAndAnOverrideBranchesFromStepK) {
   ASSERT_GE(first.candidates.size(), 1u);
   first.chosen = first.chosen == 0 && first.candidates.size() > 1 ? 1 : first.chosen == 0 ? -1 : 0;
   try {
-    app::LiveSession::from_trace(app::agent_for_trace(bad, app::load_trace_building(bad, "")), bad);
+    app::LiveSession::from_trace(app::agent_for_trace(bad, app::load_trace_building(bad, "", toponav::test::fixture_furniture().textures())), bad);
     ADD_FAILURE() << "a tampered trace replayed";
   } catch (const sim::Error& e) {
     EXPECT_NE(std::string(e.what()).find("does not replay at step 0"), std::string::npos) << e.what();

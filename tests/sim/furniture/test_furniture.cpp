@@ -23,6 +23,7 @@
 #include "sim/ray_scene.h"
 #include "sim/rng.h"
 #include "sim/render/texture_store.h"
+#include "tests/sim/furniture_fixture.h"
 
 using namespace toponav::sim;
 namespace fs = std::filesystem;
@@ -61,13 +62,13 @@ FurnitureCacheConfig fixture_config(const fs::path& root) {
   FurnitureCacheConfig cfg;
   cfg.catalogue_dir = kFixtureDir;
   cfg.root = root;
-  cfg.model_ids = default_furniture_table().model_ids();
+  cfg.model_ids = toponav::test::shipped_furniture_table().model_ids();
   return cfg;
 }
 
 /// The fixture's library, built once into its own cache.
 const FurnitureLibrary& fixture_library() {
-  static const FurnitureLibrary lib = FurnitureLibrary::from_cache(default_furniture_table(), kFixtureDir, kLibraryCache);
+  static const FurnitureLibrary lib = FurnitureLibrary::from_cache(toponav::test::shipped_furniture_table(), kFixtureDir, kLibraryCache);
   return lib;
 }
 
@@ -153,7 +154,7 @@ TEST(Furniture, CacheBytesAreDeterministic) {
   const FurnitureCacheIndex ia = build_furniture_cache(fixture_config(a));
   build_furniture_cache(fixture_config(b));
   ASSERT_EQ(ia.models.size(), 4u);
-  EXPECT_EQ(ia.missing.size(), default_furniture_table().model_ids().size() - 4);
+  EXPECT_EQ(ia.missing.size(), toponav::test::shipped_furniture_table().model_ids().size() - 4);
   const auto ta = tree(a), tb = tree(b);
   EXPECT_GE(ta.size(), 6u);  // index, four models, one texture
   EXPECT_TRUE(ta == tb);
@@ -302,7 +303,7 @@ TEST(Furniture, NoOverlapsAndEveryRoomHasItsMinimumSet) {
 }
 
 TEST(Furniture, BoxesWithoutACatalogue) {
-  const FurnitureLibrary boxes(default_furniture_table());
+  const FurnitureLibrary boxes(toponav::test::shipped_furniture_table());
   const Building b = generate_building("train", 4, 1, boxes);
   EXPECT_FALSE(b.objects.empty());
   EXPECT_TRUE(b.mesh->instances.empty());
@@ -458,4 +459,18 @@ TEST(Furniture, InstancesAppendFlatTriangles) {
   EXPECT_EQ(m.instance_of(13), 1);
   EXPECT_EQ(m.find_model("tri"), 0);
   EXPECT_EQ(m.find_model("none"), -1);
+}
+
+TEST(Furniture, LibraryWithoutCatalogueNamesTheFolderAndThePackage) {
+  FurnitureConfig c = toponav::test::fixture_furniture_config();
+  c.catalogue = fs::path(TOPONAV_TEST_OUTPUT) / "furniture" / "no_such_catalogue";
+  try {
+    FurnitureLibrary::load(c);
+    FAIL() << "loaded a library without a catalogue";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(c.catalogue.string()), std::string::npos) << what;
+    EXPECT_NE(what.find("sweethome3d-furniture"), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
 }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -15,6 +16,7 @@
 #include "sim/room_graph_stats.h"
 #include "app/resources.h"
 #include "sim/navigability.h"
+#include "tests/sim/furniture_fixture.h"
 
 using namespace toponav;
 namespace fs = std::filesystem;
@@ -44,11 +46,38 @@ std::map<std::string, std::string> tree(const fs::path& root) {
 
 TEST(Generator, SameSplitSeedKGivesByteIdenticalFiles) {
   const fs::path a = scratch("same_a"), b = scratch("same_b");
-  sim::write_building(sim::generate_building("train", 7, 3), a);
-  sim::write_building(sim::generate_building("train", 7, 3), b);
+  sim::write_building(sim::generate_building("train", 7, 3, toponav::test::fixture_furniture()), a);
+  sim::write_building(sim::generate_building("train", 7, 3, toponav::test::fixture_furniture()), b);
   const auto ta = tree(a), tb = tree(b);
   ASSERT_EQ(ta.size(), 4u);  // connectivity, vp2room_label, building.json, mesh.glb
   EXPECT_TRUE(ta == tb);
+}
+
+TEST(Generator, DependsOnlyOnItsArgumentsAndTheExplicitFurniture) {
+  // The generator's one input besides (split, seed, k) is the library passed in: a bogus
+  // environment, and a second library loaded from the same config, change nothing.
+  const fs::path a = scratch("env_a"), b = scratch("env_b"), c = scratch("env_c");
+  sim::write_building(sim::generate_building("test", 2, 1, toponav::test::fixture_furniture()), a);
+  const char* vars[] = {"HOME", "XDG_CACHE_HOME", "TOPONAV_FURNITURE_CACHE", "TOPONAV_FURNITURE_CATALOGUE",
+                        "TOPONAV_RESOURCES"};
+  std::map<std::string, std::string> saved;
+  for (const char* v : vars) {
+    if (const char* old = std::getenv(v)) saved[v] = old;
+    ::setenv(v, "/nonexistent/bogus", 1);
+  }
+  const sim::FurnitureLibrary again = sim::FurnitureLibrary::load(toponav::test::fixture_furniture_config());
+  const sim::Building bb = sim::generate_building("test", 2, 1, again);
+  sim::write_building(bb, b);
+  sim::write_building(sim::generate_building("test", 2, 1, toponav::test::fixture_furniture()), c);
+  for (const char* v : vars) {
+    if (saved.count(v)) ::setenv(v, saved[v].c_str(), 1);
+    else ::unsetenv(v);
+  }
+  const auto ta = tree(a);
+  ASSERT_EQ(ta.size(), 4u);
+  EXPECT_TRUE(ta == tree(b));
+  EXPECT_TRUE(ta == tree(c));
+  EXPECT_EQ(bb.mesh->textures, again.textures());  // its textures resolve where its furniture came from
 }
 
 TEST(Generator, CountPrefixIsByteIdenticalAndFolderHoldsOnlyBuildings) {
@@ -101,7 +130,7 @@ TEST(Generator, BuildingsAreConnectedMultiFloorAndFurnished) {
   std::vector<double> edge_lengths;
   const int n = 12;
   for (int k = 0; k < n; ++k) {
-    const sim::Building b = sim::generate_building("test", 3, k);
+    const sim::Building b = sim::generate_building("test", 3, k, toponav::test::fixture_furniture());
     EXPECT_TRUE(sim::navigation_connected(b.nav)) << b.id;
     EXPECT_TRUE(sim::every_region_has_viewpoint(b)) << b.id;
     ASSERT_GE(b.floors.size(), 1u);
@@ -138,7 +167,7 @@ TEST(Generator, BuildingsAreConnectedMultiFloorAndFurnished) {
 
 TEST(Generator, SizeBudget) {
   const fs::path dir = scratch("budget");
-  sim::write_building(sim::generate_building("train", 0, 5), dir);
+  sim::write_building(sim::generate_building("train", 0, 5, toponav::test::fixture_furniture()), dir);
   uintmax_t bytes = 0;
   for (const auto& e : fs::recursive_directory_iterator(dir))
     if (e.is_regular_file()) bytes += e.file_size();
