@@ -56,7 +56,7 @@ void add_windows(Layout& L, Rng& rng) {
           o.s1 = c + 0.5 * w;
           const double z = L.floor_z(r.floor);
           o.z0 = z + (small ? 1.3 : 0.9);
-          o.z1 = z + 2.1;
+          o.z1 = z + kDoorHeight;  // window tops line up with the doors
           L.openings.push_back(o);
         }
       }

@@ -5,6 +5,36 @@
 
 namespace toponav::sim {
 
+int add_room(Layout& L, char code, int floor, const Rect& rect, int top_floor) {
+  LayoutRoom room;
+  room.index = static_cast<int>(L.rooms.size());
+  room.code = code;
+  room.floor = floor;
+  room.top_floor = top_floor < 0 ? floor : top_floor;
+  room.rect = rect;
+  room.outdoor = code == 'p' || code == 'y' || code == 'x';
+  L.rooms.push_back(room);
+  return room.index;
+}
+
+void add_opening(Layout& L, Opening::Kind kind, int room_a, int room_b, const WallSpan& at, double z0, double z1) {
+  Opening o;
+  o.kind = kind;
+  o.room_a = room_a;
+  o.room_b = room_b;
+  o.axis = at.axis;
+  o.coord = at.coord;
+  o.s0 = at.s0;
+  o.s1 = at.s1;
+  o.z0 = z0;
+  o.z1 = z1;
+  L.openings.push_back(o);
+}
+
+void add_door(Layout& L, int room_a, int room_b, const WallSpan& at, double z_floor) {
+  add_opening(L, Opening::kDoor, room_a, room_b, at, z_floor, z_floor + kDoorHeight);
+}
+
 RoomSide room_side(const LayoutRoom& r, int side) {
   const Rect& q = r.rect;
   switch (side) {

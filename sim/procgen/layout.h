@@ -29,6 +29,9 @@ struct LayoutRoom {
   bool outdoor = false;    //!< porch / balcony: no ceiling, railings on exterior sides
 };
 
+/// @brief Height of every door (and of window tops, which line up with them) above its floor, m.
+inline constexpr double kDoorHeight = 2.1;
+
 /// @brief An opening in the wall shared by two rooms (or one room and the outside).
 struct Opening {
   enum Kind { kDoor, kPassage, kWindow };
@@ -37,7 +40,14 @@ struct Opening {
   int axis = 0;        //!< 0: wall plane x = coord (runs along y); 1: wall plane y = coord
   double coord = 0;    //!< plane position, m
   double s0 = 0, s1 = 0;  //!< extent along the wall, m
-  double z0 = 0, z1 = 2.1;  //!< world heights of the opening, m
+  double z0 = 0, z1 = kDoorHeight;  //!< world heights of the opening, m
+};
+
+/// @brief Where in a wall an opening is (the first four fields of an Opening's place).
+struct WallSpan {
+  int axis = 0;           //!< 0: wall plane x = coord (runs along y); 1: wall plane y = coord
+  double coord = 0;       //!< plane position, m
+  double s0 = 0, s1 = 0;  //!< extent along the wall, m
 };
 
 /// @brief A straight stair flight inside a stair room, rising along +x (x_end > x_start) or -x.
@@ -73,6 +83,18 @@ struct Layout {
 
   double floor_z(int f) const { return f * storey; }
 };
+
+/// @brief Appends a room (its index is the next region index) and returns that index.
+/// `top_floor` < 0: the room stands on `floor` only. Porches, balconies and the outdoors are
+/// marked outdoor (no ceiling).
+int add_room(Layout& L, char code, int floor, const Rect& rect, int top_floor = -1);
+
+/// @brief Appends an opening of `kind` between rooms `room_a` and `room_b` (-1: the outside) at
+/// `at`, from world height z0 to z1, m.
+void add_opening(Layout& L, Opening::Kind kind, int room_a, int room_b, const WallSpan& at, double z0, double z1);
+
+/// @brief Appends a door from the floor at world height `z_floor` up to kDoorHeight above it.
+void add_door(Layout& L, int room_a, int room_b, const WallSpan& at, double z_floor);
 
 }  // namespace toponav::sim
 

@@ -18,27 +18,9 @@ Layout fixture() {
   Layout L;
   L.id = "fixture";
   L.num_floors = 2;
-  auto room = [&](char code, int floor, Rect r, int top = -1) {
-    LayoutRoom x;
-    x.index = static_cast<int>(L.rooms.size());
-    x.code = code;
-    x.floor = floor;
-    x.top_floor = top < 0 ? floor : top;
-    x.rect = r;
-    L.rooms.push_back(x);
-    return x.index;
-  };
+  auto room = [&](char code, int floor, Rect r, int top = -1) { return add_room(L, code, floor, r, top); };
   auto door = [&](int a, int b, int axis, double c, double s0, double s1, double z0) {
-    Opening o;
-    o.room_a = a;
-    o.room_b = b;
-    o.axis = axis;
-    o.coord = c;
-    o.s0 = s0;
-    o.s1 = s1;
-    o.z0 = z0;
-    o.z1 = z0 + 2.1;
-    L.openings.push_back(o);
+    add_door(L, a, b, {axis, c, s0, s1}, z0);
   };
   const int h = room('h', 0, {0, 0, 11.2, 2});
   const int a = room('b', 0, {0, 2, 5, 7});
@@ -84,7 +66,7 @@ Building built(bool leaf_passable) {
   // a closed door leaf in C's doorway (5 cm thick, the doorway's size)
   Box leaf;
   leaf.min = {2.0, -0.03, 0.0};
-  leaf.max = {2.9, 0.03, 2.1};
+  leaf.max = {2.9, 0.03, kDoorHeight};
   b.mesh->add_box(leaf, 3, -1, 0, leaf_passable ? kTriPassable : 0);
   compute_navigability(b, L);
   return b;
