@@ -30,7 +30,7 @@ std::vector<double> TypeMarkovTable::probabilities(double alpha) const {
 void TypeMarkovTable::add(const sim::NavGraph& nav) {
   const sim::RoomGraph g(nav);
   const int n = g.size();
-  auto code_of = [&](int i) { return sim::region_code_index(g.node(i).code).value_or(24); };
+  auto code_of = [&](int i) { return sim::region_code_index(g.node(i).code).value_or(sim::kOtherRoomIndex); };
   for (int goal = 0; goal < 30; ++goal) {
     std::vector<int> targets;
     for (int i = 0; i < n; ++i)

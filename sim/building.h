@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "sim/region_codes.h"
+
 namespace toponav::sim {
 
 class TextureStore;
@@ -54,7 +56,7 @@ struct NavGraph {
 /// @brief A room (MP3D region).
 struct Region {
   int index = 0;          //!< region_index as written in vp2room_label.json
-  char code = 'z';        //!< MP3D one-letter code
+  char code = kOtherRoomCode;  //!< MP3D one-letter code
   int floor = 0;          //!< floor index (lowest floor of a stair)
   Box box;                //!< bounding box of its free space, m
 };

@@ -27,6 +27,12 @@ inline constexpr std::array<RegionCode, 30> kRegionCodes{{
 
 inline constexpr int kNumRegionCodes = 30;
 
+/// @brief MP3D's "other room": the code, and its index in kRegionCodes, that a region of no known
+/// type falls back to.
+inline constexpr char kOtherRoomCode = 'z';
+inline constexpr int kOtherRoomIndex = 24;
+static_assert(kRegionCodes[kOtherRoomIndex].code == kOtherRoomCode);
+
 /// @brief Index of a code in kRegionCodes, or nullopt for an unknown code.
 std::optional<int> region_code_index(char code);
 /// @brief Index for a code given as a string of length one; nullopt otherwise.

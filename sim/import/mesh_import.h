@@ -23,7 +23,7 @@ inline constexpr int kRegionsFileVersion = 1;
 /// A box region is stored as its four footprint corners, so boxes and polygons share one test.
 struct RegionSpec {
   std::string name;
-  char code = 'z';                         //!< MP3D one-letter code
+  char code = kOtherRoomCode;              //!< MP3D one-letter code
   bool is_box = false;                     //!< given as min/max (else as a polygon)
   std::vector<Eigen::Vector2d> footprint;  //!< world x, y; a simple polygon, either orientation
   double z0 = 0.0;                         //!< world z of its bottom (the floor), m

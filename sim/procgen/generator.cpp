@@ -125,7 +125,7 @@ struct ProgRoom {
 
 /// A slot: primary (or side room) plus back rooms.
 struct Slot {
-  char primary = 'z';
+  char primary = kOtherRoomCode;
   bool side = false;            //!< door to the previous slot's primary instead of the corridor
   std::vector<char> back;       //!< 0–2 rooms in the back strip
   double width = 3.0;           //!< along the corridor, m

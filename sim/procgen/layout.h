@@ -22,7 +22,7 @@ struct Rect {
 /// @brief A room (one region) of the plan.
 struct LayoutRoom {
   int index = 0;           //!< region index (= position in Layout::rooms)
-  char code = 'z';         //!< MP3D code
+  char code = kOtherRoomCode;  //!< MP3D code
   int floor = 0;           //!< lowest floor it stands on
   int top_floor = 0;       //!< highest floor it spans (stairs span two)
   Rect rect;               //!< outer rectangle; walls lie inside it (half a wall each side)
