@@ -54,7 +54,10 @@ target_compile_definitions(toponav_tests PRIVATE
   TOPONAV_TEST_FURNITURE_CATALOGUE="${TOPONAV_TEST_FURNITURE_CATALOGUE}"
   TOPONAV_TEST_FURNITURE_CACHE="${TOPONAV_TEST_FURNITURE_CACHE}"
   TOPONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(toponav_tests PRIVATE toponav_app_commands toponav::sim toponav::models toponav::engine toponav::ui
+# toponav_app_commands twice: the debugger's live sessions call app::shipped_modules
+# (app/learned_models.cpp), so the two static libraries depend on each other.
+target_link_libraries(toponav_tests PRIVATE toponav_app_commands toponav::debugger toponav_app_commands
+  toponav::sim toponav::models toponav::engine toponav::ui
   nlohmann_json::nlohmann_json GTest::gtest_main Threads::Threads)
 add_dependencies(toponav_tests toponav)
 toponav_warnings(toponav_tests)
