@@ -104,14 +104,13 @@ int cmd_demo(const DemoArgs& a) {
   engine::AgentConfig cfg;
   cfg.spec = engine::AgentSpec::parse("G,P,M");
   const engine::AgentModules modules = shipped_modules(cfg.spec);
-  sim::SimulatorConfig sc;
-  sc.render = false;
-  engine::Agent agent(sim::Simulator(building, sc), ep, 0, cfg, modules);
+  const sim::Simulator world(building, engine::agent_simulator_config(cfg.spec, modules));
+  engine::Agent agent(world, engine::GroundTruth::of(world), ep, 0, cfg, modules);
 
   std::printf("episode    %s in building %s: \"%s\" (goal: %s)\n", agent.instr_id().c_str(), ep.scan.c_str(),
               ep.instructions.front().c_str(), type_name(agent.goal()).c_str());
   std::printf("agent      %s (perception: %s; prediction: %s)\n", cfg.spec.str().c_str(),
-              modules.perception->name().c_str(), modules.predictor ? modules.predictor->name().c_str() : "none");
+              modules.perception_name().c_str(), modules.predictor_name().c_str());
   engine::Trace trace = engine::trace_header(buildings / "test", ep, 0, cfg, modules.slot_names(cfg.spec));
   while (!agent.done()) {
     const engine::StepRecord r = agent.step();

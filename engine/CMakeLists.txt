@@ -7,6 +7,7 @@ add_library(toponav_engine
   results_io.cpp
   agent_spec.cpp
   scene_graph.cpp
+  ground_truth.cpp
   perception.cpp
   type_markov.cpp
   prediction.cpp

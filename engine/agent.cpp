@@ -14,9 +14,9 @@ AgentModules AgentModules::resolve(const AgentSpec& spec, std::shared_ptr<const 
                                    std::shared_ptr<const Perception> learned) {
   AgentModules m;
   if (spec.perception_oracle) {
-    m.perception = make_ground_truth_perception();
+    m.perception_oracle = make_ground_truth_perception();
   } else if (spec.perception_noisy || spec.random) {
-    m.perception = make_noisy_oracle_perception();
+    m.perception_oracle = make_noisy_oracle_perception();
   } else {
     if (!learned)
       throw sim::Error("--agent", "'" + spec.str() +
@@ -26,7 +26,7 @@ AgentModules AgentModules::resolve(const AgentSpec& spec, std::shared_ptr<const 
   }
   if (spec.subgoal) {
     if (spec.subgoal_oracle) {
-      m.predictor = make_oracle_predictor();
+      m.predictor_oracle = make_oracle_predictor();
     } else {
       if (!markov) throw sim::Error("--agent", "G needs the type-Markov table (resources/type_markov.json)");
       m.predictor = make_type_markov_predictor(*markov);
@@ -42,9 +42,9 @@ std::map<std::string, std::string> AgentModules::slot_names(const AgentSpec& spe
     s["navigation"] = "random (uniform over candidates and STOP)";
     return s;
   }
-  s["perception"] = perception->name();
-  s["localisation"] = perception->name();
-  s["prediction"] = predictor ? predictor->name() : "none";
+  s["perception"] = perception_name();
+  s["localisation"] = perception_name();
+  s["prediction"] = predictor_name();
   s["navigation"] = "heuristic (docs/engine.md)";
   s["rules"] = std::string(spec.stop_rule ? "P" : "") + (spec.map_rule ? (spec.stop_rule ? ",M" : "M") : "");
   return s;
@@ -56,20 +56,33 @@ std::vector<int> success_viewpoints(const sim::Building& b, const Episode& e,
   return object_success_viewpoints(b.nav, sim::viewpoints_seeing(visible, *e.obj_id));
 }
 
-Agent::Agent(const sim::Simulator& world, const Episode& episode, size_t instruction, AgentConfig config,
-             AgentModules modules)
-    : building_(world.building_ptr()), config_(std::move(config)), modules_(std::move(modules)), sim_(world) {
-  const sim::Building& b = *building_;
-  if ((config_.spec.needs_pixels() || modules_.perception->needs_pixels()) && !b.has_geometry())
+sim::SimulatorConfig agent_simulator_config(const AgentSpec& spec, const AgentModules& modules) {
+  sim::SimulatorConfig sc;
+  sc.render = false;
+  sc.world_panorama = modules.perception && modules.perception->needs_pixels() && !spec.random;
+  sc.render_config.threads = 1;
+  return sc;
+}
+
+Agent::Agent(const sim::Simulator& world, std::shared_ptr<const GroundTruth> truth, const Episode& episode,
+             size_t instruction, AgentConfig config, AgentModules modules)
+    : truth_(std::move(truth)), config_(std::move(config)), modules_(std::move(modules)), sim_(world) {
+  if (!truth_ || &truth_->building() != &world.building())
+    throw sim::Error(world.building().id, "the agent's ground truth is not of its simulator's building");
+  const sim::Building& b = truth_->building();
+  const bool pixels = config_.spec.needs_pixels() || (modules_.perception && modules_.perception->needs_pixels());
+  if (pixels && !b.has_geometry())
     throw sim::Error(b.id, "agent '" + config_.spec.str() +
                                "' needs panoramas (its perception is the learned one: neither P* nor P~); this building is graph-only");
+  if (modules_.perception && modules_.perception->needs_pixels() && !sim_.config().world_panorama)
+    throw sim::Error(b.id, "the learned perception needs the simulator's world-aligned panorama (SimulatorConfig::world_panorama)");
   instr_id_ = episode.instr_id(instruction);
   episode_seed_ = sim::hash64(std::to_string(config_.seed) + "/" + instr_id_);
   random_state_ = episode_seed_;
   goal_ = episode.goal_region_label;
   goal_object_ = episode.obj_id;
   goal_object_class_ = episode.goal_object_class;
-  if (goal_object_) {
+  if (goal_object_) {  // the episode's definition: the target's class and region type
     for (const auto& o : b.objects)
       if (o.id == *goal_object_) {
         if (goal_object_class_.empty()) goal_object_class_ = o.cls;
@@ -77,7 +90,7 @@ Agent::Agent(const sim::Simulator& world, const Episode& episode, size_t instruc
       }
   }
   if (!sim::region_code_index(goal_)) throw sim::Error(instr_id_, "episode has no known goal room type");
-  const std::vector<int> targets = success_viewpoints(b, episode, sim_.visibility());
+  const std::vector<int> targets = success_viewpoints(b, episode, truth_->visible_objects());
   if (targets.empty())
     throw sim::Error(instr_id_, std::string("goal '") + goal_ + "' has no viewpoint in building " + b.id);
   to_goal_ = std::make_shared<const DistanceField>(distance_field(b.nav, targets));
@@ -89,37 +102,42 @@ Agent::Agent(const sim::Simulator& world, const Episode& episode, size_t instruc
 
 std::vector<std::string> Agent::trajectory_ids() const {
   std::vector<std::string> ids;
-  for (int v : trajectory_) ids.push_back(building_->nav.viewpoints[static_cast<size_t>(v)].id);
+  for (int v : trajectory_) ids.push_back(truth_->nav().viewpoints[static_cast<size_t>(v)].id);
   return ids;
 }
 
-StepRecord Agent::step(const std::optional<std::string>& forced) {
-  if (done_) throw sim::Error(instr_id_, "step after the episode ended");
-  const sim::Building& b = *building_;
-  const sim::Observation& obs = sim_.current();
-  const int vp = obs.viewpoint_index;
-  StepRecord rec;
-  rec.step = steps_;
-  rec.viewpoint = obs.viewpoint;
-  rec.viewpoint_index = vp;
-  rec.position = obs.position;
-  rec.heading = obs.heading;
-  rec.elevation = obs.elevation;
+OracleQuery Agent::oracle_query() const {
+  return {truth_.get(), sim_.current().viewpoint_index, to_goal_.get(), episode_seed_};
+}
 
-  // perceive & map: a camera node per viewpoint, placed by the same-room scores
+// Perceive & map: a camera node per viewpoint, joining the room of the best-scoring earlier
+// camera when its same-room score exceeds kSameRoomThreshold.
+void Agent::perceive_and_map(const sim::Observation& obs, StepRecord& rec) {
+  const int vp = obs.viewpoint_index;
   int cam = graph_.camera_at(vp);
   if (cam < 0) {
-    ClassDistribution probs = modules_.perception->classify(b, vp, episode_seed_);
-    std::vector<int> others;
-    for (const CameraNode& c : graph_.cameras) others.push_back(c.viewpoint);
-    const std::vector<double> scores = modules_.perception->same_room(b, vp, others, episode_seed_);
+    CameraPercept percept;
+    std::vector<double> scores;
+    if (modules_.perception) {
+      percept = modules_.perception->perceive(obs);
+      std::vector<CameraMemory> earlier;
+      for (size_t i = 0; i < graph_.cameras.size(); ++i) earlier.push_back({graph_.cameras[i].position, &camera_features_[i]});
+      scores = modules_.perception->same_room({obs.position, &percept.feature}, earlier);
+    } else {
+      const OracleQuery q = oracle_query();
+      percept.probs = modules_.perception_oracle->classify(q);
+      std::vector<int> others;
+      for (const CameraNode& c : graph_.cameras) others.push_back(c.viewpoint);
+      scores = modules_.perception_oracle->same_room(q, others);
+    }
     int room = -1;
-    double best = 0.5;
+    double best = kSameRoomThreshold;
     for (size_t i = 0; i < scores.size(); ++i) {
       rec.same_room.push_back({graph_.cameras[i].id, scores[i]});
       if (scores[i] > best) best = scores[i], room = graph_.cameras[i].room;
     }
-    cam = graph_.add_camera(vp, obs.viewpoint, obs.position, std::move(probs), room, steps_);
+    cam = graph_.add_camera(vp, obs.viewpoint, obs.position, std::move(percept.probs), room, steps_);
+    camera_features_.push_back(std::move(percept.feature));
     rec.new_camera = true;
   }
   if (prev_camera_ >= 0 && prev_camera_ != cam) graph_.connect(prev_camera_, cam);
@@ -128,8 +146,11 @@ StepRecord Agent::step(const std::optional<std::string>& forced) {
   rec.room = graph_.cameras[cam].room;
   rec.perception = graph_.cameras[cam].probs;
   rec.graph = graph_;
+}
 
-  std::vector<int> known;
+// The candidates as observed, each with the perception of the view towards it.
+void Agent::view_candidates(const sim::Observation& obs, StepRecord& rec) {
+  const OracleQuery q = oracle_query();
   for (const sim::Candidate& c : obs.candidates) {
     CandidateRecord cr;
     cr.viewpoint = c.viewpoint;
@@ -138,29 +159,25 @@ StepRecord Agent::step(const std::optional<std::string>& forced) {
     cr.rel_heading = c.rel_heading;
     cr.elevation = c.elevation;
     cr.distance = c.distance;
-    if (!config_.spec.random) cr.view = modules_.perception->classify_view(b, vp, c.index, episode_seed_);
+    if (!config_.spec.random)
+      cr.view = modules_.perception ? modules_.perception->view(obs, c) : modules_.perception_oracle->classify_view(q, c.index);
     rec.candidates.push_back(std::move(cr));
-    known.push_back(c.index);
   }
-  map_.neighbours[vp] = known;
-  bool goal_object_visible = false;
-  for (const sim::VisibleObject& o : obs.objects) {
-    rec.objects.push_back({o.id, o.cls, o.heading, o.distance});
-    goal_object_visible = goal_object_visible || o.cls == goal_object_class_;
-  }
+  map_.observe(obs);
+  for (const sim::VisibleObject& o : obs.objects) rec.objects.push_back({o.id, o.cls, o.heading, o.distance});
+}
 
-  // predict
-  if (modules_.predictor) {
-    PredictionInput in;
-    in.current_room = graph_.rooms[rec.room].probs;
-    in.goal = goal_;
-    in.building = &b;
-    in.viewpoint = vp;
-    in.goal_next_hop = &to_goal_->next_hop;
-    rec.prediction = modules_.predictor->predict(in);
-  }
+void Agent::predict(StepRecord& rec) const {
+  if (!modules_.has_predictor()) return;
+  PredictionInput in;
+  in.graph = &graph_;
+  in.current_room = rec.room;
+  in.goal = goal_;
+  rec.prediction = modules_.predictor ? modules_.predictor->predict(in) : modules_.predictor_oracle->predict(in, oracle_query());
+}
 
-  // navigate
+// Navigate: the heuristic's choice (or the random agent's draw), unless the user forced one.
+int Agent::choose(StepRecord& rec, bool goal_object_visible, const std::optional<std::string>& forced) {
   NavigatorInput nin;
   nin.spec = &config_.spec;
   nin.weights = &config_.weights;
@@ -169,8 +186,7 @@ StepRecord Agent::step(const std::optional<std::string>& forced) {
   nin.object_goal = goal_object_.has_value();
   nin.goal_object_visible = goal_object_visible;
   nin.map = &map_;
-  nin.graph = &b.nav;
-  nin.viewpoint = vp;
+  nin.viewpoint = rec.viewpoint_index;
   int chosen = navigate(rec, nin);
   if (config_.spec.random) {
     sim::Rng rng(random_state_);
@@ -183,28 +199,33 @@ StepRecord Agent::step(const std::optional<std::string>& forced) {
     if (forced->empty()) chosen = -1;
     for (size_t i = 0; i < rec.candidates.size(); ++i)
       if (rec.candidates[i].viewpoint == *forced) chosen = static_cast<int>(i);
-    if (chosen == -2) throw sim::Error(instr_id_, "forced action " + *forced + " is not a candidate of " + obs.viewpoint);
+    if (chosen == -2) throw sim::Error(instr_id_, "forced action " + *forced + " is not a candidate of " + rec.viewpoint);
     rec.forced = true;
   }
-  rec.chosen = chosen;
+  return chosen;
+}
 
-  // teacher and ground truth
+// The teacher's action and the ground truth a debugger shows (never read by the agent).
+void Agent::record_truth(StepRecord& rec) const {
+  const sim::NavGraph& g = truth_->nav();
+  const int vp = rec.viewpoint_index;
   const DistanceField& f = *to_goal_;
-  rec.teacher = f.distance[vp] == 0.0 || f.next_hop[vp] < 0 ? "" : b.nav.viewpoints[f.next_hop[vp]].id;
-  rec.truth.region = b.nav.viewpoints[vp].region_index;
-  rec.truth.type = b.nav.viewpoints[vp].region_code;
+  rec.teacher = f.distance[vp] == 0.0 || f.next_hop[vp] < 0 ? "" : g.viewpoints[f.next_hop[vp]].id;
+  rec.truth.region = g.viewpoints[vp].region_index;
+  rec.truth.type = g.viewpoints[vp].region_code;
   rec.truth.distance_to_goal = f.distance[vp];
   for (int v = vp; v >= 0; v = f.next_hop[v]) {
-    const int r = b.nav.viewpoints[v].region_index;
+    const int r = g.viewpoints[v].region_index;
     if (r != rec.truth.region) {
       rec.truth.next_region = r;
       break;
     }
     if (f.distance[v] == 0.0) break;
   }
+}
 
-  // act
-  if (chosen < 0) {
+void Agent::act(StepRecord& rec) {
+  if (rec.chosen < 0) {
     if (goal_object_) {  // ground: the nearest visible object of the goal class, else the nearest
       const ObjectRecord* pick = nullptr;
       for (const ObjectRecord& o : rec.objects) {
@@ -218,13 +239,33 @@ StepRecord Agent::step(const std::optional<std::string>& forced) {
     sim_.step(sim::Action::stop());
     stopped_ = done_ = true;
   } else {
-    const sim::Observation& next = sim_.step(sim::Action::move_to(rec.candidates[chosen].viewpoint));
+    const sim::Observation& next = sim_.step(sim::Action::move_to(rec.candidates[rec.chosen].viewpoint));
     trajectory_.push_back(next.viewpoint_index);
     headings_.push_back(next.heading);
     map_.visits[next.viewpoint_index]++;
     ++steps_;
     if (steps_ >= config_.max_steps) done_ = true;
   }
+}
+
+StepRecord Agent::step(const std::optional<std::string>& forced) {
+  if (done_) throw sim::Error(instr_id_, "step after the episode ended");
+  const sim::Observation& obs = sim_.current();  // valid until act() moves the agent
+  StepRecord rec;
+  rec.step = steps_;
+  rec.viewpoint = obs.viewpoint;
+  rec.viewpoint_index = obs.viewpoint_index;
+  rec.position = obs.position;
+  rec.heading = obs.heading;
+  rec.elevation = obs.elevation;
+  perceive_and_map(obs, rec);
+  view_candidates(obs, rec);
+  bool goal_object_visible = false;
+  for (const ObjectRecord& o : rec.objects) goal_object_visible = goal_object_visible || o.cls == goal_object_class_;
+  predict(rec);
+  rec.chosen = choose(rec, goal_object_visible, forced);
+  record_truth(rec);
+  act(rec);
   return rec;
 }
 

@@ -11,6 +11,7 @@
 #include "engine/agent_spec.h"
 #include "engine/episode.h"
 #include "engine/geodesic.h"
+#include "engine/ground_truth.h"
 #include "engine/navigator.h"
 #include "engine/perception.h"
 #include "engine/prediction.h"
@@ -19,10 +20,14 @@
 
 namespace toponav::engine {
 
-/// @brief The slot implementations an agent spec resolves to (shared, immutable).
+/// @brief The slot implementations an agent spec resolves to (shared, immutable). A slot holds a
+/// learned implementation (it sees observations only) or an oracle (it also reads the ground
+/// truth): never both.
 struct AgentModules {
-  std::shared_ptr<const Perception> perception;
-  std::shared_ptr<const Predictor> predictor;  //!< null without G
+  std::shared_ptr<const Perception> perception;               //!< learned P
+  std::shared_ptr<const OraclePerception> perception_oracle;  //!< P*, P~ (and the random agent's)
+  std::shared_ptr<const Predictor> predictor;                 //!< G (stand-in until learned); null without G
+  std::shared_ptr<const OraclePredictor> predictor_oracle;    //!< G*
   /// @brief Resolves a spec: P* → ground truth, P~ → the noisy oracle, otherwise `learned` (the
   /// learned perception, engine/learned_perception.h; required then); G* → oracle, G → the
   /// type-Markov table (required then), no G → none.
@@ -31,6 +36,11 @@ struct AgentModules {
                               std::shared_ptr<const Perception> learned = nullptr);
   /// @brief Implementation per slot, for metrics.json and traces.
   std::map<std::string, std::string> slot_names(const AgentSpec& spec) const;
+  std::string perception_name() const { return perception ? perception->name() : perception_oracle->name(); }
+  bool has_predictor() const { return predictor || predictor_oracle; }
+  std::string predictor_name() const {
+    return predictor ? predictor->name() : predictor_oracle ? predictor_oracle->name() : "none";
+  }
 };
 
 struct AgentConfig {
@@ -48,14 +58,22 @@ struct AgentConfig {
 std::vector<int> success_viewpoints(const sim::Building& b, const Episode& e,
                                     const std::vector<std::vector<int>>& visible_objects);
 
+/// @brief The simulator settings an agent of `spec` needs when episodes run unwatched (eval,
+/// batch jobs): no display panorama; the world-aligned panorama when the perception is learned,
+/// rendered single-threaded (episodes already run one per core).
+sim::SimulatorConfig agent_simulator_config(const AgentSpec& spec, const AgentModules& modules);
+
 class Agent {
  public:
   /// @throws sim::Error when the spec needs pixels on a graph-only building, the start is
-  /// unknown, or the goal is unknown or absent from the building.
+  /// unknown, the goal is unknown or absent from the building, or `truth` is not of `world`'s
+  /// building.
   /// @param world a simulator of the episode's building (copied; copies share its tables, so
   /// one per building serves every episode on it)
-  Agent(const sim::Simulator& world, const Episode& episode, size_t instruction, AgentConfig config,
-        AgentModules modules);
+  /// @param truth the building's ground truth (GroundTruth::of(world)), read only by the oracle
+  /// slots, the teacher and the records' truth fields
+  Agent(const sim::Simulator& world, std::shared_ptr<const GroundTruth> truth, const Episode& episode,
+        size_t instruction, AgentConfig config, AgentModules modules);
 
   /// @brief One step. `forced`: a viewpoint id among the candidates, or "" for STOP.
   /// @throws sim::Error when done or when `forced` names no candidate
@@ -77,7 +95,16 @@ class Agent {
   char goal() const { return goal_; }
 
  private:
-  std::shared_ptr<const sim::Building> building_;
+  /// The phases of a step (step() runs them in order).
+  void perceive_and_map(const sim::Observation& obs, StepRecord& rec);
+  void view_candidates(const sim::Observation& obs, StepRecord& rec);
+  void predict(StepRecord& rec) const;
+  int choose(StepRecord& rec, bool goal_object_visible, const std::optional<std::string>& forced);
+  void record_truth(StepRecord& rec) const;
+  void act(StepRecord& rec);
+  OracleQuery oracle_query() const;
+
+  std::shared_ptr<const GroundTruth> truth_;
   AgentConfig config_;
   AgentModules modules_;
   sim::Simulator sim_;
@@ -88,6 +115,7 @@ class Agent {
   std::string goal_object_class_;
   std::shared_ptr<const DistanceField> to_goal_;  //!< towards the nearest success viewpoint
   SceneGraph graph_;
+  std::vector<std::vector<float>> camera_features_;  //!< per camera node: CameraPercept::feature
   KnownMap map_;
   int prev_camera_ = -1;
   int steps_ = 0;

@@ -19,6 +19,7 @@ namespace {
 
 struct World {
   std::unique_ptr<sim::Simulator> sim;
+  std::shared_ptr<const GroundTruth> truth;
   std::unique_ptr<ScoringContext> scoring;
 };
 
@@ -59,10 +60,9 @@ EvalSummary run_eval(const EvalConfig& cfg) {
     if (cfg.agent.spec.needs_pixels() && !b->has_geometry())
       throw sim::Error(dir.string(), "agent '" + cfg.agent.spec.str() +
                                          "' needs panoramas (its perception is the learned one: neither P* nor P~); this building is graph-only");
-    sim::SimulatorConfig sc;
-    sc.render = false;
     World w;
-    w.sim = std::make_unique<sim::Simulator>(b, sc);
+    w.sim = std::make_unique<sim::Simulator>(b, agent_simulator_config(cfg.agent.spec, modules));
+    w.truth = GroundTruth::of(*w.sim);
     w.scoring = std::make_unique<ScoringContext>(*b, w.sim->visibility());
     worlds.emplace(e.scan, std::move(w));
   }
@@ -82,7 +82,7 @@ EvalSummary run_eval(const EvalConfig& cfg) {
       try {
         const Episode& e = episodes[jobs[j].episode];
         const World& w = worlds.at(e.scan);
-        Agent agent(*w.sim, e, jobs[j].instruction, cfg.agent, modules);
+        Agent agent(*w.sim, w.truth, e, jobs[j].instruction, cfg.agent, modules);
         Trace t = cfg.write_traces ? trace_header(root, e, jobs[j].instruction, cfg.agent, summary.slots) : Trace{};
         while (!agent.done()) t.steps.push_back(agent.step());
         const sim::NavGraph& g = w.sim->building().nav;

@@ -1,38 +1,17 @@
 #include "engine/geodesic.h"
 
-#include <queue>
 
 namespace toponav::engine {
 
 DistanceField distance_field(const sim::NavGraph& g, const std::vector<int>& sources) {
   const int n = g.size();
-  DistanceField f;
-  f.distance.assign(n, kUnreachable);
-  f.next_hop.assign(n, -1);
-  f.nearest.assign(n, -1);
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
-  for (int s : sources) {
-    if (s < 0 || s >= n || !g.viewpoints[s].included) continue;
-    f.distance[s] = 0.0;
-    f.nearest[s] = s;
-    q.push({0.0, s});
-  }
-  while (!q.empty()) {
-    const auto [d, u] = q.top();
-    q.pop();
-    if (d > f.distance[u]) continue;
-    for (int v : g.neighbours(u)) {
-      const double nd = d + (g.viewpoints[u].position - g.viewpoints[v].position).norm();
-      if (nd < f.distance[v]) {  // ties keep the first found: pops are ordered by (d, index)
-        f.distance[v] = nd;
-        f.next_hop[v] = u;
-        f.nearest[v] = f.nearest[u];
-        q.push({nd, v});
-      }
-    }
-  }
-  return f;
+  std::vector<int> valid;
+  for (int s : sources)
+    if (s >= 0 && s < n && g.viewpoints[s].included) valid.push_back(s);
+  ShortestPaths p = dijkstra(n, valid, [&](int u, const auto& visit) {
+    for (int v : g.neighbours(u)) visit(v, (g.viewpoints[u].position - g.viewpoints[v].position).norm());
+  });
+  return {std::move(p.distance), std::move(p.parent), std::move(p.source)};
 }
 
 std::vector<int> shortest_path(const sim::NavGraph& g, int from, const std::vector<int>& targets) {

@@ -10,11 +10,6 @@
 namespace toponav::engine {
 namespace {
 
-models::CameraInput camera_input(const RoomClassification& c, const sim::Viewpoint& v) {
-  return {c.feature.data(),
-          {static_cast<float>(v.position.x()), static_cast<float>(v.position.y()), static_cast<float>(v.position.z())}};
-}
-
 sim::RenderOutput render(const sim::PanoramaRenderer& r, const sim::Building& b, int vp) {
   return r.render_panorama(b.nav.viewpoints[static_cast<size_t>(vp)].position.cast<float>(), 0.0,
                            kPerceptionPanoWidth, kPerceptionPanoHeight);
@@ -68,75 +63,46 @@ LearnedPerception::LearnedPerception(std::shared_ptr<const models::RoomClassifie
                                     std::to_string(classifier_->feature_dim()));
 }
 
-LearnedPerception::BuildingCache& LearnedPerception::cache_of(const sim::Building& b) const {
+const RoomClassification& LearnedPerception::camera(const sim::Observation& o) const {
+  const Key key{o.building_id, o.viewpoint};
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (auto it = cameras_.find(key); it != cameras_.end()) return *it->second;
+  }
+  if (!o.world_panorama)
+    throw sim::Error(o.building_id, "the learned perception needs panoramas; the observation at " + o.viewpoint + " has none");
+  auto out = std::make_shared<const RoomClassification>(classify_panorama(*classifier_, *o.world_panorama));
   std::lock_guard<std::mutex> lock(mu_);
-  auto& c = buildings_[b.id];
-  if (!c) c = std::make_unique<BuildingCache>();
-  BuildingCache& cache = *c;
-  return cache;
+  return *cameras_.emplace(key, out).first->second;
 }
 
-std::shared_ptr<const sim::RenderOutput> LearnedPerception::panorama(const sim::Building& b, int vp) const {
-  BuildingCache& c = cache_of(b);
-  std::call_once(c.renderer_once, [&] {
-    if (!b.has_geometry()) throw sim::Error(b.id, "the learned perception needs panoramas; this building is graph-only");
-    sim::RenderConfig rc;
-    rc.threads = 1;  // eval runs one agent per core already
-    c.renderer = std::make_unique<sim::PanoramaRenderer>(b, rc);
-  });
+CameraPercept LearnedPerception::perceive(const sim::Observation& o) const {
+  const RoomClassification& c = camera(o);
+  return {c.distribution, c.feature};
+}
+
+ClassDistribution LearnedPerception::view(const sim::Observation& o, const sim::Candidate& c) const {
+  const auto key = std::make_pair(Key{o.building_id, o.viewpoint}, c.viewpoint);
   {
-    std::lock_guard<std::mutex> lock(c.mu);
-    if (c.pano_vp == vp) return c.pano;
+    std::lock_guard<std::mutex> lock(mu_);
+    if (auto it = views_.find(key); it != views_.end()) return it->second;
   }
-  auto pano = std::make_shared<const sim::RenderOutput>(render(*c.renderer, b, vp));
-  std::lock_guard<std::mutex> lock(c.mu);
-  c.pano_vp = vp;
-  c.pano = pano;
-  return pano;
+  if (!o.world_panorama)
+    throw sim::Error(o.building_id, "the learned perception needs panoramas; the observation at " + o.viewpoint + " has none");
+  const ClassDistribution d = classify_panorama(*classifier_, panorama_sector(*o.world_panorama, c.heading)).distribution;
+  std::lock_guard<std::mutex> lock(mu_);
+  return views_.emplace(key, d).first->second;
 }
 
-std::shared_ptr<const RoomClassification> LearnedPerception::camera(const sim::Building& b, int vp) const {
-  BuildingCache& c = cache_of(b);
-  {
-    std::lock_guard<std::mutex> lock(c.mu);
-    if (auto it = c.cameras.find(vp); it != c.cameras.end()) return it->second;
-  }
-  auto out = std::make_shared<const RoomClassification>(classify_panorama(*classifier_, *panorama(b, vp)));
-  std::lock_guard<std::mutex> lock(c.mu);
-  return c.cameras.emplace(vp, out).first->second;
-}
-
-ClassDistribution LearnedPerception::classify(const sim::Building& b, int vp, uint64_t) const {
-  return camera(b, vp)->distribution;
-}
-
-ClassDistribution LearnedPerception::classify_view(const sim::Building& b, int from, int to, uint64_t) const {
-  BuildingCache& c = cache_of(b);
-  {
-    std::lock_guard<std::mutex> lock(c.mu);
-    if (auto it = c.views.find({from, to}); it != c.views.end()) return it->second;
-  }
-  const double heading = sim::heading_between(b.nav.viewpoints[static_cast<size_t>(from)].position,
-                                              b.nav.viewpoints[static_cast<size_t>(to)].position);
-  const ClassDistribution d = classify_panorama(*classifier_, panorama_sector(*panorama(b, from), heading)).distribution;
-  std::lock_guard<std::mutex> lock(c.mu);
-  return c.views.emplace(std::make_pair(from, to), d).first->second;
-}
-
-ClassDistribution LearnedPerception::observe(const sim::Building& b, int vp, int from, uint64_t seed) const {
-  return from < 0 ? classify(b, vp, seed) : classify_view(b, from, vp, seed);
-}
-
-std::vector<double> LearnedPerception::same_room(const sim::Building& b, int vp, const std::vector<int>& others,
-                                                 uint64_t) const {
-  const auto here = camera(b, vp);
-  std::vector<std::shared_ptr<const RoomClassification>> keep;
+std::vector<double> LearnedPerception::same_room(const CameraMemory& here, const std::vector<CameraMemory>& earlier) const {
+  auto input = [](const CameraMemory& m) {
+    return models::CameraInput{m.feature->data(),
+                               {static_cast<float>(m.position.x()), static_cast<float>(m.position.y()),
+                                static_cast<float>(m.position.z())}};
+  };
   std::vector<models::CameraInput> in;
-  for (int o : others) {
-    keep.push_back(camera(b, o));
-    in.push_back(camera_input(*keep.back(), b.nav.viewpoints[static_cast<size_t>(o)]));
-  }
-  return same_room_->scores(camera_input(*here, b.nav.viewpoints[static_cast<size_t>(vp)]), in);
+  for (const CameraMemory& m : earlier) in.push_back(input(m));
+  return same_room_->scores(input(here), in);
 }
 
 std::shared_ptr<const Perception> load_learned_perception(const std::filesystem::path& classifier_file,

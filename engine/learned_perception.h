@@ -1,12 +1,13 @@
 #pragma once
 /// @file
 /// @brief The learned perception slot (the unstarred P): room types from the room classifier's
-/// softmax on the rendered panorama, same-room scores from the same-room MLP on the cameras'
-/// classifier features and relative pose (models/same_room.h).
+/// softmax on the observation's world-aligned panorama, same-room scores from the same-room MLP
+/// on the cameras' classifier features and relative pose (models/same_room.h). It sees
+/// observations only (engine/perception.h): no building, no labels.
 ///
-/// Panoramas are rendered at heading 0 (512×256, the simulator's default settings), so a
-/// viewpoint always gives the same output whatever the agent's heading (a revisit adds no
-/// evidence; docs/engine.md). The view towards a candidate is the classifier on the panorama's
+/// The panorama is the simulator's world-aligned one (heading 0, 512×256:
+/// sim::SimulatorConfig::world_panorama), so a viewpoint always gives the same output whatever
+/// the agent's heading (a revisit adds no evidence; docs/engine.md). The view towards a candidate is the classifier on the panorama's
 /// sector of ±45° around the candidate's heading, tiled four times round to a full-width image:
 /// the classifier ends in a global average pool, so the tiled sector gives it that sector's
 /// content at the scale it was trained on (a perspective crop would change the pixel scale and
@@ -49,36 +50,25 @@ class LearnedPerception final : public Perception {
  public:
   LearnedPerception(std::shared_ptr<const models::RoomClassifier> classifier,
                     std::shared_ptr<const models::SameRoomNet> same_room, std::string label);
-  ClassDistribution classify(const sim::Building& b, int vp, uint64_t seed) const override;
-  ClassDistribution classify_view(const sim::Building& b, int from, int to, uint64_t seed) const override;
-  std::vector<double> same_room(const sim::Building& b, int vp, const std::vector<int>& others,
-                                uint64_t seed) const override;
-  /// The view from `from` towards `vp` (as classify_view).
-  ClassDistribution observe(const sim::Building& b, int vp, int from, uint64_t seed) const override;
+  CameraPercept perceive(const sim::Observation& o) const override;
+  ClassDistribution view(const sim::Observation& o, const sim::Candidate& c) const override;
+  std::vector<double> same_room(const CameraMemory& here, const std::vector<CameraMemory>& earlier) const override;
   std::string name() const override { return label_; }
   bool needs_pixels() const override { return true; }
 
  private:
-  /// Outputs are cached per viewpoint (and per view); panoramas only the latest one, since
-  /// candidate views are asked for right after their panorama's camera.
-  struct BuildingCache {
-    std::once_flag renderer_once;
-    std::unique_ptr<sim::PanoramaRenderer> renderer;
-    std::mutex mu;
-    std::map<int, std::shared_ptr<const RoomClassification>> cameras;
-    std::map<std::pair<int, int>, ClassDistribution> views;
-    int pano_vp = -1;
-    std::shared_ptr<const sim::RenderOutput> pano;
-  };
-  BuildingCache& cache_of(const sim::Building& b) const;
-  std::shared_ptr<const sim::RenderOutput> panorama(const sim::Building& b, int vp) const;
-  std::shared_ptr<const RoomClassification> camera(const sim::Building& b, int vp) const;
+  /// A viewpoint's world-aligned panorama is always the same image, so the networks' outputs are
+  /// memoised by (building id, viewpoint id) — and views by (building, viewpoint, candidate) —
+  /// for the life of this object: an eval classifies each viewpoint once, as before.
+  using Key = std::pair<std::string, std::string>;
+  const RoomClassification& camera(const sim::Observation& o) const;
 
   std::shared_ptr<const models::RoomClassifier> classifier_;
   std::shared_ptr<const models::SameRoomNet> same_room_;
   std::string label_;
   mutable std::mutex mu_;
-  mutable std::map<std::string, std::unique_ptr<BuildingCache>> buildings_;  //!< by building id
+  mutable std::map<Key, std::shared_ptr<const RoomClassification>> cameras_;
+  mutable std::map<std::pair<Key, std::string>, ClassDistribution> views_;
 };
 
 /// @brief Loads both networks; the implementation's name says which files.

@@ -3,40 +3,28 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
 
+#include "engine/geodesic.h"
 #include "sim/region_codes.h"
 
 namespace toponav::engine {
 namespace {
 
-double dist(const sim::NavGraph& g, int a, int b) {
-  return (g.viewpoints[a].position - g.viewpoints[b].position).norm();
-}
+/// Vertices of the known map's index space (viewpoint indices seen so far).
+int known_size(const KnownMap& m) { return m.positions.empty() ? 0 : m.positions.rbegin()->first + 1; }
 
-/// Dijkstra over the known graph (edges seen from visited viewpoints, both directions).
-std::map<int, double> known_distances(const KnownMap& m, const sim::NavGraph& g, const std::vector<int>& sources) {
+/// Distances over the known graph (edges seen from visited viewpoints, both directions).
+std::vector<double> known_distances(const KnownMap& m, const std::vector<int>& sources) {
   std::map<int, std::vector<int>> adj;
   for (const auto& [u, nb] : m.neighbours)
     for (int v : nb) {
       adj[u].push_back(v);
       adj[v].push_back(u);
     }
-  std::map<int, double> d;
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
-  for (int s : sources) d[s] = 0.0, q.push({0.0, s});
-  while (!q.empty()) {
-    const auto [du, u] = q.top();
-    q.pop();
-    if (du > d[u]) continue;
-    for (int v : adj[u]) {
-      const double nd = du + dist(g, u, v);
-      auto it = d.find(v);
-      if (it == d.end() || nd < it->second) d[v] = nd, q.push({nd, v});
-    }
-  }
-  return d;
+  return dijkstra(known_size(m), sources, [&](int u, const auto& visit) {
+           if (auto it = adj.find(u); it != adj.end())
+             for (int v : it->second) visit(v, m.distance(u, v));
+         }).distance;
 }
 
 int code_index(char c) { return sim::region_code_index(c).value_or(24); }
@@ -60,33 +48,31 @@ bool KnownMap::has_frontier(int vp) const {
   return false;
 }
 
-int KnownMap::backtrack_hop(const sim::NavGraph& g, int from) const {
-  std::map<int, double> d;
-  std::map<int, int> first;
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
-  d[from] = 0.0;
-  first[from] = -1;
-  q.push({0.0, from});
-  while (!q.empty()) {
-    const auto [du, u] = q.top();
-    q.pop();
-    if (du > d[u]) continue;
-    if (u != from && has_frontier(u)) return first[u];
-    auto it = neighbours.find(u);
-    if (it == neighbours.end()) continue;
-    for (int v : it->second) {
-      if (!visited(v)) continue;
-      const double nd = du + dist(g, u, v);
-      auto dv = d.find(v);
-      if (dv == d.end() || nd < dv->second) {
-        d[v] = nd;
-        first[v] = u == from ? v : first[u];
-        q.push({nd, v});
-      }
-    }
+void KnownMap::observe(const sim::Observation& o) {
+  std::vector<int> known;
+  positions[o.viewpoint_index] = o.position;
+  for (const sim::Candidate& c : o.candidates) {
+    known.push_back(c.index);
+    positions[c.index] = c.position;
   }
-  return -1;
+  neighbours[o.viewpoint_index] = std::move(known);
+}
+
+double KnownMap::distance(int a, int b) const { return (positions.at(a) - positions.at(b)).norm(); }
+
+int KnownMap::backtrack_hop(int from) const {
+  const ShortestPaths p = dijkstra(
+      known_size(*this), {from},
+      [&](int u, const auto& visit) {
+        if (auto it = neighbours.find(u); it != neighbours.end())
+          for (int v : it->second)
+            if (visited(v)) visit(v, distance(u, v));
+      },
+      [&](int u) { return u != from && has_frontier(u); });
+  if (p.stopped_at < 0) return -1;
+  int hop = p.stopped_at;
+  while (p.parent[hop] != from) hop = p.parent[hop];
+  return hop;
 }
 
 int navigate(StepRecord& rec, const NavigatorInput& in) {
@@ -108,11 +94,11 @@ int navigate(StepRecord& rec, const NavigatorInput& in) {
     if (type == in.goal || (sub_type && type == sub_type && open))
       for (int c : r.cameras) target_vps.push_back(rec.graph.cameras[c].viewpoint);
   }
-  std::map<int, double> to_target;
-  if (!target_vps.empty()) to_target = known_distances(*in.map, *in.graph, target_vps);
+  std::vector<double> to_target;
+  if (!target_vps.empty()) to_target = known_distances(*in.map, target_vps);
   auto dist_to_target = [&](int vp) {
-    auto it = to_target.find(vp);
-    return it == to_target.end() ? std::numeric_limits<double>::infinity() : it->second;
+    return vp < static_cast<int>(to_target.size()) ? to_target[static_cast<size_t>(vp)]
+                                                   : std::numeric_limits<double>::infinity();
   };
   const double d_here = dist_to_target(in.viewpoint);
 
@@ -149,7 +135,7 @@ int navigate(StepRecord& rec, const NavigatorInput& in) {
       for (CandidateRecord& c : rec.candidates)
         if (c.visited) c.masked = true, c.mask_rule = "M: visited";
     } else {
-      const int hop = in.map->backtrack_hop(*in.graph, in.viewpoint);
+      const int hop = in.map->backtrack_hop(in.viewpoint);
       if (hop >= 0)
         for (CandidateRecord& c : rec.candidates)
           if (c.index != hop) c.masked = true, c.mask_rule = "M: backtrack";

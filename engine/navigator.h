@@ -7,7 +7,7 @@
 
 #include "engine/agent_spec.h"
 #include "engine/step_record.h"
-#include "sim/building.h"
+#include "sim/simulator.h"
 
 namespace toponav::engine {
 
@@ -21,15 +21,21 @@ struct NavigatorWeights {
   double stop_bias = -1.0;
 };
 
-/// @brief What the agent has seen of the graph: visited viewpoints and their candidates.
+/// @brief What the agent has seen of the graph: visited viewpoints, their candidates, and the
+/// positions of every viewpoint it has stood at or seen as a candidate (from its observations).
 struct KnownMap {
   std::map<int, std::vector<int>> neighbours;  //!< visited viewpoint → its candidates
   std::map<int, int> visits;                   //!< viewpoint → times entered
+  std::map<int, Eigen::Vector3d> positions;    //!< viewpoint → camera centre, m (observed)
   bool visited(int vp) const { return visits.count(vp) > 0; }
   bool has_frontier(int vp) const;             //!< a visited viewpoint with an unvisited candidate
+  /// @brief Records what an observation shows: its viewpoint's candidates and their positions.
+  void observe(const sim::Observation& o);
+  /// @brief Straight-line distance between two known viewpoints, m.
+  double distance(int a, int b) const;
   /// @brief First hop from `from` towards the nearest visited viewpoint that has an unvisited
   /// candidate, walking visited viewpoints only (metres); -1 when there is none.
-  int backtrack_hop(const sim::NavGraph& g, int from) const;
+  int backtrack_hop(int from) const;
 };
 
 struct NavigatorInput {
@@ -40,7 +46,6 @@ struct NavigatorInput {
   bool object_goal = false;
   bool goal_object_visible = false;  //!< object goals: an object of the goal class is in view
   const KnownMap* map = nullptr;
-  const sim::NavGraph* graph = nullptr;  //!< poses of known viewpoints (the agent sees them)
   int viewpoint = -1;
 };
 

@@ -70,8 +70,9 @@ char argmax_code(const ClassDistribution& p) {
   return sim::kRegionCodes[std::max_element(p.begin(), p.end()) - p.begin()].code;
 }
 
-ClassDistribution Perception::classify_view(const sim::Building& b, int from, int to, uint64_t seed) const {
-  const auto& g = b.nav;
+ClassDistribution OraclePerception::classify_view(const OracleQuery& q, int to) const {
+  const auto& g = q.truth->nav();
+  const int from = q.viewpoint;
   const Eigen::Vector3d here = g.viewpoints[from].position;
   const Eigen::Vector3d dir = (g.viewpoints[to].position - here).normalized();
   const double cos_sector = std::cos(30.0 * M_PI / 180.0);
@@ -84,8 +85,8 @@ ClassDistribution Perception::classify_view(const sim::Building& b, int from, in
     const double len = d.norm();
     if (u != to && (len < 1e-6 || d.dot(dir) / len < cos_sector)) continue;
     const double w = 1.0 / (1.0 + len);
-    const ClassDistribution q = observe(b, u, from, seed);
-    for (int k = 0; k < N; ++k) p[k] += w * q[k];
+    const ClassDistribution q2 = observe(q, u, from);
+    for (int k = 0; k < N; ++k) p[k] += w * q2[k];
     total += w;
   }
   if (total <= 0) return ClassDistribution(N, 1.0 / N);
@@ -95,34 +96,28 @@ ClassDistribution Perception::classify_view(const sim::Building& b, int from, in
 
 namespace {
 
-class GroundTruth final : public Perception {
+class TruePerception final : public OraclePerception {
  public:
-  ClassDistribution classify(const sim::Building& b, int vp, uint64_t) const override {
-    return one_hot(b.nav.viewpoints[vp].region_code);
-  }
-  ClassDistribution observe(const sim::Building& b, int vp, int, uint64_t) const override {
-    return one_hot(b.nav.viewpoints[vp].region_code);
-  }
-  std::vector<double> same_room(const sim::Building& b, int vp, const std::vector<int>& others,
-                                uint64_t) const override {
+  ClassDistribution classify(const OracleQuery& q) const override { return one_hot(q.truth->type(q.viewpoint)); }
+  ClassDistribution observe(const OracleQuery& q, int vp, int) const override { return one_hot(q.truth->type(vp)); }
+  std::vector<double> same_room(const OracleQuery& q, const std::vector<int>& others) const override {
     std::vector<double> s;
-    const int r = b.nav.viewpoints[vp].region_index;
-    for (int o : others) s.push_back(r >= 0 && b.nav.viewpoints[o].region_index == r ? 1.0 : 0.0);
+    const int r = q.truth->region(q.viewpoint);
+    for (int o : others) s.push_back(r >= 0 && q.truth->region(o) == r ? 1.0 : 0.0);
     return s;
   }
   std::string name() const override { return "ground-truth (P*)"; }
 };
 
-class NoisyOracle final : public Perception {
+class NoisyOracle final : public OraclePerception {
  public:
-  ClassDistribution classify(const sim::Building& b, int vp, uint64_t seed) const override {
-    return observe(b, vp, -1, seed);
-  }
-  ClassDistribution observe(const sim::Building& b, int vp, int from, uint64_t seed) const override {
+  ClassDistribution classify(const OracleQuery& q) const override { return observe(q, q.viewpoint, -1); }
+  ClassDistribution observe(const OracleQuery& q, int vp, int from) const override {
+    const sim::NavGraph& g = q.truth->nav();
     const auto& m = noisy_confusion_matrix();
-    const int truth = code_index(b.nav.viewpoints[vp].region_code);
-    sim::Rng rng(sim::hash64("classify/" + std::to_string(seed) + "/" + b.nav.viewpoints[vp].id + "/" +
-                             (from >= 0 ? b.nav.viewpoints[from].id : std::string("pano"))));
+    const int truth = code_index(g.viewpoints[vp].region_code);
+    sim::Rng rng(sim::hash64("classify/" + std::to_string(q.seed) + "/" + g.viewpoints[vp].id + "/" +
+                             (from >= 0 ? g.viewpoints[from].id : std::string("pano"))));
     const int observed = rng.weighted(m[truth]);
     // Posterior of the observation under a uniform prior: p(t | o) ∝ C[t][o].
     ClassDistribution p(N);
@@ -136,8 +131,9 @@ class NoisyOracle final : public Perception {
   /// erring camera either splits from its true room (every same-room score low) or merges with
   /// a nearby different room (one camera on its floor within kPairRange scored high), whichever
   /// is possible, evenly when both are.
-  std::vector<double> same_room(const sim::Building& b, int vp, const std::vector<int>& others,
-                                uint64_t seed) const override {
+  std::vector<double> same_room(const OracleQuery& q, const std::vector<int>& others) const override {
+    const sim::Building& b = q.truth->building();
+    const int vp = q.viewpoint;
     const int r = b.nav.viewpoints[vp].region_index;
     std::vector<bool> same(others.size());
     std::vector<size_t> true_room, near_other;
@@ -149,7 +145,7 @@ class NoisyOracle final : public Perception {
                (o.position - b.nav.viewpoints[vp].position).norm() <= kPairRange)
         near_other.push_back(i);
     }
-    sim::Rng decision(sim::hash64("same/" + std::to_string(seed) + "/" + b.nav.viewpoints[vp].id));
+    sim::Rng decision(sim::hash64("same/" + std::to_string(q.seed) + "/" + b.nav.viewpoints[vp].id));
     if (decision.chance(kSameRoomError)) {
       const bool merge = !near_other.empty() && (true_room.empty() || decision.chance(0.5));
       for (size_t i : true_room) same[i] = false;
@@ -157,7 +153,7 @@ class NoisyOracle final : public Perception {
     }
     std::vector<double> s;
     for (size_t i = 0; i < others.size(); ++i) {
-      sim::Rng rng(sim::hash64("same/" + std::to_string(seed) + "/" + b.nav.viewpoints[vp].id + "/" +
+      sim::Rng rng(sim::hash64("same/" + std::to_string(q.seed) + "/" + b.nav.viewpoints[vp].id + "/" +
                                b.nav.viewpoints[others[i]].id));
       s.push_back(std::clamp((same[i] ? 0.8 : 0.2) + rng.uniform(-0.15, 0.15), 0.0, 1.0));
     }
@@ -171,7 +167,7 @@ class NoisyOracle final : public Perception {
 
 }  // namespace
 
-std::unique_ptr<Perception> make_ground_truth_perception() { return std::make_unique<GroundTruth>(); }
-std::unique_ptr<Perception> make_noisy_oracle_perception() { return std::make_unique<NoisyOracle>(); }
+std::unique_ptr<OraclePerception> make_ground_truth_perception() { return std::make_unique<TruePerception>(); }
+std::unique_ptr<OraclePerception> make_noisy_oracle_perception() { return std::make_unique<NoisyOracle>(); }
 
 }  // namespace toponav::engine

@@ -3,51 +3,87 @@
 /// @brief Perception and localisation slots: room-type distributions of the current panorama and
 /// of each candidate's view, and same-room scores of a new camera against earlier ones.
 ///
-/// Ground truth (P*) gives one-hot distributions and true room membership. The noisy oracle is
-/// the labelled stand-in for the learned classifiers: it observes a room type drawn from a
-/// documented confusion matrix (docs/engine.md) — 70 % correct for every class, errors mostly
-/// among similar types — and reports the posterior of that observation; it is seeded per
-/// (episode seed, viewpoint), so a revisit sees the same thing.
+/// Two kinds of slot, told apart by their types (engine/ground_truth.h):
+/// - `Perception` — a learned slot. It sees what the agent observed: the simulator's Observation
+///   (the world-aligned panorama, candidate headings and distances, the pose) and the cameras the
+///   agent placed earlier (their features and poses). Nothing of the building reaches it.
+/// - `OraclePerception` — P* (one-hot ground truth, true room membership) and P~, the noisy
+///   oracle: it observes a room type drawn from a documented confusion matrix (docs/engine.md) —
+///   70 % correct for every class, errors mostly among similar types — and reports the posterior
+///   of that observation; it is seeded per (episode seed, viewpoint), so a revisit sees the same
+///   thing. Oracles read the answer through an OracleQuery, by name.
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "sim/building.h"
+#include <Eigen/Core>
+
+#include "engine/ground_truth.h"
+#include "sim/simulator.h"
 
 namespace toponav::engine {
 
 using ClassDistribution = std::vector<double>;  //!< size sim::kNumRegionCodes, sums to 1
+
+/// @brief Score above which a new camera joins the best-scoring earlier camera's room (DESIGN.md).
+inline constexpr double kSameRoomThreshold = 0.5;
 
 /// @brief The confusion matrix of the noisy oracle: row = true code index, column = observed.
 const std::vector<std::vector<double>>& noisy_confusion_matrix();
 /// @brief Similarity groups the matrix confuses within ("lfnvr", "atS", ...).
 const std::vector<std::string>& similarity_groups();
 
-/// @brief What perception reports for one panorama (camera) or candidate view.
+/// @brief What perception reports of one camera: its room-type distribution and the feature the
+/// same-room classifier compares (empty for oracles).
+struct CameraPercept {
+  ClassDistribution probs;
+  std::vector<float> feature;
+};
+
+/// @brief A camera as the same-room classifier sees it: the agent's own record of it.
+struct CameraMemory {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  //!< m, from the observation's pose
+  const std::vector<float>* feature = nullptr;          //!< CameraPercept::feature
+};
+
+/// @brief A learned perception slot: observations in, distributions out.
 class Perception {
  public:
   virtual ~Perception() = default;
-  /// @brief Distribution over room types of the panorama at viewpoint `vp`.
-  virtual ClassDistribution classify(const sim::Building& b, int vp, uint64_t seed) const = 0;
-  /// @brief Distribution over room types of the view from `from` towards candidate `to`: what
-  /// the panorama shows in that direction — the viewpoints in line of sight (`visible`) within
-  /// ±30° of the candidate's heading, each weighted by 1 / (1 + distance), the candidate itself
-  /// always included. So a view down a hallway shows the kitchen at its end.
-  virtual ClassDistribution classify_view(const sim::Building& b, int from, int to, uint64_t seed) const;
-  /// @brief Scores in [0, 1] that camera at `vp` is in the same room as each of `others`.
-  virtual std::vector<double> same_room(const sim::Building& b, int vp, const std::vector<int>& others,
-                                        uint64_t seed) const = 0;
-  /// @brief One viewpoint's room type as seen from `from` (a part of a view).
-  virtual ClassDistribution observe(const sim::Building& b, int vp, int from, uint64_t seed) const = 0;
+  /// @brief The camera at the observation's viewpoint (its world-aligned panorama).
+  virtual CameraPercept perceive(const sim::Observation& o) const = 0;
+  /// @brief Distribution over room types of what the panorama shows towards candidate `c`.
+  virtual ClassDistribution view(const sim::Observation& o, const sim::Candidate& c) const = 0;
+  /// @brief Scores in [0, 1] that camera `here` is in the same room as each of `earlier`.
+  virtual std::vector<double> same_room(const CameraMemory& here, const std::vector<CameraMemory>& earlier) const = 0;
   /// @brief Implementation name for traces and metrics.json.
   virtual std::string name() const = 0;
-  /// @brief True when it renders panoramas (so it cannot run on graph-only buildings).
-  virtual bool needs_pixels() const { return false; }
+  /// @brief True when it needs panoramas (so it cannot run on graph-only buildings).
+  virtual bool needs_pixels() const { return true; }
 };
 
-std::unique_ptr<Perception> make_ground_truth_perception();
-std::unique_ptr<Perception> make_noisy_oracle_perception();
+/// @brief An oracle perception slot (P*, P~): reads the ground truth through the query.
+class OraclePerception {
+ public:
+  virtual ~OraclePerception() = default;
+  /// @brief Distribution over room types of the panorama at the query's viewpoint.
+  virtual ClassDistribution classify(const OracleQuery& q) const = 0;
+  /// @brief Distribution over room types of the view from the query's viewpoint towards `to`:
+  /// the viewpoints in line of sight (`visible`) within ±30° of the candidate's heading, each
+  /// weighted by 1 / (1 + distance), the candidate itself always included. So a view down a
+  /// hallway shows the kitchen at its end.
+  ClassDistribution classify_view(const OracleQuery& q, int to) const;
+  /// @brief Scores in [0, 1] that the camera at the query's viewpoint is in the same room as the
+  /// cameras at each of `others` (viewpoint indices).
+  virtual std::vector<double> same_room(const OracleQuery& q, const std::vector<int>& others) const = 0;
+  /// @brief One viewpoint's room type as seen from `from` (-1: its own panorama).
+  virtual ClassDistribution observe(const OracleQuery& q, int vp, int from) const = 0;
+  virtual std::string name() const = 0;
+};
+
+std::unique_ptr<OraclePerception> make_ground_truth_perception();
+std::unique_ptr<OraclePerception> make_noisy_oracle_perception();
 
 /// @brief One-hot distribution of a code (uniform when the code is unknown).
 ClassDistribution one_hot(char code);

@@ -17,16 +17,16 @@ std::vector<std::vector<double>> chain_edges(const std::vector<double>& links) {
   return e;
 }
 
-class Oracle final : public Predictor {
+class Oracle final : public OraclePredictor {
  public:
-  Prediction predict(const PredictionInput& in) const override {
+  Prediction predict(const PredictionInput&, const OracleQuery& q) const override {
     Prediction p;
     p.source = name();
-    const sim::NavGraph& g = in.building->nav;
-    int region = g.viewpoints[in.viewpoint].region_index;
+    const sim::NavGraph& g = q.truth->nav();
+    int region = g.viewpoints[q.viewpoint].region_index;
     std::vector<double> links;
-    for (int v = in.viewpoint; v >= 0 && static_cast<int>(p.nodes.size()) < kMaxImagined;
-         v = (*in.goal_next_hop)[v]) {
+    for (int v = q.viewpoint; v >= 0 && static_cast<int>(p.nodes.size()) < kMaxImagined;
+         v = q.to_goal->next_hop[v]) {
       const int r = g.viewpoints[v].region_index;
       if (r != region && r >= 0) {
         p.nodes.push_back({one_hot(g.viewpoints[v].region_code), r});
@@ -48,7 +48,7 @@ class TypeMarkov final : public Predictor {
     p.source = name();
     const auto gi = sim::region_code_index(in.goal);
     if (!gi) return p;
-    ClassDistribution cur = in.current_room;
+    ClassDistribution cur = in.current_distribution();
     std::vector<double> links;
     double p_continue = 1.0 - cur[*gi];  // the walk goes on only while not yet at the goal type
     for (int k = 0; k < kMaxImagined && argmax_code(cur) != in.goal; ++k) {
@@ -74,7 +74,7 @@ class TypeMarkov final : public Predictor {
 
 }  // namespace
 
-std::unique_ptr<Predictor> make_oracle_predictor() { return std::make_unique<Oracle>(); }
+std::unique_ptr<OraclePredictor> make_oracle_predictor() { return std::make_unique<Oracle>(); }
 std::unique_ptr<Predictor> make_type_markov_predictor(TypeMarkovTable table) {
   return std::make_unique<TypeMarkov>(table);
 }

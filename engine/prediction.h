@@ -6,7 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "engine/ground_truth.h"
 #include "engine/perception.h"
+#include "engine/scene_graph.h"
 #include "engine/type_markov.h"
 
 namespace toponav::engine {
@@ -28,16 +30,18 @@ struct Prediction {
   ClassDistribution subgoal() const { return nodes.empty() ? ClassDistribution{} : nodes.front().probs; }
 };
 
-/// @brief What a predictor sees.
+/// @brief What a predictor sees: the agent's observed room graph, exactly what the paper's
+/// predictor consumes — rooms with their fused class distributions, the room edges (the agent
+/// walked between them), the current room, and the goal type.
 struct PredictionInput {
-  ClassDistribution current_room;  //!< fused distribution of the agent's room
-  char goal = 0;
-  // ground truth, used only by the oracle
-  const sim::Building* building = nullptr;
-  int viewpoint = -1;
-  const std::vector<int>* goal_next_hop = nullptr;  //!< next hop towards the nearest goal viewpoint
+  const SceneGraph* graph = nullptr;  //!< the agent's scene graph after this step's mapping
+  int current_room = -1;              //!< index into graph->rooms
+  char goal = 0;                      //!< goal room type (one-letter code)
+  /// @brief The fused distribution of the current room.
+  const ClassDistribution& current_distribution() const { return graph->rooms[static_cast<size_t>(current_room)].probs; }
 };
 
+/// @brief A learned (or stand-in) predictor: the observed room graph in, imagined rooms out.
 class Predictor {
  public:
   virtual ~Predictor() = default;
@@ -45,8 +49,16 @@ class Predictor {
   virtual std::string name() const = 0;
 };
 
+/// @brief An oracle predictor (G*): also reads the ground truth, by name.
+class OraclePredictor {
+ public:
+  virtual ~OraclePredictor() = default;
+  virtual Prediction predict(const PredictionInput& in, const OracleQuery& q) const = 0;
+  virtual std::string name() const = 0;
+};
+
 /// @brief G*: the true rooms on the shortest path ahead, one-hot, edges of probability 1.
-std::unique_ptr<Predictor> make_oracle_predictor();
+std::unique_ptr<OraclePredictor> make_oracle_predictor();
 /// @brief G stand-in: chains P(next | current, goal) from the table, stopping at the goal type.
 std::unique_ptr<Predictor> make_type_markov_predictor(TypeMarkovTable table);
 

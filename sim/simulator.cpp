@@ -27,13 +27,21 @@ Simulator::Simulator(std::shared_ptr<const Building> building, SimulatorConfig c
     throw Error("simulator", "panorama size must be positive");
   visible_ = std::make_shared<const std::vector<std::vector<int>>>(
       visible_objects(*building_, config_.object_range));
-  if (building_->has_geometry() && config_.render)
+  if (config_.world_panorama && (config_.world_pano_width < 1 || config_.world_pano_height < 1))
+    throw Error("simulator", "world panorama size must be positive");
+  if (building_->has_geometry() && (config_.render || config_.world_panorama))
     renderer_ = std::make_shared<const PanoramaRenderer>(*building_, config_.render_config);
   if (renderer_ && config_.cache_bytes > 0) {
     PanoramaCacheConfig cc;
     cc.capacity_bytes = config_.cache_bytes;
     cache_ = std::make_shared<PanoramaCache>(renderer_, *building_, cc);
   }
+}
+
+std::shared_ptr<const RenderOutput> Simulator::render(int index, double heading, int width, int height) const {
+  if (cache_) return cache_->panorama(index, heading, width, height);
+  return std::make_shared<RenderOutput>(
+      renderer_->render_panorama(building_->nav.viewpoints[index].position.cast<float>(), heading, width, height));
 }
 
 Observation Simulator::observe(int index, double heading, bool done) const {
@@ -53,13 +61,13 @@ Observation Simulator::observe(int index, double heading, bool done) const {
     c.rel_heading = wrap(c.heading - heading);
     c.elevation = std::atan2(d.z(), std::hypot(d.x(), d.y()));
     c.distance = d.norm();
+    c.position = g.viewpoints[j].position;
     o.candidates.push_back(c);
   }
-  if (cache_)
-    o.panorama = cache_->panorama(index, heading, config_.pano_width, config_.pano_height);
-  else if (renderer_)
-    o.panorama = std::make_shared<RenderOutput>(renderer_->render_panorama(
-        o.position.cast<float>(), heading, config_.pano_width, config_.pano_height));
+  o.building_id = building_->id;
+  if (renderer_ && config_.render) o.panorama = render(index, heading, config_.pano_width, config_.pano_height);
+  if (renderer_ && config_.world_panorama)
+    o.world_panorama = render(index, 0.0, config_.world_pano_width, config_.world_pano_height);
   for (int id : (*visible_)[index]) {
     const Object* obj = nullptr;
     for (const Object& x : building_->objects)

@@ -22,6 +22,7 @@ struct Candidate {
   double rel_heading = 0.0; //!< relative to the agent's heading, radians in (-π, π]
   double elevation = 0.0;   //!< radians, up positive
   double distance = 0.0;    //!< m, 3D
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  //!< its camera centre, m (MatterSim's x, y, z)
 };
 
 /// @brief An object seen from the current viewpoint (a grounding candidate for object goals).
@@ -40,7 +41,12 @@ struct Observation {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  //!< camera centre, m
   double heading = 0.0;                  //!< radians
   double elevation = 0.0;                //!< radians
+  std::string building_id;               //!< the scan (MatterSim's scanId)
   std::shared_ptr<const RenderOutput> panorama;  //!< null for graph-only buildings or when off
+  /// World-aligned panorama (centre column along heading 0, as MP3D's skyboxes): what a learned
+  /// perception sees, so it does not depend on the agent's heading. Null unless
+  /// SimulatorConfig::world_panorama (and for graph-only buildings).
+  std::shared_ptr<const RenderOutput> world_panorama;
   std::vector<Candidate> candidates;     //!< sorted by viewpoint index
   std::vector<VisibleObject> objects;    //!< empty for graph-only buildings
   bool done = false;                     //!< STOP was taken
@@ -67,6 +73,9 @@ struct SimulatorConfig {
   int pano_height = 256;      //!< px
   double object_range = kObjectRange;  //!< m: farthest visible object
   RenderConfig render_config;
+  bool world_panorama = false;     //!< also render Observation::world_panorama (needs a mesh)
+  int world_pano_width = 512;      //!< px
+  int world_pano_height = 256;     //!< px
   /// Bytes of the LRU panorama cache shared by a simulator and its copies (revisits, branches and
   /// replays reuse views); 0 = render every observation afresh.
   size_t cache_bytes = size_t{64} << 20;
@@ -89,6 +98,7 @@ class Simulator {
   std::shared_ptr<const Building> building_ptr() const { return building_; }
   /// @brief Object ids each viewpoint sees (sim/object_visibility.h).
   const std::vector<std::vector<int>>& visibility() const { return *visible_; }
+  std::shared_ptr<const std::vector<std::vector<int>>> visibility_ptr() const { return visible_; }
   const SimulatorConfig& config() const { return config_; }
   const Observation& current() const { return current_; }
   /// @brief The panorama cache's counters (all zero without a cache).
@@ -96,6 +106,7 @@ class Simulator {
 
  private:
   Observation observe(int index, double heading, bool done) const;
+  std::shared_ptr<const RenderOutput> render(int index, double heading, int width, int height) const;
 
   std::shared_ptr<const Building> building_;
   SimulatorConfig config_;

@@ -22,6 +22,7 @@ add_executable(toponav_tests
   engine/test_outcome_diff.cpp
   engine/test_learned_perception.cpp
   engine/test_mapping_metrics.cpp
+  engine/test_observation_boundary.cpp
   app/test_localizer_cli.cpp
   ui/test_palette.cpp
   ui/test_top_down_map.cpp

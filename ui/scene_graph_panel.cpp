@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "sim/region_codes.h"
 #include "ui/draw_util.h"
@@ -81,39 +82,66 @@ SceneGraphLayout scene_graph_layout(const engine::StepRecord& r, const PanelRect
   return l;
 }
 
-void draw_scene_graph_panel(const EpisodeView& view, const UiState& ui, const PanelRect& panel) {
-  const engine::StepRecord& r = view.record();
-  // the implementation's name up to its explanation in brackets
-  const std::string source = r.prediction.source.empty() ? "no predictor" : r.prediction.source.substr(0, r.prediction.source.find(" ("));
-  char title[160];
-  std::snprintf(title, sizeof title, "Scene graph   %zu rooms, %zu cameras, %zu imagined (%s)", r.graph.rooms.size(),
-                r.graph.cameras.size(), r.prediction.nodes.size(),
-                source.c_str());
-  ImDrawList* dl = begin_panel("##graph", title, panel);
-  const SceneGraphLayout l = scene_graph_layout(r, panel);
-  // building (top level) and its composition edges
-  const std::string bname = "building " + (r.graph.building.empty() ? view.trace->building : r.graph.building);
+namespace {
+
+/// What every part of the panel draws with.
+struct GraphCanvas {
+  const engine::StepRecord& r;
+  const SceneGraphLayout& l;
+  ImDrawList* dl;
+  /// Whether the mouse is within `rad` of `p` over this panel.
+  bool hovered(ImVec2 p, float rad) const {
+    const ImVec2 mouse = ImGui::GetIO().MousePos;
+    const float dx = mouse.x - p.x, dy = mouse.y - p.y;
+    return ImGui::IsWindowHovered() && dx * dx + dy * dy <= rad * rad;
+  }
+};
+
+bool valid_index(int i, size_t n) { return i >= 0 && i < static_cast<int>(n); }
+
+/// "\n  kitchen 0.712" lines of the top three classes.
+std::string top3_lines(const engine::ClassDistribution& p) {
+  std::string tip;
+  for (const auto& [k, q] : top_k(p, 3)) {
+    char line[64];
+    std::snprintf(line, sizeof line, "\n  %s %.3f", std::string(sim::kRegionCodes[k].name).c_str(), q);
+    tip += line;
+  }
+  return tip;
+}
+
+/// The building (top level), composition edges down to rooms and cameras, camera hops and the
+/// traversability arcs between rooms.
+void draw_structure(const GraphCanvas& g, const std::string& building) {
+  const engine::StepRecord& r = g.r;
+  const SceneGraphLayout& l = g.l;
+  ImDrawList* dl = g.dl;
+  const std::string bname = "building " + building;
   const ImVec2 bs = ImGui::CalcTextSize(bname.c_str());
   for (const ImVec2& p : l.rooms) dl->AddLine({l.building.x, l.building.y + 8}, {p.x, p.y - l.room_radius}, IM_COL32(80, 82, 88, 255), 1.0f);
   dl->AddRectFilled({l.building.x - bs.x / 2 - 6, l.building.y - 8}, {l.building.x + bs.x / 2 + 6, l.building.y + 8},
                     IM_COL32(70, 72, 80, 255), 4.0f);
   text_at(dl, {l.building.x - bs.x / 2, l.building.y - 7}, u32(kTitleText), bname);
-  // camera composition edges and hop edges
   for (size_t i = 0; i < r.graph.cameras.size(); ++i) {
     const int room = r.graph.cameras[i].room;
-    if (room >= 0 && room < static_cast<int>(l.rooms.size()))
+    if (valid_index(room, l.rooms.size()))
       dl->AddLine({l.rooms[room].x, l.rooms_y + l.room_radius}, l.cameras[i], IM_COL32(80, 82, 88, 255), 1.0f);
   }
   for (const auto& [a, b] : r.graph.camera_edges)
-    if (a < static_cast<int>(l.cameras.size()) && b < static_cast<int>(l.cameras.size()))
+    if (valid_index(a, l.cameras.size()) && valid_index(b, l.cameras.size()))
       dl->AddLine(l.cameras[a], l.cameras[b], IM_COL32(150, 150, 160, 140), 1.0f);
-  // traversability between rooms
   for (const auto& [a, b] : r.graph.room_edges)
-    if (a < static_cast<int>(l.rooms.size()) && b < static_cast<int>(l.rooms.size()))
+    if (valid_index(a, l.rooms.size()) && valid_index(b, l.rooms.size()))
       arc(dl, l.rooms[a], l.rooms[b], l.room_radius, IM_COL32(200, 200, 210, 220), 1.5f, false);
-  // prediction: edges over [current room, imagined 0, 1, ...]; consecutive ones straight, the
-  // rest as arcs below the imagined row
-  const ImVec2 cur = r.room >= 0 && r.room < static_cast<int>(l.rooms.size()) ? l.rooms[r.room] : l.building;
+}
+
+/// Prediction edges over [current room, imagined 0, 1, ...]: consecutive ones straight with their
+/// probability, the rest as arcs below the imagined row.
+void draw_prediction_edges(const GraphCanvas& g) {
+  const engine::StepRecord& r = g.r;
+  const SceneGraphLayout& l = g.l;
+  ImDrawList* dl = g.dl;
+  const ImVec2 cur = valid_index(r.room, l.rooms.size()) ? l.rooms[r.room] : l.building;
   auto node_pos = [&](size_t k) { return k == 0 ? cur : l.imagined[k - 1]; };
   for (size_t i = 1; i < r.prediction.edge_probs.size() && i <= l.imagined.size(); ++i)
     for (size_t j = 0; j < i && j < r.prediction.edge_probs[i].size(); ++j) {
@@ -122,28 +150,27 @@ void draw_scene_graph_panel(const EpisodeView& view, const UiState& ui, const Pa
       const ImU32 col = IM_COL32(255, 214, 0, static_cast<int>(80 + 175 * p));
       const ImVec2 a = node_pos(j), b = node_pos(i);
       ImVec2 mid{(a.x + b.x) / 2, (a.y + b.y) / 2};
-      if (j + 1 == i || j == 0) {
+      const bool straight = j + 1 == i || j == 0;
+      if (straight) {
         const float dx = b.x - a.x, dy = b.y - a.y, len = std::max(1.0f, std::sqrt(dx * dx + dy * dy));
         const float rr = l.room_radius + 2;
         dashed_line(dl, {a.x + dx / len * rr, a.y + dy / len * rr}, {b.x - dx / len * rr, b.y - dy / len * rr}, col, 1.5f, 4.0f);
+        char t[16];
+        std::snprintf(t, sizeof t, "%.2f", p);
+        text_at(dl, {mid.x - 12, mid.y - 16}, u32(kHighlight), t);
       } else {
         const float lift = std::min(30.0f, 6.0f + std::fabs(b.x - a.x) * 0.15f);
         dl->AddBezierCubic({a.x, a.y + l.room_radius}, {a.x, a.y + l.room_radius + lift}, {b.x, b.y + l.room_radius + lift},
                            {b.x, b.y + l.room_radius}, col, 1.0f, 20);
-        mid = {mid.x, mid.y + l.room_radius + lift * 0.75f};
-      }
-      if (j + 1 == i || j == 0) {
-        char t[16];
-        std::snprintf(t, sizeof t, "%.2f", p);
-        text_at(dl, {mid.x - 12, mid.y - 16}, u32(kHighlight), t);
       }
     }
-  const ImVec2 mouse = ImGui::GetIO().MousePos;
-  auto hovered = [&](ImVec2 p, float rad) {
-    const float dx = mouse.x - p.x, dy = mouse.y - p.y;
-    return ImGui::IsWindowHovered() && dx * dx + dy * dy <= rad * rad;
-  };
-  // rooms
+}
+
+/// Mapped rooms: coloured by their most likely type, the current one ringed.
+void draw_rooms(const GraphCanvas& g) {
+  const engine::StepRecord& r = g.r;
+  const SceneGraphLayout& l = g.l;
+  ImDrawList* dl = g.dl;
   for (size_t i = 0; i < l.rooms.size(); ++i) {
     const auto& room = r.graph.rooms[i];
     const auto [ci, p] = best(room.probs);
@@ -152,34 +179,39 @@ void draw_scene_graph_panel(const EpisodeView& view, const UiState& ui, const Pa
     const ImVec2 c = l.rooms[i];
     dl->AddCircleFilled(c, l.room_radius, u32(col), 28);
     if (static_cast<int>(i) == r.room) dl->AddCircle(c, l.room_radius + 3, u32(kHighlight), 28, 3.0f);
-    const std::string letter(1, code ? code : '?');
-    const Rgb tc = text_color_on(col);
-    text_at(dl, {c.x - 3, c.y - 7}, u32(tc), letter);
+    text_at(dl, {c.x - 3, c.y - 7}, u32(text_color_on(col)), std::string(1, code ? code : '?'));
     char t[16];
     std::snprintf(t, sizeof t, "%.2f", p);
     const ImVec2 ts = ImGui::CalcTextSize(t);
     if (l.room_radius >= 9) text_at(dl, {c.x - ts.x / 2, c.y + l.room_radius + 3}, u32(kDimText), t);
-    if (hovered(c, l.room_radius)) {
-      std::string tip = "room " + std::to_string(i) + ", " + std::to_string(room.cameras.size()) + " camera(s)";
-      for (const auto& [k, q] : top_k(room.probs, 3)) {
-        char line[64];
-        std::snprintf(line, sizeof line, "\n  %s %.3f", std::string(sim::kRegionCodes[k].name).c_str(), q);
-        tip += line;
-      }
+    if (g.hovered(c, l.room_radius)) {
+      const std::string tip = "room " + std::to_string(i) + ", " + std::to_string(room.cameras.size()) + " camera(s)" +
+                              top3_lines(room.probs);
       ImGui::SetTooltip("%s", tip.c_str());
     }
   }
-  // cameras
+}
+
+void draw_cameras(const GraphCanvas& g) {
+  const engine::StepRecord& r = g.r;
+  const SceneGraphLayout& l = g.l;
+  ImDrawList* dl = g.dl;
   for (size_t i = 0; i < l.cameras.size(); ++i) {
     const auto [ci, p] = best(r.graph.cameras[i].probs);
     const ImVec2 c = l.cameras[i];
     dl->AddCircleFilled(c, l.camera_radius, u32(region_code_color(ci >= 0 ? code_of(ci) : 0)), 12);
     if (static_cast<int>(i) == r.camera) dl->AddCircle(c, l.camera_radius + 2.5f, u32(kHighlight), 12, 2.0f);
-    if (hovered(c, l.camera_radius + 2))
+    if (g.hovered(c, l.camera_radius + 2))
       ImGui::SetTooltip("camera %zu at %s (step %d)\nroom %d, sees %s %.2f", i, r.graph.cameras[i].viewpoint_id.c_str(),
                         r.graph.cameras[i].step, r.graph.cameras[i].room, code_name(ci >= 0 ? code_of(ci) : 0).c_str(), p);
   }
-  // imagined rooms: dashed, translucent, with their top-3 classes
+}
+
+/// Imagined rooms: dashed, translucent, with their top-3 classes.
+void draw_imagined(const GraphCanvas& g) {
+  const engine::StepRecord& r = g.r;
+  const SceneGraphLayout& l = g.l;
+  ImDrawList* dl = g.dl;
   for (size_t i = 0; i < l.imagined.size(); ++i) {
     const auto& node = r.prediction.nodes[i];
     const auto [ci, p] = best(node.probs);
@@ -196,17 +228,31 @@ void draw_scene_graph_panel(const EpisodeView& view, const UiState& ui, const Pa
       text_at(dl, {c.x - ts.x / 2, ty}, u32(kDimText), t);
       ty += 13;
     }
-    if (hovered(c, l.room_radius)) {
-      std::string tip = "imagined room " + std::to_string(i) + (i == 0 ? " (subgoal)" : "");
-      for (const auto& [k, q] : top_k(node.probs, 3)) {
-        char line[64];
-        std::snprintf(line, sizeof line, "\n  %s %.3f", std::string(sim::kRegionCodes[k].name).c_str(), q);
-        tip += line;
-      }
+    if (g.hovered(c, l.room_radius)) {
+      std::string tip = "imagined room " + std::to_string(i) + (i == 0 ? " (subgoal)" : "") + top3_lines(node.probs);
       if (node.true_region >= 0) tip += "\n  stands for region " + std::to_string(node.true_region);
       ImGui::SetTooltip("%s", tip.c_str());
     }
   }
+}
+
+}  // namespace
+
+void draw_scene_graph_panel(const EpisodeView& view, const UiState& ui, const PanelRect& panel) {
+  const engine::StepRecord& r = view.record();
+  // the implementation's name up to its explanation in brackets
+  const std::string source = r.prediction.source.empty() ? "no predictor" : r.prediction.source.substr(0, r.prediction.source.find(" ("));
+  char title[160];
+  std::snprintf(title, sizeof title, "Scene graph   %zu rooms, %zu cameras, %zu imagined (%s)", r.graph.rooms.size(),
+                r.graph.cameras.size(), r.prediction.nodes.size(), source.c_str());
+  ImDrawList* dl = begin_panel("##graph", title, panel);
+  const SceneGraphLayout l = scene_graph_layout(r, panel);
+  const GraphCanvas g{r, l, dl};
+  draw_structure(g, r.graph.building.empty() ? view.trace->building : r.graph.building);
+  draw_prediction_edges(g);
+  draw_rooms(g);
+  draw_cameras(g);
+  draw_imagined(g);
   const PanelRect c = content_rect(panel);
   text_at(dl, {c.x, c.y + c.h - 12}, u32(kDimText), "solid: mapped rooms   dashed: imagined   yellow ring: current");
   (void)ui;

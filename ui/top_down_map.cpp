@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/error.h"
 #include "sim/region_codes.h"
 #include "ui/palette.h"
 
@@ -260,8 +261,8 @@ TopDownMap draw_top_down_map(const sim::Building& b, const TopDownMapConfig& cfg
     if (it == lv.ids.end()) {
       std::string have;
       for (int id : lv.ids) have += (have.empty() ? "" : ", ") + std::to_string(id);
-      throw std::invalid_argument("top-down map: no floor " + std::to_string(cfg.floor) +
-                                  " (floors: " + have + ")");
+      throw toponav::Error("--floor", "building " + b.id + " has no floor " + std::to_string(cfg.floor) +
+                                          " (floors: " + have + ")");
     }
     levels = {static_cast<int>(it - lv.ids.begin())};
   }

@@ -221,21 +221,20 @@ std::vector<engine::Episode> bench_episodes(const sim::Building& b, int count) {
 /// One agent step (perceive, map, predict, navigate, act; no rendering) on a ≥ 30-room building.
 void bm_agent_step(benchmark::State& state, const std::string& spec) {
   const auto b = building_with_rooms(30);
-  sim::SimulatorConfig sc;
-  sc.render = false;
-  const sim::Simulator world(b, sc);
   const auto episodes = bench_episodes(*b, 64);
   engine::AgentConfig cfg;
   cfg.spec = engine::AgentSpec::parse(spec);
   cfg.max_steps = 50;
   const auto modules = shipped_modules(cfg.spec);
+  const sim::Simulator world(b, engine::agent_simulator_config(cfg.spec, modules));
+  const auto truth = engine::GroundTruth::of(world);
   size_t e = 0;
-  auto agent = std::make_unique<engine::Agent>(world, episodes[e], 0, cfg, modules);
+  auto agent = std::make_unique<engine::Agent>(world, truth, episodes[e], 0, cfg, modules);
   for (auto _ : state) {
     if (agent->done()) {
       state.PauseTiming();
       e = (e + 1) % episodes.size();
-      agent = std::make_unique<engine::Agent>(world, episodes[e], 0, cfg, modules);
+      agent = std::make_unique<engine::Agent>(world, truth, episodes[e], 0, cfg, modules);
       state.ResumeTiming();
     }
     benchmark::DoNotOptimize(agent->step());
@@ -332,15 +331,14 @@ struct DebuggerBench {
     root = fs::temp_directory_path() / ("toponav_bench_ui_" + std::to_string(::getpid()));
     fs::remove_all(root);
     sim::write_building(*building, root / building->id);
-    sim::SimulatorConfig sc;
-    sc.render = false;
-    const sim::Simulator world(building, sc);
     engine::AgentConfig cfg;
     cfg.spec = engine::AgentSpec::parse("G*,P*,M");
     cfg.max_steps = 30;
     const auto modules = shipped_modules(cfg.spec);
+    const sim::Simulator world(building, engine::agent_simulator_config(cfg.spec, modules));
+    const auto truth = engine::GroundTruth::of(world);
     for (const engine::Episode& e : bench_episodes(*building, 12)) {
-      engine::Agent agent(world, e, 0, cfg, modules);
+      engine::Agent agent(world, truth, e, 0, cfg, modules);
       engine::Trace t = engine::trace_header(root, e, 0, cfg, modules.slot_names(cfg.spec));
       while (!agent.done()) t.steps.push_back(agent.step());
       engine::record_result(t, agent);

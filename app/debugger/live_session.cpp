@@ -6,6 +6,18 @@
 #include "sim/error.h"
 
 namespace toponav::app {
+namespace {
+
+/// The window renders display panoramas itself (StepImages, at the trace's size), so the
+/// simulator renders only what the agent's perception needs.
+engine::Agent make_agent(std::shared_ptr<const sim::Building> building, const engine::Episode& episode,
+                         size_t instruction, const engine::AgentConfig& cfg) {
+  engine::AgentModules modules = shipped_modules(cfg.spec);
+  const sim::Simulator world(std::move(building), engine::agent_simulator_config(cfg.spec, modules));
+  return engine::Agent(world, engine::GroundTruth::of(world), episode, instruction, cfg, std::move(modules));
+}
+
+}  // namespace
 
 engine::Agent agent_for_trace(const engine::Trace& trace, std::shared_ptr<const sim::Building> building) {
   if (!building) throw sim::Error(trace.instr_id, "building " + trace.building + " not found (pass --buildings DIR)");
@@ -22,9 +34,7 @@ engine::Agent agent_for_trace(const engine::Trace& trace, std::shared_ptr<const 
   cfg.seed = trace.seed;
   cfg.pano_width = trace.pano_width;
   cfg.pano_height = trace.pano_height;
-  sim::SimulatorConfig sc;
-  sc.render = false;
-  return engine::Agent(sim::Simulator(std::move(building), sc), trace.episode, instruction, cfg, shipped_modules(cfg.spec));
+  return make_agent(std::move(building), trace.episode, instruction, cfg);
 }
 
 engine::Agent live_agent(std::shared_ptr<const sim::Building> building, const engine::Episode& episode,
@@ -33,9 +43,7 @@ engine::Agent live_agent(std::shared_ptr<const sim::Building> building, const en
   cfg.spec = engine::AgentSpec::parse(spec);
   cfg.max_steps = max_steps;
   cfg.top_k = top_k;
-  sim::SimulatorConfig sc;
-  sc.render = false;  // the window renders panoramas itself (StepImages), at the trace's size
-  return engine::Agent(sim::Simulator(std::move(building), sc), episode, 0, cfg, shipped_modules(cfg.spec));
+  return make_agent(std::move(building), episode, 0, cfg);
 }
 
 LiveSession LiveSession::from_trace(engine::Agent agent, const engine::Trace& trace) {

@@ -46,7 +46,13 @@ AgentConfig config(const std::string& spec, int max_steps = 15, uint64_t seed = 
 // learned one (the learned perception has its own tests in test_learned_perception.cpp).
 AgentModules modules(const std::string& spec) {
   auto table = std::make_shared<TypeMarkovTable>();
-  return AgentModules::resolve(AgentSpec::parse(spec), table, make_noisy_oracle_perception());
+  AgentSpec s = AgentSpec::parse(spec);
+  if (!s.perception_oracle) s.perception_noisy = true;
+  return AgentModules::resolve(s, table);
+}
+
+Agent agent(const sim::Simulator& w, const Episode& e, size_t k, AgentConfig c, AgentModules m) {
+  return Agent(w, GroundTruth::of(w), e, k, std::move(c), std::move(m));
 }
 
 std::vector<StepRecord> run(Agent& a) {
@@ -95,8 +101,8 @@ TEST(AgentSpec, ParsesThePaperConfigurations) {
 TEST(Agent, GraphOnlyBuildingRefusesASpecThatNeedsPixels) {
   const auto b = test::toy_building({{0, 0, 0, 'h'}, {2, 0, 1, 'k'}}, {{0, 1}});
   const Episode e = toy_episode(*b, 0, 'k');
-  EXPECT_THROW(Agent(world(b), e, 0, config("G,P"), modules("G,P")), sim::Error);
-  EXPECT_NO_THROW(Agent(world(b), e, 0, config("G*,P*,M"), modules("G*,P*,M")));
+  EXPECT_THROW(agent(world(b), e, 0, config("G,P"), modules("G,P")), sim::Error);
+  EXPECT_NO_THROW(agent(world(b), e, 0, config("G*,P*,M"), modules("G*,P*,M")));
 }
 
 TEST(Agent, OracleAgentWalksToTheGoalAndStops) {
@@ -104,7 +110,7 @@ TEST(Agent, OracleAgentWalksToTheGoalAndStops) {
   const auto b = test::toy_building(
       {{0, 0, 0, 'h'}, {2, 0, 0, 'h'}, {4, 0, 1, 'k'}, {6, 0, 1, 'k'}, {2, 2, 2, 'b'}}, {{0, 1}, {1, 2}, {2, 3}, {1, 4}});
   const Episode e = toy_episode(*b, 0, 'k');
-  Agent a(world(b), e, 0, config("G*,P*,M"), modules("G*,P*,M"));
+  Agent a = agent(world(b), e, 0, config("G*,P*,M"), modules("G*,P*,M"));
   const auto recs = run(a);
   ASSERT_TRUE(a.stopped());
   EXPECT_EQ(b->nav.viewpoints[a.trajectory().back()].region_code, 'k');
@@ -126,7 +132,7 @@ TEST(Agent, StopIsNeverChosenWhileMasked) {
   int masked_stops = 0;
   for (const Episode& e : generated_episodes(30))
     for (const char* spec : {"G,P", "G,P,M", "baseline"}) {
-      Agent a(world(generated()), e, 0, config(spec, 15), modules(spec));
+      Agent a = agent(world(generated()), e, 0, config(spec, 15), modules(spec));
       for (const StepRecord& r : run(a)) {
         if (r.stop_masked) {
           ++masked_stops;
@@ -144,7 +150,7 @@ TEST(Agent, StopIsNeverChosenWhileMasked) {
 TEST(Agent, NoRevisitWhileAnUnvisitedCandidateExists) {
   int checked = 0;
   for (const Episode& e : generated_episodes(30)) {
-    Agent a(world(generated()), e, 0, config("G,M", 30), modules("G,M"));
+    Agent a = agent(world(generated()), e, 0, config("G,M", 30), modules("G,M"));
     for (const StepRecord& r : run(a)) {
       bool unvisited = false;
       for (const CandidateRecord& c : r.candidates) unvisited = unvisited || !c.visited;
@@ -168,18 +174,19 @@ TEST(Agent, BacktrackingReachesTheNearestFrontier) {
   m.neighbours[1] = {0, 2, 4};
   m.neighbours[2] = {1, 3};
   m.neighbours[3] = {2};
-  EXPECT_EQ(m.backtrack_hop(b->nav, 3), 2);  // towards 1, the nearest frontier
-  EXPECT_EQ(m.backtrack_hop(b->nav, 2), 1);
+  for (int v = 0; v < b->nav.size(); ++v) m.positions[v] = b->nav.viewpoints[v].position;  // as observed
+  EXPECT_EQ(m.backtrack_hop(3), 2);  // towards 1, the nearest frontier
+  EXPECT_EQ(m.backtrack_hop(2), 1);
   m.visits[4] = 1;
   m.neighbours[4] = {1};
-  EXPECT_EQ(m.backtrack_hop(b->nav, 3), 2);  // now towards 0 (frontier 5), through 2 and 1
+  EXPECT_EQ(m.backtrack_hop(3), 2);  // now towards 0 (frontier 5), through 2 and 1
   m.visits[5] = 1;
   m.neighbours[5] = {0};
-  EXPECT_EQ(m.backtrack_hop(b->nav, 3), -1);  // nothing left to explore
+  EXPECT_EQ(m.backtrack_hop(3), -1);  // nothing left to explore
 
   // In the loop: with M, an agent in the dead end 3 whose candidates are all visited walks back.
   const Episode e = toy_episode(*b, 0, 'o');
-  Agent a(world(b), e, 0, config("P*,M"), modules("P*,M"));
+  Agent a = agent(world(b), e, 0, config("P*,M"), modules("P*,M"));
   a.step(std::string("vp1"));
   a.step(std::string("vp2"));
   a.step(std::string("vp3"));
@@ -207,7 +214,7 @@ TEST(Agent, RandomAgentMatchesItsExpectedSuccess) {
   e.instructions.assign(n, "go to the kitchen");
   const auto w = world(b);
   for (int k = 0; k < n; ++k) {
-    Agent a(w, e, k, config("random", 3, 5), modules("random"));
+    Agent a = agent(w, e, k, config("random", 3, 5), modules("random"));
     run(a);
     successes += b->nav.viewpoints[a.trajectory().back()].region_code == 'k';
   }
@@ -218,7 +225,7 @@ TEST(Agent, RandomAgentMatchesItsExpectedSuccess) {
 
 TEST(Agent, ForcedActionBranchesTheAgent) {
   const Episode e = generated_episodes(1).front();
-  Agent a(world(generated()), e, 0, config("G,P,M"), modules("G,P,M"));
+  Agent a = agent(world(generated()), e, 0, config("G,P,M"), modules("G,P,M"));
   a.step();
   Agent branch = a;  // the debugger's branch point
   const StepRecord normal = a.step();
@@ -239,6 +246,8 @@ TEST(Perception, NoisyOracleErrsOnTwelvePercentOfMappingDecisionsHoweverManyCame
   // > 0.5): a camera scored against many earlier ones must not merge more often than against few.
   const auto& b = *generated();
   const auto noisy = make_noisy_oracle_perception();
+  const sim::Simulator w = world(generated());
+  const auto truth = GroundTruth::of(w);
   std::vector<int> labelled;
   for (int v = 0; v < b.nav.size(); ++v)
     if (b.nav.viewpoints[v].region_index >= 0) labelled.push_back(v);
@@ -249,7 +258,7 @@ TEST(Perception, NoisyOracleErrsOnTwelvePercentOfMappingDecisionsHoweverManyCame
       for (size_t i = k; i < labelled.size(); ++i) {
         const int vp = labelled[i];
         const std::vector<int> others(labelled.begin() + static_cast<long>(i - k), labelled.begin() + static_cast<long>(i));
-        const std::vector<double> s = noisy->same_room(b, vp, others, seed);
+        const std::vector<double> s = noisy->same_room({truth.get(), vp, nullptr, seed}, others);
         ASSERT_EQ(s.size(), others.size());
         int best = -1;
         double top = 0.5;
@@ -279,12 +288,14 @@ TEST(Perception, NoisyOracleIsCalibratedToSeventyPercentWithSimilarErrors) {
   // true type's similarity group.
   const auto& b = *generated();
   const auto noisy = make_noisy_oracle_perception();
+  const sim::Simulator w = world(generated());
+  const auto gt_handle = GroundTruth::of(w);
   std::map<char, std::pair<int, int>> per_class;  // code → (correct, total)
   int errors = 0, in_group = 0;
   for (uint64_t seed = 0; seed < 60; ++seed)
     for (int v = 0; v < b.nav.size(); ++v) {
       const char truth = b.nav.viewpoints[v].region_code;
-      const char seen = argmax_code(noisy->classify(b, v, seed));
+      const char seen = argmax_code(noisy->classify({gt_handle.get(), v, nullptr, seed}));
       auto& pc = per_class[truth];
       ++pc.second;
       if (seen == truth) {
@@ -302,6 +313,6 @@ TEST(Perception, NoisyOracleIsCalibratedToSeventyPercentWithSimilarErrors) {
   EXPECT_GT(static_cast<double>(in_group) / errors, 0.6);
   // Ground truth is exact; the same seed sees the same thing.
   const auto gt = make_ground_truth_perception();
-  EXPECT_EQ(argmax_code(gt->classify(b, 3, 0)), b.nav.viewpoints[3].region_code);
-  EXPECT_EQ(noisy->classify(b, 3, 7), noisy->classify(b, 3, 7));
+  EXPECT_EQ(argmax_code(gt->classify({gt_handle.get(), 3, nullptr, 0})), b.nav.viewpoints[3].region_code);
+  EXPECT_EQ(noisy->classify({gt_handle.get(), 3, nullptr, 7}), noisy->classify({gt_handle.get(), 3, nullptr, 7}));
 }

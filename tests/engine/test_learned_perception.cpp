@@ -76,9 +76,9 @@ TEST(LearnedPerception, RunsAnAgentEpisodeEndToEndAndNamesItself) {
   AgentConfig cfg;
   cfg.spec = spec;
   cfg.max_steps = 6;
-  sim::SimulatorConfig sc;
-  sc.render = false;
-  Agent a(sim::Simulator(b, sc), episode_to(*b, 'k'), 0, cfg, m);
+  const sim::Simulator w(b, agent_simulator_config(spec, m));
+  EXPECT_TRUE(w.config().world_panorama);
+  Agent a(w, GroundTruth::of(w), episode_to(*b, 'k'), 0, cfg, m);
   Trace t;
   t.slots = m.slot_names(spec);
   while (!a.done()) t.steps.push_back(a.step());
@@ -97,8 +97,15 @@ TEST(LearnedPerception, RunsAnAgentEpisodeEndToEndAndNamesItself) {
   EXPECT_NE(json.find("learned (test nets)"), std::string::npos);
   EXPECT_EQ(t.slots.at("perception"), "learned (test nets)");
   EXPECT_EQ(t.slots.at("localisation"), "learned (test nets)");
-  // same viewpoint → same output (cached or not)
-  EXPECT_EQ(p->classify(*b, 0, 1), tiny_perception()->classify(*b, 0, 99));
+  // same viewpoint → same output (memoised or not)
+  sim::Simulator probe(w);
+  const sim::Observation o = probe.reset({b->nav.viewpoints[0].id, 1.0});
+  ASSERT_TRUE(o.world_panorama);
+  EXPECT_EQ(p->perceive(o).probs, tiny_perception()->perceive(o).probs);
+  EXPECT_EQ(p->perceive(o).feature, tiny_perception()->perceive(o).feature);
+  // the world-aligned panorama does not depend on the agent's heading
+  const sim::Observation turned = probe.reset({b->nav.viewpoints[0].id, 2.5});
+  EXPECT_EQ(turned.world_panorama->rgb, o.world_panorama->rgb);
 }
 
 TEST(LearnedPerception, GraphOnlyBuildingIsAOneLineError) {
@@ -106,11 +113,11 @@ TEST(LearnedPerception, GraphOnlyBuildingIsAOneLineError) {
   const AgentSpec spec = AgentSpec::parse("G,P,M");
   AgentConfig cfg;
   cfg.spec = spec;
-  sim::SimulatorConfig sc;
-  sc.render = false;
   Episode e = episode_to(*b, 'k');
   try {
-    Agent a(sim::Simulator(b, sc), e, 0, cfg, AgentModules::resolve(spec, std::make_shared<TypeMarkovTable>(), tiny_perception()));
+    const AgentModules m = AgentModules::resolve(spec, std::make_shared<TypeMarkovTable>(), tiny_perception());
+    const sim::Simulator w(b, agent_simulator_config(spec, m));
+    Agent a(w, GroundTruth::of(w), e, 0, cfg, m);
     FAIL() << "ran on a graph-only building";
   } catch (const sim::Error& ex) {
     EXPECT_EQ(std::string(ex.what()).find('\n'), std::string::npos);

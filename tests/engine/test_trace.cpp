@@ -29,10 +29,9 @@ Trace sample_trace() {
   if (e.path.empty()) e.path.push_back(b->nav.viewpoints[start].id);
   AgentConfig c;
   c.spec = AgentSpec::parse("G,P~,M");
-  sim::SimulatorConfig sc;
-  sc.render = false;
   const AgentModules m = AgentModules::resolve(c.spec, std::make_shared<TypeMarkovTable>());
-  Agent a(sim::Simulator(b, sc), e, 0, c, m);
+  const sim::Simulator w(b, agent_simulator_config(c.spec, m));
+  Agent a(w, GroundTruth::of(w), e, 0, c, m);
   Trace t;
   t.buildings_root = "/somewhere/buildings";
   t.building = b->id;

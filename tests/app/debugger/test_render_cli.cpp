@@ -234,10 +234,9 @@ TEST(LiveSession, OverrideProducesABranchWhoseFirstStepIsTheChosenCandidate) {
   const World& w = world();
   engine::AgentConfig cfg;
   cfg.spec = engine::AgentSpec::parse("G*,P*,M");
-  sim::SimulatorConfig sc;
-  sc.render = false;
-  engine::Agent agent(sim::Simulator(w.building, sc), w.episodes.front(), 0, cfg,
-                      engine::AgentModules::resolve(cfg.spec, nullptr));
+  const engine::AgentModules modules = engine::AgentModules::resolve(cfg.spec, nullptr);
+  const sim::Simulator world(w.building, engine::agent_simulator_config(cfg.spec, modules));
+  engine::Agent agent(world, engine::GroundTruth::of(world), w.episodes.front(), 0, cfg, modules);
   engine::Trace header;
   header.building = w.building->id;
   header.episode = w.episodes.front();
