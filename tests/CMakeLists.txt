@@ -30,6 +30,7 @@ add_executable(toponav_tests
   engine/test_outcome_diff.cpp
   engine/test_learned_perception.cpp
   engine/test_mapping_metrics.cpp
+  engine/test_observation_boundary.cpp
   app/test_localizer_cli.cpp
   ui/test_palette.cpp
   ui/test_top_down_map.cpp
@@ -54,9 +55,7 @@ target_compile_definitions(toponav_tests PRIVATE
   TOPONAV_TEST_FURNITURE_CATALOGUE="${TOPONAV_TEST_FURNITURE_CATALOGUE}"
   TOPONAV_TEST_FURNITURE_CACHE="${TOPONAV_TEST_FURNITURE_CACHE}"
   TOPONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# toponav_app_commands twice: the debugger's live sessions call app::shipped_modules
-# (app/learned_models.cpp), so the two static libraries depend on each other.
-target_link_libraries(toponav_tests PRIVATE toponav_app_commands toponav::debugger toponav_app_commands
+target_link_libraries(toponav_tests PRIVATE toponav_app_commands
   toponav::sim toponav::models toponav::engine toponav::ui
   nlohmann_json::nlohmann_json GTest::gtest_main Threads::Threads)
 add_dependencies(toponav_tests toponav)
