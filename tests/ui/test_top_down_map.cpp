@@ -3,6 +3,7 @@
 
 #include <stdexcept>
 
+#include "core/error.h"
 #include "ui/palette.h"
 #include "ui/top_down_map.h"
 
@@ -85,7 +86,7 @@ TEST(TopDownMap, OneFloorOnRequest) {
   ASSERT_EQ(map.panels.size(), 1u);
   EXPECT_EQ(map.panels[0].floor, 1);
   cfg.floor = 7;
-  EXPECT_THROW(draw_top_down_map(b, cfg), std::invalid_argument);
+  EXPECT_THROW(draw_top_down_map(b, cfg), toponav::Error);
 }
 
 TEST(TopDownMap, EmptyBuildingStillDraws) {
