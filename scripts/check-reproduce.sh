@@ -29,7 +29,7 @@ if [ "$mode" = compare ]; then
 fi
 [ "$mode" = run ] || { echo "unknown mode $mode" >&2; exit 2; }
 D=${2:?DIR}
-B=${3:-build/app/toponav}
+B=$(realpath "${3:-build/app/toponav}")
 MP3D=${MP3D_DIR:-../shared/mp3d}
 mkdir -p "$D"
 D=$(cd "$D" && pwd)
@@ -54,7 +54,10 @@ for s in G,P,M 'G*,P*,M'; do
 done
 if [ -d "$MP3D/connectivity" ]; then
   log "mp3d"
-  tmp=$(mktemp -d)
+  # traces record the buildings root: the same path in every run, so two runs compare byte for byte
+  tmp=${TMPDIR:-/tmp}/toponav-check-reproduce
+  rm -rf "$tmp"
+  mkdir -p "$tmp"
   trap 'rm -rf "$tmp"' EXIT
   $B import-mp3d --connectivity "$MP3D/connectivity" --labels "$MP3D/vp2room_label.trainval.json" --out "$tmp/mp3d" > /dev/null 2>&1
   $B episodes --buildings "$tmp/mp3d" --task area --count 500 --seed 0 --out "$D/mp3d.json" 2> /dev/null
@@ -66,5 +69,5 @@ fi
 log eval-perception
 $B eval-perception --buildings out/buildings/test --out "$D/perception.json" > /dev/null
 log eval-mapping
-$B eval-mapping --results "$D/area/G_P_M" --results "$D/area/G_PN_M" --out "$D/mapping.json" > /dev/null
+(cd "$D" && $B eval-mapping --results area/G_P_M --results area/G_PN_M --out mapping.json > /dev/null)  # paths are recorded
 log done
