@@ -15,6 +15,7 @@
 #include "sim/error.h"
 #include "sim/procgen/generator.h"
 #include "sim/region_codes.h"
+#include "tests/sim/furniture_fixture.h"
 
 using namespace toponav;
 using namespace toponav::engine;
@@ -87,7 +88,7 @@ class SpyPredictor final : public Predictor {
 }  // namespace
 
 TEST(ObservationBoundary, LearnedSlotsAreHandedObservationsAndTheObservedRoomGraph) {
-  const auto b = std::make_shared<const sim::Building>(sim::generate_building("test", 21, 2));
+  const auto b = std::make_shared<const sim::Building>(sim::generate_building("test", 21, 2, test::fixture_furniture()));
   int start = 0;
   while (b->nav.viewpoints[start].region_code == 'k' || b->nav.viewpoints[start].region_index < 0) ++start;
   Episode e;
@@ -139,8 +140,8 @@ TEST(ObservationBoundary, LearnedSlotsAreHandedObservationsAndTheObservedRoomGra
 }
 
 TEST(ObservationBoundary, AnAgentRefusesAGroundTruthOfAnotherBuilding) {
-  const auto b1 = std::make_shared<const sim::Building>(sim::generate_building("test", 21, 2));
-  const auto b2 = std::make_shared<const sim::Building>(sim::generate_building("test", 21, 3));
+  const auto b1 = std::make_shared<const sim::Building>(sim::generate_building("test", 21, 2, test::fixture_furniture()));
+  const auto b2 = std::make_shared<const sim::Building>(sim::generate_building("test", 21, 3, test::fixture_furniture()));
   sim::SimulatorConfig sc;
   sc.render = false;
   const sim::Simulator w1(b1, sc), w2(b2, sc);
@@ -149,7 +150,7 @@ TEST(ObservationBoundary, AnAgentRefusesAGroundTruthOfAnotherBuilding) {
   e.path_id = "x";
   e.instructions = {"go to the kitchen"};
   e.goal_region_label = 'k';
-  e.path = {b1->nav.viewpoints[0].id};
+  e.path.push_back(b1->nav.viewpoints[0].id);
   AgentConfig cfg;
   cfg.spec = AgentSpec::parse("G*,P*,M");
   EXPECT_THROW(Agent(w1, GroundTruth::of(w2), e, 0, cfg, AgentModules::resolve(cfg.spec, nullptr)), sim::Error);
