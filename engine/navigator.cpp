@@ -27,7 +27,7 @@ std::vector<double> known_distances(const KnownMap& m, const std::vector<int>& s
          }).distance;
 }
 
-int code_index(char c) { return sim::region_code_index(c).value_or(24); }
+int code_index(char c) { return sim::region_code_index(c).value_or(sim::kOtherRoomIndex); }
 
 /// Rank of the goal class in a distribution among classes with p > 0 (1 = top); 0 = absent.
 int goal_rank(const ClassDistribution& p, int goal) {

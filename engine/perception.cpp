@@ -15,7 +15,7 @@ constexpr double kCorrect = 0.70;  //!< per-class accuracy of the noisy oracle
 constexpr double kInGroup = 0.24;  //!< mass on the other members of the true class's group
                                    //!< (the rest, 0.06, spreads over all other classes)
 
-int code_index(char c) { return sim::region_code_index(c).value_or(sim::region_code_index('z').value()); }
+int code_index(char c) { return sim::region_code_index(c).value_or(sim::kOtherRoomIndex); }
 
 }  // namespace
 
