@@ -1,5 +1,7 @@
 #include "engine/same_room_eval.h"
 
+#include "engine/perception.h"
+
 #include <algorithm>
 #include <string>
 
@@ -62,7 +64,7 @@ PairScores score_pairs(const models::SameRoomNet& net, const models::PairSet& da
   for (const auto& p : data.pairs) {
     const models::CameraInput ca{data.features.data.data() + static_cast<size_t>(p.a) * F, data.positions[static_cast<size_t>(p.a)]};
     const models::CameraInput cb{data.features.data.data() + static_cast<size_t>(p.b) * F, data.positions[static_cast<size_t>(p.b)]};
-    const bool said_same = net.score(ca, cb) > 0.5;
+    const bool said_same = net.score(ca, cb) > kSameRoomThreshold;  // the mapping rule
     if (p.same > 0.5f) ++s.same, right_same += said_same;
     else ++s.different, right_diff += !said_same;
   }
