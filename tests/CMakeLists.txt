@@ -2,6 +2,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_executable(toponav_tests
+  core/test_atomic_file.cpp
+  core/test_output_path.cpp
   sim/test_building_io.cpp
   sim/procgen/test_generator.cpp
   sim/test_navigability.cpp

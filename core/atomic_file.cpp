@@ -1,0 +1,180 @@
+#include "core/atomic_file.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <system_error>
+
+#include "core/error.h"
+#include "core/output_path.h"
+
+namespace toponav {
+namespace fs = std::filesystem;
+
+namespace {
+
+/// errno as text, read at once (any later call may change it); "" when nothing was set.
+std::string errno_text(int err) { return err ? std::generic_category().message(err) : std::string(); }
+
+std::string with_reason(const std::string& problem, const std::string& why) {
+  return why.empty() ? problem : problem + ": " + why;
+}
+
+fs::path folder_of(const fs::path& target) {
+  const fs::path parent = target.parent_path();
+  return parent.empty() ? fs::path(".") : parent;
+}
+
+/// ".<name>.tmp-<16 hex><suffix>" beside `target`: hidden, recognisable by is_temp_name, and
+/// unique across concurrent processes.
+fs::path temp_name_beside(const fs::path& target, const std::string& suffix) {
+  static thread_local std::mt19937_64 rng{(static_cast<uint64_t>(std::random_device{}()) << 32) ^
+                                          std::random_device{}() ^ static_cast<uint64_t>(::getpid())};
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(rng()));
+  std::string name = ".";
+  name += target.filename().string();
+  name += ".tmp-";
+  name += hex;
+  name += suffix;
+  return folder_of(target) / name;
+}
+
+void create_folder_of(const fs::path& target) {
+  std::error_code ec;
+  fs::create_directories(folder_of(target), ec);
+  if (ec) throw Error(target.string(), with_reason("cannot create its folder " + folder_of(target).string(), ec.message()));
+}
+
+/// fsync of a file or folder (a folder's entry for a renamed file is only durable after this).
+void sync_path(const fs::path& p, const fs::path& target) {
+  const int fd = ::open(p.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0 || ::fsync(fd) != 0) {
+    const int err = errno;
+    if (fd >= 0) ::close(fd);
+    throw Error(target.string(), with_reason("cannot sync " + p.string(), errno_text(err)));
+  }
+  ::close(fd);
+}
+
+void remove_quietly(const fs::path& p) {
+  std::error_code ignored;
+  fs::remove_all(p, ignored);
+}
+
+}  // namespace
+
+bool is_temp_name(const std::string& name) { return name.size() > 1 && name[0] == '.' && name.find(".tmp") != std::string::npos; }
+
+fs::path make_temp_file_beside(const fs::path& target_in, const std::string& suffix) {
+  const fs::path target = without_trailing_slash(target_in);
+  create_folder_of(target);
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const fs::path tmp = temp_name_beside(target, suffix);
+    // O_EXCL: the name is ours alone; 0666 & umask as std::ofstream would create it.
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0) {
+      ::close(fd);
+      return tmp;
+    }
+    const int err = errno;
+    if (err != EEXIST) throw Error(target.string(), with_reason("cannot create a temp file in " + folder_of(target).string(), errno_text(err)));
+  }
+  throw Error(target.string(), "cannot find a free temp file name in " + folder_of(target).string());
+}
+
+fs::path make_temp_dir_beside(const fs::path& target_in) {
+  const fs::path target = without_trailing_slash(target_in);
+  create_folder_of(target);
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const fs::path tmp = temp_name_beside(target, "");
+    std::error_code ec;
+    if (fs::create_directory(tmp, ec)) return tmp;
+    if (ec) throw Error(target.string(), with_reason("cannot create a staging folder in " + folder_of(target).string(), ec.message()));
+  }
+  throw Error(target.string(), "cannot find a free staging folder name in " + folder_of(target).string());
+}
+
+void commit_file(const fs::path& tmp, const fs::path& target) {
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (!ec) return;
+  const std::string why = ec.message();  // before remove_quietly, which may reset errno
+  remove_quietly(tmp);
+  throw Error(target.string(), with_reason("cannot move the written file into place", why));
+}
+
+void write_stream_atomically(const fs::path& path_in, const std::function<void(std::ostream&)>& write, bool durable) {
+  const fs::path path = without_trailing_slash(path_in);
+  if (fs::is_directory(path)) throw Error(path.string(), "is a folder, not a file");
+  const fs::path tmp = make_temp_file_beside(path);
+  try {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error(path.string(), with_reason("cannot open " + tmp.filename().string(), errno_text(errno)));
+    write(out);
+    out.close();  // a full disk often shows only here
+    if (!out) throw Error(path.string(), with_reason("cannot write", errno_text(errno)));
+    if (durable) sync_path(tmp, path);
+  } catch (...) {
+    remove_quietly(tmp);
+    throw;
+  }
+  commit_file(tmp, path);
+  if (durable) sync_path(folder_of(path), path);
+}
+
+void write_file_atomically(const fs::path& path, std::string_view bytes, bool durable) {
+  write_stream_atomically(
+      path, [&](std::ostream& out) { out.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); }, durable);
+}
+
+void replace_atomically(const fs::path& source, const fs::path& target_in) {
+  const fs::path target = without_trailing_slash(target_in);
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(target))) {
+    fs::rename(source, target, ec);
+    if (!ec) return;
+    // Another process may have made `target` meanwhile: then replace it like an old output.
+    if (ec != std::errc::file_exists && ec != std::errc::directory_not_empty)
+      throw Error(target.string(), with_reason("cannot move the new output into place", ec.message()));
+  }
+  // One step where the filesystem can: the new output takes the old one's place and the old one
+  // lands at `source`'s name, to be removed.
+  if (::renameat2(AT_FDCWD, source.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) == 0) {
+    remove_quietly(source);
+    return;
+  }
+  const int err = errno;
+  if (err != EINVAL && err != ENOSYS && err != ENOTSUP)
+    throw Error(target.string(), with_reason("cannot replace the old output", errno_text(err)));
+  // Two steps: the old output aside, the new one in, and the old one back should that fail.
+  const fs::path old = temp_name_beside(target, ".old");
+  fs::rename(target, old, ec);
+  if (ec) throw Error(target.string(), with_reason("cannot move the old output aside", ec.message()));
+  fs::rename(source, target, ec);
+  if (ec) {
+    const std::string why = ec.message();
+    std::error_code ignored;
+    fs::rename(old, target, ignored);
+    throw Error(target.string(), with_reason("cannot move the new output into place", why));
+  }
+  remove_quietly(old);
+}
+
+StagingDir::StagingDir(const fs::path& final_dir)
+    : final_(without_trailing_slash(final_dir)), path_(make_temp_dir_beside(final_)) {}
+
+StagingDir::~StagingDir() {
+  if (!committed_) remove_quietly(path_);
+}
+
+void StagingDir::commit() {
+  replace_atomically(path_, final_);
+  committed_ = true;
+}
+
+}  // namespace toponav

@@ -1,0 +1,118 @@
+#include "core/output_path.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <system_error>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+
+namespace toponav {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr size_t kNamesShown = 5;  //!< foreign entries named in the refusal; the rest counted
+
+/// A name against a pattern with at most one '*'. A '*' never matches a hidden name, as in a shell.
+bool matches(const std::string& pattern, const std::string& name) {
+  const auto star = pattern.find('*');
+  if (star == std::string::npos) return name == pattern;
+  if (name.empty() || name[0] == '.') return false;
+  const std::string head = pattern.substr(0, star), tail = pattern.substr(star + 1);
+  return name.size() >= head.size() + tail.size() && name.compare(0, head.size(), head) == 0 &&
+         name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+/// The folder `out` goes into, or its nearest existing ancestor when that folder is still to be
+/// made, must be a folder toponav may write in.
+void check_writable_parent(const fs::path& out) {
+  fs::path p = out.parent_path();
+  for (;;) {
+    if (p.empty()) p = ".";
+    std::error_code ec;
+    const fs::file_status st = fs::status(p, ec);
+    if (fs::exists(st)) {
+      if (!fs::is_directory(st)) throw Error(out.string(), p.string() + " is a file, not a folder");
+      if (::access(p.c_str(), W_OK | X_OK) != 0) {
+        const int err = errno;
+        throw Error(out.string(), "cannot write in " + p.string() + " (" + std::generic_category().message(err) + ")");
+      }
+      return;
+    }
+    if (p == ".") throw Error(out.string(), "the current folder is gone");
+    p = p.parent_path();
+  }
+}
+
+/// "gpm/, oracle/" — sorted, the first few named and the rest counted.
+std::string listing(std::vector<std::string> names) {
+  std::sort(names.begin(), names.end());
+  std::string s;
+  for (size_t i = 0; i < names.size() && i < kNamesShown; ++i) s += (i ? ", " : "") + names[i];
+  if (names.size() > kNamesShown) s += ", and " + std::to_string(names.size() - kNamesShown) + " more";
+  return s;
+}
+
+}  // namespace
+
+fs::path without_trailing_slash(const fs::path& path) {
+  std::string s = path.string();
+  while (s.size() > 1 && s.back() == '/') s.pop_back();
+  return s;
+}
+
+bool layout_covers(const OutputLayout& layout, const fs::path& entry) {
+  const std::string name = entry.filename().string();
+  std::error_code ec;
+  const bool folder = fs::is_directory(entry, ec);
+  for (const OutputEntry& e : layout) {
+    if (e.folder != folder || !matches(e.name, name)) continue;
+    if (e.folder && !e.holds.empty() && !fs::exists(entry / e.holds, ec)) continue;
+    return true;
+  }
+  return false;
+}
+
+fs::path check_output_folder(const fs::path& out, const OutputLayout& layout, bool force) {
+  const fs::path dir = without_trailing_slash(out);
+  if (dir.empty()) throw Error("--out", "is empty");
+  const std::string name = dir.filename().string();
+  if (name.empty() || name == "." || name == "..")
+    throw Error(out.string(), "names no folder of its own; give the output folder a name");
+  check_writable_parent(dir);
+  std::error_code ec;
+  const fs::file_status st = fs::status(dir, ec);
+  if (!fs::exists(st)) return dir;
+  if (!fs::is_directory(st)) {
+    if (force) return dir;
+    throw Error(dir.string(), "exists and is a file, not a folder; choose another --out or pass --force");
+  }
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) {
+    const int err = errno;
+    throw Error(dir.string(), "cannot write in it (" + std::generic_category().message(err) + ")");
+  }
+  std::vector<std::string> foreign;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    const std::string n = e.path().filename().string();
+    if (is_temp_name(n) || layout_covers(layout, e.path())) continue;
+    foreign.push_back(n + (e.is_directory(ec) ? "/" : ""));
+  }
+  if (ec) throw Error(dir.string(), "cannot list it (" + ec.message() + ")");
+  if (foreign.empty() || force) return dir;
+  throw Error(dir.string(), "exists and holds files toponav did not write (" + listing(foreign) +
+                                "); choose another --out or pass --force");
+}
+
+void check_output_file(const fs::path& out) {
+  const std::string s = out.string();
+  if (s.empty()) throw Error("--out", "is empty");
+  if (s.back() == '/') throw Error(s, "ends in '/' but names a file; drop the slash");
+  std::error_code ec;
+  if (fs::is_directory(out, ec)) throw Error(s, "is a folder; a file goes here, so name the file");
+  check_writable_parent(out);
+}
+
+}  // namespace toponav

@@ -1,0 +1,48 @@
+#pragma once
+/// @file
+/// @brief "Outputs are the user's" (DESIGN.md): every --out is checked before any work starts.
+///
+/// A command declares the entries it writes into its output folder (an OutputLayout). An existing
+/// folder is toponav's own earlier output iff every entry in it is one of those (leftover temp
+/// names of an interrupted run count too); only then may the command replace it. No marker file
+/// is written: the folder's contents are the evidence. `--out DIR/` means `--out DIR`.
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace toponav {
+
+/// @brief One kind of entry a command writes into its output folder.
+struct OutputEntry {
+  OutputEntry(std::string name, bool folder = false, std::string holds = "")
+      : name(std::move(name)), folder(folder), holds(std::move(holds)) {}
+
+  std::string name;   //!< exact name, or a pattern with one '*' ("frame_*.png", "*")
+  bool folder;        //!< a folder (shown with a trailing '/') rather than a file
+  std::string holds;  //!< folders only: a file it must hold to count ("connectivity.json"); "" = any
+};
+
+/// @brief Everything a command may write into its output folder.
+using OutputLayout = std::vector<OutputEntry>;
+
+/// @brief `path` without trailing slashes ("frames/" → "frames"; "/" stays "/").
+std::filesystem::path without_trailing_slash(const std::filesystem::path& path);
+
+/// @brief Whether the entry `entry` (a path inside an output folder) is one `layout` declares.
+bool layout_covers(const OutputLayout& layout, const std::filesystem::path& entry);
+
+/// @brief Checks an output folder before any work: its parent exists and is writable or can be
+/// created; an existing folder holds only entries of `layout`; an existing non-folder is refused.
+/// `force` accepts a folder holding other entries, and a file in its place (both are replaced).
+/// @return the folder's path without trailing slashes — use it for the rest of the command
+/// @throws Error "<out>: <problem>" in one line, e.g. "results: exists and holds files toponav did
+///   not write (gpm/, oracle/); choose another --out or pass --force"
+std::filesystem::path check_output_folder(const std::filesystem::path& out, const OutputLayout& layout, bool force);
+
+/// @brief Checks an output file before any work: not an existing folder, no trailing slash, its
+/// folder exists and is writable or can be created. An existing file is replaced (atomically) later.
+/// @throws Error "<out>: <problem>" in one line
+void check_output_file(const std::filesystem::path& out);
+
+}  // namespace toponav

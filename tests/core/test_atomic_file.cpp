@@ -1,0 +1,171 @@
+// The one atomic writer: exact bytes, the old file or folder replaced whole, and on any failure
+// a one-line error naming the path (never "...: Success") and no temp file or staging folder left.
+#include "core/atomic_file.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+#include <string>
+
+#include "core/error.h"
+
+namespace fs = std::filesystem;
+using namespace toponav;
+
+namespace {
+
+fs::path fresh(const std::string& name) {
+  const fs::path p = fs::path(TOPONAV_TEST_OUTPUT) / "core_atomic_file" / name;
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+std::string read(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+/// Names in `dir` that are toponav temp or staging names: must be none after any write.
+int leftovers(const fs::path& dir) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += is_temp_name(e.path().filename().string());
+  return n;
+}
+
+/// The message of the Error `f` throws; fails the test when it throws none.
+template <class F>
+std::string error_of(F f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no toponav::Error thrown";
+  return "";
+}
+
+void expect_one_line_naming(const std::string& msg, const fs::path& path) {
+  EXPECT_EQ(msg.rfind(path.string() + ": ", 0), 0u) << msg;
+  EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  EXPECT_EQ(msg.find("Success"), std::string::npos) << msg;
+}
+
+}  // namespace
+
+TEST(AtomicFile, WritesTheBytesAndReplacesAnOldFile) {
+  const fs::path dir = fresh("bytes");
+  const std::string bytes("a\0b\r\n\xff", 6);  // binary: no text-mode translation
+  write_file_atomically(dir / "f.bin", "old");
+  write_file_atomically(dir / "f.bin", bytes);
+  EXPECT_EQ(read(dir / "f.bin"), bytes);
+  write_file_atomically(dir / "durable.bin", bytes, /*durable=*/true);
+  EXPECT_EQ(read(dir / "durable.bin"), bytes);
+  EXPECT_EQ(leftovers(dir), 0);
+}
+
+TEST(AtomicFile, CreatesMissingFolders) {
+  const fs::path dir = fresh("parents");
+  write_file_atomically(dir / "a" / "b" / "f.txt", "x");
+  EXPECT_EQ(read(dir / "a" / "b" / "f.txt"), "x");
+}
+
+TEST(AtomicFile, StreamWriterThatThrowsLeavesNothing) {
+  const fs::path dir = fresh("throws");
+  write_file_atomically(dir / "f.txt", "kept");
+  EXPECT_THROW(write_stream_atomically(dir / "f.txt",
+                                       [](std::ostream& out) {
+                                         out << "half";
+                                         throw std::runtime_error("disk on fire");
+                                       }),
+               std::runtime_error);
+  EXPECT_EQ(read(dir / "f.txt"), "kept");
+  EXPECT_EQ(leftovers(dir), 0);
+}
+
+TEST(AtomicFile, FailuresAreOneLineNamingThePath) {
+  const fs::path dir = fresh("failures");
+  write_file_atomically(dir / "plain", "a file");
+  // Under a regular file: refused even for root, whose permissions are not enforced.
+  const fs::path under_file = dir / "plain" / "f.txt";
+  expect_one_line_naming(error_of([&] { write_file_atomically(under_file, "x"); }), under_file);
+  // Onto a folder.
+  fs::create_directories(dir / "folder" / "inside");
+  expect_one_line_naming(error_of([&] { write_file_atomically(dir / "folder", "x"); }), dir / "folder");
+  EXPECT_TRUE(fs::is_directory(dir / "folder" / "inside"));
+  EXPECT_EQ(read(dir / "plain"), "a file");
+  EXPECT_EQ(leftovers(dir), 0);
+}
+
+TEST(AtomicFile, CommitFailureKeepsTheReasonAndRemovesTheTempFile) {
+  const fs::path dir = fresh("commit");
+  fs::create_directories(dir / "target" / "inside");
+  const fs::path tmp = make_temp_file_beside(dir / "target", ".png");
+  EXPECT_TRUE(is_temp_name(tmp.filename().string()));
+  EXPECT_EQ(tmp.extension(), ".png");
+  const std::string msg = error_of([&] { commit_file(tmp, dir / "target"); });
+  expect_one_line_naming(msg, dir / "target");
+  EXPECT_NE(msg.find("directory"), std::string::npos) << msg;  // the rename's own reason
+  EXPECT_FALSE(fs::exists(tmp));
+}
+
+TEST(AtomicFile, TempNames) {
+  EXPECT_TRUE(is_temp_name(".results.tmp-0123456789abcdef"));
+  EXPECT_TRUE(is_temp_name(".bldg_c.tmp123"));  // older builds' staging folders
+  EXPECT_FALSE(is_temp_name("results.json"));
+  EXPECT_FALSE(is_temp_name(".hidden"));
+  EXPECT_FALSE(is_temp_name("notes.tmp"));  // a user's file, not hidden
+}
+
+TEST(StagingDir, RemovedWhenNotCommitted) {
+  const fs::path dir = fresh("staging_dropped");
+  fs::path staged;
+  try {
+    StagingDir s(dir / "out");
+    staged = s.path();
+    write_file_atomically(s.path() / "half.json", "{");
+    throw std::runtime_error("work failed");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_FALSE(staged.empty());
+  EXPECT_FALSE(fs::exists(staged));
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  EXPECT_TRUE(fs::is_empty(dir));
+}
+
+TEST(StagingDir, CommitPutsTheFolderInPlaceAndReplacesTheOldOne) {
+  const fs::path dir = fresh("staging_commit");
+  {
+    StagingDir s(dir / "out/");  // a trailing slash names the same folder
+    write_file_atomically(s.path() / "old.json", "1");
+    s.commit();
+  }
+  EXPECT_EQ(read(dir / "out" / "old.json"), "1");
+  {
+    StagingDir s(dir / "out");
+    write_file_atomically(s.path() / "new.json", "2");
+    s.commit();
+  }
+  EXPECT_EQ(read(dir / "out" / "new.json"), "2");
+  EXPECT_FALSE(fs::exists(dir / "out" / "old.json"));  // replaced whole, not merged
+  EXPECT_EQ(leftovers(dir), 0);
+  // A file in the folder's place (the caller's --force) is replaced too.
+  write_file_atomically(dir / "was_a_file", "x");
+  {
+    StagingDir s(dir / "was_a_file");
+    write_file_atomically(s.path() / "a.json", "3");
+    s.commit();
+  }
+  EXPECT_EQ(read(dir / "was_a_file" / "a.json"), "3");
+  EXPECT_EQ(leftovers(dir), 0);
+}
+
+TEST(StagingDir, CannotBeMadeUnderAFile) {
+  const fs::path dir = fresh("staging_under_file");
+  write_file_atomically(dir / "plain", "x");
+  const std::string msg = error_of([&] { StagingDir s(dir / "plain" / "out"); });
+  expect_one_line_naming(msg, dir / "plain" / "out");
+}

@@ -1,0 +1,162 @@
+// "Outputs are the user's" (DESIGN.md): --out checked before any work; a folder is replaced only
+// when everything in it is what the command writes; one-line refusals naming the path.
+#include "core/output_path.h"
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/error.h"
+
+namespace fs = std::filesystem;
+using namespace toponav;
+
+namespace {
+
+const OutputLayout kEvalLayout{{"results.json"}, {"outcomes.json"}, {"metrics.json"}, {"traces", true}};
+const OutputLayout kBuildings{{"*", true, "connectivity.json"}};
+
+fs::path fresh(const std::string& name) {
+  const fs::path p = fs::path(TOPONAV_TEST_OUTPUT) / "core_output_path" / name;
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+void touch(const fs::path& f) {
+  fs::create_directories(f.parent_path());
+  std::ofstream(f) << "x";
+}
+
+template <class F>
+std::string error_of(F f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no toponav::Error thrown";
+  return "";
+}
+
+void expect_one_line(const std::string& msg) { EXPECT_EQ(msg.find('\n'), std::string::npos) << msg; }
+
+}  // namespace
+
+TEST(OutputFolder, TrailingSlashNamesTheSameFolder) {
+  const fs::path dir = fresh("slash");
+  EXPECT_EQ(check_output_folder(dir / "results/", kEvalLayout, false), dir / "results");
+  EXPECT_EQ(check_output_folder((dir / "results").string() + "//", kEvalLayout, false), dir / "results");
+  EXPECT_EQ(without_trailing_slash("/"), "/");
+}
+
+TEST(OutputFolder, MissingFolderAndParentsAreFine) {
+  const fs::path dir = fresh("missing");
+  EXPECT_EQ(check_output_folder(dir / "a" / "b" / "c", kEvalLayout, false), dir / "a" / "b" / "c");
+  EXPECT_FALSE(fs::exists(dir / "a"));  // checked, not made: a refused run writes nothing
+}
+
+TEST(OutputFolder, ParentThatIsAFileIsRefused) {
+  const fs::path dir = fresh("parent_file");
+  touch(dir / "plain");
+  const std::string msg = error_of([&] { check_output_folder(dir / "plain" / "sub" / "out", kEvalLayout, true); });
+  EXPECT_NE(msg.find((dir / "plain").string() + " is a file"), std::string::npos) << msg;
+  expect_one_line(msg);
+}
+
+TEST(OutputFolder, ReadOnlyParentIsRefused) {
+  if (::geteuid() == 0) GTEST_SKIP() << "running as root: folder permissions are not enforced (the parent-is-a-file case covers refusal)";
+  const fs::path dir = fresh("read_only");
+  fs::create_directories(dir / "locked");
+  ::chmod((dir / "locked").c_str(), 0555);
+  const std::string msg = error_of([&] { check_output_folder(dir / "locked" / "out", kEvalLayout, false); });
+  ::chmod((dir / "locked").c_str(), 0755);
+  EXPECT_NE(msg.find("cannot write in"), std::string::npos) << msg;
+  expect_one_line(msg);
+}
+
+TEST(OutputFolder, OwnEarlierOutputIsAccepted) {
+  const fs::path dir = fresh("own");
+  touch(dir / "r" / "results.json");
+  touch(dir / "r" / "metrics.json");
+  touch(dir / "r" / "traces" / "a.json");
+  fs::create_directories(dir / "r" / ".r.tmp-0123456789abcdef");  // an interrupted run's leftover
+  EXPECT_EQ(check_output_folder(dir / "r", kEvalLayout, false), dir / "r");
+  fs::create_directories(dir / "empty");
+  EXPECT_EQ(check_output_folder(dir / "empty", kEvalLayout, false), dir / "empty");
+}
+
+TEST(OutputFolder, FolderOfOtherFilesIsRefusedUnlessForced) {
+  const fs::path dir = fresh("foreign");
+  touch(dir / "results" / "gpm" / "metrics.json");
+  touch(dir / "results" / "oracle" / "metrics.json");
+  const std::string msg = error_of([&] { check_output_folder(dir / "results", kEvalLayout, false); });
+  EXPECT_EQ(msg, (dir / "results").string() +
+                     ": exists and holds files toponav did not write (gpm/, oracle/); choose another --out or pass --force");
+  EXPECT_EQ(check_output_folder(dir / "results", kEvalLayout, true), dir / "results");
+  EXPECT_TRUE(fs::exists(dir / "results" / "gpm" / "metrics.json"));  // a check never deletes
+}
+
+TEST(OutputFolder, ManyForeignEntriesAreCounted) {
+  const fs::path dir = fresh("many");
+  for (int i = 0; i < 8; ++i) touch(dir / "out" / ("note" + std::to_string(i) + ".txt"));
+  const std::string msg = error_of([&] { check_output_folder(dir / "out", kEvalLayout, false); });
+  EXPECT_NE(msg.find("note4.txt, and 3 more"), std::string::npos) << msg;
+}
+
+TEST(OutputFolder, FileWhereTheFolderGoesIsRefusedUnlessForced) {
+  const fs::path dir = fresh("file_in_place");
+  touch(dir / "results");
+  const std::string msg = error_of([&] { check_output_folder(dir / "results", kEvalLayout, false); });
+  EXPECT_NE(msg.find("exists and is a file"), std::string::npos) << msg;
+  expect_one_line(msg);
+  EXPECT_EQ(check_output_folder(dir / "results", kEvalLayout, true), dir / "results");
+}
+
+TEST(OutputFolder, DotNamesNoFolder) {
+  EXPECT_THROW(check_output_folder(".", kEvalLayout, false), Error);
+  EXPECT_THROW(check_output_folder("a/..", kEvalLayout, false), Error);
+  EXPECT_THROW(check_output_folder("", kEvalLayout, false), Error);
+}
+
+TEST(OutputLayout, PatternsAndRequiredFiles) {
+  const fs::path dir = fresh("layout");
+  touch(dir / "b1" / "connectivity.json");
+  fs::create_directories(dir / "not_a_building");
+  touch(dir / ".hidden" / "connectivity.json");
+  touch(dir / "frame_0003.png");
+  touch(dir / "notes.txt");
+  EXPECT_TRUE(layout_covers(kBuildings, dir / "b1"));
+  EXPECT_FALSE(layout_covers(kBuildings, dir / "not_a_building"));
+  EXPECT_FALSE(layout_covers(kBuildings, dir / ".hidden"));  // '*' never matches a hidden name
+  EXPECT_FALSE(layout_covers(kBuildings, dir / "frame_0003.png"));  // a file, not a folder
+  const OutputLayout frames{{"frame_*.png"}};
+  EXPECT_TRUE(layout_covers(frames, dir / "frame_0003.png"));
+  EXPECT_FALSE(layout_covers(frames, dir / "notes.txt"));
+  EXPECT_FALSE(layout_covers(frames, dir / "b1"));
+}
+
+TEST(OutputFile, FolderOrTrailingSlashIsRefused) {
+  const fs::path dir = fresh("file");
+  fs::create_directories(dir / "map.png");
+  std::string msg = error_of([&] { check_output_file(dir / "map.png"); });
+  EXPECT_NE(msg.find("is a folder"), std::string::npos) << msg;
+  expect_one_line(msg);
+  msg = error_of([&] { check_output_file((dir / "pano.png").string() + "/"); });
+  EXPECT_NE(msg.find("ends in '/'"), std::string::npos) << msg;
+}
+
+TEST(OutputFile, ExistingFileAndMissingParentAreFine) {
+  const fs::path dir = fresh("file_ok");
+  touch(dir / "old.json");
+  EXPECT_NO_THROW(check_output_file(dir / "old.json"));
+  EXPECT_NO_THROW(check_output_file(dir / "new" / "deeper" / "m.json"));
+  EXPECT_FALSE(fs::exists(dir / "new"));
+  touch(dir / "plain");
+  const std::string msg = error_of([&] { check_output_file(dir / "plain" / "m.json"); });
+  EXPECT_NE(msg.find("is a file"), std::string::npos) << msg;
+}
