@@ -1,14 +1,19 @@
 # app/: the one executable `toponav`. main.cpp parses flags (CLI11 lives only there) and calls one
 # function per subcommand (cmd_<name>.cpp); the debugger runtime and the benchmarks are their own
 # targets below it.
+# Where resources/ is (the one place the environment is read) and the shipped modules a spec needs.
+add_library(toponav_resources STATIC resources.cpp learned_models.cpp)
+target_include_directories(toponav_resources PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(toponav_resources PRIVATE TOPONAV_RESOURCE_DIR="${TOPONAV_RESOURCE_DIR}")
+target_link_libraries(toponav_resources PUBLIC toponav::engine)
+toponav_warnings(toponav_resources)
+
 add_subdirectory(debugger)
 if(TOPONAV_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
 add_library(toponav_app_commands STATIC
-  resources.cpp
-  learned_models.cpp
   cmd_gen.cpp
   cmd_info.cpp
   cmd_import_mp3d.cpp
@@ -32,7 +37,7 @@ add_library(toponav_app_commands STATIC
 )
 target_include_directories(toponav_app_commands PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(toponav_app_commands PRIVATE TOPONAV_RESOURCE_DIR="${TOPONAV_RESOURCE_DIR}")
-target_link_libraries(toponav_app_commands PUBLIC toponav::debugger toponav::ui toponav::engine toponav::sim
+target_link_libraries(toponav_app_commands PUBLIC toponav_resources toponav::debugger toponav::ui toponav::engine toponav::sim
   nlohmann_json::nlohmann_json ${OpenCV_LIBS} Threads::Threads)
 toponav_warnings(toponav_app_commands)
 

@@ -31,6 +31,6 @@ target_include_directories(toponav_debugger PRIVATE /usr/include/imgui/backends)
 set_source_files_properties(backends/imgui_opengl3.cpp PROPERTIES
   INCLUDE_DIRECTORIES ${TOPONAV_IMGUI_BACKEND_SRC} COMPILE_OPTIONS "-w")
 target_link_libraries(toponav_debugger
-  PUBLIC toponav::ui toponav::engine toponav::sim ${OpenCV_LIBS}
+  PUBLIC toponav_resources toponav::ui toponav::engine toponav::sim ${OpenCV_LIBS}
   PRIVATE PkgConfig::OSMESA glfw Threads::Threads)
 toponav_warnings(toponav_debugger)
