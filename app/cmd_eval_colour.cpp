@@ -27,12 +27,7 @@ namespace fs = std::filesystem;
 /// by id so the figure does not depend on directory order.
 std::vector<sim::ColourSample> samples_of(const std::string& dir, const sim::ColourSampleConfig& cfg,
                                           const char* what, bool quiet) {
-  if (!fs::is_directory(dir)) throw sim::Error(dir, "not a folder of buildings");
-  std::vector<fs::path> buildings;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_directory()) buildings.push_back(e.path());
-  std::sort(buildings.begin(), buildings.end());
-  if (buildings.empty()) throw sim::Error(dir, "no building folders");
+  const std::vector<fs::path> buildings = sim::list_building_folders(dir);
   std::vector<sim::ColourSample> out;
   int done = 0;
   for (const fs::path& p : buildings) {

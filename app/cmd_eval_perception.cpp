@@ -7,6 +7,7 @@
 
 #include "app/commands.h"
 #include "app/perception_report.h"
+#include "sim/building_io.h"
 #include "app/resources.h"
 #include "engine/same_room_eval.h"
 #include "engine/learned_perception.h"
@@ -32,7 +33,7 @@ int cmd_eval_perception(const EvalPerceptionArgs& a) {
   dc.classes = mc.classes;
   dc.render.threads = a.threads;
   const bool tty = !a.quiet && ::isatty(2);
-  const engine::PanoramaSet set = engine::cached_panorama_set(a.cache, engine::building_folders(a.buildings), dc, [&](int d, int n) {
+  const engine::PanoramaSet set = engine::cached_panorama_set(a.cache, sim::list_building_folders(a.buildings), dc, [&](int d, int n) {
     if (tty) std::fprintf(stderr, "\reval-perception: rendering %d/%d buildings", d, n);
     if (tty && d == n) std::fprintf(stderr, "\n");
   });
@@ -60,7 +61,7 @@ int cmd_eval_perception(const EvalPerceptionArgs& a) {
     }
     if (matches) {
       int used = 0;
-      const models::PairSet pairs = engine::camera_pairs(model, set, engine::building_folders(a.buildings),
+      const models::PairSet pairs = engine::camera_pairs(model, set, sim::list_building_folders(a.buildings),
                                                  engine::evaluation_sampling(), 0, &used);
       const engine::PairScores ps = engine::score_pairs(net, pairs);
       j["same_room_accuracy"] = ps.accuracy;

@@ -12,6 +12,7 @@
 #include "app/commands.h"
 #include "ui/image_output.h"
 #include "app/perception_report.h"
+#include "sim/building_io.h"
 #include "app/resources.h"
 #include "engine/same_room_eval.h"
 #include "engine/learned_perception.h"
@@ -82,7 +83,7 @@ fs::path with_suffix(const fs::path& p, const std::string& suffix) {
 }  // namespace
 
 int cmd_train_localizer(const TrainArgs& a) {
-  const std::vector<fs::path> dirs = engine::building_folders(a.buildings);
+  const std::vector<fs::path> dirs = sim::list_building_folders(a.buildings);
   const auto pose = models::parse_pose_input(a.pose);
   if (!pose) throw sim::Error("--pose", "'" + a.pose + "' is not none | raw | fourier");
   const fs::path cnn_file = classifier_path(a.classifier);
@@ -124,7 +125,7 @@ int cmd_train_localizer(const TrainArgs& a) {
 }
 
 int cmd_eval_localizer(const EvalLocalizerArgs& a) {
-  const std::vector<fs::path> dirs = engine::building_folders(a.buildings);
+  const std::vector<fs::path> dirs = sim::list_building_folders(a.buildings);
   std::vector<fs::path> weights;
   if (a.weights.empty()) weights.push_back(resources_dir() / "models" / engine::kSameRoomFile);
   for (const std::string& w : a.weights) weights.push_back(w);

@@ -15,12 +15,7 @@ int cmd_train(const TrainArgs& a) {
   if (a.what == "localizer") return cmd_train_localizer(a);
   if (a.what == "perception") return cmd_train_perception(a);
   if (a.what != "markov") throw sim::Error("train", "unknown model '" + a.what + "'");
-  if (!fs::is_directory(a.buildings)) throw sim::Error(a.buildings, "not a folder of buildings");
-  std::vector<fs::path> dirs;
-  for (const auto& e : fs::directory_iterator(a.buildings))
-    if (e.is_directory() && e.path().filename().string()[0] != '.') dirs.push_back(e.path());
-  std::sort(dirs.begin(), dirs.end());
-  if (dirs.empty()) throw sim::Error(a.buildings, "no buildings");
+  const std::vector<fs::path> dirs = sim::list_building_folders(a.buildings);
   engine::TypeMarkovTable t;
   for (const fs::path& d : dirs) t.add(sim::load_nav_graph(d, d.filename().string()));
   t.source = "room graphs of " + std::to_string(dirs.size()) + " buildings in " + fs::path(a.buildings).filename().string() +

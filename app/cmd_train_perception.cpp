@@ -7,6 +7,7 @@
 
 #include "app/commands.h"
 #include "app/perception_report.h"
+#include "sim/building_io.h"
 #include "models/parallel.h"
 
 namespace toponav::app {
@@ -72,7 +73,7 @@ int cmd_train_perception(const TrainArgs& a) {
       if (tty && done == total) std::fprintf(stderr, "\n");
     };
   };
-  const auto dirs = engine::building_folders(a.buildings);
+  const auto dirs = sim::list_building_folders(a.buildings);
   const auto t_render = std::chrono::steady_clock::now();
   const engine::PanoramaSet train = engine::cached_panorama_set(p.cache, dirs, dc, render_progress("train"));
   const double render_s = seconds_since(t_render);
@@ -127,7 +128,7 @@ int cmd_train_perception(const TrainArgs& a) {
   if (!p.eval_buildings.empty()) {
     const auto t_eval = std::chrono::steady_clock::now();
     const engine::PanoramaSet test =
-        engine::cached_panorama_set(p.cache, engine::building_folders(p.eval_buildings), dc, render_progress("eval"));
+        engine::cached_panorama_set(p.cache, sim::list_building_folders(p.eval_buildings), dc, render_progress("eval"));
     const models::RoomScores s = models::score_room_classifier(model, test.images.front());
     std::fprintf(stderr, "train perception: on %s: class-averaged top-1 %.1f %%, top-5 %.1f %% (%d panoramas, %.0f s)\n",
                  p.eval_buildings.c_str(), s.class_avg_top1(), s.class_avg_top5(), test.images.front().size(),

@@ -1,14 +1,12 @@
 #include "engine/episode.h"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <set>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "engine/instruction.h"
 #include "sim/error.h"
 #include "sim/region_codes.h"
@@ -181,33 +179,7 @@ void save_episodes(const std::vector<Episode>& episodes, const fs::path& file) {
   for (const Episode& e : episodes) arr.push_back(to_json(e));
   const std::string text = arr.dump(1) + "\n";
 
-  // Same folder as the target, so the rename is atomic and readers never see half a file.
-  fs::path dir = file.parent_path();
-  if (dir.empty()) dir = ".";
-  if (!fs::is_directory(dir)) throw sim::Error(file.string(), "folder " + dir.string() + " does not exist");
-  std::random_device rd;
-  std::string tmp_name = ".";
-  tmp_name += file.filename().string();
-  tmp_name += ".tmp" + std::to_string(::getpid()) + "_" + std::to_string(rd());
-  const fs::path tmp = dir / tmp_name;
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw sim::Error(file.string(), "cannot write a temp file in " + dir.string());
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw sim::Error(file.string(), "write failed");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  if (ec) {
-    const std::string why = ec.message();
-    fs::remove(tmp, ec);
-    throw sim::Error(file.string(), "cannot rename into place: " + why);
-  }
+  toponav::write_file_atomically(file, text);
 }
 
 }  // namespace toponav::engine

@@ -188,14 +188,7 @@ std::vector<Episode> generate_episodes(const std::vector<EpisodeSite>& sites, Ta
 }
 
 std::vector<EpisodeSite> load_episode_sites(const fs::path& dir, Task task, const EpisodeProgressFn& progress) {
-  if (!fs::is_directory(dir)) throw sim::Error(dir.string(), "is not a folder of buildings");
-  std::vector<fs::path> folders;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    const std::string name = entry.path().filename().string();
-    if (entry.is_directory() && !name.empty() && name[0] != '.') folders.push_back(entry.path());
-  }
-  std::sort(folders.begin(), folders.end());
-  if (folders.empty()) throw sim::Error(dir.string(), "holds no building folders");
+  const std::vector<fs::path> folders = sim::list_building_folders(dir);
   std::vector<EpisodeSite> sites;
   for (size_t i = 0; i < folders.size(); ++i) {
     if (progress) progress("building " + std::to_string(i + 1) + "/" + std::to_string(folders.size()) + " " + folders[i].filename().string());

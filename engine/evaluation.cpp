@@ -7,6 +7,7 @@
 #include <mutex>
 #include <thread>
 
+#include "core/atomic_file.h"
 #include "engine/results_io.h"
 #include "engine/trace.h"
 #include "sim/building_io.h"
@@ -129,24 +130,19 @@ EvalSummary run_eval(const EvalConfig& cfg) {
   summary.entries = static_cast<int>(jobs.size());
 
   // Everything lands in a temp dir next to OUT, then one rename.
-  const fs::path tmp = sim::make_temp_dir_for(cfg.out);
-  try {
-    save_results(results, tmp / "results.json");
-    save_outcomes(outcomes, tmp / "outcomes.json");
-    save_metrics(summary.metrics, summary.slots, tmp / "metrics.json");
-    fs::create_directory(tmp / "traces");
-    if (cfg.write_traces)
-      for (size_t j = 0; j < out.size(); ++j) {
-        std::ofstream f(tmp / "traces" / file_name(out[j].result.instr_id), std::ios::binary);
-        f << out[j].trace;
-        if (!f) throw sim::Error((tmp / "traces").string(), "write failed");
-      }
-    sim::commit_dir(tmp, cfg.out);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    throw;
-  }
+  toponav::StagingDir staging(cfg.out);
+  const fs::path& tmp = staging.path();
+  save_results(results, tmp / "results.json");
+  save_outcomes(outcomes, tmp / "outcomes.json");
+  save_metrics(summary.metrics, summary.slots, tmp / "metrics.json");
+  fs::create_directory(tmp / "traces");
+  if (cfg.write_traces)
+    for (size_t j = 0; j < out.size(); ++j) {
+      std::ofstream f(tmp / "traces" / file_name(out[j].result.instr_id), std::ios::binary);
+      f << out[j].trace;
+      if (!f) throw sim::Error((tmp / "traces").string(), "write failed");
+    }
+  staging.commit();
   return summary;
 }
 

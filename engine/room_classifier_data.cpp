@@ -1,11 +1,10 @@
 #include "engine/room_classifier_data.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
 
+#include "core/atomic_file.h"
 #include "engine/room_classifier_input.h"
 #include "models/error.h"
 #include "sim/building_io.h"
@@ -13,16 +12,6 @@
 
 namespace toponav::engine {
 namespace fs = std::filesystem;
-
-std::vector<fs::path> building_folders(const fs::path& dir) {
-  if (!fs::is_directory(dir)) throw sim::Error(dir.string(), "not a folder of buildings");
-  std::vector<fs::path> out;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_directory() && e.path().filename().string()[0] != '.') out.push_back(e.path());
-  std::sort(out.begin(), out.end());
-  if (out.empty()) throw sim::Error(dir.string(), "no building folders");
-  return out;
-}
 
 void append_panorama(const sim::RenderOutput& pano, int label, models::ImageSet& set) {
   const std::vector<int> sums = box_sums(pano, set.width, set.height);  // checks the sizes
@@ -85,14 +74,14 @@ uint64_t fnv1a(const std::string& s) {
 }
 
 template <class T>
-void put(std::ofstream& f, const T& v) {
+void put(std::ostream& f, const T& v) {
   f.write(reinterpret_cast<const char*>(&v), sizeof v);
 }
 template <class T>
 bool get(std::ifstream& f, T& v) {
   return static_cast<bool>(f.read(reinterpret_cast<char*>(&v), sizeof v));
 }
-void put_string(std::ofstream& f, const std::string& s) {
+void put_string(std::ostream& f, const std::string& s) {
   put(f, static_cast<uint32_t>(s.size()));
   f.write(s.data(), static_cast<std::streamsize>(s.size()));
 }
@@ -141,9 +130,7 @@ bool read_cache(const fs::path& file, const std::string& key, PanoramaSet& set) 
 }
 
 void write_cache(const fs::path& file, const std::string& key, const PanoramaSet& set) {
-  const fs::path tmp = file.string() + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream f(tmp, std::ios::binary);
+  const auto write = [&](std::ostream& f) {
     put(f, kCacheMagic);
     put_string(f, key);
     put(f, static_cast<uint32_t>(set.building_ids.size()));
@@ -159,14 +146,12 @@ void write_cache(const fs::path& file, const std::string& key, const PanoramaSet
       f.write(reinterpret_cast<const char*>(s.sums.data()), static_cast<std::streamsize>(s.sums.size() * sizeof(uint16_t)));
     }
     put(f, kCacheMagic);
-    if (!f) {
-      std::fprintf(stderr, "toponav: warning: cannot write cache %s\n", tmp.c_str());
-      return;
-    }
+  };
+  try {
+    toponav::write_stream_atomically(file, write);
+  } catch (const std::exception& e) {  // a cache that cannot be written costs a re-render, not the run
+    std::fprintf(stderr, "toponav: warning: cannot write cache: %s\n", e.what());
   }
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  if (ec) fs::remove(tmp, ec);
 }
 
 }  // namespace

@@ -15,10 +15,6 @@
 
 namespace toponav::engine {
 
-/// @brief Building folders `DIR/<building_id>/` under `dir`, sorted by name.
-/// @throws sim::Error if `dir` is not a folder or holds none.
-std::vector<std::filesystem::path> building_folders(const std::filesystem::path& dir);
-
 /// @brief How a panorama set is made.
 struct PanoramaSetConfig {
   std::vector<std::pair<int, int>> sizes{{128, 64}};  //!< input sizes (width, height) to produce

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_file.h"
 #include "sim/error.h"
 #include "sim/region_codes.h"
 
@@ -249,15 +250,7 @@ void record_result(Trace& t, const Agent& agent) {
 }
 
 void save_trace(const Trace& t, const std::filesystem::path& file) {
-  const std::string text = trace_json(t);
-  const auto tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw sim::Error(file.string(), "cannot write");
-    out << text;
-    if (!out) throw sim::Error(file.string(), "write failed");
-  }
-  std::filesystem::rename(tmp, file);
+  toponav::write_file_atomically(file, trace_json(t));
 }
 
 Trace load_trace(const std::filesystem::path& file) {

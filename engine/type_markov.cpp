@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <queue>
 
+#include "core/atomic_file.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
 #include "sim/region_codes.h"
@@ -67,14 +68,7 @@ void save_type_markov(const TypeMarkovTable& t, const std::filesystem::path& fil
                 [std::string(1, sim::kRegionCodes[n].code)] = t.at(c, g, n);
   const nlohmann::json j = {{"format", "toponav-type-markov"}, {"version", 1}, {"source", t.source},
                             {"buildings", t.buildings}, {"counts", counts}};
-  const auto tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw sim::Error(file.string(), "cannot write");
-    out << j.dump(1) << "\n";
-    if (!out) throw sim::Error(file.string(), "write failed");
-  }
-  std::filesystem::rename(tmp, file);
+  toponav::write_file_atomically(file, j.dump(1) + "\n");
 }
 
 TypeMarkovTable load_type_markov(const std::filesystem::path& file) {

@@ -1,8 +1,6 @@
 #include "models/weights_io.h"
 
 #include <zlib.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -12,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "models/error.h"
 
 namespace toponav::models {
@@ -73,18 +72,7 @@ void save_weights(const std::filesystem::path& path, const NamedParams& params) 
   out += body;
   put(out, crc_of(out.data(), out.size()));
 
-  const auto tmp = path.string() + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f.write(out.data(), static_cast<std::streamsize>(out.size()));
-    if (!f) throw Error(tmp, "cannot write");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw Error(path.string(), "cannot replace: " + ec.message());
-  }
+  toponav::write_file_atomically(path, out);
 }
 
 NamedTensors read_weights(const std::filesystem::path& path) {

@@ -3,15 +3,16 @@
 #include "sim/building_io.h"
 #include "sim/mesh_glb.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <tuple>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <set>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "sim/error.h"
 #include "sim/region_codes.h"
 
@@ -206,51 +207,30 @@ Building load_building(const fs::path& dir_in, bool load_mesh) {
   return b;
 }
 
-fs::path make_temp_dir_for(const fs::path& final_dir) {
-  fs::path parent = final_dir.parent_path();
-  if (parent.empty()) parent = ".";
-  fs::create_directories(parent);
-  std::random_device rd;
-  for (int attempt = 0; attempt < 100; ++attempt) {
-    fs::path tmp = parent / ("." + final_dir.filename().string() + ".tmp" + std::to_string(rd()));
-    if (fs::create_directory(tmp)) return tmp;
-  }
-  throw Error(parent.string(), "cannot create a temp dir");
-}
+fs::path make_temp_dir_for(const fs::path& final_dir) { return toponav::make_temp_dir_beside(final_dir); }
 
-void commit_dir(const fs::path& tmp_dir, const fs::path& final_dir) {
-  std::error_code ec;
-  if (fs::exists(final_dir)) {
-    fs::path old = make_temp_dir_for(final_dir);
-    fs::remove(old);
-    fs::rename(final_dir, old, ec);
-    if (ec) throw Error(final_dir.string(), "cannot replace: " + ec.message());
-    fs::rename(tmp_dir, final_dir, ec);
-    if (ec) {
-      fs::rename(old, final_dir);
-      throw Error(final_dir.string(), "cannot rename into place: " + ec.message());
-    }
-    fs::remove_all(old);
-    return;
+void commit_dir(const fs::path& tmp_dir, const fs::path& final_dir) { toponav::replace_atomically(tmp_dir, final_dir); }
+
+std::vector<fs::path> list_building_folders(const fs::path& dir) {
+  if (!fs::is_directory(dir)) throw Error(dir.string(), "not a folder of buildings");
+  std::vector<fs::path> out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name[0] != '.' && e.is_directory() && fs::exists(e.path() / "connectivity.json")) out.push_back(e.path());
   }
-  fs::rename(tmp_dir, final_dir, ec);
-  if (ec) throw Error(final_dir.string(), "cannot rename into place: " + ec.message());
+  std::sort(out.begin(), out.end());
+  if (out.empty()) throw Error(dir.string(), "holds no building folders");
+  return out;
 }
 
 void write_building(const Building& b, const fs::path& dir) {
-  const fs::path tmp = make_temp_dir_for(dir);
-  try {
-    write_nav_files(b, tmp);
-    if (b.has_geometry()) {
-      write_building_json(b, tmp / "building.json");
-      write_mesh_glb(*b.mesh, tmp / "mesh.glb");
-    }
-    commit_dir(tmp, dir);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    throw;
+  toponav::StagingDir staging(dir);
+  write_nav_files(b, staging.path());
+  if (b.has_geometry()) {
+    write_building_json(b, staging.path() / "building.json");
+    write_mesh_glb(*b.mesh, staging.path() / "mesh.glb");
   }
+  staging.commit();
 }
 
 }  // namespace toponav::sim

@@ -5,7 +5,9 @@
 /// Errors are sim::Error with the offending file's path and the problem in one line.
 #include <filesystem>
 #include <string>
+#include <vector>
 
+#include "core/output_path.h"
 #include "sim/building.h"
 
 namespace toponav::sim {
@@ -29,9 +31,23 @@ void write_building(const Building& building, const std::filesystem::path& dir);
 /// @brief Writes `b.nav` as connectivity.json / vp2room_label.json into an existing folder.
 void write_nav_files(const Building& b, const std::filesystem::path& dir);
 
-/// @brief Replaces `final_dir` by `tmp_dir` (rename; the old one removed after).
+/// @brief Replaces `final_dir` by `tmp_dir` (toponav::replace_atomically; the old one removed after).
 void commit_dir(const std::filesystem::path& tmp_dir, const std::filesystem::path& final_dir);
-/// @brief A fresh temp dir next to `final_dir` (same filesystem, so rename is atomic).
+/// @brief A fresh temp dir next to `final_dir` (toponav::make_temp_dir_beside: same filesystem,
+/// so the rename is atomic). Prefer toponav::StagingDir, which also cleans up on failure.
 std::filesystem::path make_temp_dir_for(const std::filesystem::path& final_dir);
+
+/// @brief The building folders in `dir` (DIR/<building_id>/), sorted by name: every folder that
+/// holds connectivity.json. Hidden entries — toponav's temp and staging folders among them — are
+/// never listed, so a leftover of an interrupted write is never loaded as a building.
+/// @throws Error "<dir>: not a folder of buildings" or "<dir>: holds no building folders"
+std::vector<std::filesystem::path> list_building_folders(const std::filesystem::path& dir);
+
+/// @brief What `gen` and `import-mp3d` write into their --out: building folders only.
+inline const toponav::OutputEntry kBuildingFolderEntry{"*", true, "connectivity.json"};
+
+/// @brief What write_building puts in a building directory (import-mesh's --out).
+inline const toponav::OutputLayout kBuildingDirLayout{
+    {"connectivity.json"}, {"vp2room_label.json"}, {"building.json"}, {"mesh.glb"}};
 
 }  // namespace toponav::sim

@@ -182,20 +182,13 @@ LayoutStats load_layout_stats(const fs::path& file) {
 }
 
 LayoutStats stats_of_buildings(const fs::path& dir, const ProgressFn& progress) {
-  if (!fs::is_directory(dir)) throw Error(dir.string(), "not a folder of building folders");
-  std::vector<std::string> ids;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    const std::string name = entry.path().filename().string();
-    if (entry.is_directory() && name[0] != '.') ids.push_back(name);  // skip temp dirs
-  }
-  if (ids.empty()) throw Error(dir.string(), "holds no building folders");
-  std::sort(ids.begin(), ids.end());
+  const std::vector<fs::path> folders = list_building_folders(dir);
   LayoutStats stats;
   stats.source = "buildings in " + dir.string();
-  for (size_t k = 0; k < ids.size(); ++k) {
-    if (progress)
-      progress("building " + std::to_string(k + 1) + "/" + std::to_string(ids.size()) + ": " + ids[k]);
-    stats.add(RoomGraph(load_nav_graph(dir / ids[k], ids[k])));
+  for (size_t k = 0; k < folders.size(); ++k) {
+    const std::string id = folders[k].filename().string();
+    if (progress) progress("building " + std::to_string(k + 1) + "/" + std::to_string(folders.size()) + ": " + id);
+    stats.add(RoomGraph(load_nav_graph(folders[k], id)));
   }
   return stats;
 }

@@ -2,19 +2,17 @@
 /// @file
 /// @brief Turning rendered buffers into images and writing PNGs atomically (shared by the
 /// subcommands that write pictures; header-only).
-#include <unistd.h>
-
 #include <algorithm>
 #include <filesystem>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <random>
 #include <string>
 #include <string_view>
 #include <vector>
 #include <system_error>
 
+#include "core/atomic_file.h"
 #include "sim/error.h"
 #include "sim/render/panorama_renderer.h"
 #include "ui/palette.h"
@@ -66,36 +64,25 @@ inline cv::Mat id_image(const std::vector<int>& ids, int width, int height) {
   return out;
 }
 
-/// @brief Writes `image` as a PNG at `out` atomically: a temp file in the same folder (so the
-/// rename cannot cross filesystems), then rename. Creates missing parent folders.
-/// @throws sim::Error naming `out` on failure
+/// @brief Writes `image` as a PNG at `out` atomically (core/atomic_file.h: a temp file in the
+/// same folder, then rename). Creates missing parent folders.
+/// @throws Error naming `out` on failure; no temp file is left behind
 inline void write_png_atomically(const cv::Mat& image, const std::filesystem::path& out) {
-  namespace fs = std::filesystem;
-  const fs::path dir = out.parent_path().empty() ? fs::path(".") : out.parent_path();
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw sim::Error(out.string(), "cannot create folder: " + ec.message());
   // cv::imwrite picks the encoder from the extension, so the temp name ends in .png too.
-  std::string name = ".";
-  name += out.filename().string();
-  name += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(std::random_device{}()) + ".png";
-  const fs::path tmp = dir / name;
+  const std::filesystem::path tmp = toponav::make_temp_file_beside(out, ".png");
   bool ok = false;
+  std::string why;
   try {
     ok = cv::imwrite(tmp.string(), image);
   } catch (const cv::Exception& e) {
-    fs::remove(tmp, ec);
-    throw sim::Error(out.string(), std::string("cannot write PNG: ") + e.what());
+    why = std::string(": ") + e.what();
   }
   if (!ok) {
-    fs::remove(tmp, ec);
-    throw sim::Error(out.string(), "cannot write PNG");
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw sim::Error(out.string(), "cannot write PNG" + why);
   }
-  fs::rename(tmp, out, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw sim::Error(out.string(), "cannot rename temp file into place: " + ec.message());
-  }
+  toponav::commit_file(tmp, out);
 }
 
 }  // namespace toponav::ui

@@ -1,10 +1,10 @@
 #include "app/debugger/episode_video.h"
 
 #include <malloc.h>
-#include <unistd.h>
 
 #include <cstdio>
 
+#include "core/atomic_file.h"
 #include "ui/image_output.h"
 #include "sim/error.h"
 
@@ -18,11 +18,13 @@ void keep_frame_buffers_in_heap() {
 }
 
 VideoFile::VideoFile(const fs::path& out, int width, int height, double fps) : out_(out) {
-  const fs::path dir = out.parent_path().empty() ? fs::path(".") : out.parent_path();
-  fs::create_directories(dir);
-  tmp_ = dir / ("." + out.filename().string() + ".tmp-" + std::to_string(::getpid()) + ".mp4");
+  tmp_ = toponav::make_temp_file_beside(out, ".mp4");  // the writer picks the container by extension
   writer_.open(tmp_.string(), cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps, cv::Size(width, height));
-  if (!writer_.isOpened()) throw sim::Error(out.string(), "cannot open an H.264 video writer");
+  if (!writer_.isOpened()) {
+    std::error_code ec;
+    fs::remove(tmp_, ec);  // the destructor does not run for a constructor that throws
+    throw sim::Error(out.string(), "cannot open an H.264 video writer");
+  }
   free_.resize(kQueue);
   encoder_ = std::thread([this] { encode_loop(); });
 }
@@ -65,13 +67,15 @@ void VideoFile::encode_loop() {
   }
   if (!finish_) return;  // dropped: the destructor removes the temp file
   writer_.release();
-  std::string error;
+  std::string error;  // the whole one-line message, path first
   if (error_.empty()) {
-    std::error_code ec;
-    fs::rename(tmp_, out_, ec);
-    if (ec) error = "cannot rename the video into place: " + ec.message();
+    try {
+      toponav::commit_file(tmp_, out_);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
   } else {
-    error = "video encoding failed: " + error_;
+    error = out_.string() + ": video encoding failed: " + error_;
   }
   std::lock_guard<std::mutex> lock(mu_);
   error_ = error;
@@ -105,7 +109,7 @@ void VideoFile::close_async() {
 
 void VideoFile::wait() {
   if (encoder_.joinable()) encoder_.join();
-  if (!closed_) throw sim::Error(out_.string(), error_.empty() ? "video not finished" : error_);
+  if (!closed_) throw sim::Error("", error_.empty() ? out_.string() + ": video not finished" : error_);
 }
 
 void VideoFile::close() {

@@ -9,13 +9,12 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <set>
 
-#include "sim/building_io.h"
+#include "core/atomic_file.h"
 #include "sim/error.h"
 #include "sim/furniture/catalogue.h"
 #include "sim/furniture/simplify.h"
@@ -43,24 +42,6 @@ std::string slurp(const fs::path& p) {
   return {std::istreambuf_iterator<char>(in), {}};
 }
 
-/// Writes a file via a temp name and a rename, so readers never see half a file.
-void write_atomically(const fs::path& file, const std::string& bytes) {
-  std::random_device rd;  // temp names unique across concurrent processes
-  const fs::path tmp = file.string() + ".tmp" + hex16((static_cast<uint64_t>(rd()) << 32) ^ rd());
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw Error(tmp.string(), "cannot write");
-    out << bytes;
-    if (!out) throw Error(tmp.string(), "write failed");
-  }
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw Error(file.string(), "cannot write: " + ec.message());
-  }
-}
-
 /// Decodes a texture from the zip, fits it in max_px, stores it as PNG under its content hash.
 std::string store_texture(const fs::path& root, int max_px, const std::string& bytes, const std::string& name) {
   const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
@@ -82,7 +63,7 @@ std::string store_texture(const fs::path& root, int max_px, const std::string& b
   const std::string data(png.begin(), png.end());
   const std::string file = hex16(hash64(data)) + ".png";
   const fs::path path = root / "textures" / file;
-  if (!fs::exists(path)) write_atomically(path, data);
+  if (!fs::exists(path)) toponav::write_file_atomically(path, data);
   return "furniture/" + file;
 }
 
@@ -145,10 +126,11 @@ FurnitureCacheIndex build_furniture_cache(const FurnitureCacheConfig& cfg,
     for (const CatalogueEntry& e : read_sh3f_catalogue(f)) sources.emplace(e.id, Source{f, e});
 
   const std::set<std::string> ids(cfg.model_ids.begin(), cfg.model_ids.end());
-  const fs::path tmp = make_temp_dir_for(final_dir);
+  toponav::StagingDir staging(final_dir);
+  const fs::path& tmp = staging.path();
   FurnitureCacheIndex index;
   index.dir = final_dir;
-  try {
+  {
     std::map<fs::path, std::unique_ptr<ZipArchive>> zips;
     int done = 0;
     const TextureSink sink = [&](const std::string& bytes, const std::string& name) {
@@ -186,7 +168,7 @@ FurnitureCacheIndex build_furniture_cache(const FurnitureCacheConfig& cfg,
         info.elevation = e.elevation;
         info.file = hex16(hash64(e.id)) + ".bin";
         info.triangles = m.triangles.size();
-        write_atomically(tmp / info.file, encode_furniture_model(m));
+        toponav::write_file_atomically(tmp / info.file, encode_furniture_model(m));
         index.models.push_back(info);
       }
       if (progress) progress(++done, static_cast<int>(ids.size()));
@@ -195,20 +177,11 @@ FurnitureCacheIndex build_furniture_cache(const FurnitureCacheConfig& cfg,
     for (const auto& m : index.models) models.push_back(info_json(m));
     const json root = {{"version", kFormatVersion}, {"max_triangles", cfg.max_triangles},
                        {"max_texture_px", cfg.max_texture_px}, {"models", models}, {"missing", index.missing}};
-    write_atomically(tmp / "index.json", root.dump(1) + "\n");
-  } catch (...) {
-    fs::remove_all(tmp, ec);
-    throw;
+    toponav::write_file_atomically(tmp / "index.json", root.dump(1) + "\n");
   }
   // Another process may have finished the same folder first: its bytes are ours, keep it.
-  fs::rename(tmp, final_dir, ec);
-  if (ec) {
-    if (fs::exists(final_dir / "index.json")) {
-      fs::remove_all(tmp, ec);
-      return read_furniture_cache_index(final_dir);
-    }
-    commit_dir(tmp, final_dir);
-  }
+  if (fs::exists(final_dir / "index.json")) return read_furniture_cache_index(final_dir);
+  staging.commit();
   return index;
 }
 

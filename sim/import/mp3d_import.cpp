@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
 #include "sim/import/mp3d_format.h"
@@ -53,11 +54,6 @@ void write_text(const fs::path& file, const std::string& text) {
 
 bool valid_scan_id(const std::string& id) {
   return !id.empty() && id != "." && id != ".." && id.find_first_of("/\\") == std::string::npos;
-}
-
-fs::path strip_trailing_slash(fs::path p) {
-  if (p.filename().empty() && p.has_parent_path()) p = p.parent_path();
-  return p;
 }
 
 }  // namespace
@@ -188,24 +184,17 @@ Mp3dImportResult import_mp3d(const Mp3dImportConfig& config, const ProgressFn& p
   if (result.scans.empty())
     throw Error(config.labels_file.string(), "no scan has a connectivity file in " +
                                                  config.connectivity_dir.string());
-  const fs::path out = strip_trailing_slash(config.out_dir);
+  const fs::path out = toponav::without_trailing_slash(config.out_dir);
   if (out.empty()) throw Error("", "--out is empty");
-  const fs::path tmp = make_temp_dir_for(out);
-  try {
-    const size_t total = result.scans.size();
-    for (size_t k = 0; k < total; ++k) {
-      const std::string& scan = result.scans[k];
-      if (progress)
-        progress("scan " + std::to_string(k + 1) + "/" + std::to_string(total) + ": " + scan);
-      const NavGraph g = source.copy_scan(scan, tmp / scan);
-      for (const std::string& w : connectivity_warnings(g)) result.warnings.push_back(scan + ": " + w);
-    }
-    commit_dir(tmp, out);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    throw;
+  toponav::StagingDir staging(out);
+  const size_t total = result.scans.size();
+  for (size_t k = 0; k < total; ++k) {
+    const std::string& scan = result.scans[k];
+    if (progress) progress("scan " + std::to_string(k + 1) + "/" + std::to_string(total) + ": " + scan);
+    const NavGraph g = source.copy_scan(scan, staging.path() / scan);
+    for (const std::string& w : connectivity_warnings(g)) result.warnings.push_back(scan + ": " + w);
   }
+  staging.commit();
   return result;
 }
 

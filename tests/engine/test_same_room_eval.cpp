@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "engine/same_room_eval.h"
+#include "sim/building_io.h"
 #include "tests/app/cli_run.h"
 
 namespace fs = std::filesystem;
@@ -15,7 +16,7 @@ TEST(SameRoomEval, PairsComeFromEachSetBuildingsOwnFolder) {
   const fs::path dir = fs::path(TOPONAV_TEST_OUTPUT) / "same_room_eval";
   fs::remove_all(dir);
   ASSERT_EQ(test::run_toponav("same_room_eval", "gen --split train --count 2 --seed 0 --quiet --out " + (dir / "b").string()).code, 0);
-  const std::vector<fs::path> dirs = engine::building_folders(dir / "b");
+  const std::vector<fs::path> dirs = sim::list_building_folders(dir / "b");
   ASSERT_EQ(dirs.size(), 2u);
   models::RoomClassifierConfig rc;
   rc.width = 32;

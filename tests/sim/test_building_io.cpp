@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_file.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
 #include "sim/procgen/generator.h"
@@ -179,4 +180,35 @@ TEST(BuildingIo, FailedWriteLeavesExistingBuildingIntact) {
   EXPECT_NO_THROW(load_building(dir));
   for (const auto& e : fs::directory_iterator(dir.parent_path()))
     EXPECT_EQ(e.path(), dir) << "no temp folder left behind";
+}
+
+TEST(BuildingIo, ListsBuildingFoldersSortedAndNeverALeftoverStagingFolder) {
+  const fs::path root = scratch("list");
+  for (const char* id : {"b_2", "b_1"}) {
+    fs::create_directories(root / id);
+    write_file(root / id / "connectivity.json", "[]");
+  }
+  // An interrupted write leaves a staging folder that looks like a building: never listed.
+  const fs::path staging = toponav::make_temp_dir_beside(root / "b_3");
+  write_file(staging / "connectivity.json", "[]");
+  fs::create_directories(root / ".b_0.tmp123");  // an older build's staging name
+  write_file(root / ".b_0.tmp123" / "connectivity.json", "[]");
+  fs::create_directories(root / "notes");  // not a building: no connectivity.json
+  write_file(root / "README.txt", "mine");
+  EXPECT_EQ(list_building_folders(root), (std::vector<fs::path>{root / "b_1", root / "b_2"}));
+}
+
+TEST(BuildingIo, ListingErrorsAreOneLineNamingTheFolder) {
+  const fs::path root = scratch("list_errors");
+  fs::create_directories(root / "empty");
+  const auto error_of = [](const fs::path& dir) {
+    try {
+      list_building_folders(dir);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error_of(root / "missing"), (root / "missing").string() + ": not a folder of buildings");
+  EXPECT_EQ(error_of(root / "empty"), (root / "empty").string() + ": holds no building folders");
 }
