@@ -10,6 +10,7 @@
 #include "ui/image_output.h"
 #include "app/learned_models.h"
 #include "app/resources.h"
+#include "core/output_path.h"
 #include "engine/agent.h"
 #include "engine/metrics.h"
 #include "engine/trace.h"
@@ -70,7 +71,9 @@ bool test_set_is_current(const fs::path& test_dir) {
 }  // namespace
 
 int cmd_demo(const DemoArgs& a) {
-  const fs::path root = a.out;
+  // The demo keeps its building sets, episodes and runs in these three folders and reuses them.
+  const toponav::OutputLayout layout{{"buildings", true}, {"episodes", true}, {"demo", true}};
+  const fs::path root = toponav::check_output_folder(a.out, layout, a.force);
   const fs::path buildings = root / "buildings";
   for (const char* split : {"train", "val", "test"}) {
     if (has_buildings(buildings / split)) continue;

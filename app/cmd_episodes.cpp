@@ -11,6 +11,7 @@
 #include <string>
 
 #include "app/commands.h"
+#include "core/output_path.h"
 #include "engine/episode.h"
 #include "engine/episode_generator.h"
 #include "engine/instruction.h"
@@ -96,9 +97,7 @@ int cmd_episodes(const EpisodesArgs& a) {
   if (a.task != "area" && a.task != "object") throw sim::Error("episodes", "--task must be area or object, not '" + a.task + "'");
   if (a.count <= 0) throw sim::Error("episodes", "--count must be positive");
   const fs::path out = a.out;
-  if (fs::is_directory(out)) throw sim::Error(out.string(), "is a folder; --out names the episodes file");
-  const fs::path out_dir = out.parent_path().empty() ? fs::path(".") : out.parent_path();
-  if (!fs::is_directory(out_dir)) throw sim::Error(out.string(), "folder " + out_dir.string() + " does not exist");
+  toponav::check_output_file(out);
 
   const engine::Task task = a.task == "area" ? engine::Task::kArea : engine::Task::kObject;
   const bool tty = ::isatty(2);  // progress lines only on a terminal; logs get the summary

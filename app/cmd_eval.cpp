@@ -7,12 +7,22 @@
 #include "app/commands.h"
 #include "app/learned_models.h"
 #include "app/resources.h"
+#include "core/output_path.h"
 #include "engine/evaluation.h"
 #include "sim/error.h"
 
 namespace toponav::app {
 
+namespace {
+
+/// What eval writes into its results folder (DESIGN.md "Results directory"), nothing else.
+const toponav::OutputLayout kResultsLayout{
+    {"results.json"}, {"outcomes.json"}, {"metrics.json"}, {"traces", /*folder=*/true}};
+
+}  // namespace
+
 int cmd_eval(const EvalArgs& a) {
+  const std::filesystem::path out = toponav::check_output_folder(a.out, kResultsLayout, a.force);
   engine::EvalConfig cfg;
   cfg.buildings = a.buildings;
   cfg.episodes = a.episodes;
@@ -21,7 +31,7 @@ int cmd_eval(const EvalArgs& a) {
   cfg.agent.top_k = a.top_k;
   cfg.agent.seed = a.seed;
   cfg.threads = a.threads;
-  cfg.out = a.out;
+  cfg.out = out;
   cfg.markov = type_markov_for(cfg.agent.spec);
   cfg.learned = learned_perception_for(cfg.agent.spec);
   const bool tty = ::isatty(2);
@@ -35,7 +45,7 @@ int cmd_eval(const EvalArgs& a) {
   if (!a.quiet) {
     if (tty) std::fprintf(stderr, "\n");
     std::fprintf(stderr, "eval: %d entries in %.2f s (%.0f/s), agent %s -> %s\n", s.entries, s.seconds,
-                 s.seconds > 0 ? s.entries / s.seconds : 0.0, cfg.agent.spec.str().c_str(), a.out.c_str());
+                 s.seconds > 0 ? s.entries / s.seconds : 0.0, cfg.agent.spec.str().c_str(), out.c_str());
   }
   const engine::Metrics& m = s.metrics;
   std::printf("episodes %d  SR %.1f  OSR %.1f  SPL %.1f  SPL-nearest %.1f  nav-error %.2f m  wrong-room %.1f%%  wrong-room-stop %.1f%%\n",

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "core/output_path.h"
 #include "sim/building_io.h"
 #include "sim/render/colour_baseline.h"
 #include "sim/error.h"
@@ -48,6 +49,7 @@ std::vector<sim::ColourSample> samples_of(const std::string& dir, const sim::Col
 }  // namespace
 
 int cmd_eval_colour(const EvalColourArgs& a) {
+  if (!a.out.empty()) toponav::check_output_file(a.out);
   sim::ColourSampleConfig cfg;
   const auto x = a.size.find('x');
   try {

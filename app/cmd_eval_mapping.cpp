@@ -1,6 +1,4 @@
 // toponav eval-mapping: the room level of eval runs against the buildings (engine/mapping_metrics.h).
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -9,15 +7,18 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
+#include "core/output_path.h"
 #include "engine/mapping_metrics.h"
 #include "engine/trace.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
+#include "sim/json_file.h"
 
 namespace toponav::app {
 namespace fs = std::filesystem;
 
 int cmd_eval_mapping(const EvalMappingArgs& a) {
+  toponav::check_output_file(a.out);
   nlohmann::json runs = nlohmann::json::array();
   std::string md = "\n| run | perception | episodes | rooms created | rooms visited | purity % | completeness % | fused room type % (rooms) | fused type % (cameras) | single-panorama type % |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const std::string& dir : a.results) {
@@ -62,14 +63,7 @@ int cmd_eval_mapping(const EvalMappingArgs& a) {
     md += buf;
     std::printf("%s", buf);
   }
-  const fs::path out = a.out;
-  const fs::path tmp = out.string() + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream f(tmp);
-    f << nlohmann::json{{"runs", runs}}.dump(2) << "\n";
-    if (!f) throw sim::Error(out.string(), "cannot write");
-  }
-  fs::rename(tmp, out);
+  sim::write_json_atomically(a.out, nlohmann::json{{"runs", runs}}, 2);
   if (!a.append_md.empty()) {
     std::ofstream f(a.append_md, std::ios::app);
     f << md << "\nCommand: `" << a.command_line << "`\n";

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "app/commands.h"
+#include "core/output_path.h"
 #include "app/perception_report.h"
 #include "sim/building_io.h"
 #include "app/resources.h"
@@ -20,6 +21,9 @@ namespace fs = std::filesystem;
 
 int cmd_eval_perception(const EvalPerceptionArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
+  toponav::check_output_file(a.out);
+  toponav::check_output_file(score_image_paths(a.out).first);
+  toponav::check_output_file(score_image_paths(a.out).second);
   fs::path weights = a.weights.empty() ? resources_dir() / "models" : fs::path(a.weights);
   if (fs::is_directory(weights)) weights /= engine::kRoomClassifierFile;
   const models::RoomClassifier model = models::RoomClassifier::load(weights);

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "app/commands.h"
+#include "core/output_path.h"
 #include "sim/furniture/cache.h"
 #include "sim/furniture/table.h"
 
@@ -14,7 +15,9 @@ namespace fs = std::filesystem;
 int cmd_furniture_cache(const FurnitureCacheArgs& a) {
   sim::FurnitureCacheConfig cfg;
   cfg.catalogue_dir = a.catalogue.empty() ? sim::default_catalogue_dir() : fs::path(a.catalogue);
-  cfg.root = a.out.empty() ? sim::default_furniture_cache_dir() : fs::path(a.out);
+  // The cache root holds shared textures and one folder per cache version, nothing else.
+  const toponav::OutputLayout layout{{"textures", /*folder=*/true}, {"v*", /*folder=*/true}};
+  cfg.root = toponav::check_output_folder(a.out.empty() ? sim::default_furniture_cache_dir() : fs::path(a.out), layout, a.force);
   cfg.model_ids = sim::default_furniture_table().model_ids();
   const fs::path dir = sim::furniture_cache_dir(cfg);
   if (!a.force && fs::exists(dir / "index.json")) {

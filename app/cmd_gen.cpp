@@ -19,8 +19,7 @@ namespace fs = std::filesystem;
 
 int cmd_gen(const GenArgs& a) {
   const int count = a.count > 0 ? a.count : sim::default_split_count(a.split);
-  const fs::path out = a.out;
-  if (fs::exists(out) && !fs::is_directory(out)) throw sim::Error(out.string(), "exists and is not a folder");
+  const fs::path out = toponav::check_output_folder(a.out, {sim::kBuildingFolderEntry}, a.force);
   // Build everything in a staging folder beside OUT, then move each building in: OUT only ever
   // holds complete building folders.
   const fs::path staging = sim::make_temp_dir_for(out);
@@ -55,6 +54,7 @@ int cmd_gen(const GenArgs& a) {
     fs::remove_all(staging);
     throw sim::Error("gen", error);
   }
+  if (fs::exists(out) && !fs::is_directory(out)) fs::remove(out);  // a file the user gave up with --force
   fs::create_directories(out);
   for (const std::string& id : ids) sim::commit_dir(staging / id, out / id);
   fs::remove_all(staging);

@@ -14,14 +14,9 @@ namespace toponav::app {
 namespace fs = std::filesystem;
 
 int cmd_import_mesh(const ImportMeshArgs& a) {
-  fs::path out = a.out;
-  if (out.filename().empty()) out = out.parent_path();  // tolerate a trailing slash
-  const std::string id = out.filename().string();
-  if (id.empty() || id == "." || id == "..")
-    throw sim::Error(a.out, "BUILDING_DIR needs a folder name: it is the building id");
-  // write_building replaces what is there; never a file or a folder that is not a building.
-  if (fs::exists(out) && !(fs::is_directory(out) && (fs::is_empty(out) || fs::exists(out / "connectivity.json"))))
-    throw sim::Error(a.out, "exists and is not a building directory; not replacing it");
+  // write_building replaces what is there: only a building directory toponav wrote, or --force.
+  const fs::path out = toponav::check_output_folder(a.out, sim::kBuildingDirLayout, a.force);
+  const std::string id = out.filename().string();  // the folder's name is the building id
 
   const bool tty = ::isatty(2);  // progress lines only on a terminal; logs get the summary
   const auto t0 = std::chrono::steady_clock::now();

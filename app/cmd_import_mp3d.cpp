@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "app/commands.h"
+#include "sim/building_io.h"
 #include "sim/import/mp3d_import.h"
 
 namespace toponav::app {
@@ -11,12 +12,12 @@ int cmd_import_mp3d(const ImportMp3dArgs& a) {
   config.connectivity_dir = a.connectivity;
   config.labels_file = a.labels;
   config.scans_file = a.scans;
-  config.out_dir = a.out;
+  config.out_dir = toponav::check_output_folder(a.out, {sim::kBuildingFolderEntry}, a.force);
   const sim::Mp3dImportResult result = sim::import_mp3d(config, [](const std::string& msg) {
     std::fprintf(stderr, "import-mp3d: %s\n", msg.c_str());
   });
   for (const std::string& w : result.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  std::printf("imported %zu scans into %s\n", result.scans.size(), a.out.c_str());
+  std::printf("imported %zu scans into %s\n", result.scans.size(), config.out_dir.c_str());
   return 0;
 }
 

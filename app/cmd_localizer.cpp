@@ -14,6 +14,7 @@
 #include "app/perception_report.h"
 #include "sim/building_io.h"
 #include "app/resources.h"
+#include "core/output_path.h"
 #include "engine/same_room_eval.h"
 #include "engine/learned_perception.h"
 #include "engine/room_classifier_data.h"
@@ -86,6 +87,14 @@ int cmd_train_localizer(const TrainArgs& a) {
   const std::vector<fs::path> dirs = sim::list_building_folders(a.buildings);
   const auto pose = models::parse_pose_input(a.pose);
   if (!pose) throw sim::Error("--pose", "'" + a.pose + "' is not none | raw | fourier");
+  std::vector<PoseInputRun> runs = {{*pose, fs::path(a.out)}};
+  if (a.variants)
+    for (models::PoseInput p : {models::PoseInput::kNone, models::PoseInput::kRaw, models::PoseInput::kFourier})
+      if (p != *pose) runs.push_back({p, with_suffix(a.out, "." + models::pose_input_name(p) + fs::path(a.out).extension().string())});
+  for (const PoseInputRun& run : runs) {  // every file this run writes, checked before any work
+    toponav::check_output_file(run.out);
+    toponav::check_output_file(with_suffix(run.out, "_loss.png"));
+  }
   const fs::path cnn_file = classifier_path(a.classifier);
   const models::RoomClassifier cnn = models::RoomClassifier::load(cnn_file);
   const uint32_t source = models::weights_checksum(cnn_file);  // recorded in every file written
@@ -95,10 +104,6 @@ int cmd_train_localizer(const TrainArgs& a) {
   const models::PairSet data = extract(cnn, dirs, a.perception.cache, sampling, a.seed, "train localizer", nullptr);
   std::fprintf(stderr, "train localizer: %zu cameras, %zu balanced pairs from %zu buildings; features of %s\n",
                data.positions.size(), data.pairs.size(), dirs.size(), cnn_file.filename().string().c_str());
-  std::vector<PoseInputRun> runs = {{*pose, fs::path(a.out)}};
-  if (a.variants)
-    for (models::PoseInput p : {models::PoseInput::kNone, models::PoseInput::kRaw, models::PoseInput::kFourier})
-      if (p != *pose) runs.push_back({p, with_suffix(a.out, "." + models::pose_input_name(p) + fs::path(a.out).extension().string())});
   for (const PoseInputRun& run : runs) {
     models::SameRoomConfig c;
     c.feature_dim = cnn.feature_dim();
@@ -125,6 +130,7 @@ int cmd_train_localizer(const TrainArgs& a) {
 }
 
 int cmd_eval_localizer(const EvalLocalizerArgs& a) {
+  toponav::check_output_file(a.out);
   const std::vector<fs::path> dirs = sim::list_building_folders(a.buildings);
   std::vector<fs::path> weights;
   if (a.weights.empty()) weights.push_back(resources_dir() / "models" / engine::kSameRoomFile);

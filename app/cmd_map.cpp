@@ -3,6 +3,7 @@
 #include <string>
 
 #include "app/commands.h"
+#include "core/output_path.h"
 #include "ui/image_output.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
@@ -11,6 +12,7 @@
 namespace toponav::app {
 
 int cmd_map(const MapArgs& a) {
+  toponav::check_output_file(a.out);
   // The map needs regions, floors and the graph only; skipping the mesh keeps big buildings fast.
   const sim::Building b = sim::load_building(a.building, /*load_mesh=*/false);
   ui::TopDownMapConfig cfg;

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "app/commands.h"
+#include "core/output_path.h"
 #include "ui/image_output.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
@@ -34,6 +35,7 @@ void parse_size(const std::string& s, int& width, int& height) {
 }  // namespace
 
 int cmd_pano(const PanoArgs& a) {
+  toponav::check_output_file(a.out);
   int width = 0, height = 0;
   parse_size(a.size, width, height);
   if (a.kind != "rgb" && a.kind != "depth" && a.kind != "region" && a.kind != "object")

@@ -1,21 +1,19 @@
 // toponav render: the debugger's frames without a display (OSMesa). --trace writes one PNG per
 // step (or only --step K) and optionally an H.264 MP4; --results writes one MP4 per episode whose
 // outcome carries --filter's tag. Outputs appear atomically (temp dir / file, then rename).
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <opencv2/videoio.hpp>
-#include <random>
 
 #include "app/commands.h"
 #include "app/debugger/episode_video.h"
 #include "ui/image_output.h"
 #include "app/debugger/results_session.h"
 #include "app/debugger/trace_frames.h"
+#include "core/atomic_file.h"
+#include "core/output_path.h"
 #include "engine/results_io.h"
-#include "sim/building_io.h"
 #include "sim/error.h"
 
 namespace toponav::app {
@@ -26,6 +24,16 @@ namespace {
 
 constexpr double kVideoFps = 2.0;  //!< one frame per step, two steps per second of video
 
+/// What each form writes into its --out: frames of one trace, or one video per episode.
+const toponav::OutputLayout kFramesLayout{{"frame_*.png"}};
+const toponav::OutputLayout kVideosLayout{{"*.mp4"}};
+
+/// Whether `file` lies inside `folder` (after resolving symlinks and "..").
+bool is_inside(const fs::path& file, const fs::path& folder) {
+  const fs::path rel = fs::weakly_canonical(file).lexically_relative(fs::weakly_canonical(folder));
+  return !rel.empty() && *rel.begin() != "..";
+}
+
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 void print_timings(const char* what, const RenderTimings& t) {
@@ -34,32 +42,26 @@ void print_timings(const char* what, const RenderTimings& t) {
               t.frames ? t.encode * 1e3 / t.frames : 0.0);
 }
 
-int render_one_trace(const RenderArgs& a, Clock::time_point t0) {
+int render_one_trace(const RenderArgs& a, const fs::path& out, Clock::time_point t0) {
   const engine::Trace trace = engine::load_trace(a.trace);
   if (trace.steps.empty()) throw sim::Error(a.trace, "trace has no steps");
   const int n = static_cast<int>(trace.steps.size());
   if (a.step >= n) throw sim::Error("render", "--step " + std::to_string(a.step) + " is past the trace's last step " + std::to_string(n - 1));
   const int first = a.step >= 0 ? a.step : 0, last = a.step >= 0 ? a.step : n - 1;
-  const fs::path out = a.out;
-  const fs::path tmp = sim::make_temp_dir_for(out);
-  try {
-    HeadlessRenderer r;
-    RenderTimings t = render_trace(r, trace, load_trace_building(trace, a.buildings), nullptr, first, last, tmp, a.video, kVideoFps, t0, nullptr, a.tween);
-    sim::commit_dir(tmp, out);
-    t.total = seconds_since(t0);
-    print_timings("render", t);
-    std::printf("frames     %s (frame_%04d.png%s)\n", out.c_str(), first, last > first ? " ..." : "");
-    if (!a.video.empty())
-      std::printf("video      %s (%d frames at %.0f fps)\n", a.video.c_str(), t.video_frames, kVideoFps * a.tween);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    throw;
-  }
+  toponav::StagingDir staging(out);
+  HeadlessRenderer r;
+  RenderTimings t = render_trace(r, trace, load_trace_building(trace, a.buildings), nullptr, first, last, staging.path(), a.video,
+                                 kVideoFps, t0, nullptr, a.tween);
+  staging.commit();
+  t.total = seconds_since(t0);
+  print_timings("render", t);
+  std::printf("frames     %s (frame_%04d.png%s)\n", out.c_str(), first, last > first ? " ..." : "");
+  if (!a.video.empty())
+    std::printf("video      %s (%d frames at %.0f fps)\n", a.video.c_str(), t.video_frames, kVideoFps * a.tween);
   return 0;
 }
 
-int render_results(const RenderArgs& a, Clock::time_point t0) {
+int render_results(const RenderArgs& a, const fs::path& out, Clock::time_point t0) {
   const fs::path dir = a.results;
   const std::vector<engine::Outcome> outcomes = engine::load_outcomes(dir / "outcomes.json");
   if (!a.filter.empty() && std::find(engine::kFailureTags.begin(), engine::kFailureTags.end(), a.filter) == engine::kFailureTags.end()) {
@@ -70,9 +72,9 @@ int render_results(const RenderArgs& a, Clock::time_point t0) {
   std::vector<const engine::Outcome*> picked;
   for (const auto& o : outcomes)
     if (a.filter.empty() || std::find(o.tags.begin(), o.tags.end(), a.filter) != o.tags.end()) picked.push_back(&o);
-  const fs::path out = a.out;
-  const fs::path tmp = sim::make_temp_dir_for(out);
-  try {
+  toponav::StagingDir staging(out);
+  const fs::path& tmp = staging.path();
+  {
     HeadlessRenderer r;
     RenderTimings all;
     PendingVideo pending;  // episode i's video finishes encoding while episode i+1 draws
@@ -90,15 +92,11 @@ int render_results(const RenderArgs& a, Clock::time_point t0) {
       std::fflush(stdout);
     }
     pending.wait();
-    sim::commit_dir(tmp, out);
+    staging.commit();
     all.total = seconds_since(t0);
     print_timings("render", all);
     std::printf("videos     %s (%zu of %zu episodes%s)\n", out.c_str(), picked.size(), outcomes.size(),
                 a.filter.empty() ? "" : (" tagged " + a.filter).c_str());
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    throw;
   }
   return 0;
 }
@@ -114,7 +112,14 @@ int cmd_render(const RenderArgs& a) {
   if (!a.filter.empty() && a.results.empty()) throw sim::Error("render", "--filter needs --results");
   if (!a.results.empty() && (a.step >= 0 || !a.video.empty()))
     throw sim::Error("render", "--step and --video go with --trace (--results writes one video per episode)");
-  return a.trace.empty() ? render_results(a, t0) : render_one_trace(a, t0);
+  // Outputs are the user's: checked before any frame is drawn.
+  const fs::path out = toponav::check_output_folder(a.out, a.trace.empty() ? kVideosLayout : kFramesLayout, a.force);
+  if (!a.video.empty()) {
+    toponav::check_output_file(a.video);
+    if (is_inside(a.video, out))
+      throw sim::Error(a.video, "is inside --out " + out.string() + ", which is replaced as a whole; put the video beside it");
+  }
+  return a.trace.empty() ? render_results(a, out, t0) : render_one_trace(a, out, t0);
 }
 
 }  // namespace toponav::app

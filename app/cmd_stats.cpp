@@ -3,6 +3,7 @@
 
 #include "app/commands.h"
 #include "app/resources.h"
+#include "core/output_path.h"
 #include "sim/room_graph_stats.h"
 
 namespace toponav::app {
@@ -17,6 +18,8 @@ std::filesystem::path shipped_reference() { return resources_dir() / "mp3d_train
 }  // namespace
 
 int cmd_stats(const StatsArgs& a) {
+  if (!a.save_reference.empty()) toponav::check_output_file(a.save_reference);
+  if (!a.json_out.empty()) toponav::check_output_file(a.json_out);
   const sim::LayoutStats generated = sim::stats_of_buildings(a.buildings, progress);
   const sim::LayoutStats reference = a.reference.empty()
                                          ? sim::load_layout_stats(shipped_reference())

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "app/commands.h"
+#include "core/output_path.h"
 #include "engine/type_markov.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
@@ -12,6 +13,7 @@ namespace toponav::app {
 namespace fs = std::filesystem;
 
 int cmd_train(const TrainArgs& a) {
+  toponav::check_output_file(a.out);
   if (a.what == "localizer") return cmd_train_localizer(a);
   if (a.what == "perception") return cmd_train_perception(a);
   if (a.what != "markov") throw sim::Error("train", "unknown model '" + a.what + "'");

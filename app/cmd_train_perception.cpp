@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "app/commands.h"
+#include "core/output_path.h"
 #include "app/perception_report.h"
 #include "sim/building_io.h"
 #include "models/parallel.h"
@@ -51,6 +52,9 @@ int cmd_train_perception(const TrainArgs& a) {
   if (p.loss != "focal" && p.loss != "ce") throw sim::Error("--loss", "focal or ce, got '" + p.loss + "'");
   if (p.threads < 1) throw sim::Error("--threads", "at least 1");
   if (a.out.empty()) throw sim::Error("--out", "missing");
+  const fs::path curve = p.curve.empty() ? fs::path(a.out).replace_extension(".loss.png") : fs::path(p.curve);
+  toponav::check_output_file(curve);
+  if (!p.report.empty()) toponav::check_output_file(p.report);
   models::RoomTrainConfig tc;
   tc.epochs = p.epochs;
   tc.batch = p.batch;
@@ -92,8 +96,6 @@ int cmd_train_perception(const TrainArgs& a) {
                    tc.epochs, l.epoch_loss.back(), l.epoch_acc.back(), l.seconds, l.images_per_second);
   });
   model.save(a.out);
-  fs::path curve = p.curve;
-  if (curve.empty()) curve = fs::path(a.out).replace_extension(".loss.png");
   char title[200];
   std::snprintf(title, sizeof title, "room classifier %s, %s, widths %s, seed %llu: training loss", p.size.c_str(),
                 p.loss == "focal" ? "focal (gamma 0.5)" : "cross-entropy", p.width.c_str(),

@@ -13,6 +13,7 @@ struct GenArgs {
   int count = 0;                //!< 0 = the default count of the split (61 / 11 / 18)
   uint64_t seed = 0;
   std::string out;
+  bool force = false;  //!< write --out even when it holds files toponav did not write (they may be lost)
   bool quiet = false;
 };
 int cmd_gen(const GenArgs& a);
@@ -22,6 +23,7 @@ struct ImportMp3dArgs {
   std::string labels;        //!< vp2room_label.json
   std::string scans;         //!< optional: file with one scan id per line
   std::string out;
+  bool force = false;  //!< write --out even when it holds files toponav did not write (they may be lost)
 };
 int cmd_import_mp3d(const ImportMp3dArgs& a);
 
@@ -29,13 +31,14 @@ struct ImportMeshArgs {
   std::string mesh;     //!< any assimp-readable mesh
   std::string regions;  //!< REGIONS.json (DESIGN.md Conventions)
   std::string out;      //!< the building directory to write
+  bool force = false;  //!< write --out even when it holds files toponav did not write (they may be lost)
 };
 int cmd_import_mesh(const ImportMeshArgs& a);
 
 struct FurnitureCacheArgs {
   std::string catalogue;  //!< folder of .sh3f files; "" = TOPONAV_FURNITURE_CATALOGUE or Debian's
   std::string out;        //!< cache root; "" = TOPONAV_FURNITURE_CACHE or ~/.cache/toponav/furniture
-  bool force = false;     //!< rebuild even when the cache exists
+  bool force = false;     //!< rebuild even when the cache exists, and write into a --out holding other files
 };
 int cmd_furniture_cache(const FurnitureCacheArgs& a);
 
@@ -81,6 +84,7 @@ int cmd_eval_colour(const EvalColourArgs& a);
 
 struct DemoArgs {
   std::string out = "out/demo";
+  bool force = false;  //!< write --out even when it holds files toponav did not write (they may be lost)
 };
 int cmd_demo(const DemoArgs& a);
 
@@ -104,6 +108,7 @@ struct EvalArgs {
   uint64_t seed = 0;
   int threads = 0;             //!< 0 = hardware concurrency (at most 2 on these machines)
   std::string out;
+  bool force = false;  //!< write --out even when it holds files toponav did not write (they may be lost)
   bool quiet = false;
 };
 int cmd_eval(const EvalArgs& a);
@@ -188,6 +193,7 @@ struct RenderArgs {
   std::string out;          //!< frames folder (--trace) or videos folder (--results)
   std::string video;        //!< --trace: also write this MP4
   int tween = 1;            //!< video frames per step: 1 + in-between frames along each hop
+  bool force = false;  //!< write --out even when it holds files toponav did not write (they may be lost)
 };
 int cmd_render(const RenderArgs& a);
 

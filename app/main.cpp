@@ -9,6 +9,15 @@
 
 using namespace toponav::app;
 
+namespace {
+
+/// --force of the subcommands whose --out is a folder ("Outputs are the user's", DESIGN.md).
+void add_force_flag(CLI::App* sub, bool& force) {
+  sub->add_flag("--force", force, "write --out even when it holds files toponav did not write (they may be replaced or deleted)");
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   toponav::models::keep_freed_memory();  // before any thread: training is 4-5x faster (models/allocator.h)
   if (argc >= 2 && std::string(argv[1]) == "bench") {
@@ -31,6 +40,7 @@ int main(int argc, char** argv) {
   g->add_option("--seed", gen.seed, "generation seed");
   g->add_option("--out", gen.out, "output folder (holds building folders only)")->required();
   g->add_flag("--quiet", gen.quiet, "no progress output");
+  add_force_flag(g, gen.force);
 
   ImportMp3dArgs imp;
   auto* im = app.add_subcommand("import-mp3d", "import real MP3D navigation graphs and region labels");
@@ -38,19 +48,21 @@ int main(int argc, char** argv) {
   im->add_option("--labels", imp.labels, "vp2room_label.json")->required();
   im->add_option("--scans", imp.scans, "file with one scan id per line (default: every scan in --labels)");
   im->add_option("--out", imp.out, "output folder: one <scan>/ per scan")->required();
+  add_force_flag(im, imp.force);
 
   ImportMeshArgs imesh;
   auto* ims = app.add_subcommand("import-mesh", "import a user's own building mesh with a regions file");
   ims->add_option("mesh", imesh.mesh, "MESH (glTF, OBJ, PLY, FBX, IFC, ... anything assimp reads)")->required();
   ims->add_option("--regions", imesh.regions, "REGIONS.json")->required();
   ims->add_option("--out", imesh.out, "BUILDING_DIR to write")->required();
+  add_force_flag(ims, imesh.force);
 
   FurnitureCacheArgs fc;
   auto* fca = app.add_subcommand("furniture-cache",
                                  "decimate the furniture catalogue's models into the shared cache (gen does it on first use)");
   fca->add_option("--catalogue", fc.catalogue, "folder of .sh3f catalogues (default: /usr/share/sweethome3d/furniture)");
   fca->add_option("--out", fc.out, "cache root (default: $TOPONAV_FURNITURE_CACHE or ~/.cache/toponav/furniture)");
-  fca->add_flag("--force", fc.force, "rebuild even when up to date");
+  fca->add_flag("--force", fc.force, "rebuild even when up to date, and write into a --out holding other files");
 
   InfoArgs info;
   auto* in = app.add_subcommand("info", "summarise a building directory");
@@ -114,6 +126,7 @@ int main(int argc, char** argv) {
   e->add_option("--threads", ev.threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   e->add_option("--out", ev.out, "results directory")->required();
   e->add_flag("--quiet", ev.quiet, "no progress bar");
+  add_force_flag(e, ev.force);
 
   DiffArgs df;
   auto* di = app.add_subcommand("diff", "episodes whose outcome differs between two results directories");
@@ -188,6 +201,7 @@ int main(int argc, char** argv) {
   rd->add_option("--video", rend.video, "--trace: also write this H.264 MP4");
   rd->add_option("--tween", rend.tween,
                  "videos: N frames per step, the N-1 in-between ones seen along the hop (played N times faster)");
+  add_force_flag(rd, rend.force);
 
   GuiArgs gui;
   auto* gu = app.add_subcommand("gui", "the debugger in a window");
@@ -204,6 +218,7 @@ int main(int argc, char** argv) {
   DemoArgs demo;
   auto* de = app.add_subcommand("demo", "the README's main job: default buildings, panoramas and a map");
   de->add_option("--out", demo.out, "output folder");
+  add_force_flag(de, demo.force);
 
   app.add_subcommand("bench", "run the benchmarks (Google Benchmark flags pass through)");
 

@@ -54,6 +54,13 @@ inline nlohmann::json scores_json(const models::RoomScores& s, const std::string
           {"top1", s.overall_top1()}, {"per_class", per_class}};
 }
 
+/// <stem>.per_class.png and <stem>.confusion.png beside `json_path` (write_score_images' files).
+inline std::pair<std::filesystem::path, std::filesystem::path> score_image_paths(const std::filesystem::path& json_path) {
+  std::filesystem::path stem = json_path;
+  stem.replace_extension();
+  return {stem.string() + ".per_class.png", stem.string() + ".confusion.png"};
+}
+
 /// Writes <stem>.per_class.png and <stem>.confusion.png beside `json_path`; returns their names.
 inline std::pair<std::filesystem::path, std::filesystem::path> write_score_images(const models::RoomScores& s,
                                                                                   const std::string& classes,
@@ -67,9 +74,7 @@ inline std::pair<std::filesystem::path, std::filesystem::path> write_score_image
   char head[160];
   std::snprintf(head, sizeof head, "%s: class-avg top-1 %.1f, top-5 %.1f", title.c_str(), s.class_avg_top1(),
                 s.class_avg_top5());
-  std::filesystem::path stem = json_path;
-  stem.replace_extension();
-  const std::filesystem::path pc = stem.string() + ".per_class.png", cm = stem.string() + ".confusion.png";
+  const auto [pc, cm] = score_image_paths(json_path);
   ui::write_png_atomically(ui::draw_per_class_accuracy(classes, t1, t5, s.count, head), pc);
   ui::write_png_atomically(ui::draw_confusion_matrix(classes, s.confusion, head), cm);
   return {pc, cm};

@@ -1,5 +1,6 @@
 // The executable's contract: one-line errors with a non-zero exit, nothing half-written.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -16,6 +17,12 @@ namespace {
 using toponav::test::CliRun;
 
 CliRun run(const std::string& args) { return toponav::test::run_toponav("cli", args); }
+
+size_t list_size(const fs::path& dir) {
+  size_t n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.is_directory();
+  return n;
+}
 
 int lines(const std::string& s) {
   int n = 0;
@@ -118,4 +125,171 @@ TEST(Cli, DemoRunsAndWarnsWhenItsSetsComeFromAnotherGenerator) {
   EXPECT_EQ(second.code, 0) << second.err;
   EXPECT_NE(second.err.find("another version of the generator"), std::string::npos) << second.err;
   EXPECT_NE(second.err.find("to regenerate\n"), std::string::npos) << second.err;  // one line, saying what to do
+}
+
+// "Outputs are the user's" (DESIGN.md): --out DIR/ is --out DIR, the path is checked before any
+// work, toponav replaces only what it wrote itself, and refuses other files in one line unless --force.
+namespace {
+
+/// Toponav temp or staging names directly in `dir`: a failed or refused run leaves none.
+int leftovers(const fs::path& dir) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    n += name[0] == '.' && name.find(".tmp") != std::string::npos;
+  }
+  return n;
+}
+
+std::string text_of(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+void expect_refused(const CliRun& r, const std::string& what) {
+  EXPECT_NE(r.code, 0) << what;
+  EXPECT_EQ(lines(r.err), 1) << what << ": " << r.err;
+}
+
+/// One generated building and three episodes on it, made through the CLI in a folder of the
+/// test's own (ctest runs tests as parallel processes).
+struct OutWorld {
+  fs::path root, buildings, episodes;
+  explicit OutWorld(const std::string& name)
+      : root(scratch(name)), buildings(root / "buildings"), episodes(root / "episodes.json") {
+    fs::create_directories(root);
+    EXPECT_EQ(run("gen --split test --count 1 --seed 5 --quiet --out " + buildings.string()).code, 0);
+    EXPECT_EQ(run("episodes --buildings " + buildings.string() + " --count 3 --seed 0 --out " + episodes.string()).code, 0);
+  }
+  std::string eval(const fs::path& out, const std::string& extra = "") const {
+    return "eval --buildings " + buildings.string() + " --episodes " + episodes.string() +
+           " --agent random --quiet --out " + out.string() + extra;
+  }
+};
+
+}  // namespace
+
+TEST(CliOutputs, EvalReplacesOnlyItsOwnResults) {
+  const OutWorld w("eval_outputs");
+  // A trailing slash names the same folder (it used to fail after all the work).
+  const CliRun first = run(w.eval(w.root.string() + "/res/"));
+  ASSERT_EQ(first.code, 0) << first.err;
+  const std::string metrics = text_of(w.root / "res" / "metrics.json");
+  ASSERT_FALSE(metrics.empty());
+  // Its own earlier output is replaced, with the same bytes.
+  ASSERT_EQ(run(w.eval(w.root / "res")).code, 0);
+  EXPECT_EQ(text_of(w.root / "res" / "metrics.json"), metrics);
+
+  // A folder holding other runs is not eval's output: refused, and nothing in it deleted.
+  fs::create_directories(w.root / "results");
+  fs::copy(w.root / "res", w.root / "results" / "gpm", fs::copy_options::recursive);
+  fs::copy(w.root / "res", w.root / "results" / "oracle", fs::copy_options::recursive);
+  CliRun r = run(w.eval(w.root / "results"));
+  expect_refused(r, "results/ holding runs");
+  EXPECT_NE(r.err.find((w.root / "results").string() + ": exists and holds files toponav did not write (gpm/, oracle/)"),
+            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--force"), std::string::npos) << r.err;
+  EXPECT_EQ(text_of(w.root / "results" / "gpm" / "metrics.json"), metrics);
+  EXPECT_EQ(text_of(w.root / "results" / "oracle" / "metrics.json"), metrics);
+
+  // An existing regular file is not turned into a folder.
+  std::ofstream(w.root / "a_file") << "keep me";
+  expect_refused(run(w.eval(w.root / "a_file")), "--out onto a file");
+  EXPECT_EQ(text_of(w.root / "a_file"), "keep me");
+
+  // A path under a regular file: refused before any work (enforced even for root).
+  r = run(w.eval(w.root / "a_file" / "res"));
+  expect_refused(r, "--out under a file");
+  EXPECT_NE(r.err.find("is a file"), std::string::npos) << r.err;
+
+  // --force: the user gives the folder's other files up.
+  fs::create_directories(w.root / "mine");
+  std::ofstream(w.root / "mine" / "notes.txt") << "mine";
+  expect_refused(run(w.eval(w.root / "mine")), "folder with notes.txt");
+  EXPECT_TRUE(fs::exists(w.root / "mine" / "notes.txt"));
+  ASSERT_EQ(run(w.eval(w.root / "mine", " --force")).code, 0);
+  EXPECT_FALSE(fs::exists(w.root / "mine" / "notes.txt"));
+  EXPECT_EQ(text_of(w.root / "mine" / "metrics.json"), metrics);
+
+  // A missing parent is made.
+  ASSERT_EQ(run(w.eval(w.root / "new" / "deeper" / "res")).code, 0);
+  EXPECT_TRUE(fs::exists(w.root / "new" / "deeper" / "res" / "metrics.json"));
+  EXPECT_EQ(leftovers(w.root), 0);
+  EXPECT_EQ(leftovers(w.root / "results"), 0);
+}
+
+TEST(CliOutputs, ReadOnlyParentIsRefusedBeforeAnyWork) {
+  if (::geteuid() == 0)
+    GTEST_SKIP() << "running as root: folder permissions are not enforced (EvalReplacesOnlyItsOwnResults covers a parent that is a file)";
+  const fs::path dir = scratch("read_only");
+  fs::create_directories(dir / "locked");
+  fs::permissions(dir / "locked", fs::perms::owner_read | fs::perms::owner_exec);
+  const CliRun r = run("gen --split val --count 1 --quiet --out " + (dir / "locked" / "b").string());
+  fs::permissions(dir / "locked", fs::perms::owner_all);
+  expect_refused(r, "read-only parent");
+  EXPECT_NE(r.err.find("cannot write in"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_empty(dir / "locked"));
+}
+
+TEST(CliOutputs, RenderFramesReplaceOnlyFrames) {
+  const OutWorld w("render_outputs");
+  ASSERT_EQ(run(w.eval(w.root / "res")).code, 0);
+  fs::path trace;
+  for (const auto& e : fs::directory_iterator(w.root / "res" / "traces")) trace = e.path();
+  ASSERT_FALSE(trace.empty());
+  const std::string render = "render --trace " + trace.string() + " --step 0 --out ";
+  // The README's form: --out frames/
+  CliRun r = run(render + w.root.string() + "/frames/");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(w.root / "frames" / "frame_0000.png"));
+  ASSERT_EQ(run(render + (w.root / "frames").string()).code, 0);  // its own frames: replaced
+  EXPECT_TRUE(fs::exists(w.root / "frames" / "frame_0000.png"));
+
+  fs::create_directories(w.root / "scratch");
+  std::ofstream(w.root / "scratch" / "notes.txt") << "mine";
+  r = run(render + (w.root / "scratch").string());
+  expect_refused(r, "render into a folder with notes.txt");
+  EXPECT_NE(r.err.find("notes.txt"), std::string::npos) << r.err;
+  EXPECT_EQ(text_of(w.root / "scratch" / "notes.txt"), "mine");
+
+  // A video inside the frames folder would be lost when the folder is replaced.
+  expect_refused(run("render --trace " + trace.string() + " --out " + (w.root / "frames").string() + " --video " +
+                     (w.root / "frames" / "episode.mp4").string()),
+                 "--video inside --out");
+  // --results writes videos only.
+  expect_refused(run("render --results " + (w.root / "res").string() + " --out " + (w.root / "scratch").string()),
+                 "render --results into a folder with notes.txt");
+  EXPECT_EQ(leftovers(w.root), 0);
+}
+
+TEST(CliOutputs, GenWritesBuildingFoldersOnly) {
+  const fs::path dir = scratch("gen_outputs");
+  ASSERT_EQ(run("gen --split val --count 1 --quiet --out " + dir.string() + "/").code, 0);  // trailing slash
+  ASSERT_EQ(list_size(dir), 1u);
+  ASSERT_EQ(run("gen --split val --count 1 --quiet --out " + dir.string()).code, 0);  // its own buildings
+  std::ofstream(dir / "notes.txt") << "mine";
+  const CliRun r = run("gen --split val --count 1 --quiet --out " + dir.string());
+  expect_refused(r, "gen into a folder with notes.txt");
+  EXPECT_NE(r.err.find("notes.txt"), std::string::npos) << r.err;
+  EXPECT_EQ(run("gen --split val --count 1 --quiet --force --out " + dir.string()).code, 0);
+  EXPECT_EQ(leftovers(dir.parent_path()), 0);
+}
+
+TEST(CliOutputs, FileOutputsRefuseAFolder) {
+  const OutWorld w("file_outputs");
+  fs::path b;
+  for (const auto& e : fs::directory_iterator(w.buildings)) b = e.path();
+  fs::create_directories(w.root / "folder");
+  const std::string folder = (w.root / "folder").string();
+  expect_refused(run("map " + b.string() + " --out " + folder), "map onto a folder");
+  expect_refused(run("pano " + b.string() + " --viewpoint x --out " + folder), "pano onto a folder");
+  expect_refused(run("episodes --buildings " + w.buildings.string() + " --count 3 --out " + folder), "episodes onto a folder");
+  expect_refused(run("stats --buildings " + w.buildings.string() + " --json " + folder), "stats --json onto a folder");
+  expect_refused(run("train markov --buildings " + w.buildings.string() + " --out " + folder), "train onto a folder");
+  expect_refused(run("map " + b.string() + " --out " + (w.root / "map.png").string() + "/"), "a file path ending in /");
+  EXPECT_TRUE(fs::is_empty(w.root / "folder"));
+  // A missing parent folder is made.
+  ASSERT_EQ(run("map " + b.string() + " --out " + (w.root / "new" / "dir" / "map.png").string()).code, 0);
+  EXPECT_TRUE(fs::exists(w.root / "new" / "dir" / "map.png"));
+  EXPECT_EQ(leftovers(w.root), 0);
 }
