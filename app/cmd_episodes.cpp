@@ -98,6 +98,8 @@ int cmd_episodes(const EpisodesArgs& a) {
   if (a.count <= 0) throw sim::Error("episodes", "--count must be positive");
   const fs::path out = a.out;
   toponav::check_output_file(out);
+  const fs::path out_dir = out.parent_path().empty() ? fs::path(".") : out.parent_path();
+  if (!fs::is_directory(out_dir)) throw sim::Error(out.string(), "folder " + out_dir.string() + " does not exist");
 
   const engine::Task task = a.task == "area" ? engine::Task::kArea : engine::Task::kObject;
   const bool tty = ::isatty(2);  // progress lines only on a terminal; logs get the summary

@@ -179,6 +179,9 @@ void save_episodes(const std::vector<Episode>& episodes, const fs::path& file) {
   for (const Episode& e : episodes) arr.push_back(to_json(e));
   const std::string text = arr.dump(1) + "\n";
 
+  // An episodes file goes into an existing folder (a typo in --out must not grow new folders).
+  const fs::path dir = file.parent_path().empty() ? fs::path(".") : file.parent_path();
+  if (!fs::is_directory(dir)) throw sim::Error(file.string(), "folder " + dir.string() + " does not exist");
   toponav::write_file_atomically(file, text);
 }
 
