@@ -14,6 +14,7 @@
 
 #include "app/commands.h"
 #include "app/resources.h"
+#include "core/output_path.h"
 #include "sim/building_io.h"
 #include "sim/render/colour_baseline.h"
 #include "sim/error.h"
@@ -28,12 +29,7 @@ namespace fs = std::filesystem;
 /// by id so the figure does not depend on directory order.
 std::vector<sim::ColourSample> samples_of(const std::string& dir, const sim::ColourSampleConfig& cfg,
                                           const char* what, bool quiet) {
-  if (!fs::is_directory(dir)) throw sim::Error(dir, "not a folder of buildings");
-  std::vector<fs::path> buildings;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_directory()) buildings.push_back(e.path());
-  std::sort(buildings.begin(), buildings.end());
-  if (buildings.empty()) throw sim::Error(dir, "no building folders");
+  const std::vector<fs::path> buildings = sim::list_building_folders(dir);
   std::vector<sim::ColourSample> out;
   int done = 0;
   const auto textures = furniture_textures();
@@ -55,6 +51,7 @@ std::vector<sim::ColourSample> samples_of(const std::string& dir, const sim::Col
 }  // namespace
 
 int cmd_eval_colour(const EvalColourArgs& a) {
+  if (!a.out.empty()) toponav::check_output_file(a.out);
   sim::ColourSampleConfig cfg;
   const auto x = a.size.find('x');
   try {

@@ -6,7 +6,9 @@
 #include <filesystem>
 
 #include "app/commands.h"
+#include "core/output_path.h"
 #include "app/perception_report.h"
+#include "sim/building_io.h"
 #include "app/resources.h"
 #include "engine/same_room_eval.h"
 #include "engine/learned_perception.h"
@@ -19,6 +21,9 @@ namespace fs = std::filesystem;
 
 int cmd_eval_perception(const EvalPerceptionArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
+  toponav::check_output_file(a.out);
+  toponav::check_output_file(score_image_paths(a.out).first);
+  toponav::check_output_file(score_image_paths(a.out).second);
   fs::path weights = a.weights.empty() ? resources_dir() / "models" : fs::path(a.weights);
   if (fs::is_directory(weights)) weights /= engine::kRoomClassifierFile;
   const models::RoomClassifier model = models::RoomClassifier::load(weights);
@@ -33,7 +38,7 @@ int cmd_eval_perception(const EvalPerceptionArgs& a) {
   dc.classes = mc.classes;
   dc.render.threads = a.threads;
   const bool tty = !a.quiet && ::isatty(2);
-  const engine::PanoramaSet set = engine::cached_panorama_set(a.cache, engine::building_folders(a.buildings), dc, [&](int d, int n) {
+  const engine::PanoramaSet set = engine::cached_panorama_set(a.cache, sim::list_building_folders(a.buildings), dc, [&](int d, int n) {
     if (tty) std::fprintf(stderr, "\reval-perception: rendering %d/%d buildings", d, n);
     if (tty && d == n) std::fprintf(stderr, "\n");
   });
@@ -61,7 +66,7 @@ int cmd_eval_perception(const EvalPerceptionArgs& a) {
     }
     if (matches) {
       int used = 0;
-      const models::PairSet pairs = engine::camera_pairs(model, set, engine::building_folders(a.buildings),
+      const models::PairSet pairs = engine::camera_pairs(model, set, sim::list_building_folders(a.buildings),
                                                  engine::evaluation_sampling(), 0, &used);
       const engine::PairScores ps = engine::score_pairs(net, pairs);
       j["same_room_accuracy"] = ps.accuracy;

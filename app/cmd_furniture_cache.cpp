@@ -6,6 +6,7 @@
 
 #include "app/commands.h"
 #include "app/resources.h"
+#include "core/output_path.h"
 #include "sim/furniture/cache.h"
 #include "sim/furniture/table.h"
 
@@ -16,7 +17,9 @@ int cmd_furniture_cache(const FurnitureCacheArgs& a) {
   const sim::FurnitureConfig furniture = furniture_config();
   sim::FurnitureCacheConfig cfg;
   cfg.catalogue_dir = a.catalogue.empty() ? furniture.catalogue : fs::path(a.catalogue);
-  cfg.root = a.out.empty() ? furniture.cache : fs::path(a.out);
+  // The cache root holds shared textures and one folder per cache version, nothing else.
+  const toponav::OutputLayout layout{{"textures", /*folder=*/true}, {"v*", /*folder=*/true}};
+  cfg.root = toponav::check_output_folder(a.out.empty() ? furniture.cache : fs::path(a.out), layout, a.force);
   cfg.model_ids = sim::load_furniture_table(furniture.table).model_ids();
   const fs::path dir = sim::furniture_cache_dir(cfg);
   if (!a.force && fs::exists(dir / "index.json")) {

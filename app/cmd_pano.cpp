@@ -5,6 +5,7 @@
 
 #include "app/commands.h"
 #include "app/resources.h"
+#include "core/output_path.h"
 #include "ui/image_output.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
@@ -35,6 +36,7 @@ void parse_size(const std::string& s, int& width, int& height) {
 }  // namespace
 
 int cmd_pano(const PanoArgs& a) {
+  toponav::check_output_file(a.out);
   int width = 0, height = 0;
   parse_size(a.size, width, height);
   if (a.kind != "rgb" && a.kind != "depth" && a.kind != "region" && a.kind != "object")

@@ -7,7 +7,9 @@
 
 #include "app/commands.h"
 #include "app/resources.h"
+#include "core/output_path.h"
 #include "app/perception_report.h"
+#include "sim/building_io.h"
 #include "models/parallel.h"
 
 namespace toponav::app {
@@ -51,6 +53,9 @@ int cmd_train_perception(const TrainArgs& a) {
   if (p.loss != "focal" && p.loss != "ce") throw sim::Error("--loss", "focal or ce, got '" + p.loss + "'");
   if (p.threads < 1) throw sim::Error("--threads", "at least 1");
   if (a.out.empty()) throw sim::Error("--out", "missing");
+  const fs::path curve = p.curve.empty() ? fs::path(a.out).replace_extension(".loss.png") : fs::path(p.curve);
+  toponav::check_output_file(curve);
+  if (!p.report.empty()) toponav::check_output_file(p.report);
   models::RoomTrainConfig tc;
   tc.epochs = p.epochs;
   tc.batch = p.batch;
@@ -74,7 +79,7 @@ int cmd_train_perception(const TrainArgs& a) {
       if (tty && done == total) std::fprintf(stderr, "\n");
     };
   };
-  const auto dirs = engine::building_folders(a.buildings);
+  const auto dirs = sim::list_building_folders(a.buildings);
   const auto t_render = std::chrono::steady_clock::now();
   const engine::PanoramaSet train = engine::cached_panorama_set(p.cache, dirs, dc, render_progress("train"));
   const double render_s = seconds_since(t_render);
@@ -93,8 +98,6 @@ int cmd_train_perception(const TrainArgs& a) {
                    tc.epochs, l.epoch_loss.back(), l.epoch_acc.back(), l.seconds, l.images_per_second);
   });
   model.save(a.out);
-  fs::path curve = p.curve;
-  if (curve.empty()) curve = fs::path(a.out).replace_extension(".loss.png");
   char title[200];
   std::snprintf(title, sizeof title, "room classifier %s, %s, widths %s, seed %llu: training loss", p.size.c_str(),
                 p.loss == "focal" ? "focal (gamma 0.5)" : "cross-entropy", p.width.c_str(),
@@ -129,7 +132,7 @@ int cmd_train_perception(const TrainArgs& a) {
   if (!p.eval_buildings.empty()) {
     const auto t_eval = std::chrono::steady_clock::now();
     const engine::PanoramaSet test =
-        engine::cached_panorama_set(p.cache, engine::building_folders(p.eval_buildings), dc, render_progress("eval"));
+        engine::cached_panorama_set(p.cache, sim::list_building_folders(p.eval_buildings), dc, render_progress("eval"));
     const models::RoomScores s = models::score_room_classifier(model, test.images.front());
     std::fprintf(stderr, "train perception: on %s: class-averaged top-1 %.1f %%, top-5 %.1f %% (%d panoramas, %.0f s)\n",
                  p.eval_buildings.c_str(), s.class_avg_top1(), s.class_avg_top5(), test.images.front().size(),

@@ -10,6 +10,8 @@ set(TOPONAV_TEST_FURNITURE_CATALOGUE "${CMAKE_CURRENT_SOURCE_DIR}/resources/furn
 set(TOPONAV_TEST_FURNITURE_CACHE "${CMAKE_CURRENT_BINARY_DIR}/furniture_cache")
 
 add_executable(toponav_tests
+  core/test_atomic_file.cpp
+  core/test_output_path.cpp
   sim/test_building_io.cpp
   sim/procgen/test_generator.cpp
   sim/test_navigability.cpp
