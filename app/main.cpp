@@ -3,6 +3,10 @@
 
 #include <cstdio>
 #include <exception>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "app/commands.h"
 #include "models/allocator.h"
@@ -16,24 +20,26 @@ void add_force_flag(CLI::App* sub, bool& force) {
   sub->add_flag("--force", force, "write --out even when it holds files toponav did not write (they may be replaced or deleted)");
 }
 
-}  // namespace
+/// A subcommand: the CLI11 node its flags hang on and what runs it.
+struct Subcommand {
+  CLI::App* cli = nullptr;
+  std::function<int()> run;
+};
+using SubcommandTable = std::vector<Subcommand>;
 
-int main(int argc, char** argv) {
-  toponav::models::keep_freed_memory();  // before any thread: training is 4-5x faster (models/allocator.h)
-  if (argc >= 2 && std::string(argv[1]) == "bench") {
-#ifdef TOPONAV_HAVE_BENCH
-    return cmd_bench(argc - 1, argv + 1);
-#else
-    std::fprintf(stderr, "toponav: bench: this build has no benchmarks (configured with TOPONAV_BUILD_BENCHMARKS=OFF)\n");
-    return 2;
-#endif
-  }
+/// Registers `run` for subcommand `cli`; its arguments are owned by the table entry and returned
+/// for the flags to fill.
+template <class Args>
+Args& command(SubcommandTable& table, CLI::App* cli, std::function<int(const Args&)> run) {
+  auto args = std::make_shared<Args>();
+  table.push_back({cli, [args, run] { return run(*args); }});
+  return *args;
+}
 
-  CLI::App app{"toponav: a visual debugger for topological-map navigation agents"};
-  app.require_subcommand(1);
-
-  GenArgs gen;
+/// The world: generating, importing, inspecting and rendering buildings.
+void add_world_commands(CLI::App& app, SubcommandTable& table) {
   auto* g = app.add_subcommand("gen", "generate procedural buildings: DIR/<building_id>/ per building");
+  GenArgs& gen = command<GenArgs>(table, g, cmd_gen);
   g->add_option("--split", gen.split, "train | val | test")->check(CLI::IsMember({"train", "val", "test"}));
   g->add_option("--count", gen.count, "number of buildings (default: 61 train / 11 val / 18 test)")
       ->check(CLI::NonNegativeNumber);
@@ -42,35 +48,35 @@ int main(int argc, char** argv) {
   g->add_flag("--quiet", gen.quiet, "no progress output");
   add_force_flag(g, gen.force);
 
-  ImportMp3dArgs imp;
   auto* im = app.add_subcommand("import-mp3d", "import real MP3D navigation graphs and region labels");
+  ImportMp3dArgs& imp = command<ImportMp3dArgs>(table, im, cmd_import_mp3d);
   im->add_option("--connectivity", imp.connectivity, "folder of <scan>_connectivity.json")->required();
   im->add_option("--labels", imp.labels, "vp2room_label.json")->required();
   im->add_option("--scans", imp.scans, "file with one scan id per line (default: every scan in --labels)");
   im->add_option("--out", imp.out, "output folder: one <scan>/ per scan")->required();
   add_force_flag(im, imp.force);
 
-  ImportMeshArgs imesh;
   auto* ims = app.add_subcommand("import-mesh", "import a user's own building mesh with a regions file");
+  ImportMeshArgs& imesh = command<ImportMeshArgs>(table, ims, cmd_import_mesh);
   ims->add_option("mesh", imesh.mesh, "MESH (glTF, OBJ, PLY, FBX, IFC, ... anything assimp reads)")->required();
   ims->add_option("--regions", imesh.regions, "REGIONS.json")->required();
   ims->add_option("--out", imesh.out, "BUILDING_DIR to write")->required();
   add_force_flag(ims, imesh.force);
 
-  FurnitureCacheArgs fc;
   auto* fca = app.add_subcommand("furniture-cache",
                                  "decimate the furniture catalogue's models into the shared cache (gen does it on first use)");
+  FurnitureCacheArgs& fc = command<FurnitureCacheArgs>(table, fca, cmd_furniture_cache);
   fca->add_option("--catalogue", fc.catalogue, "folder of .sh3f catalogues (default: /usr/share/sweethome3d/furniture)");
   fca->add_option("--out", fc.out, "cache root (default: $TOPONAV_FURNITURE_CACHE or ~/.cache/toponav/furniture)");
   fca->add_flag("--force", fc.force, "rebuild even when up to date, and write into a --out holding other files");
 
-  InfoArgs info;
   auto* in = app.add_subcommand("info", "summarise a building directory");
+  InfoArgs& info = command<InfoArgs>(table, in, cmd_info);
   in->add_option("building", info.building, "BUILDING_DIR")->required();
   in->add_flag("--json", info.json, "machine-readable output");
 
-  PanoArgs pano;
   auto* pa = app.add_subcommand("pano", "render an equirectangular panorama");
+  PanoArgs& pano = command<PanoArgs>(table, pa, cmd_pano);
   pa->add_option("building", pano.building, "BUILDING_DIR")->required();
   pa->add_option("--viewpoint", pano.viewpoint, "viewpoint id (image_id)")->required();
   pa->add_option("--heading", pano.heading_deg, "heading of the centre column, degrees clockwise from +y");
@@ -80,23 +86,23 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"rgb", "depth", "region", "object"}));
   pa->add_option("--out", pano.out, "output PNG")->required();
 
-  MapArgs map;
   auto* ma = app.add_subcommand("map", "draw the top-down map of a building");
+  MapArgs& map = command<MapArgs>(table, ma, cmd_map);
   ma->add_option("building", map.building, "BUILDING_DIR")->required();
   ma->add_option("--out", map.out, "output PNG")->required();
   ma->add_option("--floor", map.floor, "one floor only (default: all floors side by side)");
 
-  EvalColourArgs ecol;
   auto* ec = app.add_subcommand("eval-colour",
                                 "nearest-mean-colour room classifier: how much a panorama's mean colour gives its room type away");
+  EvalColourArgs& ecol = command<EvalColourArgs>(table, ec, cmd_eval_colour);
   ec->add_option("--train", ecol.train, "folder of training building folders")->required();
   ec->add_option("--test", ecol.test, "folder of test building folders")->required();
   ec->add_option("--size", ecol.size, "panorama WIDTHxHEIGHT (default 128x64)");
   ec->add_option("--out", ecol.out, "write per-class figures as JSON");
   ec->add_flag("--quiet", ecol.quiet, "no progress");
 
-  StatsArgs stats;
   auto* st = app.add_subcommand("stats", "layout statistics of a building set, generated vs real");
+  StatsArgs& stats = command<StatsArgs>(table, st, cmd_stats);
   st->add_option("--buildings", stats.buildings, "folder of building folders")->required();
   st->add_option("--reference", stats.reference,
                  "MP3D folder (connectivity/, vp2room_label.trainval.json, scenes_train.txt); "
@@ -104,8 +110,12 @@ int main(int argc, char** argv) {
   st->add_option("--save-reference", stats.save_reference, "write the reference statistics as JSON");
   st->add_option("--json", stats.json_out, "also write the comparison as JSON");
 
-  EpisodesArgs eps;
+}
+
+/// Episodes, evaluation runs and their comparison.
+void add_run_commands(CLI::App& app, SubcommandTable& table) {
   auto* ep = app.add_subcommand("episodes", "make navigation episodes on a building set");
+  EpisodesArgs& eps = command<EpisodesArgs>(table, ep, cmd_episodes);
   ep->add_option("--buildings", eps.buildings, "folder of building folders");
   ep->add_option("--task", eps.task, "area | object")->check(CLI::IsMember({"area", "object"}));
   ep->add_option("--count", eps.count, "number of episodes")->check(CLI::PositiveNumber);
@@ -115,8 +125,8 @@ int main(int argc, char** argv) {
                  "score the instruction parser on a REVERIE file and exit (needs --labels)");
   ep->add_option("--labels", eps.labels, "vp2room_label.json giving the true goal rooms");
 
-  EvalArgs ev;
   auto* e = app.add_subcommand("eval", "run an agent on episodes and score it");
+  EvalArgs& ev = command<EvalArgs>(table, e, cmd_eval);
   e->add_option("--buildings", ev.buildings, "folder of building folders")->required();
   e->add_option("--episodes", ev.episodes, "episodes.json (ours, R2R- or REVERIE-style)")->required();
   e->add_option("--agent", ev.agent, "random | baseline | G | G,P | G,M | G,P,M; a star = ground truth (G*, G,P*, ...)");
@@ -128,13 +138,17 @@ int main(int argc, char** argv) {
   e->add_flag("--quiet", ev.quiet, "no progress bar");
   add_force_flag(e, ev.force);
 
-  DiffArgs df;
   auto* di = app.add_subcommand("diff", "episodes whose outcome differs between two results directories");
+  DiffArgs& df = command<DiffArgs>(table, di, cmd_diff);
   di->add_option("results_a", df.a, "RESULTS_A")->required();
   di->add_option("results_b", df.b, "RESULTS_B")->required();
 
-  TrainArgs tr;
+}
+
+/// Training and evaluating the learned models (and the room level of runs).
+void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string& command_line) {
   auto* t = app.add_subcommand("train", "build or train a model: markov (the type-Markov predictor table), perception (the room classifier), localizer (the same-room MLP)");
+  TrainArgs& tr = command<TrainArgs>(table, t, cmd_train);
   t->add_option("what", tr.what, "markov | perception | localizer")->required()->check(CLI::IsMember({"markov", "perception", "localizer"}));
   t->add_option("--buildings", tr.buildings, "train buildings")->required();
   t->add_option("--out", tr.out, "output file")->required();
@@ -164,8 +178,8 @@ int main(int argc, char** argv) {
   t->add_option("--classifier", tr.classifier, "localizer: room classifier weights (default: resources/models/room_classifier.tnw)");
   t->add_flag("--variants", tr.variants, "localizer: also train the other two pose variants next to --out (<stem>.<pose>.tnw)");
 
-  EvalPerceptionArgs evp;
   auto* ep2 = app.add_subcommand("eval-perception", "score the room classifier on a building set (class-averaged top-1/top-5)");
+  EvalPerceptionArgs& evp = command<EvalPerceptionArgs>(table, ep2, cmd_eval_perception);
   ep2->add_option("--buildings", evp.buildings, "folder of building folders")->required();
   ep2->add_option("--weights", evp.weights, "folder with room_classifier.tnw, or the file (default: resources/models)");
   ep2->add_option("--out", evp.out, "metrics.json (pictures beside it)")->required();
@@ -173,8 +187,12 @@ int main(int argc, char** argv) {
   ep2->add_option("--threads", evp.threads, "threads")->check(CLI::Range(1, 64));
   ep2->add_flag("--quiet", evp.quiet, "no progress");
 
-  EvalLocalizerArgs el;
   auto* elc = app.add_subcommand("eval-localizer", "same-room accuracy on balanced pairs (same floor, within 10 m) of test buildings");
+  EvalLocalizerArgs& el = command<EvalLocalizerArgs>(table, elc, [command_line](const EvalLocalizerArgs& a) {
+    EvalLocalizerArgs with_line = a;
+    with_line.command_line = command_line;
+    return cmd_eval_localizer(with_line);
+  });
   elc->add_option("--buildings", el.buildings, "test buildings")->required();
   elc->add_option("--weights", el.weights, "same-room weight files (default: resources/models/same_room.tnw)");
   elc->add_option("--classifier", el.classifier, "room classifier weights (default: resources/models/room_classifier.tnw)");
@@ -183,15 +201,23 @@ int main(int argc, char** argv) {
   elc->add_option("--out", el.out, "metrics JSON (same_room_accuracy = the first weights')")->required();
   elc->add_option("--append-md", el.append_md, "append a results table to this markdown file (docs/results.md)");
 
-  EvalMappingArgs em;
   auto* emc = app.add_subcommand("eval-mapping", "room level of eval runs: rooms created vs visited, purity, fused type accuracy");
+  EvalMappingArgs& em = command<EvalMappingArgs>(table, emc, [command_line](const EvalMappingArgs& a) {
+    EvalMappingArgs with_line = a;
+    with_line.command_line = command_line;
+    return cmd_eval_mapping(with_line);
+  });
   emc->add_option("--results", em.results, "eval results directories")->required();
   emc->add_option("--buildings", em.buildings, "replaces the traces' buildings root");
   emc->add_option("--out", em.out, "metrics JSON")->required();
   emc->add_option("--append-md", em.append_md, "append the table to this markdown file (docs/results.md)");
 
-  RenderArgs rend;
+}
+
+/// The debugger: headless frames and videos, the window, and the README's demo.
+void add_debugger_commands(CLI::App& app, SubcommandTable& table) {
   auto* rd = app.add_subcommand("render", "render the debugger's frames headlessly (PNG per step, MP4)");
+  RenderArgs& rend = command<RenderArgs>(table, rd, cmd_render);
   rd->add_option("--trace", rend.trace, "a trace file");
   rd->add_option("--results", rend.results, "an eval results directory: one video per matching episode");
   rd->add_option("--filter", rend.filter, "with --results: only episodes with this tag");
@@ -203,8 +229,8 @@ int main(int argc, char** argv) {
                  "videos: N frames per step, the N-1 in-between ones seen along the hop (played N times faster)");
   add_force_flag(rd, rend.force);
 
-  GuiArgs gui;
   auto* gu = app.add_subcommand("gui", "the debugger in a window");
+  GuiArgs& gui = command<GuiArgs>(table, gu, cmd_gui);
   gu->add_option("--buildings", gui.buildings, "folder of building folders (live mode, with --episodes)");
   gu->add_option("--episodes", gui.episodes, "episodes file (live mode)");
   gu->add_option("--trace", gui.trace, "replay a trace");
@@ -215,11 +241,35 @@ int main(int argc, char** argv) {
   gu->add_option("--screenshot", gui.screenshot, "debug: after --frames frames write the window to this PNG and exit");
   gu->add_option("--frames", gui.frames, "debug: frames to draw before --screenshot")->check(CLI::PositiveNumber);
 
-  DemoArgs demo;
   auto* de = app.add_subcommand("demo", "the README's main job: default buildings, panoramas and a map");
+  DemoArgs& demo = command<DemoArgs>(table, de, cmd_demo);
   de->add_option("--out", demo.out, "output folder");
   add_force_flag(de, demo.force);
 
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  toponav::models::keep_freed_memory();  // before any thread: training is 4-5x faster (models/allocator.h)
+  if (argc >= 2 && std::string(argv[1]) == "bench") {
+#ifdef TOPONAV_HAVE_BENCH
+    return cmd_bench(argc - 1, argv + 1);
+#else
+    std::fprintf(stderr, "toponav: bench: this build has no benchmarks (configured with TOPONAV_BUILD_BENCHMARKS=OFF)\n");
+    return 2;
+#endif
+  }
+
+  CLI::App app{"toponav: a visual debugger for topological-map navigation agents"};
+  app.require_subcommand(1);
+  std::string command_line = "toponav";  // recorded by the evaluations that write markdown
+  for (int i = 1; i < argc; ++i) command_line += " " + std::string(argv[i]);
+  SubcommandTable table;
+  add_world_commands(app, table);
+  add_run_commands(app, table);
+  add_model_commands(app, table, command_line);
+  add_debugger_commands(app, table);
   app.add_subcommand("bench", "run the benchmarks (Google Benchmark flags pass through)");
 
   try {
@@ -228,31 +278,8 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
-    if (*g) return cmd_gen(gen);
-    if (*im) return cmd_import_mp3d(imp);
-    if (*ims) return cmd_import_mesh(imesh);
-    if (*fca) return cmd_furniture_cache(fc);
-    if (*in) return cmd_info(info);
-    if (*pa) return cmd_pano(pano);
-    if (*ma) return cmd_map(map);
-    if (*st) return cmd_stats(stats);
-    if (*ec) return cmd_eval_colour(ecol);
-    if (*de) return cmd_demo(demo);
-    if (*ep) return cmd_episodes(eps);
-    if (*e) return cmd_eval(ev);
-    if (*di) return cmd_diff(df);
-    if (*t) return cmd_train(tr);
-    if (*elc) {
-      for (int i = 0; i < argc; ++i) el.command_line += (i ? " " : "") + std::string(i ? argv[i] : "toponav");
-      return cmd_eval_localizer(el);
-    }
-    if (*emc) {
-      for (int i = 0; i < argc; ++i) em.command_line += (i ? " " : "") + std::string(i ? argv[i] : "toponav");
-      return cmd_eval_mapping(em);
-    }
-    if (*ep2) return cmd_eval_perception(evp);
-    if (*rd) return cmd_render(rend);
-    if (*gu) return cmd_gui(gui);
+    for (const Subcommand& c : table)
+      if (*c.cli) return c.run();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "toponav: %s\n", e.what());
     return 1;

@@ -43,15 +43,9 @@ std::string file_name(const std::string& instr_id) {
   return s + ".json";
 }
 
-}  // namespace
-
-EvalSummary run_eval(const EvalConfig& cfg) {
-  const std::vector<Episode> episodes = load_episodes(cfg.episodes);
-  const AgentModules modules = AgentModules::resolve(cfg.agent.spec, cfg.markov, cfg.learned);
-  EvalSummary summary;
-  summary.slots = modules.slot_names(cfg.agent.spec);
-
-  // One simulator and scoring context per building, shared read-only by all workers.
+/// One simulator, ground truth and scoring context per building, shared read-only by all workers.
+std::map<std::string, World> load_worlds(const EvalConfig& cfg, const std::vector<Episode>& episodes,
+                                         const AgentModules& modules) {
   std::map<std::string, World> worlds;
   for (const Episode& e : episodes) {
     if (worlds.count(e.scan)) continue;
@@ -67,42 +61,51 @@ EvalSummary run_eval(const EvalConfig& cfg) {
     w.scoring = std::make_unique<ScoringContext>(*b, w.sim->visibility());
     worlds.emplace(e.scan, std::move(w));
   }
-  std::vector<Job> jobs;
-  for (size_t i = 0; i < episodes.size(); ++i)
-    for (size_t k = 0; k < episodes[i].instructions.size(); ++k) jobs.push_back({i, k});
+  return worlds;
+}
+
+/// Runs one entry (an instruction of an episode) to the end: its result, outcome and trace.
+JobResult run_job(const EvalConfig& cfg, const Episode& e, size_t instruction, const World& w,
+                  const AgentModules& modules, const std::map<std::string, std::string>& slots, const fs::path& root) {
+  JobResult r;
+  Agent agent(*w.sim, w.truth, e, instruction, cfg.agent, modules);
+  Trace t = cfg.write_traces ? trace_header(root, e, instruction, cfg.agent, slots) : Trace{};
+  while (!agent.done()) t.steps.push_back(agent.step());
+  const sim::NavGraph& g = w.sim->building().nav;
+  EpisodeRun run;
+  run.instr_id = agent.instr_id();
+  run.trajectory = agent.trajectory();
+  run.stopped = agent.stopped();
+  run.pred_obj_id = agent.grounded_object();
+  r.outcome = score_episode(*w.scoring, e, run);
+  r.result.instr_id = run.instr_id;
+  r.result.pred_obj_id = e.obj_id ? run.pred_obj_id : std::nullopt;
+  for (size_t s = 0; s < run.trajectory.size(); ++s)
+    r.result.trajectory.push_back({g.viewpoints[run.trajectory[s]].id, agent.headings()[s], 0.0});
+  if (cfg.write_traces) {
+    record_result(t, agent);
+    r.trace = trace_json(t);
+  }
+  return r;
+}
+
+/// Runs `jobs` on a pool of threads; each result lands in its job's slot, so the order (and every
+/// byte written) is the same whatever the number of threads.
+std::vector<JobResult> run_jobs(const EvalConfig& cfg, const std::vector<Episode>& episodes, const std::vector<Job>& jobs,
+                                const std::map<std::string, World>& worlds, const AgentModules& modules,
+                                const std::map<std::string, std::string>& slots) {
   std::vector<JobResult> out(jobs.size());
   const fs::path root = fs::absolute(cfg.buildings).lexically_normal();
-
   std::atomic<size_t> next{0};
   std::atomic<int> done{0};
   std::mutex mu;
-  const auto t0 = std::chrono::steady_clock::now();
   auto worker = [&] {
     for (size_t j = next++; j < jobs.size(); j = next++) {
-      JobResult& r = out[j];
       try {
         const Episode& e = episodes[jobs[j].episode];
-        const World& w = worlds.at(e.scan);
-        Agent agent(*w.sim, w.truth, e, jobs[j].instruction, cfg.agent, modules);
-        Trace t = cfg.write_traces ? trace_header(root, e, jobs[j].instruction, cfg.agent, summary.slots) : Trace{};
-        while (!agent.done()) t.steps.push_back(agent.step());
-        const sim::NavGraph& g = w.sim->building().nav;
-        EpisodeRun run;
-        run.instr_id = agent.instr_id();
-        run.trajectory = agent.trajectory();
-        run.stopped = agent.stopped();
-        run.pred_obj_id = agent.grounded_object();
-        r.outcome = score_episode(*w.scoring, e, run);
-        r.result.instr_id = run.instr_id;
-        r.result.pred_obj_id = e.obj_id ? run.pred_obj_id : std::nullopt;
-        for (size_t s = 0; s < run.trajectory.size(); ++s)
-          r.result.trajectory.push_back({g.viewpoints[run.trajectory[s]].id, agent.headings()[s], 0.0});
-        if (cfg.write_traces) {
-          record_result(t, agent);
-          r.trace = trace_json(t);
-        }
+        out[j] = run_job(cfg, e, jobs[j].instruction, worlds.at(e.scan), modules, slots, root);
       } catch (const std::exception& ex) {
-        r.error = ex.what();
+        out[j].error = ex.what();
       }
       const int d = ++done;
       if (cfg.progress) {
@@ -116,20 +119,18 @@ EvalSummary run_eval(const EvalConfig& cfg) {
   std::vector<std::thread> pool;
   for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
-  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  for (size_t j = 0; j < jobs.size(); ++j)
-    if (!out[j].error.empty()) throw sim::Error(cfg.episodes.string(), out[j].error);
+  return out;
+}
 
+/// Writes the results folder (DESIGN.md): everything lands in a staging folder next to OUT, then
+/// one rename replaces toponav's own earlier output.
+void write_results_dir(const EvalConfig& cfg, const EvalSummary& summary, const std::vector<JobResult>& out) {
   std::vector<ResultEntry> results;
   std::vector<Outcome> outcomes;
   for (const JobResult& r : out) {
     results.push_back(r.result);
     outcomes.push_back(r.outcome);
   }
-  summary.metrics = aggregate(outcomes);
-  summary.entries = static_cast<int>(jobs.size());
-
-  // Everything lands in a temp dir next to OUT, then one rename.
   toponav::StagingDir staging(cfg.out);
   const fs::path& tmp = staging.path();
   save_results(results, tmp / "results.json");
@@ -137,12 +138,37 @@ EvalSummary run_eval(const EvalConfig& cfg) {
   save_metrics(summary.metrics, summary.slots, tmp / "metrics.json");
   fs::create_directory(tmp / "traces");
   if (cfg.write_traces)
-    for (size_t j = 0; j < out.size(); ++j) {
-      std::ofstream f(tmp / "traces" / file_name(out[j].result.instr_id), std::ios::binary);
-      f << out[j].trace;
+    for (const JobResult& r : out) {
+      std::ofstream f(tmp / "traces" / file_name(r.result.instr_id), std::ios::binary);
+      f << r.trace;
       if (!f) throw sim::Error((tmp / "traces").string(), "write failed");
     }
   staging.commit();
+}
+
+}  // namespace
+
+EvalSummary run_eval(const EvalConfig& cfg) {
+  const std::vector<Episode> episodes = load_episodes(cfg.episodes);
+  const AgentModules modules = AgentModules::resolve(cfg.agent.spec, cfg.markov, cfg.learned);
+  EvalSummary summary;
+  summary.slots = modules.slot_names(cfg.agent.spec);
+  const std::map<std::string, World> worlds = load_worlds(cfg, episodes, modules);
+  std::vector<Job> jobs;
+  for (size_t i = 0; i < episodes.size(); ++i)
+    for (size_t k = 0; k < episodes[i].instructions.size(); ++k) jobs.push_back({i, k});
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<JobResult> out = run_jobs(cfg, episodes, jobs, worlds, modules, summary.slots);
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (const JobResult& r : out)
+    if (!r.error.empty()) throw sim::Error(cfg.episodes.string(), r.error);
+
+  std::vector<Outcome> outcomes;
+  for (const JobResult& r : out) outcomes.push_back(r.outcome);
+  summary.metrics = aggregate(outcomes);
+  summary.entries = static_cast<int>(jobs.size());
+  write_results_dir(cfg, summary, out);
   return summary;
 }
 
