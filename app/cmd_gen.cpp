@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "core/atomic_file.h"
 #include "app/resources.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
@@ -24,8 +25,10 @@ int cmd_gen(const GenArgs& a) {
   // Before anything is written: without the catalogue the buildings would differ under the same ids.
   const std::shared_ptr<const sim::FurnitureLibrary> furniture = load_furniture_library();
   // Build everything in a staging folder beside OUT, then move each building in: OUT only ever
-  // holds complete building folders.
-  const fs::path staging = sim::make_temp_dir_for(out);
+  // holds complete building folders. The staging folder is never committed as a whole: its
+  // destructor removes it (emptied, or whatever is left when something throws).
+  const toponav::StagingDir stage(out);
+  const fs::path& staging = stage.path();
   std::vector<std::string> ids(count);
   std::atomic<int> next{0}, done{0};
   std::mutex mu;
@@ -53,14 +56,10 @@ int cmd_gen(const GenArgs& a) {
   std::vector<std::thread> pool;
   for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
-  if (!error.empty()) {
-    fs::remove_all(staging);
-    throw sim::Error("gen", error);
-  }
+  if (!error.empty()) throw sim::Error("gen", error);
   if (fs::exists(out) && !fs::is_directory(out)) fs::remove(out);  // a file the user gave up with --force
   fs::create_directories(out);
   for (const std::string& id : ids) sim::commit_dir(staging / id, out / id);
-  fs::remove_all(staging);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!a.quiet) std::fprintf(stderr, "%sgen: %d %s buildings in %.1f s -> %s\n", tty ? "\r" : "", count, a.split.c_str(), secs, out.string().c_str());
   return 0;

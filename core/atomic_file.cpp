@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 #include <random>
+#include <regex>
 #include <system_error>
 
 #include "core/error.h"
@@ -68,7 +69,12 @@ void remove_quietly(const fs::path& p) {
 
 }  // namespace
 
-bool is_temp_name(const std::string& name) { return name.size() > 1 && name[0] == '.' && name.find(".tmp") != std::string::npos; }
+bool is_temp_name(const std::string& name) {
+  // Exactly the shapes toponav makes — temp_name_beside's, and older builds' ".<name>.tmp<digits>",
+  // ".<name>.tmp-<pid>[-<n>][.png|.mp4]" — so a user's ".tmp/" or ".notes.tmp" is never taken for ours.
+  static const std::regex shape(R"(\..+\.tmp(-[0-9a-f]{16}.*|[0-9]+(_[0-9]+)?|-[0-9]+(-[0-9]+)?(\.png|\.mp4)?))");
+  return std::regex_match(name, shape);
+}
 
 fs::path make_temp_file_beside(const fs::path& target_in, const std::string& suffix) {
   const fs::path target = without_trailing_slash(target_in);

@@ -1,5 +1,7 @@
 #include "core/output_path.h"
 
+#include <fnmatch.h>
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -16,14 +18,9 @@ namespace {
 
 constexpr size_t kNamesShown = 5;  //!< foreign entries named in the refusal; the rest counted
 
-/// A name against a pattern with at most one '*'. A '*' never matches a hidden name, as in a shell.
+/// A name against a shell pattern (fnmatch: *, ?, [0-9]); a wildcard never matches a hidden name.
 bool matches(const std::string& pattern, const std::string& name) {
-  const auto star = pattern.find('*');
-  if (star == std::string::npos) return name == pattern;
-  if (name.empty() || name[0] == '.') return false;
-  const std::string head = pattern.substr(0, star), tail = pattern.substr(star + 1);
-  return name.size() >= head.size() + tail.size() && name.compare(0, head.size(), head) == 0 &&
-         name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+  return ::fnmatch(pattern.c_str(), name.c_str(), FNM_PERIOD) == 0;
 }
 
 /// The folder `out` goes into, or its nearest existing ancestor when that folder is still to be

@@ -18,7 +18,7 @@ struct OutputEntry {
   OutputEntry(std::string name, bool folder = false, std::string holds = "")
       : name(std::move(name)), folder(folder), holds(std::move(holds)) {}
 
-  std::string name;   //!< exact name, or a pattern with one '*' ("frame_*.png", "*")
+  std::string name;   //!< exact name, or a shell pattern ("frame_[0-9]*.png", "*")
   bool folder;        //!< a folder (shown with a trailing '/') rather than a file
   std::string holds;  //!< folders only: a file it must hold to count ("connectivity.json"); "" = any
 };

@@ -61,6 +61,7 @@ sim::SimulatorConfig agent_simulator_config(const AgentSpec& spec, const AgentMo
   sc.render = false;
   sc.world_panorama = modules.perception && modules.perception->needs_pixels() && !spec.random;
   sc.render_config.threads = 1;
+  sc.cache_bytes = 0;  // the learned perception remembers each viewpoint; a panorama cache would only hold memory
   return sc;
 }
 

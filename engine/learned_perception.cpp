@@ -71,7 +71,7 @@ const RoomClassification& LearnedPerception::camera(const sim::Observation& o) c
   }
   if (!o.world_panorama)
     throw sim::Error(o.building_id, "the learned perception needs panoramas; the observation at " + o.viewpoint + " has none");
-  auto out = std::make_shared<const RoomClassification>(classify_panorama(*classifier_, *o.world_panorama));
+  auto out = std::make_shared<const RoomClassification>(classify_panorama(*classifier_, o.world_panorama->get()));
   std::lock_guard<std::mutex> lock(mu_);
   return *cameras_.emplace(key, out).first->second;
 }
@@ -89,7 +89,7 @@ ClassDistribution LearnedPerception::view(const sim::Observation& o, const sim::
   }
   if (!o.world_panorama)
     throw sim::Error(o.building_id, "the learned perception needs panoramas; the observation at " + o.viewpoint + " has none");
-  const ClassDistribution d = classify_panorama(*classifier_, panorama_sector(*o.world_panorama, c.heading)).distribution;
+  const ClassDistribution d = classify_panorama(*classifier_, panorama_sector(o.world_panorama->get(), c.heading)).distribution;
   std::lock_guard<std::mutex> lock(mu_);
   return views_.emplace(key, d).first->second;
 }

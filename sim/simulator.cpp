@@ -66,8 +66,21 @@ Observation Simulator::observe(int index, double heading, bool done) const {
   }
   o.building_id = building_->id;
   if (renderer_ && config_.render) o.panorama = render(index, heading, config_.pano_width, config_.pano_height);
-  if (renderer_ && config_.world_panorama)
-    o.world_panorama = render(index, 0.0, config_.world_pano_width, config_.world_pano_height);
+  if (renderer_ && config_.world_panorama) {
+    // Captures the renderer and cache by shared_ptr: the image can be asked for after the simulator is gone.
+    o.world_panorama = std::make_shared<const LazyImage>(
+        [renderer = renderer_, cache = cache_, at = Eigen::Vector3f(o.position.cast<float>()), index, w = config_.world_pano_width,
+         h = config_.world_pano_height]() -> std::shared_ptr<const RenderOutput> {
+          const std::shared_ptr<const RenderOutput> full =
+              cache ? cache->panorama(index, 0.0, w, h) : std::make_shared<RenderOutput>(renderer->render_panorama(at, 0.0, w, h));
+          auto seen = std::make_shared<RenderOutput>();
+          seen->width = full->width;
+          seen->height = full->height;
+          seen->rgb = full->rgb;
+          seen->depth = full->depth;
+          return seen;
+        });
+  }
   for (int id : (*visible_)[index]) {
     const Object* obj = nullptr;
     for (const Object& x : building_->objects)

@@ -2,7 +2,9 @@
 /// @file
 /// @brief The simulator: reset(episode) → Observation, step(action) → Observation (DESIGN.md).
 /// Works on buildings with geometry (panoramas, visible objects) and graph-only ones (neither).
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,6 +36,24 @@ struct VisibleObject {
   double distance = 0.0;    //!< m to its box centre
 };
 
+/// @brief A sensor image rendered on first use and kept (thread-safe; copies of an observation
+/// share it), so an observation costs no render unless its pixels are looked at — a perception
+/// that remembers a viewpoint never asks twice.
+class LazyImage {
+ public:
+  explicit LazyImage(std::function<std::shared_ptr<const RenderOutput>()> render) : render_(std::move(render)) {}
+  /// @brief The image (rendered by the first call).
+  const RenderOutput& get() const {
+    std::call_once(once_, [this] { image_ = render_(); });
+    return *image_;
+  }
+
+ private:
+  std::function<std::shared_ptr<const RenderOutput>()> render_;
+  mutable std::once_flag once_;
+  mutable std::shared_ptr<const RenderOutput> image_;
+};
+
 /// @brief What the agent perceives after reset or a step.
 struct Observation {
   std::string viewpoint;                 //!< image_id
@@ -44,9 +64,10 @@ struct Observation {
   std::string building_id;               //!< the scan (MatterSim's scanId)
   std::shared_ptr<const RenderOutput> panorama;  //!< null for graph-only buildings or when off
   /// World-aligned panorama (centre column along heading 0, as MP3D's skyboxes): what a learned
-  /// perception sees, so it does not depend on the agent's heading. Null unless
-  /// SimulatorConfig::world_panorama (and for graph-only buildings).
-  std::shared_ptr<const RenderOutput> world_panorama;
+  /// perception sees, so it does not depend on the agent's heading. Colour and depth only: the
+  /// region and object label channels are left empty (they are ground truth). Rendered when first
+  /// looked at. Null unless SimulatorConfig::world_panorama (and for graph-only buildings).
+  std::shared_ptr<const LazyImage> world_panorama;
   std::vector<Candidate> candidates;     //!< sorted by viewpoint index
   std::vector<VisibleObject> objects;    //!< empty for graph-only buildings
   bool done = false;                     //!< STOP was taken

@@ -76,7 +76,13 @@ LiveSession::LiveSession(engine::Agent agent, engine::Trace trace_header) : head
 
 int LiveSession::add_branch(engine::Agent agent, const std::string& name) {
   Branch br{name, header_, {}, std::move(agent), -1, 0};
-  br.trace.agent = br.agent.config().spec.str();
+  // the branch's own agent, not the header's (a re-run may use another spec, steps or top-k)
+  const engine::AgentConfig& cfg = br.agent.config();
+  br.trace.agent = cfg.spec.str();
+  br.trace.slots = br.agent.modules().slot_names(cfg.spec);
+  br.trace.max_steps = cfg.max_steps;
+  br.trace.top_k = cfg.top_k;
+  br.trace.seed = cfg.seed;
   branches_.push_back(std::move(br));
   return size() - 1;
 }

@@ -118,6 +118,9 @@ TEST(AtomicFile, TempNames) {
   EXPECT_FALSE(is_temp_name("results.json"));
   EXPECT_FALSE(is_temp_name(".hidden"));
   EXPECT_FALSE(is_temp_name("notes.tmp"));  // a user's file, not hidden
+  EXPECT_FALSE(is_temp_name(".tmp"));        // a user's hidden scratch folder
+  EXPECT_FALSE(is_temp_name(".notes.tmp"));
+  EXPECT_FALSE(is_temp_name(".draft.tmp-notes"));
 }
 
 TEST(StagingDir, RemovedWhenNotCommitted) {

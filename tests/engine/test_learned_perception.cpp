@@ -106,7 +106,11 @@ TEST(LearnedPerception, RunsAnAgentEpisodeEndToEndAndNamesItself) {
   EXPECT_EQ(p->perceive(o).feature, tiny_perception()->perceive(o).feature);
   // the world-aligned panorama does not depend on the agent's heading
   const sim::Observation turned = probe.reset({b->nav.viewpoints[0].id, 2.5});
-  EXPECT_EQ(turned.world_panorama->rgb, o.world_panorama->rgb);
+  EXPECT_EQ(turned.world_panorama->get().rgb, o.world_panorama->get().rgb);
+  // colour and depth only: the label channels are ground truth
+  EXPECT_FALSE(o.world_panorama->get().depth.empty());
+  EXPECT_TRUE(o.world_panorama->get().region.empty());
+  EXPECT_TRUE(o.world_panorama->get().object.empty());
 }
 
 TEST(LearnedPerception, GraphOnlyBuildingIsAOneLineError) {

@@ -126,7 +126,9 @@ TEST(ObservationBoundary, LearnedSlotsAreHandedObservationsAndTheObservedRoomGra
     EXPECT_EQ(o.viewpoint, r.viewpoint);
     EXPECT_EQ(o.building_id, b->id);
     ASSERT_TRUE(o.world_panorama);
-    EXPECT_EQ(o.world_panorama->width, 512);
+    EXPECT_EQ(o.world_panorama->get().width, 512);
+    EXPECT_TRUE(o.world_panorama->get().region.empty());  // no label channels reach a learned slot
+    EXPECT_TRUE(o.world_panorama->get().object.empty());
   }
   // the predictor saw the agent's scene graph of each step: its rooms, fused distributions, edges
   ASSERT_EQ(spy_g->seen.size(), recs.size());
