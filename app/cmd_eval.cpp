@@ -13,16 +13,8 @@
 
 namespace toponav::app {
 
-namespace {
-
-/// What eval writes into its results folder (DESIGN.md "Results directory"), nothing else.
-const toponav::OutputLayout kResultsLayout{
-    {"results.json"}, {"outcomes.json"}, {"metrics.json"}, {"traces", /*folder=*/true}};
-
-}  // namespace
-
 int cmd_eval(const EvalArgs& a) {
-  const std::filesystem::path out = toponav::check_output_folder(a.out, kResultsLayout, a.force);
+  const std::filesystem::path out = toponav::check_output_folder(a.out, engine::results_dir_layout(), a.force);
   engine::EvalConfig cfg;
   cfg.textures = furniture_textures();
   cfg.buildings = a.buildings;
@@ -33,6 +25,7 @@ int cmd_eval(const EvalArgs& a) {
   cfg.agent.seed = a.seed;
   cfg.threads = a.threads;
   cfg.out = out;
+  cfg.force = a.force;
   cfg.markov = type_markov_for(cfg.agent.spec);
   cfg.learned = learned_perception_for(cfg.agent.spec);
   const bool tty = ::isatty(2);

@@ -143,10 +143,18 @@ void write_results_dir(const EvalConfig& cfg, const EvalSummary& summary, const 
       f << r.trace;
       if (!f) throw sim::Error((tmp / "traces").string(), "write failed");
     }
+  // Checked again at the end: a run takes minutes, and the user may have put files there meanwhile.
+  toponav::check_output_folder(cfg.out, results_dir_layout(), cfg.force);
   staging.commit();
 }
 
 }  // namespace
+
+const toponav::OutputLayout& results_dir_layout() {
+  static const toponav::OutputLayout layout{
+      {"results.json"}, {"outcomes.json"}, {"metrics.json"}, {"traces", /*folder=*/true}};
+  return layout;
+}
 
 EvalSummary run_eval(const EvalConfig& cfg) {
   const std::vector<Episode> episodes = load_episodes(cfg.episodes);

@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 
+#include "core/output_path.h"
 #include "engine/agent.h"
 #include "engine/metrics.h"
 #include "engine/type_markov.h"
@@ -25,10 +26,15 @@ struct EvalConfig {
   std::shared_ptr<sim::TextureStore> textures;    //!< where the buildings' furniture textures resolve
   int threads = 0;                   //!< 0 = hardware concurrency
   std::filesystem::path out;         //!< results directory (written atomically)
+  bool force = false;                //!< --force: replace `out` even when it holds others' files
   bool write_traces = true;
   /// Progress callback (done, total); may be empty.
   std::function<void(int, int)> progress;
 };
+
+/// @brief What eval writes into its results folder (DESIGN.md "Results directory"), nothing else:
+/// an existing folder holding anything more is not toponav's to replace (core/output_path.h).
+const toponav::OutputLayout& results_dir_layout();
 
 struct EvalSummary {
   Metrics metrics;

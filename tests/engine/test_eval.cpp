@@ -173,3 +173,28 @@ TEST(Eval, BadEpisodesFileIsAOneLineErrorAndWritesNothing) {
                            episodes_file().string() + " --agent G,X --out " + out.string() + " 2>/dev/null";
   EXPECT_NE(std::system(cmd2.c_str()), 0);
 }
+
+TEST(Eval, FilesAUserPutIntoTheResultsFolderDuringARunAreNeverReplaced) {
+  // cmd_eval checks --out before the run; run_eval checks again right before its one rename,
+  // so a file that appeared meanwhile (here: before run_eval, after that first check) survives.
+  const fs::path out = fixture().parent_path() / "results_user_file";
+  fs::remove_all(out);
+  const EvalSummary first = run_eval(config("G*,P*,M", 2, out));  // toponav's own output
+  ASSERT_GT(first.entries, 0);
+  { std::ofstream(out / "notes.txt") << "mine"; }
+  try {
+    run_eval(config("G*,P*,M", 2, out));
+    FAIL() << "replaced a folder holding a user's file";
+  } catch (const toponav::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("notes.txt"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::exists(out / "notes.txt"));
+  EXPECT_TRUE(fs::exists(out / "metrics.json"));  // the earlier run is still there
+  size_t left = 0;  // no staging folder left beside it
+  for (const auto& e : fs::directory_iterator(out.parent_path()))
+    left += e.path().filename().string().find(".results_user_file.tmp") == 0;
+  EXPECT_EQ(left, 0u);
+  EvalConfig forced = config("G*,P*,M", 2, out);
+  forced.force = true;
+  EXPECT_NO_THROW(run_eval(forced));
+}
