@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/core/error_of.h"
+
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -36,17 +38,7 @@ int leftovers(const fs::path& dir) {
   return n;
 }
 
-/// The message of the Error `f` throws; fails the test when it throws none.
-template <class F>
-std::string error_of(F f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no toponav::Error thrown";
-  return "";
-}
+using test::error_of;
 
 void expect_one_line_naming(const std::string& msg, const fs::path& path) {
   EXPECT_EQ(msg.rfind(path.string() + ": ", 0), 0u) << msg;

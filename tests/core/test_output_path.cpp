@@ -3,6 +3,8 @@
 #include "core/output_path.h"
 
 #include <gtest/gtest.h>
+
+#include "tests/core/error_of.h"
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -32,16 +34,7 @@ void touch(const fs::path& f) {
   std::ofstream(f) << "x";
 }
 
-template <class F>
-std::string error_of(F f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no toponav::Error thrown";
-  return "";
-}
+using test::error_of;
 
 void expect_one_line(const std::string& msg) { EXPECT_EQ(msg.find('\n'), std::string::npos) << msg; }
 
