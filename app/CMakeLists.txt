@@ -28,6 +28,7 @@ add_library(toponav_app_commands STATIC
   cmd_diff.cpp
   cmd_eval.cpp
   cmd_train.cpp
+  cmd_predictor.cpp
   cmd_localizer.cpp
   cmd_eval_mapping.cpp
   cmd_train_perception.cpp

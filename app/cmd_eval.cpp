@@ -26,7 +26,7 @@ int cmd_eval(const EvalArgs& a) {
   cfg.threads = a.threads;
   cfg.out = out;
   cfg.force = a.force;
-  cfg.markov = type_markov_for(cfg.agent.spec);
+  cfg.predictor = predictor_for(cfg.agent.spec, a.predictor);
   cfg.learned = learned_perception_for(cfg.agent.spec);
   const bool tty = ::isatty(2);
   if (!a.quiet && tty)

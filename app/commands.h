@@ -103,6 +103,7 @@ struct EvalArgs {
   std::string buildings;
   std::string episodes;
   std::string agent = "G,P,M";
+  std::string predictor;       //!< G's weights ("" = resources/models/predictor.tnw; "markov" = the stand-in)
   int max_steps = 15;
   int top_k = 3;
   uint64_t seed = 0;
@@ -138,6 +139,14 @@ struct TrainPerceptionArgs {
   bool quiet = false;
 };
 
+/// @brief `train predictor` options (the CGGN, app/cmd_predictor.cpp).
+struct TrainPredictorArgs {
+  std::string val;          //!< validation buildings (a validation loss on the curve)
+  int iterations = 0;       //!< 0 = the default of engine::PredictorTraining
+  int hidden = 0, layers = 0, mixtures = 0, nodes = 0;  //!< 0 = models::CggnConfig's
+  double soft_share = -1;   //!< < 0 = the default
+};
+
 struct TrainArgs {
   std::string what;            //!< markov | perception | localizer (predictor | navigator later)
   std::string buildings;
@@ -147,11 +156,27 @@ struct TrainArgs {
   std::string pose = "fourier";  //!< localizer: none | raw | fourier
   std::string classifier;        //!< localizer: room classifier weights ("" = the shipped one)
   bool variants = false;         //!< localizer: also train the other two pose variants (<out stem>.<pose>.tnw)
+  TrainPredictorArgs predictor;
 };
 int cmd_train(const TrainArgs& a);
 int cmd_train_perception(const TrainArgs& a);
 /// @brief `train localizer`: the same-room MLP (app/cmd_localizer.cpp).
 int cmd_train_localizer(const TrainArgs& a);
+
+/// @brief `train predictor` (app/cmd_predictor.cpp).
+int cmd_train_predictor(const TrainArgs& a);
+
+struct EvalPredictorArgs {
+  std::string buildings;
+  std::string weights;   //!< "" = resources/models/predictor.tnw
+  std::string markov;    //!< type-Markov table ("" = resources/type_markov.json)
+  int nodes = 5;         //!< B; the weights must generate this many
+  int samples = 3000;
+  uint64_t seed = 0;
+  int threads = 0;
+  std::string out;
+};
+int cmd_eval_predictor(const EvalPredictorArgs& a);
 
 struct EvalLocalizerArgs {
   std::string buildings;             //!< test buildings

@@ -2,7 +2,9 @@
 
 #include "app/resources.h"
 #include "engine/learned_perception.h"
+#include "engine/learned_prediction.h"
 #include "engine/room_classifier_input.h"
+#include "engine/type_markov.h"
 
 namespace toponav::app {
 
@@ -12,13 +14,16 @@ std::shared_ptr<const engine::Perception> learned_perception_for(const engine::A
   return engine::load_learned_perception(dir / engine::kRoomClassifierFile, dir / engine::kSameRoomFile);
 }
 
-std::shared_ptr<const engine::TypeMarkovTable> type_markov_for(const engine::AgentSpec& spec) {
+std::shared_ptr<const engine::Predictor> predictor_for(const engine::AgentSpec& spec, const std::string& predictor) {
   if (!spec.subgoal || spec.subgoal_oracle) return nullptr;
-  return std::make_shared<const engine::TypeMarkovTable>(engine::load_type_markov(resources_dir() / "type_markov.json"));
+  if (predictor == kMarkovPredictor)
+    return engine::make_type_markov_predictor(engine::load_type_markov(resources_dir() / "type_markov.json"));
+  return engine::load_cggn_predictor(predictor.empty() ? resources_dir() / "models" / engine::kPredictorFile
+                                                       : std::filesystem::path(predictor));
 }
 
-engine::AgentModules shipped_modules(const engine::AgentSpec& spec) {
-  return engine::AgentModules::resolve(spec, type_markov_for(spec), learned_perception_for(spec));
+engine::AgentModules shipped_modules(const engine::AgentSpec& spec, const std::string& predictor) {
+  return engine::AgentModules::resolve(spec, predictor_for(spec, predictor), learned_perception_for(spec));
 }
 
 }  // namespace toponav::app

@@ -134,6 +134,7 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
   e->add_option("--top-k", ev.top_k, "k of the P rule")->check(CLI::PositiveNumber);
   e->add_option("--seed", ev.seed, "seed of the random agent and the noisy oracles");
   e->add_option("--threads", ev.threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  e->add_option("--predictor", ev.predictor, "G: CGGN weights (default resources/models/predictor.tnw), or 'markov' for the type-Markov stand-in");
   e->add_option("--out", ev.out, "results directory")->required();
   e->add_flag("--quiet", ev.quiet, "no progress bar");
   add_force_flag(e, ev.force);
@@ -147,9 +148,9 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
 
 /// Training and evaluating the learned models (and the room level of runs).
 void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string& command_line) {
-  auto* t = app.add_subcommand("train", "build or train a model: markov (the type-Markov predictor table), perception (the room classifier), localizer (the same-room MLP)");
+  auto* t = app.add_subcommand("train", "build or train a model: markov (the type-Markov predictor table), perception (the room classifier), localizer (the same-room MLP), predictor (the CGGN graph predictor)");
   TrainArgs& tr = command<TrainArgs>(table, t, cmd_train);
-  t->add_option("what", tr.what, "markov | perception | localizer")->required()->check(CLI::IsMember({"markov", "perception", "localizer"}));
+  t->add_option("what", tr.what, "markov | perception | localizer | predictor")->required()->check(CLI::IsMember({"markov", "perception", "localizer", "predictor"}));
   t->add_option("--buildings", tr.buildings, "train buildings")->required();
   t->add_option("--out", tr.out, "output file")->required();
   t->add_option("--seed", tr.seed, "seed");
@@ -169,14 +170,36 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
     t->add_option("--eval-buildings", tp.eval_buildings, "perception: score on these buildings after training");
     t->add_option("--report", tp.report, "perception: JSON with settings, times and scores");
     t->add_option("--cache", tp.cache, "perception, localizer: folder caching rendered panorama sets");
-    t->add_option("--threads", tp.threads, "perception: threads for rendering and training")->check(CLI::Range(1, 64));
-    t->add_flag("--quiet", tp.quiet, "perception: no progress");
+    t->add_option("--threads", tp.threads, "perception, predictor: threads for rendering and training")->check(CLI::Range(1, 64));
+    t->add_flag("--quiet", tp.quiet, "perception, predictor: no progress");
   }
 
   t->add_option("--pose", tr.pose, "localizer: pose input none | raw | fourier (default fourier, L = 5)")
       ->check(CLI::IsMember({"none", "raw", "fourier"}));
   t->add_option("--classifier", tr.classifier, "localizer: room classifier weights (default: resources/models/room_classifier.tnw)");
   t->add_flag("--variants", tr.variants, "localizer: also train the other two pose variants next to --out (<stem>.<pose>.tnw)");
+
+  {  // predictor (the CGGN); docs/prediction.md
+    auto& tp = tr.predictor;
+    t->add_option("--val", tp.val, "predictor: validation buildings (validation loss on the curve)");
+    t->add_option("--iterations", tp.iterations, "predictor: Adam steps of 60 samples (default 3000)")->check(CLI::Range(1, 1000000));
+    t->add_option("--hidden", tp.hidden, "predictor: node state size")->check(CLI::Range(1, 4096));
+    t->add_option("--layers", tp.layers, "predictor: rounds of message passing (R)")->check(CLI::Range(1, 64));
+    t->add_option("--mixtures", tp.mixtures, "predictor: Bernoulli mixture components (K)")->check(CLI::Range(1, 256));
+    t->add_option("--nodes", tp.nodes, "predictor: rooms generated per step (B, default 5)")->check(CLI::Range(1, 64));
+    t->add_option("--soft-share", tp.soft_share, "predictor: share of samples with noisy room distributions (default 0.5)")->check(CLI::Range(0.0, 1.0));
+  }
+
+  auto* epr = app.add_subcommand("eval-predictor", "graph prediction scores of the CGGN and the type-Markov chain on the same samples");
+  EvalPredictorArgs& evr = command<EvalPredictorArgs>(table, epr, cmd_eval_predictor);
+  epr->add_option("--buildings", evr.buildings, "folder of building folders (generated or import-mp3d)")->required();
+  epr->add_option("--weights", evr.weights, "CGGN weights (default: resources/models/predictor.tnw)");
+  epr->add_option("--markov", evr.markov, "type-Markov table of the baseline (default: resources/type_markov.json)");
+  epr->add_option("--nodes", evr.nodes, "rooms generated (B; the weights' own)")->check(CLI::Range(1, 64));
+  epr->add_option("--samples", evr.samples, "samples")->check(CLI::Range(1, 10000000));
+  epr->add_option("--seed", evr.seed, "sample seed");
+  epr->add_option("--threads", evr.threads, "threads")->check(CLI::Range(1, 64));
+  epr->add_option("--out", evr.out, "FILE.json")->required();
 
   auto* ep2 = app.add_subcommand("eval-perception", "score the room classifier on a building set (class-averaged top-1/top-5)");
   EvalPerceptionArgs& evp = command<EvalPerceptionArgs>(table, ep2, cmd_eval_perception);

@@ -11,6 +11,11 @@ add_library(toponav_engine
   perception.cpp
   type_markov.cpp
   prediction.cpp
+  predictor_data.cpp
+  predictor_training.cpp
+  predictor_eval.cpp
+  learned_prediction.cpp
+  hindsight.cpp
   navigator.cpp
   agent.cpp
   trace.cpp

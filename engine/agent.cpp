@@ -10,7 +10,7 @@
 
 namespace toponav::engine {
 
-AgentModules AgentModules::resolve(const AgentSpec& spec, std::shared_ptr<const TypeMarkovTable> markov,
+AgentModules AgentModules::resolve(const AgentSpec& spec, std::shared_ptr<const Predictor> predictor,
                                    std::shared_ptr<const Perception> learned) {
   AgentModules m;
   if (spec.perception_oracle) {
@@ -28,8 +28,9 @@ AgentModules AgentModules::resolve(const AgentSpec& spec, std::shared_ptr<const 
     if (spec.subgoal_oracle) {
       m.predictor_oracle = make_oracle_predictor();
     } else {
-      if (!markov) throw sim::Error("--agent", "G needs the type-Markov table (resources/type_markov.json)");
-      m.predictor = make_type_markov_predictor(*markov);
+      if (!predictor)
+        throw sim::Error("--agent", "G needs a graph predictor (resources/models/predictor.tnw, or --predictor FILE)");
+      m.predictor = std::move(predictor);
     }
   }
   return m;

@@ -26,13 +26,14 @@ namespace toponav::engine {
 struct AgentModules {
   std::shared_ptr<const Perception> perception;               //!< learned P
   std::shared_ptr<const OraclePerception> perception_oracle;  //!< P*, P~ (and the random agent's)
-  std::shared_ptr<const Predictor> predictor;                 //!< G (stand-in until learned); null without G
+  std::shared_ptr<const Predictor> predictor;                 //!< G (the CGGN, or the type-Markov stand-in); null without G
   std::shared_ptr<const OraclePredictor> predictor_oracle;    //!< G*
   /// @brief Resolves a spec: P* → ground truth, P~ → the noisy oracle, otherwise `learned` (the
-  /// learned perception, engine/learned_perception.h; required then); G* → oracle, G → the
-  /// type-Markov table (required then), no G → none.
+  /// learned perception, engine/learned_perception.h; required then); G* → oracle, G →
+  /// `predictor` (required then: the CGGN, engine/learned_prediction.h, or the type-Markov
+  /// stand-in), no G → none.
   /// @throws sim::Error("--agent", ...) when a required implementation is missing
-  static AgentModules resolve(const AgentSpec& spec, std::shared_ptr<const TypeMarkovTable> markov,
+  static AgentModules resolve(const AgentSpec& spec, std::shared_ptr<const Predictor> predictor,
                               std::shared_ptr<const Perception> learned = nullptr);
   /// @brief Implementation per slot, for metrics.json and traces.
   std::map<std::string, std::string> slot_names(const AgentSpec& spec) const;

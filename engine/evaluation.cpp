@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "core/atomic_file.h"
+#include "engine/hindsight.h"
 #include "engine/results_io.h"
 #include "engine/trace.h"
 #include "sim/building_io.h"
@@ -33,6 +34,7 @@ struct JobResult {
   ResultEntry result;
   Outcome outcome;
   std::string trace;  //!< JSON text
+  std::optional<double> next_room_accuracy;  //!< hindsight on G (engine/hindsight.h)
   std::string error;
 };
 
@@ -71,6 +73,7 @@ JobResult run_job(const EvalConfig& cfg, const Episode& e, size_t instruction, c
   Agent agent(*w.sim, w.truth, e, instruction, cfg.agent, modules);
   Trace t = cfg.write_traces ? trace_header(root, e, instruction, cfg.agent, slots) : Trace{};
   while (!agent.done()) t.steps.push_back(agent.step());
+  r.next_room_accuracy = next_room_accuracy(t.steps);
   const sim::NavGraph& g = w.sim->building().nav;
   EpisodeRun run;
   run.instr_id = agent.instr_id();
@@ -158,7 +161,7 @@ const toponav::OutputLayout& results_dir_layout() {
 
 EvalSummary run_eval(const EvalConfig& cfg) {
   const std::vector<Episode> episodes = load_episodes(cfg.episodes);
-  const AgentModules modules = AgentModules::resolve(cfg.agent.spec, cfg.markov, cfg.learned);
+  const AgentModules modules = AgentModules::resolve(cfg.agent.spec, cfg.predictor, cfg.learned);
   EvalSummary summary;
   summary.slots = modules.slot_names(cfg.agent.spec);
   const std::map<std::string, World> worlds = load_worlds(cfg, episodes, modules);
@@ -175,6 +178,9 @@ EvalSummary run_eval(const EvalConfig& cfg) {
   std::vector<Outcome> outcomes;
   for (const JobResult& r : out) outcomes.push_back(r.outcome);
   summary.metrics = aggregate(outcomes);
+  std::vector<std::pair<std::string, std::optional<double>>> hindsight;
+  for (const JobResult& r : out) hindsight.emplace_back(r.result.instr_id, r.next_room_accuracy);
+  summary.metrics.set_prediction_accuracy(hindsight);
   summary.entries = static_cast<int>(jobs.size());
   write_results_dir(cfg, summary, out);
   return summary;

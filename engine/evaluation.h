@@ -21,7 +21,7 @@ struct EvalConfig {
   std::filesystem::path buildings;   //!< root folder of building folders
   std::filesystem::path episodes;    //!< episodes file
   AgentConfig agent;
-  std::shared_ptr<const TypeMarkovTable> markov;  //!< required for an unstarred G
+  std::shared_ptr<const Predictor> predictor;     //!< required for an unstarred G
   std::shared_ptr<const Perception> learned;      //!< required for an unstarred P (neither P* nor P~)
   std::shared_ptr<sim::TextureStore> textures;    //!< where the buildings' furniture textures resolve
   int threads = 0;                   //!< 0 = hardware concurrency

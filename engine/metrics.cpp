@@ -152,6 +152,17 @@ Outcome score_episode(const sim::Building& b, const Episode& e, const EpisodeRun
   return score_episode(ScoringContext(b), e, run);
 }
 
+void Metrics::set_prediction_accuracy(const std::vector<std::pair<std::string, std::optional<double>>>& per_entry) {
+  prediction_next_room_accuracy_per_episode.clear();
+  double sum = 0.0;
+  int n = 0;
+  for (const auto& [id, v] : per_entry) {
+    prediction_next_room_accuracy_per_episode[id] = v;
+    if (v) sum += *v, ++n;
+  }
+  prediction_next_room_accuracy = n ? std::optional<double>(sum / n) : std::nullopt;
+}
+
 double spl_term(bool success, double shortest, double path_length) {
   if (!success) return 0.0;
   const double m = std::max(shortest, path_length);

@@ -106,6 +106,13 @@ struct Metrics {
   double wrong_room_rate = 0, wrong_room_stop_rate = 0;  //!< % of the failed entries
   std::map<char, std::map<char, int>> stop_confusion;  //!< goal code → stop code ('-': no region) → count
   std::map<std::string, int> tags;                     //!< every tag of kFailureTags, zeros included
+  /// Hindsight on G (engine/hindsight.h): per entry, % of room entries whose type the step
+  /// before's first imagined node named (null: no G, or no room entered) ...
+  std::map<std::string, std::optional<double>> prediction_next_room_accuracy_per_episode;
+  /// ... and its mean over the entries that have one (null when none has).
+  std::optional<double> prediction_next_room_accuracy;
+  /// @brief Sets both from per-entry values.
+  void set_prediction_accuracy(const std::vector<std::pair<std::string, std::optional<double>>>& per_entry);
 };
 
 /// @brief SR, OSR, SPL, spl_nearest, RGS, RGSPL, nav error (means over the entries), the

@@ -48,21 +48,9 @@ class TypeMarkov final : public Predictor {
     p.source = name();
     const auto gi = sim::region_code_index(in.goal);
     if (!gi) return p;
-    ClassDistribution cur = in.current_distribution();
-    std::vector<double> links;
-    double p_continue = 1.0 - cur[*gi];  // the walk goes on only while not yet at the goal type
-    for (int k = 0; k < kMaxImagined && argmax_code(cur) != in.goal; ++k) {
-      ClassDistribution next(N, 0.0);
-      for (int c = 0; c < N; ++c) {
-        if (cur[c] <= 0) continue;
-        const double* d = &probs_[(c * N + *gi) * N];
-        for (int n = 0; n < N; ++n) next[n] += cur[c] * d[n];
-      }
-      p.nodes.push_back({next, -1});
-      links.push_back(p_continue);
-      p_continue *= 1.0 - next[*gi];
-      cur = next;
-    }
+    const MarkovChain chain = type_markov_chain(probs_, in.current_distribution(), *gi, kMaxImagined, true);
+    for (const auto& d : chain.nodes) p.nodes.push_back({d, -1});
+    const std::vector<double>& links = chain.links;
     p.edge_probs = chain_edges(links);
     return p;
   }
@@ -73,6 +61,26 @@ class TypeMarkov final : public Predictor {
 };
 
 }  // namespace
+
+MarkovChain type_markov_chain(const std::vector<double>& probs, ClassDistribution cur, int goal, int max_nodes,
+                              bool stop_at_goal) {
+  MarkovChain m;
+  const char goal_code = sim::kRegionCodes[goal].code;
+  double p_continue = 1.0 - cur[goal];  // the walk goes on only while not yet at the goal type
+  for (int k = 0; k < max_nodes && (!stop_at_goal || argmax_code(cur) != goal_code); ++k) {
+    ClassDistribution next(N, 0.0);
+    for (int c = 0; c < N; ++c) {
+      if (cur[c] <= 0) continue;
+      const double* d = &probs[(c * N + goal) * N];
+      for (int n = 0; n < N; ++n) next[n] += cur[c] * d[n];
+    }
+    m.nodes.push_back(next);
+    m.links.push_back(p_continue);
+    p_continue *= 1.0 - next[goal];
+    cur = next;
+  }
+  return m;
+}
 
 std::unique_ptr<OraclePredictor> make_oracle_predictor() { return std::make_unique<Oracle>(); }
 std::unique_ptr<Predictor> make_type_markov_predictor(TypeMarkovTable table) {

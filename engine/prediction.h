@@ -57,6 +57,18 @@ class OraclePredictor {
   virtual std::string name() const = 0;
 };
 
+/// @brief The type-Markov chain from the current room's distribution: node k + 1 = Σ_c P(· | c,
+/// goal) · node k; links[k] = the probability that the walk had not reached the goal type before
+/// node k (node k links to node k − 1, node 0 to the current room). `stop_at_goal` ends the
+/// chain once its most likely type is the goal (the agent's predictor); without, it always
+/// yields max_nodes nodes (the evaluation's). `probs`: TypeMarkovTable::probabilities().
+struct MarkovChain {
+  std::vector<ClassDistribution> nodes;
+  std::vector<double> links;
+};
+MarkovChain type_markov_chain(const std::vector<double>& probs, ClassDistribution cur, int goal, int max_nodes,
+                              bool stop_at_goal);
+
 /// @brief G*: the true rooms on the shortest path ahead, one-hot, edges of probability 1.
 std::unique_ptr<OraclePredictor> make_oracle_predictor();
 /// @brief G stand-in: chains P(next | current, goal) from the table, stopping at the goal type.

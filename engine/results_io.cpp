@@ -168,6 +168,9 @@ std::vector<Outcome> load_outcomes(const fs::path& file) {
 }
 
 void save_metrics(const Metrics& m, const std::map<std::string, std::string>& slots, const fs::path& file) {
+  auto opt_json = [](const std::optional<double>& v) { return v ? json(*v) : json(); };
+  json per_episode = json::object();
+  for (const auto& [id, v] : m.prediction_next_room_accuracy_per_episode) per_episode[id] = opt_json(v);
   json confusion = json::object();
   for (const auto& [goal, row] : m.stop_confusion)
     for (const auto& [stop, count] : row) confusion[code_string(goal)][code_string(stop)] = count;
@@ -185,6 +188,8 @@ void save_metrics(const Metrics& m, const std::map<std::string, std::string>& sl
       {"stop_confusion", std::move(confusion)},
       {"tags", m.tags},
       {"slots", slots},
+      {"prediction_next_room_accuracy", opt_json(m.prediction_next_room_accuracy)},
+      {"prediction_next_room_accuracy_per_episode", std::move(per_episode)},
   };
   sim::write_json_atomically(file, j);
 }
@@ -224,6 +229,16 @@ MetricsFile load_metrics(const fs::path& file) {
   for (const auto& [slot, impl] : slots.items()) {
     if (!impl.is_string()) f.fail("slot \"" + slot + "\" is not a string");
     out.slots[slot] = impl.get<std::string>();
+  }
+  if (f.has("prediction_next_room_accuracy") && !f.at("prediction_next_room_accuracy").is_null())
+    m.prediction_next_room_accuracy = f.number("prediction_next_room_accuracy");
+  if (f.has("prediction_next_room_accuracy_per_episode")) {
+    const json& per = f.at("prediction_next_room_accuracy_per_episode");
+    if (!per.is_object()) f.fail("\"prediction_next_room_accuracy_per_episode\" is not an object");
+    for (const auto& [id, v] : per.items()) {
+      if (!v.is_null() && !v.is_number()) f.fail("prediction accuracy of \"" + id + "\" is not a number");
+      m.prediction_next_room_accuracy_per_episode[id] = v.is_null() ? std::nullopt : std::optional<double>(v.get<double>());
+    }
   }
   return out;
 }

@@ -1,6 +1,8 @@
 #include "sim/json_file.h"
 #include "engine/trace.h"
 
+#include "engine/hindsight.h"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -221,7 +223,9 @@ std::string trace_json(const Trace& t) {
                   {"steps", steps},
                   {"trajectory", t.trajectory},
                   {"stopped", t.stopped},
-                  {"grounded_object", t.grounded_object ? json(*t.grounded_object) : json()}};
+                  {"grounded_object", t.grounded_object ? json(*t.grounded_object) : json()},
+                  {"prediction_next_room_accuracy",
+                   t.prediction_next_room_accuracy ? json(*t.prediction_next_room_accuracy) : json()}};
   return j.dump() + "\n";
 }
 
@@ -247,6 +251,7 @@ void record_result(Trace& t, const Agent& agent) {
   t.trajectory = agent.trajectory_ids();
   t.stopped = agent.stopped();
   t.grounded_object = agent.grounded_object();
+  t.prediction_next_room_accuracy = next_room_accuracy(t.steps);
 }
 
 void save_trace(const Trace& t, const std::filesystem::path& file) {
@@ -287,6 +292,8 @@ Trace load_trace(const std::filesystem::path& file) {
     t.trajectory = j.at("trajectory").get<std::vector<std::string>>();
     t.stopped = j.at("stopped").get<bool>();
     if (!j.at("grounded_object").is_null()) t.grounded_object = j.at("grounded_object").get<int>();
+    if (j.contains("prediction_next_room_accuracy") && !j.at("prediction_next_room_accuracy").is_null())
+      t.prediction_next_room_accuracy = j.at("prediction_next_room_accuracy").get<double>();
   } catch (const json::exception& e) {
     std::string what = e.what();
     if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);

@@ -33,6 +33,9 @@ struct Trace {
   std::vector<std::string> trajectory;       //!< viewpoint ids, start first
   bool stopped = false;
   std::optional<int> grounded_object;
+  /// Hindsight (engine/hindsight.h): % of room entries whose type the step before's first
+  /// imagined node named; none without G or without a room entry.
+  std::optional<double> prediction_next_room_accuracy;
 };
 
 /// @brief The one builder of a trace's header (everything but the steps and the result) for
@@ -40,7 +43,8 @@ struct Trace {
 /// (AgentModules::slot_names). `buildings_root` is made absolute and normal.
 Trace trace_header(const std::filesystem::path& buildings_root, const Episode& episode, size_t instruction,
                    const AgentConfig& config, std::map<std::string, std::string> slots);
-/// @brief Fills the result fields of `t` (trajectory ids, stopped, grounded object) from a finished agent.
+/// @brief Fills the result fields of `t` (trajectory ids, stopped, grounded object) from a finished
+/// agent, and the hindsight accuracy from t.steps.
 void record_result(Trace& t, const Agent& agent);
 
 /// @brief Writes a trace (JSON; probabilities rounded to 5 significant digits) atomically.

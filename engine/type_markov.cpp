@@ -30,8 +30,18 @@ std::vector<double> TypeMarkovTable::probabilities(double alpha) const {
 
 void TypeMarkovTable::add(const sim::NavGraph& nav) {
   const sim::RoomGraph g(nav);
-  const int n = g.size();
-  auto code_of = [&](int i) { return sim::region_code_index(g.node(i).code).value_or(sim::kOtherRoomIndex); };
+  std::vector<int> type;
+  std::vector<std::vector<int>> adjacent;
+  for (int i = 0; i < g.size(); ++i) {
+    type.push_back(sim::region_code_index(g.node(i).code).value_or(sim::kOtherRoomIndex));
+    adjacent.push_back(g.neighbours(i));
+  }
+  add(type, adjacent);
+}
+
+void TypeMarkovTable::add(const std::vector<int>& type, const std::vector<std::vector<int>>& adjacent) {
+  const int n = static_cast<int>(type.size());
+  auto code_of = [&](int i) { return type[static_cast<size_t>(i)]; };
   for (int goal = 0; goal < 30; ++goal) {
     std::vector<int> targets;
     for (int i = 0; i < n; ++i)
@@ -44,13 +54,13 @@ void TypeMarkovTable::add(const sim::NavGraph& nav) {
     while (!q.empty()) {
       const int u = q.front();
       q.pop();
-      for (int v : g.neighbours(u))
+      for (int v : adjacent[static_cast<size_t>(u)])
         if (dist[v] < 0) dist[v] = dist[u] + 1, q.push(v);
     }
     for (int r = 0; r < n; ++r) {
       if (dist[r] <= 0) continue;  // a goal room itself, or unreachable
       std::vector<int> next;
-      for (int v : g.neighbours(r))
+      for (int v : adjacent[static_cast<size_t>(r)])
         if (dist[v] == dist[r] - 1) next.push_back(v);
       for (int v : next) at(code_of(r), goal, code_of(v)) += 1.0 / next.size();
     }

@@ -27,6 +27,8 @@ struct TypeMarkovTable {
   /// @brief Adds one building: for every room and every other type present, the type of the next
   /// room on the room-graph shortest paths towards the nearest room of that type (ties split).
   void add(const sim::NavGraph& nav);
+  /// @brief The same for a room graph given as a class index per room and ascending adjacency.
+  void add(const std::vector<int>& type, const std::vector<std::vector<int>>& adjacent);
 };
 
 void save_type_markov(const TypeMarkovTable& t, const std::filesystem::path& file);

@@ -16,6 +16,7 @@ add_library(toponav_models STATIC
   room_classifier.cpp
   same_room.cpp
   room_classifier_training.cpp
+  cggn.cpp
 )
 add_library(toponav::models ALIAS toponav_models)
 target_include_directories(toponav_models PUBLIC ${PROJECT_SOURCE_DIR})

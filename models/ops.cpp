@@ -1,7 +1,10 @@
 #include "models/ops.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
+
+#include "models/parallel.h"
 
 namespace toponav::models {
 namespace {
@@ -183,5 +186,82 @@ Var sum(const Var& a) {
 }
 
 Var mean(const Var& a) { return scale(sum(a), 1.0f / static_cast<float>(a->value.size())); }
+
+Var gather_rows(const Var& a, std::vector<int> idx) {
+  const int cols = cols_of(a->value), rows = rows_of(a->value);
+  Tensor y({static_cast<int>(idx.size()), cols});
+  auto Y = y.mat();
+  const auto A = a->value.mat();
+  for (size_t k = 0; k < idx.size(); ++k) {
+    assert(idx[k] >= 0 && idx[k] < rows);
+    Y.row(static_cast<int>(k)) = A.row(idx[k]);
+  }
+  (void)rows;
+  return make_node(std::move(y), {a}, [idx = std::move(idx)](Node& self) {
+    auto G = self.parents[0]->grad_buffer().mat();
+    const auto g = self.grad.mat();
+    for (size_t k = 0; k < idx.size(); ++k) G.row(idx[k]) += g.row(static_cast<int>(k));
+  });
+}
+
+Var scatter_add_rows(const Var& a, std::vector<int> idx, int rows) {
+  const int cols = cols_of(a->value);
+  assert(static_cast<size_t>(rows_of(a->value)) == idx.size());
+  Tensor y({rows, cols});
+  auto Y = y.mat();
+  const auto A = a->value.mat();
+  for (size_t k = 0; k < idx.size(); ++k) {
+    assert(idx[k] >= 0 && idx[k] < rows);
+    Y.row(idx[k]) += A.row(static_cast<int>(k));
+  }
+  return make_node(std::move(y), {a}, [idx = std::move(idx)](Node& self) {
+    auto G = self.parents[0]->grad_buffer().mat();
+    const auto g = self.grad.mat();
+    for (size_t k = 0; k < idx.size(); ++k) G.row(static_cast<int>(k)) += g.row(idx[k]);
+  });
+}
+
+Var linear_blocked(const Var& x, const Var& weight, const Var& bias) {
+  const int M = rows_of(x->value), K = cols_of(x->value), N = cols_of(weight->value);
+  assert(rows_of(weight->value) == K && bias->value.size() == static_cast<size_t>(N));
+  const int blocks = (M + kLinearBlockRows - 1) / kLinearBlockRows;
+  Tensor y({M, N});
+  {
+    const auto X = x->value.mat();
+    const auto W = weight->value.mat();
+    const auto b = bias->value.mat(1, N);
+    auto Y = y.mat();
+    parallel_for(blocks, [&](int k) {
+      const int r0 = k * kLinearBlockRows, n = std::min(kLinearBlockRows, M - r0);
+      Y.middleRows(r0, n).noalias() = X.middleRows(r0, n) * W;
+      Y.middleRows(r0, n).rowwise() += b.row(0);
+    });
+  }
+  return make_node(std::move(y), {x, weight, bias}, [M, K, N, blocks](Node& self) {
+    Node& X = *self.parents[0];
+    Node& W = *self.parents[1];
+    Node& B = *self.parents[2];
+    const auto g = self.grad.mat();
+    if (X.requires_grad) {
+      auto dX = X.grad_buffer().mat();
+      const auto Wv = W.value.mat();
+      parallel_for(blocks, [&](int k) {
+        const int r0 = k * kLinearBlockRows, n = std::min(kLinearBlockRows, M - r0);
+        dX.middleRows(r0, n).noalias() += g.middleRows(r0, n) * Wv.transpose();
+      });
+    }
+    if (W.requires_grad) {
+      std::vector<Matrix> part(static_cast<size_t>(blocks));
+      const auto Xv = X.value.mat();
+      parallel_for(blocks, [&](int k) {
+        const int r0 = k * kLinearBlockRows, n = std::min(kLinearBlockRows, M - r0);
+        part[static_cast<size_t>(k)].noalias() = Xv.middleRows(r0, n).transpose() * g.middleRows(r0, n);
+      });
+      auto dW = W.grad_buffer().mat(K, N);
+      for (const Matrix& p : part) dW += p;
+    }
+    if (B.requires_grad) B.grad_buffer().mat(1, N) += g.colwise().sum();
+  });
+}
 
 }  // namespace toponav::models

@@ -41,4 +41,14 @@ Var sum(const Var& a);
 /// Mean of all elements → [1].
 Var mean(const Var& a);
 
+/// Rows idx[k] of [M, N] → [idx.size(), N]; gradients of repeated rows add up.
+Var gather_rows(const Var& a, std::vector<int> idx);
+/// Row e of [E, N] added into row idx[e] of a zero [rows, N] (segment sums, message aggregation).
+Var scatter_add_rows(const Var& a, std::vector<int> idx, int rows);
+/// x W + b (x [M, K], W [K, N], b [N]) in fixed blocks of kLinearBlockRows rows spread over
+/// parallel_for; the weight gradient sums the blocks' products in block order, so the bytes are
+/// the same for every thread count. For the large edge batches of graph networks.
+Var linear_blocked(const Var& x, const Var& weight, const Var& bias);
+inline constexpr int kLinearBlockRows = 256;
+
 }  // namespace toponav::models

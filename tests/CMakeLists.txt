@@ -40,6 +40,7 @@ add_executable(toponav_tests
   app/debugger/test_render_cli.cpp
   app/test_cli.cpp
   app/test_perception_cli.cpp
+  app/test_predictor_cli.cpp
   engine/test_same_room_eval.cpp
   models/test_gradients.cpp
   models/test_training.cpp
@@ -48,6 +49,8 @@ add_executable(toponav_tests
   models/test_same_room.cpp
   models/test_room_classifier.cpp
   models/test_allocator.cpp
+  models/test_cggn.cpp
+  engine/test_predictor.cpp
 )
 target_include_directories(toponav_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(toponav_tests PRIVATE

@@ -22,6 +22,8 @@ inline constexpr Rgb kHighlight{255, 214, 0};   //!< the current node / the chos
 inline constexpr Rgb kTeacher{80, 220, 120};    //!< the teacher's action
 inline constexpr Rgb kMasked{95, 95, 100};      //!< masked actions
 inline constexpr Rgb kPathSoFar{230, 40, 40};
+inline constexpr Rgb kRight{70, 200, 90};      //!< hindsight: the imagination was right
+inline constexpr Rgb kWrong{235, 70, 60};      //!< hindsight: it was wrong
 inline constexpr Rgb kShortestPath{255, 255, 255};
 
 /// @brief `c` as an ImGui colour with alpha `a` in [0, 255].

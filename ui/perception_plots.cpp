@@ -22,7 +22,8 @@ void text(cv::Mat& m, const std::string& s, cv::Point p, double scale = 0.45, co
 
 }  // namespace
 
-cv::Mat draw_loss_curve(const std::vector<float>& batch_loss, const std::vector<float>& epoch_loss, const std::string& title) {
+cv::Mat draw_loss_curve(const std::vector<float>& batch_loss, const std::vector<float>& epoch_loss, const std::string& title,
+                        const std::string& x_label, const std::string& point_label) {
   const int W = 800, H = 420, l = 60, r = 20, t = 40, b = 50;
   cv::Mat m(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
   text(m, title, {l, 25}, 0.55);
@@ -41,7 +42,7 @@ cv::Mat draw_loss_curve(const std::vector<float>& batch_loss, const std::vector<
   }
   const int step = std::max(1, static_cast<int>(epochs / 10));
   for (int e = 0; e <= static_cast<int>(epochs); e += step) text(m, std::to_string(e), {px(e) - 5, H - b + 18}, 0.4);
-  text(m, "epoch", {W / 2 - 20, H - 12}, 0.45);
+  text(m, x_label, {W / 2 - 20 - 4 * (static_cast<int>(x_label.size()) - 5), H - 12}, 0.45);
   std::vector<cv::Point> pts;
   for (size_t i = 0; i < batch_loss.size(); ++i) pts.emplace_back(px((static_cast<double>(i) + 0.5) / per_epoch), py(batch_loss[i]));
   cv::polylines(m, pts, false, cv::Scalar(230, 190, 150), 1, cv::LINE_AA);
@@ -50,8 +51,9 @@ cv::Mat draw_loss_curve(const std::vector<float>& batch_loss, const std::vector<
   cv::polylines(m, pts, false, kBlue, 2, cv::LINE_AA);
   for (const auto& p : pts) cv::circle(m, p, 3, kBlue, cv::FILLED, cv::LINE_AA);
   cv::rectangle(m, {l, t}, {W - r, H - b}, kInk);
-  text(m, "per batch", {W - 200, t + 18}, 0.4, cv::Scalar(200, 150, 100));
-  text(m, "epoch mean", {W - 110, t + 18}, 0.4, kBlue);
+  const int label_x = W - 30 - 8 * static_cast<int>(point_label.size());
+  text(m, "per batch", {label_x - 90, t + 18}, 0.4, cv::Scalar(200, 150, 100));
+  text(m, point_label, {label_x, t + 18}, 0.4, kBlue);
   return m;
 }
 

@@ -8,9 +8,12 @@
 
 namespace toponav::ui {
 
-/// @brief Loss per batch (thin, light) and mean per epoch (thick) against epochs.
+/// @brief Loss per batch (thin, light) and one value per epoch (thick: by default the epoch's
+/// mean) against epochs; `x_label` and `point_label` rename the two for other units (e.g. a
+/// validation loss every 100 iterations).
 cv::Mat draw_loss_curve(const std::vector<float>& batch_loss, const std::vector<float>& epoch_loss,
-                        const std::string& title);
+                        const std::string& title, const std::string& x_label = "epoch",
+                        const std::string& point_label = "epoch mean");
 
 /// @brief One pair of bars (top-1, top-5, percent) per class, labelled "<code> <name> (n)".
 cv::Mat draw_per_class_accuracy(const std::string& codes, const std::vector<double>& top1,

@@ -1,5 +1,7 @@
 #include "ui/scene_graph_panel.h"
 
+#include "engine/hindsight.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -236,6 +238,31 @@ void draw_imagined(const GraphCanvas& g) {
   }
 }
 
+/// Hindsight at a room entry: the entered room ringed green (the step before's first imagined
+/// node named its type) or red, and a line saying what was imagined and what it is, with the
+/// episode's tally so far.
+void draw_hindsight(const GraphCanvas& g, const EpisodeView& view, const PanelRect& panel) {
+  const auto& steps = view.trace->steps;
+  int right = 0, entries = 0;
+  for (const auto& c : engine::room_entry_checks(steps))
+    if (c.step <= g.r.step) ++entries, right += c.right();
+  const PanelRect area = content_rect(panel);
+  const auto check = engine::room_entry_check(steps, static_cast<size_t>(view.step));
+  std::string line;
+  if (check) {
+    const bool ok = check->right();
+    if (g.r.room >= 0 && static_cast<size_t>(g.r.room) < g.l.rooms.size())
+      g.dl->AddCircle(g.l.rooms[static_cast<size_t>(g.r.room)], g.l.room_radius + 7, u32(ok ? kRight : kWrong), 28, 3.0f);
+    line = std::string("hindsight: entered ") + code_name(check->actual) + ", imagined " + code_name(check->predicted) +
+           (ok ? " - right" : " - wrong");
+  } else if (entries > 0) {
+    line = "hindsight:";
+  }
+  if (entries > 0) line += "   " + std::to_string(right) + "/" + std::to_string(entries) + " room entries imagined right so far";
+  if (!line.empty())
+    text_at(g.dl, {area.x, area.y + area.h - 26}, u32(check ? (check->right() ? kRight : kWrong) : kDimText), line);
+}
+
 }  // namespace
 
 void draw_scene_graph_panel(const EpisodeView& view, const UiState& ui, const PanelRect& panel) {
@@ -253,6 +280,7 @@ void draw_scene_graph_panel(const EpisodeView& view, const UiState& ui, const Pa
   draw_rooms(g);
   draw_cameras(g);
   draw_imagined(g);
+  draw_hindsight(g, view, panel);
   const PanelRect c = content_rect(panel);
   text_at(dl, {c.x, c.y + c.h - 12}, u32(kDimText), "solid: mapped rooms   dashed: imagined   yellow ring: current");
   (void)ui;

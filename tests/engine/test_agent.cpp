@@ -46,10 +46,10 @@ AgentConfig config(const std::string& spec, int max_steps = 15, uint64_t seed = 
 // The behaviour tests run the unstarred perception slot with the noisy oracle in place of the
 // learned one (the learned perception has its own tests in test_learned_perception.cpp).
 AgentModules modules(const std::string& spec) {
-  auto table = std::make_shared<TypeMarkovTable>();
+  std::shared_ptr<const Predictor> markov = make_type_markov_predictor(TypeMarkovTable{});
   AgentSpec s = AgentSpec::parse(spec);
   if (!s.perception_oracle) s.perception_noisy = true;
-  return AgentModules::resolve(s, table);
+  return AgentModules::resolve(s, markov);
 }
 
 Agent agent(const sim::Simulator& w, const Episode& e, size_t k, AgentConfig c, AgentModules m) {
@@ -90,7 +90,7 @@ TEST(AgentSpec, ParsesThePaperConfigurations) {
   EXPECT_FALSE(AgentSpec::parse("G,P~").needs_pixels());
   EXPECT_THROW(AgentSpec::parse("P,P~"), sim::Error);
   // an unstarred P without a learned implementation loaded is a one-line error, not a fallback
-  EXPECT_THROW(AgentModules::resolve(AgentSpec::parse("G,P"), std::make_shared<TypeMarkovTable>()), sim::Error);
+  EXPECT_THROW(AgentModules::resolve(AgentSpec::parse("G,P"), make_type_markov_predictor(TypeMarkovTable{})), sim::Error);
   EXPECT_TRUE(AgentSpec::parse("G,P*").perception_oracle);
   EXPECT_TRUE(AgentSpec::parse("G").needs_pixels());
   EXPECT_FALSE(AgentSpec::parse("G*,P*,M").needs_pixels());

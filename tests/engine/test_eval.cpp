@@ -82,7 +82,7 @@ EvalConfig config(const std::string& spec, int threads, const fs::path& out) {
   c.episodes = episodes_file();
   c.agent.spec = AgentSpec::parse(spec);
   c.agent.seed = 3;
-  c.markov = std::make_shared<TypeMarkovTable>();
+  c.predictor = make_type_markov_predictor(TypeMarkovTable{});
   c.threads = threads;
   c.out = out;
   return c;

@@ -73,7 +73,7 @@ TEST(LearnedPerception, RunsAnAgentEpisodeEndToEndAndNamesItself) {
   const auto b = generated();
   const auto p = tiny_perception();
   const AgentSpec spec = AgentSpec::parse("G,P,M");
-  const AgentModules m = AgentModules::resolve(spec, std::make_shared<TypeMarkovTable>(), p);
+  const AgentModules m = AgentModules::resolve(spec, make_type_markov_predictor(TypeMarkovTable{}), p);
   AgentConfig cfg;
   cfg.spec = spec;
   cfg.max_steps = 6;
@@ -120,7 +120,7 @@ TEST(LearnedPerception, GraphOnlyBuildingIsAOneLineError) {
   cfg.spec = spec;
   Episode e = episode_to(*b, 'k');
   try {
-    const AgentModules m = AgentModules::resolve(spec, std::make_shared<TypeMarkovTable>(), tiny_perception());
+    const AgentModules m = AgentModules::resolve(spec, make_type_markov_predictor(TypeMarkovTable{}), tiny_perception());
     const sim::Simulator w(b, agent_simulator_config(spec, m));
     Agent a(w, GroundTruth::of(w), e, 0, cfg, m);
     FAIL() << "ran on a graph-only building";

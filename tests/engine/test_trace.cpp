@@ -30,7 +30,7 @@ Trace sample_trace() {
   if (e.path.empty()) e.path.push_back(b->nav.viewpoints[start].id);
   AgentConfig c;
   c.spec = AgentSpec::parse("G,P~,M");
-  const AgentModules m = AgentModules::resolve(c.spec, std::make_shared<TypeMarkovTable>());
+  const AgentModules m = AgentModules::resolve(c.spec, make_type_markov_predictor(TypeMarkovTable{}));
   const sim::Simulator w(b, agent_simulator_config(c.spec, m));
   Agent a(w, GroundTruth::of(w), e, 0, c, m);
   Trace t;

@@ -93,7 +93,7 @@ struct World {
     outcomes = engine::load_outcomes(results / "outcomes.json");
     ec.agent.spec = engine::AgentSpec::parse("G*,P*,M");
     ec.agent.max_steps = 15;
-    ec.markov = std::make_shared<const engine::TypeMarkovTable>(engine::load_type_markov(app::resources_dir() / "type_markov.json"));
+    ec.predictor = engine::make_type_markov_predictor(engine::load_type_markov(app::resources_dir() / "type_markov.json"));
     ec.out = results_b;
     engine::run_eval(ec);
   }

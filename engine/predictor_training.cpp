@@ -1,0 +1,70 @@
+#include "engine/predictor_training.h"
+
+#include <chrono>
+
+#include "models/optim.h"
+
+namespace toponav::engine {
+
+float predictor_loss(const models::Cggn& net, const std::vector<PredictorSample>& samples, int batch) {
+  double sum = 0.0;
+  int n = 0;
+  for (size_t start = 0; start < samples.size(); start += static_cast<size_t>(batch)) {
+    std::vector<const models::CggnGraph*> g;
+    std::vector<const models::CggnTarget*> t;
+    for (size_t i = start; i < samples.size() && i < start + static_cast<size_t>(batch); ++i)
+      g.push_back(&samples[i].input), t.push_back(&samples[i].target);
+    const auto out = net.forward(g);
+    sum += static_cast<double>(net.loss(out, g, t)->value[0]) * static_cast<double>(g.size());
+    n += static_cast<int>(g.size());
+  }
+  return n ? static_cast<float>(sum / n) : 0.0f;
+}
+
+models::Cggn train_predictor(const std::vector<PredictorGraph>& train, const std::vector<PredictorGraph>& val,
+                             const models::CggnConfig& config, const PredictorTraining& opt, PredictorTrainLog* log,
+                             const std::function<void(int, const PredictorTrainLog&)>& progress) {
+  models::Rng init_rng(opt.seed);
+  models::Cggn net(config, init_rng);
+  models::Adam adam(values_of(net.trainable()), {opt.lr});
+  models::Rng rng(opt.seed ^ 0x5851f42d4c957f2dull);
+  SampleOptions so = opt.samples;
+  so.new_nodes = config.new_nodes, so.max_nodes = config.max_nodes, so.classes = config.classes;
+  std::vector<PredictorSample> val_set;
+  if (!val.empty()) {
+    models::Rng vr(opt.seed ^ 0x9e3779b97f4a7c15ull);
+    SampleOptions vo = so;
+    vo.soft_share = 0.0;  // the paper's observations: one-hot
+    for (int i = 0; i < opt.val_samples; ++i) val_set.push_back(draw_sample(val, vr, vo));
+  }
+  PredictorTrainLog local;
+  PredictorTrainLog& L = log ? *log : local;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<PredictorSample> batch(static_cast<size_t>(opt.batch));
+  for (int it = 1; it <= opt.iterations; ++it) {
+    std::vector<const models::CggnGraph*> g;
+    std::vector<const models::CggnTarget*> t;
+    for (auto& s : batch) {
+      s = draw_sample(train, rng, so);
+      g.push_back(&s.input), t.push_back(&s.target);
+    }
+    adam.zero_grad();
+    float node = 0, edge = 0;
+    const models::Var loss = net.loss(net.forward(g), g, t, &node, &edge);
+    backward(loss);
+    adam.step();
+    L.batch_loss.push_back(loss->value[0]);
+    L.node_loss.push_back(node);
+    L.edge_loss.push_back(edge);
+    if (it % opt.val_every == 0 || it == opt.iterations) {
+      if (!val_set.empty()) L.val_loss.push_back(predictor_loss(net, val_set, opt.batch));
+      L.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      L.samples_per_second = L.seconds > 0 ? static_cast<double>(it) * opt.batch / L.seconds : 0.0;
+      if (progress) progress(it, L);
+    }
+  }
+  adam.zero_grad();
+  return net;
+}
+
+}  // namespace toponav::engine

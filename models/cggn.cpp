@@ -1,0 +1,303 @@
+#include "models/cggn.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "models/error.h"
+#include "models/losses.h"
+#include "models/ops.h"
+#include "models/weights_io.h"
+
+namespace toponav::models {
+namespace {
+
+/// [src existing, src new, dst existing, dst new, one-hot B of src's new index, of dst's].
+int edge_features(const CggnConfig& c) { return 4 + 2 * c.new_nodes; }
+
+void check_config(const CggnConfig& c) {
+  if (c.classes < 2 || c.max_nodes < 1 || c.new_nodes < 1 || c.hidden < 1 || c.layers < 1 || c.mixtures < 1 ||
+      c.node_hidden < 1)
+    throw Error("graph predictor", "bad architecture (every size must be positive, at least two classes)");
+}
+
+NamedParams config_tensors(const CggnConfig& c) {
+  return {{"config.cggn", constant(Tensor::from({7}, {float(c.classes), float(c.max_nodes), float(c.new_nodes),
+                                                      float(c.hidden), float(c.layers), float(c.mixtures),
+                                                      float(c.node_hidden)}))}};
+}
+
+/// MLP whose layers run blocked (large edge batches).
+Var blocked_mlp(const MLP& m, const Var& x) {
+  Var h = x;
+  for (size_t i = 0; i < m.layers.size(); ++i) {
+    h = linear_blocked(h, m.layers[i].weight, m.layers[i].bias);
+    if (i + 1 < m.layers.size()) h = relu(h);
+  }
+  return h;
+}
+
+/// GRUCell's update with its two linear maps blocked (GRUCell::operator() in the same order).
+Var gru_blocked(const GRUCell& cell, const Var& x, const Var& h) {
+  const int H = cell.hidden;
+  const Var a = linear_blocked(x, cell.input.weight, cell.input.bias);
+  const Var b = linear_blocked(h, cell.recurrent.weight, cell.recurrent.bias);
+  const Var r = sigmoid(add(slice_cols(a, 0, H), slice_cols(b, 0, H)));
+  const Var z = sigmoid(add(slice_cols(a, H, H), slice_cols(b, H, H)));
+  const Var n = tanh(add(slice_cols(a, 2 * H, H), mul(r, slice_cols(b, 2 * H, H))));
+  return add(mul(one_minus(z), n), mul(z, h));
+}
+
+/// The per-graph layout of a batch: node offsets and edges.
+struct BatchLayout {
+  int nodes = 0;
+  std::vector<int> node_offset;           // G + 1
+  std::vector<int> observed_rows;         // batch node index of each observed room, graph by graph
+  Tensor observed_input;                  // [observed total, input_dim]
+  std::vector<int> src, dst;              // message edges
+  Tensor edge_features;                   // [E, 4]
+  std::vector<int> pair_i, pair_j, pair_graph, pair_offset;  // output pairs
+  std::vector<int> new_rows;              // batch node index of every new node, graph by graph
+};
+
+BatchLayout layout_of(const std::vector<const CggnGraph*>& graphs, const CggnConfig& c) {
+  BatchLayout L;
+  const int B = c.new_nodes, C = c.classes, W = c.max_nodes, F = edge_features(c);
+  int observed_total = 0;
+  L.node_offset.push_back(0);
+  for (const CggnGraph* g : graphs) {
+    observed_total += g->observed;
+    L.node_offset.push_back(L.node_offset.back() + g->observed + B);
+  }
+  L.nodes = L.node_offset.back();
+  L.observed_input = Tensor({observed_total, c.input_dim()});
+  std::vector<float> ef;
+  int row = 0;
+  L.pair_offset.push_back(0);
+  for (size_t gi = 0; gi < graphs.size(); ++gi) {
+    const CggnGraph& g = *graphs[gi];
+    const int base = L.node_offset[gi], n = g.observed, total = n + B;
+    auto X = L.observed_input.mat();
+    for (int i = 0; i < n; ++i, ++row) {
+      L.observed_rows.push_back(base + i);
+      for (int k = 0; k < C; ++k) X(row, W + k) = g.features[static_cast<size_t>(i * C + k)];
+      X(row, W + C + g.destination) = 1.0f;
+      X(row, W + 2 * C) = i == g.current ? 1.0f : 0.0f;
+    }
+    auto edge = [&](int s, int d) {
+      L.src.push_back(base + s), L.dst.push_back(base + d);
+      const size_t at = ef.size();
+      ef.resize(at + static_cast<size_t>(F), 0.0f);
+      ef[at + (s < n ? 0 : 1)] = 1.0f;
+      ef[at + (d < n ? 2 : 3)] = 1.0f;
+      if (s >= n) ef[at + 4 + static_cast<size_t>(s - n)] = 1.0f;
+      if (d >= n) ef[at + 4 + static_cast<size_t>(B + d - n)] = 1.0f;
+    };
+    for (const auto& [a, b] : g.edges) {
+      const int lo = std::min(a, b), hi = std::max(a, b);
+      X(row - n + hi, lo) = 1.0f;  // row hi of the lower-triangular adjacency
+      edge(a, b), edge(b, a);
+    }
+    for (int s = 0; s < total; ++s)
+      for (int d = 0; d < total; ++d)
+        if (s != d && (s >= n || d >= n)) edge(s, d);
+    for (int t = 0; t < B; ++t) {
+      L.new_rows.push_back(base + n + t);
+      for (int j = 0; j < n + t; ++j) {
+        L.pair_i.push_back(base + n + t), L.pair_j.push_back(base + j);
+        L.pair_graph.push_back(static_cast<int>(gi));
+      }
+    }
+    L.pair_offset.push_back(static_cast<int>(L.pair_i.size()));
+  }
+  L.edge_features = Tensor::from({static_cast<int>(L.src.size()), F}, std::move(ef));
+  return L;
+}
+
+}  // namespace
+
+void check_graph(const CggnGraph& g, const CggnConfig& c, const std::string& where) {
+  if (g.observed < 1 || g.observed > c.max_nodes)
+    throw Error(where, std::to_string(g.observed) + " observed rooms (the network takes 1 to " +
+                           std::to_string(c.max_nodes) + ")");
+  if (g.features.size() != static_cast<size_t>(g.observed * c.classes)) throw Error(where, "feature size mismatch");
+  for (float v : g.features)
+    if (!std::isfinite(v)) throw Error(where, "non-finite room-class probability");
+  if (g.current < 0 || g.current >= g.observed) throw Error(where, "current room out of range");
+  if (g.destination < 0 || g.destination >= c.classes) throw Error(where, "destination class out of range");
+  for (const auto& [a, b] : g.edges)
+    if (a < 0 || b < 0 || a >= g.observed || b >= g.observed || a == b) throw Error(where, "bad room edge");
+}
+
+float CggnPrediction::edge_probability(size_t p) const {
+  double s = 0.0;
+  for (size_t k = 0; k < alpha.size(); ++k) s += static_cast<double>(alpha[k]) * theta[p][k];
+  return static_cast<float>(s);
+}
+
+std::vector<bool> CggnPrediction::sample_edges(Rng& rng) const {
+  double u = rng.uniform(), acc = 0.0;
+  size_t k = alpha.size() - 1;
+  for (size_t i = 0; i < alpha.size(); ++i)
+    if (u < (acc += alpha[i])) {
+      k = i;
+      break;
+    }
+  std::vector<bool> e(pairs.size());
+  for (size_t p = 0; p < pairs.size(); ++p) e[p] = rng.uniform() < theta[p][k];
+  return e;
+}
+
+Cggn::Cggn(CggnConfig config, Rng& rng)
+    : config_((check_config(config), config)),
+      embed_(config_.input_dim(), config_.hidden, rng, Init::kXavier),
+      node_head_({config_.hidden, config_.node_hidden, config_.node_hidden, config_.classes}, rng),
+      theta_head_({config_.hidden, config_.hidden, config_.mixtures}, rng),
+      alpha_head_({config_.hidden, config_.hidden, config_.mixtures}, rng) {
+  const int H = config_.hidden, in = H + edge_features(config_);
+  for (int r = 0; r < config_.layers; ++r)
+    rounds_.push_back({MLP({in, H, H}, rng), MLP({in, H, H}, rng), GRUCell(H, H, rng)});
+}
+
+NamedParams Cggn::trainable() const {
+  NamedParams out;
+  append(out, "embed.", embed_.params());
+  for (size_t r = 0; r < rounds_.size(); ++r) {
+    const std::string p = "round" + std::to_string(r) + ".";
+    append(out, p + "message.", rounds_[r].message.params());
+    append(out, p + "gate.", rounds_[r].gate.params());
+    append(out, p + "update.", rounds_[r].update.params());
+  }
+  append(out, "node_head.", node_head_.params());
+  append(out, "theta_head.", theta_head_.params());
+  append(out, "alpha_head.", alpha_head_.params());
+  return out;
+}
+
+NamedParams Cggn::all_params() const {
+  NamedParams all = config_tensors(config_);
+  append(all, "", trainable());
+  return all;
+}
+
+void Cggn::save(const std::filesystem::path& path) const { save_weights(path, all_params()); }
+
+Cggn Cggn::load(const std::filesystem::path& path) {
+  const std::string where = path.string();
+  CggnConfig c;
+  bool found = false;
+  for (const auto& [name, t] : read_weights(path)) {
+    if (name != "config.cggn") continue;
+    if (t.size() != 7) throw Error(where, "bad 'config.cggn'");
+    int v[7];
+    for (int i = 0; i < 7; ++i) {
+      if (!(t[i] >= 1.0f && t[i] < 1e5f) || std::floor(t[i]) != t[i]) throw Error(where, "bad value in 'config.cggn'");
+      v[i] = static_cast<int>(t[i]);
+    }
+    c = {v[0], v[1], v[2], v[3], v[4], v[5], v[6]};
+    found = true;
+  }
+  if (!found) throw Error(where, "not a graph predictor (no config.cggn)");
+  try {
+    check_config(c);
+  } catch (const Error& e) {
+    throw Error(where, e.what());
+  }
+  Rng rng(0);
+  Cggn m(c, rng);
+  load_weights(path, m.all_params());
+  return m;
+}
+
+CggnBatchOutput Cggn::forward(const std::vector<const CggnGraph*>& graphs) const {
+  const BatchLayout L = layout_of(graphs, config_);
+  const Var e = constant(L.edge_features);
+  // h⁰: the embedding for observed rooms, zeros for new ones
+  Var h = scatter_add_rows(linear_blocked(constant(L.observed_input), embed_.weight, embed_.bias), L.observed_rows,
+                           L.nodes);
+  for (const Round& r : rounds_) {
+    const Var in = concat_cols({sub(gather_rows(h, L.src), gather_rows(h, L.dst)), e});
+    const Var m = mul(blocked_mlp(r.message, in), sigmoid(blocked_mlp(r.gate, in)));
+    h = gru_blocked(r.update, scatter_add_rows(m, L.dst, L.nodes), h);
+  }
+  CggnBatchOutput out;
+  out.node_logits = blocked_mlp(node_head_, gather_rows(h, L.new_rows));
+  const Var diff = sub(gather_rows(h, L.pair_i), gather_rows(h, L.pair_j));
+  out.edge_logits = blocked_mlp(theta_head_, diff);
+  out.mixture_logits = scatter_add_rows(blocked_mlp(alpha_head_, diff), L.pair_graph, static_cast<int>(graphs.size()));
+  out.pair_offset = L.pair_offset;
+  return out;
+}
+
+Var Cggn::loss(const CggnBatchOutput& out, const std::vector<const CggnGraph*>& graphs,
+               const std::vector<const CggnTarget*>& targets, float* node_loss, float* edge_loss) const {
+  const int B = config_.new_nodes;
+  std::vector<int> rows, labels;
+  Var edges;
+  int counted = 0;
+  for (size_t g = 0; g < graphs.size(); ++g) {
+    const CggnTarget& t = *targets[g];
+    const int n = graphs[g]->observed;
+    const int valid = std::min(B, static_cast<int>(t.classes.size()));
+    std::vector<int> pair_rows;
+    std::vector<float> y;
+    int p = out.pair_offset[g];
+    for (int i = 0; i < B; ++i) {
+      if (i < valid) {
+        rows.push_back(static_cast<int>(g) * B + i), labels.push_back(t.classes[static_cast<size_t>(i)]);
+        for (int j = 0; j < n + i; ++j) {
+          pair_rows.push_back(p + j);
+          const auto& l = t.links[static_cast<size_t>(i)];
+          y.push_back(std::find(l.begin(), l.end(), j) != l.end() ? 1.0f : 0.0f);
+        }
+      }
+      p += n + i;
+    }
+    if (valid == 0) continue;
+    const Var nll = mixture_bernoulli_nll(gather_rows(out.mixture_logits, {static_cast<int>(g)}),
+                                          gather_rows(out.edge_logits, std::move(pair_rows)), y);
+    edges = edges ? add(edges, nll) : nll;
+    ++counted;
+  }
+  if (rows.empty()) throw Error("graph predictor", "a training batch without a single target node");
+  const Var node = cross_entropy(gather_rows(out.node_logits, rows), labels);
+  const Var edge = scale(edges, 1.0f / static_cast<float>(counted));
+  if (node_loss) *node_loss = node->value[0];
+  if (edge_loss) *edge_loss = edge->value[0];
+  return add(node, edge);
+}
+
+CggnPrediction Cggn::predict(const CggnGraph& graph) const {
+  check_graph(graph, config_, "graph predictor");
+  const CggnBatchOutput out = forward({&graph});
+  const int B = config_.new_nodes, C = config_.classes, K = config_.mixtures, n = graph.observed;
+  CggnPrediction p;
+  p.observed = n;
+  const auto logits = out.node_logits->value.mat();
+  for (int t = 0; t < B; ++t) {
+    std::vector<float> row(static_cast<size_t>(C));
+    const float top = logits.row(t).maxCoeff();
+    double s = 0.0;
+    for (int c = 0; c < C; ++c) s += row[static_cast<size_t>(c)] = std::exp(logits(t, c) - top);
+    for (float& v : row) v = static_cast<float>(v / s);
+    p.node_probs.push_back(std::move(row));
+  }
+  const auto mix = out.mixture_logits->value.mat();
+  const float top = mix.row(0).maxCoeff();
+  double s = 0.0;
+  p.alpha.resize(static_cast<size_t>(K));
+  for (int k = 0; k < K; ++k) s += p.alpha[static_cast<size_t>(k)] = std::exp(mix(0, k) - top);
+  for (float& v : p.alpha) v = static_cast<float>(v / s);
+  const auto th = out.edge_logits->value.mat();
+  int row = 0;
+  for (int t = 0; t < B; ++t)
+    for (int j = 0; j < n + t; ++j, ++row) {
+      p.pairs.emplace_back(t, j);
+      std::vector<float> v(static_cast<size_t>(K));
+      for (int k = 0; k < K; ++k) v[static_cast<size_t>(k)] = 1.0f / (1.0f + std::exp(-th(row, k)));
+      p.theta.push_back(std::move(v));
+    }
+  return p;
+}
+
+}  // namespace toponav::models
