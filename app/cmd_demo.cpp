@@ -103,7 +103,7 @@ int cmd_demo(const DemoArgs& a) {
   const engine::Episode& ep = episodes.front();
   auto building = std::make_shared<const sim::Building>(sim::load_building(buildings / "test" / ep.scan, true, furniture_textures()));
 
-  // The default agent: every slot on, unstarred (learned perception; G is still the type-Markov stand-in).
+  // The default agent: every slot on, unstarred (learned perception, the CGGN graph predictor).
   engine::AgentConfig cfg;
   cfg.spec = engine::AgentSpec::parse("G,P,M");
   const engine::AgentModules modules = shipped_modules(cfg.spec);

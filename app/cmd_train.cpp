@@ -1,5 +1,5 @@
-// toponav train: models built from train buildings. Now: the type-Markov predictor table, the
-// labelled stand-in for the learned graph predictor (G).
+// toponav train: models built from train buildings: the type-Markov predictor table (the
+// labelled stand-in for the learned graph predictor), and dispatch to perception, localizer, predictor.
 #include <cstdio>
 #include <filesystem>
 

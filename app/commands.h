@@ -145,6 +145,7 @@ struct TrainPredictorArgs {
   int iterations = 0;       //!< 0 = the default of engine::PredictorTraining
   int hidden = 0, layers = 0, mixtures = 0, nodes = 0;  //!< 0 = models::CggnConfig's
   double soft_share = -1;   //!< < 0 = the default
+  double shortest_share = -1;  //!< < 0 = the default
 };
 
 struct TrainArgs {

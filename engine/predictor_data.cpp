@@ -13,7 +13,18 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr long kExpansionBudget = 200000;  //!< DFS steps per enumeration (dense graphs stay bounded)
+
+/// Hops from every room to `to` (-1: not connected).
+std::vector<int> hops_to(const PredictorGraph& g, int to) {
+  std::vector<int> d(static_cast<size_t>(g.size()), -1);
+  std::vector<int> queue{to};
+  d[static_cast<size_t>(to)] = 0;
+  for (size_t i = 0; i < queue.size(); ++i)
+    for (int v : g.adjacent[static_cast<size_t>(queue[i])])
+      if (d[static_cast<size_t>(v)] < 0) d[static_cast<size_t>(v)] = d[static_cast<size_t>(queue[i])] + 1, queue.push_back(v);
+  return d;
 }
+}  // namespace
 
 bool PredictorGraph::linked(int a, int b) const {
   const auto& n = adjacent[static_cast<size_t>(a)];
@@ -98,11 +109,23 @@ PredictorSample draw_sample(const std::vector<PredictorGraph>& graphs, models::R
     const int start = rng.index(g.size());
     int end = rng.index(g.size() - 1);
     if (end >= start) ++end;
-    const auto paths = simple_paths(g, start, end, {}, o.path_limit, o.max_nodes + o.new_nodes, &rng);
-    if (paths.empty()) continue;  // not connected: draw again
-    s.path = {start};
-    const auto& p = paths[static_cast<size_t>(rng.index(static_cast<int>(paths.size())))];
-    s.path.insert(s.path.end(), p.begin(), p.end());
+    if (o.shortest_share > 0.0 && rng.uniform() < o.shortest_share) {
+      const std::vector<int> hops = hops_to(g, end);
+      if (hops[static_cast<size_t>(start)] < 0) continue;  // not connected: draw again
+      s.path = {start};
+      while (s.path.back() != end) {
+        std::vector<int> closer;
+        for (int v : g.adjacent[static_cast<size_t>(s.path.back())])
+          if (hops[static_cast<size_t>(v)] == hops[static_cast<size_t>(s.path.back())] - 1) closer.push_back(v);
+        s.path.push_back(closer[static_cast<size_t>(rng.index(static_cast<int>(closer.size())))]);
+      }
+    } else {
+      const auto paths = simple_paths(g, start, end, {}, o.path_limit, o.max_nodes + o.new_nodes, &rng);
+      if (paths.empty()) continue;  // not connected: draw again
+      s.path = {start};
+      const auto& p = paths[static_cast<size_t>(rng.index(static_cast<int>(paths.size())))];
+      s.path.insert(s.path.end(), p.begin(), p.end());
+    }
     const int len = static_cast<int>(s.path.size());
     s.observed = 1 + rng.index(std::min(len - 1, o.max_nodes));
     const std::vector<int> observed(s.path.begin(), s.path.begin() + s.observed);

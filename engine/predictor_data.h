@@ -48,6 +48,9 @@ struct SampleOptions {
   int classes = 30;
   int path_limit = 500;     //!< simple paths enumerated per (start, end) before one is drawn
   double soft_share = 0.5;  //!< share of samples whose observed rooms carry noisy distributions
+  /// share of samples whose path is a shortest one (each step to a random neighbour one hop
+  /// closer to the end) instead of a uniform simple path
+  double shortest_share = 0.0;
 };
 
 /// @brief One training or evaluation sample.

@@ -11,7 +11,7 @@
 namespace toponav::engine {
 
 struct PredictorTraining {
-  int iterations = 3000;
+  int iterations = 5000;
   int batch = 60;           //!< the paper's
   float lr = 1e-3f;         //!< the paper's (Adam)
   uint64_t seed = 0;        //!< initialisation and every sample drawn

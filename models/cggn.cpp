@@ -37,6 +37,20 @@ Var blocked_mlp(const MLP& m, const Var& x) {
   return h;
 }
 
+/// MLP `m` on the rows [h_s − h_d, f_e] of edges e = (s, d), f the edges' own features (or null).
+/// Its first layer is computed per node, W [h_s − h_d; f] = (h W_h)_s − (h W_h)_d + f W_f: the same
+/// function as the MLP on the concatenated rows, with a node's product done once rather than once
+/// per edge (edges outnumber nodes many times over).
+Var difference_mlp(const MLP& m, const Var& h, const std::vector<int>& src, const std::vector<int>& dst, const Var& f) {
+  const Linear& first = m.layers.front();
+  const int H = h->value.dim(-1), out = first.weight->value.dim(-1);
+  const Var proj = linear_blocked(h, slice_rows(first.weight, 0, H), constant(Tensor({out})));
+  Var x = sub(gather_rows(proj, src), gather_rows(proj, dst));
+  x = f ? add(x, linear_blocked(f, slice_rows(first.weight, H, f->value.dim(-1)), first.bias)) : add_row(x, first.bias);
+  for (size_t i = 1; i < m.layers.size(); ++i) x = linear_blocked(relu(x), m.layers[i].weight, m.layers[i].bias);
+  return x;
+}
+
 /// GRUCell's update with its two linear maps blocked (GRUCell::operator() in the same order).
 Var gru_blocked(const GRUCell& cell, const Var& x, const Var& h) {
   const int H = cell.hidden;
@@ -216,15 +230,14 @@ CggnBatchOutput Cggn::forward(const std::vector<const CggnGraph*>& graphs) const
   Var h = scatter_add_rows(linear_blocked(constant(L.observed_input), embed_.weight, embed_.bias), L.observed_rows,
                            L.nodes);
   for (const Round& r : rounds_) {
-    const Var in = concat_cols({sub(gather_rows(h, L.src), gather_rows(h, L.dst)), e});
-    const Var m = mul(blocked_mlp(r.message, in), sigmoid(blocked_mlp(r.gate, in)));
+    const Var m = mul(difference_mlp(r.message, h, L.src, L.dst, e), sigmoid(difference_mlp(r.gate, h, L.src, L.dst, e)));
     h = gru_blocked(r.update, scatter_add_rows(m, L.dst, L.nodes), h);
   }
   CggnBatchOutput out;
   out.node_logits = blocked_mlp(node_head_, gather_rows(h, L.new_rows));
-  const Var diff = sub(gather_rows(h, L.pair_i), gather_rows(h, L.pair_j));
-  out.edge_logits = blocked_mlp(theta_head_, diff);
-  out.mixture_logits = scatter_add_rows(blocked_mlp(alpha_head_, diff), L.pair_graph, static_cast<int>(graphs.size()));
+  out.edge_logits = difference_mlp(theta_head_, h, L.pair_i, L.pair_j, nullptr);
+  out.mixture_logits = scatter_add_rows(difference_mlp(alpha_head_, h, L.pair_i, L.pair_j, nullptr), L.pair_graph,
+                                        static_cast<int>(graphs.size()));
   out.pair_offset = L.pair_offset;
   return out;
 }

@@ -34,7 +34,7 @@ struct CggnConfig {
   int classes = 30;      //!< room classes (sim::kRegionCodes order)
   int max_nodes = 40;    //!< width of the adjacency row L_i: observed rooms the network can take
   int new_nodes = 5;     //!< B
-  int hidden = 256;      //!< node state size
+  int hidden = 64;       //!< node state size (the paper: 256; docs/prediction.md measures why 64)
   int layers = 5;        //!< R rounds of message passing
   int mixtures = 20;     //!< K Bernoulli components
   int node_hidden = 128; //!< hidden width of the 3-layer class MLP

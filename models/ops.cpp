@@ -143,6 +143,16 @@ Var slice_cols(const Var& a, int begin, int count) {
   });
 }
 
+Var slice_rows(const Var& a, int begin, int count) {
+  const int cols = cols_of(a->value);
+  assert(begin >= 0 && begin + count <= rows_of(a->value));
+  Tensor y({count, cols});
+  y.mat() = a->value.mat().middleRows(begin, count);
+  return make_node(std::move(y), {a}, [begin, count](Node& self) {
+    self.parents[0]->grad_buffer().mat().middleRows(begin, count) += self.grad.mat();
+  });
+}
+
 Var concat_cols(const std::vector<Var>& parts) {
   const int rows = rows_of(parts.at(0)->value);
   int cols = 0;

@@ -32,6 +32,8 @@ Var tanh(const Var& a);
 Var softmax_rows(const Var& a);
 /// Columns [begin, begin + count) of [M, N].
 Var slice_cols(const Var& a, int begin, int count);
+/// Rows [begin, begin + count) of [M, N] (e.g. the part of a weight that multiplies part of an input).
+Var slice_rows(const Var& a, int begin, int count);
 /// Side-by-side concatenation of matrices with the same number of rows.
 Var concat_cols(const std::vector<Var>& parts);
 /// Same data, new shape (sizes must agree).

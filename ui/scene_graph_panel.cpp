@@ -254,11 +254,15 @@ void draw_hindsight(const GraphCanvas& g, const EpisodeView& view, const PanelRe
     if (g.r.room >= 0 && static_cast<size_t>(g.r.room) < g.l.rooms.size())
       g.dl->AddCircle(g.l.rooms[static_cast<size_t>(g.r.room)], g.l.room_radius + 7, u32(ok ? kRight : kWrong), 28, 3.0f);
     line = std::string("hindsight: entered ") + code_name(check->actual) + ", imagined " + code_name(check->predicted) +
-           (ok ? " - right" : " - wrong");
+           (ok ? ": right" : ": wrong");
   } else if (entries > 0) {
     line = "hindsight:";
   }
-  if (entries > 0) line += "   " + std::to_string(right) + "/" + std::to_string(entries) + " room entries imagined right so far";
+  if (entries > 0) {
+    const std::string tally = std::to_string(right) + "/" + std::to_string(entries);
+    const std::string full = line + "   " + tally + " room entries imagined right so far";
+    line = ImGui::CalcTextSize(full.c_str()).x <= area.w ? full : line + "   " + tally + " right";
+  }
   if (!line.empty())
     text_at(g.dl, {area.x, area.y + area.h - 26}, u32(check ? (check->right() ? kRight : kWrong) : kDimText), line);
 }

@@ -3,6 +3,7 @@
 // first generated train building of seed 0.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -44,6 +45,10 @@
 #include "app/debugger/headless_renderer.h"
 #include "app/debugger/trace_frames.h"
 #include "engine/trace.h"
+#include "engine/learned_prediction.h"
+#include "engine/predictor_training.h"
+#include "models/cggn.h"
+#include "sim/room_graph.h"
 
 namespace toponav::app {
 namespace {
@@ -523,6 +528,55 @@ void bm_room_classifier_train(benchmark::State& state) {
   state.counters["images/s"] = benchmark::Counter(static_cast<double>(state.iterations() * 64), benchmark::Counter::kIsRate);
 }
 
+/// The shipped graph predictor (resources/models), or the default architecture when none is shipped.
+models::Cggn bench_predictor() {
+  const auto f = resources_dir() / "models" / engine::kPredictorFile;
+  if (std::filesystem::exists(f)) return models::Cggn::load(f);
+  std::fprintf(stderr, "bench: %s missing; timing a fresh default graph predictor\n", f.c_str());
+  models::Rng rng(0);
+  return models::Cggn(models::CggnConfig{}, rng);
+}
+
+/// CGGN inference (the agent's call) on a 30-room observed graph — a tree of walked rooms with
+/// fused soft distributions — generating B rooms, 1 thread.
+void bm_cggn_infer_30_rooms(benchmark::State& state) {
+  models::set_num_threads(1);
+  const models::Cggn net = bench_predictor();
+  const int C = net.config().classes;
+  models::Rng rng(1);
+  models::CggnGraph g;
+  g.observed = 30;
+  for (int i = 1; i < 30; ++i) g.edges.emplace_back(rng.index(i), i);
+  for (int i = 0; i < 30; ++i) {
+    std::vector<float> p(static_cast<size_t>(C));
+    double s = 0;
+    for (float& v : p) s += v = static_cast<float>(std::exp(2.0 * rng.normal()));
+    for (float& v : p) g.features.push_back(static_cast<float>(v / s));
+  }
+  g.current = 29;
+  g.destination = 3;
+  for (auto _ : state) benchmark::DoNotOptimize(net.predict(g).node_probs.data());
+  models::set_num_threads(0);
+  state.counters["nodes"] = net.config().new_nodes;
+}
+
+/// CGGN training throughput: Adam steps of 60 samples drawn from the bench building's room graph
+/// and 4 more generated ones (sampling included, as `train predictor`); arg 0 = threads.
+void bm_cggn_train(benchmark::State& state, Furniture furniture) {
+  models::set_num_threads(static_cast<int>(state.range(0)));
+  std::vector<engine::PredictorGraph> graphs;
+  for (int seed = 0; seed < 5; ++seed) {
+    const sim::Building b = sim::generate_building("train", seed, 0, *furniture);
+    graphs.push_back(engine::predictor_graph(sim::RoomGraph(b.nav), b.id));
+  }
+  engine::PredictorTraining opt;
+  opt.iterations = 1;
+  const models::CggnConfig cfg = bench_predictor().config();
+  for (auto _ : state) benchmark::DoNotOptimize(engine::train_predictor(graphs, {}, cfg, opt, nullptr).config().hidden);
+  models::set_num_threads(0);
+  state.counters["samples/s"] = benchmark::Counter(static_cast<double>(state.iterations() * opt.batch), benchmark::Counter::kIsRate);
+}
+
 }  // namespace
 
 int cmd_bench(int argc, char** argv) {
@@ -576,6 +630,9 @@ int cmd_bench(int argc, char** argv) {
   benchmark::RegisterBenchmark("models/room_classifier_infer_512x256_1thread", bm_room_classifier_infer, b)
       ->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("models/room_classifier_train_batch32/threads", bm_room_classifier_train)
+      ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("models/cggn_infer_30_rooms_1thread", bm_cggn_infer_30_rooms)->UseRealTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("models/cggn_train_step_batch60/threads", bm_cggn_train, furniture)
       ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -49,6 +49,7 @@ TEST(Cggn, GatherScatterAndBlockedLinearGradients) {
   const Var a = parameter(randn({4, 3}, 1));
   check_gradients([&] { return gather_rows(a, {2, 0, 2, 3}); }, {a}, "gather_rows");
   check_gradients([&] { return scatter_add_rows(a, {1, 1, 0, 4}, 5); }, {a}, "scatter_add_rows");
+  check_gradients([&] { return slice_rows(a, 1, 2); }, {a}, "slice_rows");
   // more rows than one block, so the block sums of the weight gradient are exercised
   const Var x = parameter(randn({kLinearBlockRows + 44, 3}, 2)), w = parameter(randn({3, 2}, 3)), b = parameter(randn({2}, 4));
   check_gradients([&] { return linear_blocked(x, w, b); }, {x, w, b}, "linear_blocked");
