@@ -140,6 +140,33 @@ TEST(UiSceneGraph, DrawsOneNodePerRoom) {
   }
 }
 
+TEST(UiSceneGraph, HindsightRingsTheEnteredRoomByWhetherItWasImaginedRight) {
+  // step 1 enters region 1 (a hallway); step 0's first imagined node was most likely a hallway
+  ui::FrameLayout l;
+  ui::EpisodeView v = scene().view(1);
+  const cv::Mat right = scene().frame(v, false, &l);
+  const auto& r = v.record();
+  const ui::SceneGraphLayout g = ui::scene_graph_layout(r, l.views[0].graph);
+  const ImVec2 c = g.rooms[static_cast<size_t>(r.room)];
+  const float ring = g.room_radius + 7;
+  EXPECT_TRUE(near(at(right, c.x + ring, c.y), bgr(ui::kRight), 40));
+  EXPECT_TRUE(near(at(right, c.x - ring, c.y), bgr(ui::kRight), 40));
+  // the same step after a wrong imagination: red
+  engine::Trace wrong = *v.trace;
+  wrong.steps[0].prediction.nodes.front().probs = engine::one_hot('b');
+  v.trace = &wrong;
+  const cv::Mat red = scene().frame(v, false, &l);
+  EXPECT_TRUE(near(at(red, c.x + ring, c.y), bgr(ui::kWrong), 40));
+  // no entry at step 2 (same region as step 1): no ring
+  const ui::EpisodeView v2 = scene().view(2);
+  const cv::Mat none = scene().frame(v2, false, &l);
+  const auto& r2 = v2.record();
+  const ui::SceneGraphLayout g2 = ui::scene_graph_layout(r2, l.views[0].graph);
+  const ImVec2 c2 = g2.rooms[static_cast<size_t>(r2.room)];
+  EXPECT_FALSE(near(at(none, c2.x + g2.room_radius + 7, c2.y), bgr(ui::kRight), 40));
+  EXPECT_FALSE(near(at(none, c2.x + g2.room_radius + 7, c2.y), bgr(ui::kWrong), 40));
+}
+
 TEST(UiActionScores, MaskedBarsAreDrawnAsMasked) {
   ui::FrameLayout l;
   const ui::EpisodeView v = scene().view(1);
