@@ -1,5 +1,7 @@
 #include "models/cggn.h"
 
+#include <immintrin.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -126,6 +128,116 @@ BatchLayout layout_of(const std::vector<const CggnGraph*>& graphs, const CggnCon
   }
   L.edge_features = Tensor::from({static_cast<int>(L.src.size()), F}, std::move(ef));
   return L;
+}
+
+// ---- inference without a tape: the same arithmetic on plain matrices ----------------------------
+
+Eigen::Map<const Eigen::RowVectorXf> row_of(const Var& v) {
+  return Eigen::Map<const Eigen::RowVectorXf>(v->value.data.data(), static_cast<Eigen::Index>(v->value.size()));
+}
+
+/// y = x W + b for row-major x [M, K], W [K, N] with N a multiple of 8, on AVX2 + FMA: blocks of
+/// R rows × 32 columns held in registers (R · 4 accumulators), x's entries broadcast, each row of W
+/// loaded once per block. Every y element is b + Σ_k x_ik w_kj in k order, whatever the blocking.
+template <int R, int V>
+__attribute__((target("avx2,fma"), always_inline)) inline void dense_block(const float* x, const float* w,
+                                                                          const float* b, float* y, int i0, int K,
+                                                                          int N, int n0) {
+  __m256 acc[R][V];
+  for (int r = 0; r < R; ++r)
+    for (int j = 0; j < V; ++j) acc[r][j] = _mm256_loadu_ps(b + n0 + 8 * j);
+  for (int k = 0; k < K; ++k) {
+    const float* wk = w + static_cast<size_t>(k) * N + n0;
+    __m256 wv[V];
+    for (int j = 0; j < V; ++j) wv[j] = _mm256_loadu_ps(wk + 8 * j);
+    for (int r = 0; r < R; ++r) {
+      const __m256 a = _mm256_set1_ps(x[static_cast<size_t>(i0 + r) * K + k]);
+      for (int j = 0; j < V; ++j) acc[r][j] = _mm256_fmadd_ps(a, wv[j], acc[r][j]);
+    }
+  }
+  for (int r = 0; r < R; ++r)
+    for (int j = 0; j < V; ++j) _mm256_storeu_ps(y + static_cast<size_t>(i0 + r) * N + n0 + 8 * j, acc[r][j]);
+}
+
+template <int V>
+__attribute__((target("avx2,fma"))) void dense_strip(const float* x, const float* w, const float* b, float* y, int M,
+                                                    int K, int N, int n0) {
+  int i = 0;
+  for (; i + 3 <= M; i += 3) dense_block<3, V>(x, w, b, y, i, K, N, n0);
+  for (; i < M; ++i) dense_block<1, V>(x, w, b, y, i, K, N, n0);
+}
+
+__attribute__((target("avx2,fma"))) void dense_avx2(const float* x, const float* w, const float* b, float* y, int M,
+                                                   int K, int N) {
+  for (int n0 = 0; n0 < N; n0 += 32) {
+    switch (std::min(4, (N - n0) / 8)) {
+      case 4: dense_strip<4>(x, w, b, y, M, K, N, n0); break;
+      case 3: dense_strip<3>(x, w, b, y, M, K, N, n0); break;
+      case 2: dense_strip<2>(x, w, b, y, M, K, N, n0); break;
+      default: dense_strip<1>(x, w, b, y, M, K, N, n0); break;
+    }
+  }
+}
+
+bool has_avx2_fma() {
+  static const bool yes = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  return yes;
+}
+
+/// x W + b (inference): the AVX2 kernel where the CPU has it and N suits it, else Eigen.
+/// w: row-major [x.cols(), N]; b: N values.
+Matrix dense_xwb(const Matrix& x, const float* w, int N, const float* b) {
+  const int M = static_cast<int>(x.rows()), K = static_cast<int>(x.cols());
+  if (has_avx2_fma() && N % 8 == 0) {
+    Matrix y(M, N);
+    dense_avx2(x.data(), w, b, y.data(), M, K, N);
+    return y;
+  }
+  Matrix y = x * ConstMatrixMap(w, K, N);
+  y.rowwise() += Eigen::Map<const Eigen::RowVectorXf>(b, N);
+  return y;
+}
+
+Matrix dense(const Matrix& x, const Linear& l) {
+  return dense_xwb(x, l.weight->value.data.data(), l.weight->value.dim(-1), l.bias->value.data.data());
+}
+
+Matrix sigmoid_of(const Matrix& x) { return (1.0f / (1.0f + (-x.array()).exp())).matrix(); }
+
+/// difference_mlp on plain matrices.
+Matrix difference_mlp_infer(const MLP& m, const Matrix& h, const std::vector<int>& src, const std::vector<int>& dst,
+                            const Matrix* f) {
+  const auto W = m.layers.front().weight->value.mat();
+  const int H = static_cast<int>(h.cols());
+  const std::vector<float> zero(static_cast<size_t>(W.cols()), 0.0f);
+  const Matrix proj = dense_xwb(h, W.data(), static_cast<int>(W.cols()), zero.data());  // W's first H rows
+  Matrix x(static_cast<Eigen::Index>(src.size()), W.cols());
+  for (size_t e = 0; e < src.size(); ++e) x.row(static_cast<Eigen::Index>(e)) = proj.row(src[e]) - proj.row(dst[e]);
+  if (f) {
+    x += dense_xwb(*f, W.data() + static_cast<size_t>(H) * W.cols(), static_cast<int>(W.cols()),
+                   m.layers.front().bias->value.data.data());  // W's last rows: f W_f + b
+  } else {
+    x.rowwise() += row_of(m.layers.front().bias);
+  }
+  for (size_t i = 1; i < m.layers.size(); ++i) x = dense(x.cwiseMax(0.0f), m.layers[i]);
+  return x;
+}
+
+Matrix gru_infer(const GRUCell& cell, const Matrix& x, const Matrix& h) {
+  const int H = cell.hidden;
+  const Matrix a = dense(x, cell.input), b = dense(h, cell.recurrent);
+  const Matrix r = sigmoid_of(a.leftCols(H) + b.leftCols(H));
+  const Matrix z = sigmoid_of(a.middleCols(H, H) + b.middleCols(H, H));
+  const Matrix n = (a.rightCols(H) + r.cwiseProduct(b.rightCols(H))).array().tanh().matrix();
+  return ((1.0f - z.array()) * n.array() + z.array() * h.array()).matrix();
+}
+
+Matrix mlp_infer(const MLP& m, Matrix x) {
+  for (size_t i = 0; i < m.layers.size(); ++i) {
+    x = dense(x, m.layers[i]);
+    if (i + 1 < m.layers.size()) x = x.cwiseMax(0.0f);
+  }
+  return x;
 }
 
 }  // namespace
@@ -280,13 +392,35 @@ Var Cggn::loss(const CggnBatchOutput& out, const std::vector<const CggnGraph*>& 
   return add(node, edge);
 }
 
+Cggn::Logits Cggn::infer(const CggnGraph& graph) const {
+  const BatchLayout L = layout_of({&graph}, config_);
+  const Matrix e = L.edge_features.mat();
+  Matrix h = Matrix::Zero(L.nodes, config_.hidden);
+  const Matrix h0 = dense(L.observed_input.mat(), embed_);
+  for (size_t i = 0; i < L.observed_rows.size(); ++i) h.row(L.observed_rows[i]) += h0.row(static_cast<Eigen::Index>(i));
+  for (const Round& r : rounds_) {
+    const Matrix m = difference_mlp_infer(r.message, h, L.src, L.dst, &e)
+                         .cwiseProduct(sigmoid_of(difference_mlp_infer(r.gate, h, L.src, L.dst, &e)));
+    Matrix agg = Matrix::Zero(L.nodes, config_.hidden);
+    for (size_t k = 0; k < L.dst.size(); ++k) agg.row(L.dst[k]) += m.row(static_cast<Eigen::Index>(k));
+    h = gru_infer(r.update, agg, h);
+  }
+  Logits out;
+  Matrix fresh(static_cast<Eigen::Index>(L.new_rows.size()), h.cols());
+  for (size_t i = 0; i < L.new_rows.size(); ++i) fresh.row(static_cast<Eigen::Index>(i)) = h.row(L.new_rows[i]);
+  out.nodes = mlp_infer(node_head_, fresh);
+  out.edges = difference_mlp_infer(theta_head_, h, L.pair_i, L.pair_j, nullptr);
+  out.mixture = difference_mlp_infer(alpha_head_, h, L.pair_i, L.pair_j, nullptr).colwise().sum();
+  return out;
+}
+
 CggnPrediction Cggn::predict(const CggnGraph& graph) const {
   check_graph(graph, config_, "graph predictor");
-  const CggnBatchOutput out = forward({&graph});
+  const Logits out = infer(graph);
   const int B = config_.new_nodes, C = config_.classes, K = config_.mixtures, n = graph.observed;
   CggnPrediction p;
   p.observed = n;
-  const auto logits = out.node_logits->value.mat();
+  const Matrix& logits = out.nodes;
   for (int t = 0; t < B; ++t) {
     std::vector<float> row(static_cast<size_t>(C));
     const float top = logits.row(t).maxCoeff();
@@ -295,13 +429,13 @@ CggnPrediction Cggn::predict(const CggnGraph& graph) const {
     for (float& v : row) v = static_cast<float>(v / s);
     p.node_probs.push_back(std::move(row));
   }
-  const auto mix = out.mixture_logits->value.mat();
+  const Matrix& mix = out.mixture;
   const float top = mix.row(0).maxCoeff();
   double s = 0.0;
   p.alpha.resize(static_cast<size_t>(K));
   for (int k = 0; k < K; ++k) s += p.alpha[static_cast<size_t>(k)] = std::exp(mix(0, k) - top);
   for (float& v : p.alpha) v = static_cast<float>(v / s);
-  const auto th = out.edge_logits->value.mat();
+  const Matrix& th = out.edges;
   int row = 0;
   for (int t = 0; t < B; ++t)
     for (int j = 0; j < n + t; ++j, ++row) {

@@ -94,8 +94,14 @@ class Cggn {
   /// graph's valid new rows (mean over graphs); `node_loss`/`edge_loss` receive the two parts.
   Var loss(const CggnBatchOutput& out, const std::vector<const CggnGraph*>& graphs,
            const std::vector<const CggnTarget*>& targets, float* node_loss = nullptr, float* edge_loss = nullptr) const;
-  /// Inference on one graph.
+  /// Inference on one graph (without a tape: infer()).
   CggnPrediction predict(const CggnGraph& graph) const;
+  /// The raw outputs of one graph, computed on plain matrices (no tape): the same function as
+  /// forward({&graph}) — node logits [B, classes], edge logits [pairs, K], mixture logits [1, K].
+  struct Logits {
+    Matrix nodes, edges, mixture;
+  };
+  Logits infer(const CggnGraph& graph) const;
 
   NamedParams trainable() const;
   /// Everything the weight file holds (config first).

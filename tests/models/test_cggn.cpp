@@ -117,6 +117,27 @@ TEST(Cggn, PredictionShapesAndDistributions) {
   EXPECT_THROW(net.predict(bad), Error);
 }
 
+TEST(Cggn, InferenceWithoutATapeIsTheTrainingForward) {
+  CggnConfig c = tiny_config();
+  c.hidden = 16, c.max_nodes = 12, c.new_nodes = 3, c.mixtures = 4;
+  Rng rng(12);
+  const Cggn net(c, rng);
+  CggnGraph g;
+  g.observed = 9;
+  for (int i = 1; i < 9; ++i) g.edges.emplace_back(rng.index(i), i);
+  for (int i = 0; i < 9 * c.classes; ++i) g.features.push_back(static_cast<float>(rng.uniform()));
+  g.current = 4, g.destination = 1;
+  const CggnBatchOutput t = net.forward({&g});
+  const Cggn::Logits f = net.infer(g);
+  auto expect_same = [](const Tensor& a, const Matrix& b, const char* what) {
+    ASSERT_EQ(a.size(), static_cast<size_t>(b.size())) << what;
+    for (size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b.data()[i], 1e-4) << what << " " << i;
+  };
+  expect_same(t.node_logits->value, f.nodes, "node logits");
+  expect_same(t.edge_logits->value, f.edges, "edge logits");
+  expect_same(t.mixture_logits->value, f.mixture, "mixture logits");
+}
+
 TEST(Cggn, WeightFileRoundTripAndRefusals) {
   const fs::path dir = fs::path(TOPONAV_TEST_OUTPUT) / "cggn";
   fs::create_directories(dir);
