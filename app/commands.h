@@ -146,6 +146,7 @@ struct TrainPredictorArgs {
   int hidden = 0, layers = 0, mixtures = 0, nodes = 0;  //!< 0 = models::CggnConfig's
   double soft_share = -1;   //!< < 0 = the default
   double shortest_share = -1;  //!< < 0 = the default
+  double nearest_share = -1;   //!< < 0 = the default
 };
 
 struct TrainArgs {

@@ -187,6 +187,7 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
     t->add_option("--layers", tp.layers, "predictor: rounds of message passing (R)")->check(CLI::Range(1, 64));
     t->add_option("--mixtures", tp.mixtures, "predictor: Bernoulli mixture components (K)")->check(CLI::Range(1, 256));
     t->add_option("--nodes", tp.nodes, "predictor: rooms generated per step (B, default 5)")->check(CLI::Range(1, 64));
+    t->add_option("--nearest-share", tp.nearest_share, "predictor: share of samples on a shortest path to the start's nearest room of the end's type")->check(CLI::Range(0.0, 1.0));
     t->add_option("--shortest-share", tp.shortest_share, "predictor: share of samples on a shortest path instead of a uniform simple one")->check(CLI::Range(0.0, 1.0));
     t->add_option("--soft-share", tp.soft_share, "predictor: share of samples with noisy room distributions (default 0.5)")->check(CLI::Range(0.0, 1.0));
   }

@@ -109,7 +109,18 @@ PredictorSample draw_sample(const std::vector<PredictorGraph>& graphs, models::R
     const int start = rng.index(g.size());
     int end = rng.index(g.size() - 1);
     if (end >= start) ++end;
-    if (o.shortest_share > 0.0 && rng.uniform() < o.shortest_share) {
+    const bool nearest = o.nearest_share > 0.0 && rng.uniform() < o.nearest_share;
+    if (nearest) {  // the drawn end's type, its room nearest the start (ties: the first found)
+      const std::vector<int> from_start = hops_to(g, start);
+      int best = -1;
+      for (int r = 0; r < g.size(); ++r)
+        if (r != start && g.type[static_cast<size_t>(r)] == g.type[static_cast<size_t>(end)] && from_start[static_cast<size_t>(r)] > 0 &&
+            (best < 0 || from_start[static_cast<size_t>(r)] < from_start[static_cast<size_t>(best)]))
+          best = r;
+      if (best < 0) continue;
+      end = best;
+    }
+    if (nearest || (o.shortest_share > 0.0 && rng.uniform() < o.shortest_share)) {
       const std::vector<int> hops = hops_to(g, end);
       if (hops[static_cast<size_t>(start)] < 0) continue;  // not connected: draw again
       s.path = {start};

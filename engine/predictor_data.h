@@ -51,6 +51,9 @@ struct SampleOptions {
   /// share of samples whose path is a shortest one (each step to a random neighbour one hop
   /// closer to the end) instead of a uniform simple path
   double shortest_share = 0.0;
+  /// share of samples that go, on a shortest path, to the room of the drawn end room's type
+  /// nearest the start (what an agent told "go to the kitchen" needs) instead of the end room itself
+  double nearest_share = 0.0;
 };
 
 /// @brief One training or evaluation sample.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <string>
 
 #include "models/error.h"
@@ -204,9 +205,32 @@ Matrix dense(const Matrix& x, const Linear& l) {
 
 Matrix sigmoid_of(const Matrix& x) { return (1.0f / (1.0f + (-x.array()).exp())).matrix(); }
 
-/// difference_mlp on plain matrices.
+/// Edge features as their few distinct rows and, per edge, which one it is.
+struct EdgePatterns {
+  Matrix rows;
+  std::vector<int> of_edge;
+};
+
+EdgePatterns edge_patterns(const Tensor& features) {
+  EdgePatterns p;
+  const auto F = features.mat();
+  std::map<std::vector<float>, int> index;
+  std::vector<std::vector<float>> distinct;
+  for (Eigen::Index e = 0; e < F.rows(); ++e) {
+    std::vector<float> row(F.row(e).data(), F.row(e).data() + F.cols());
+    auto [it, fresh] = index.try_emplace(row, static_cast<int>(distinct.size()));
+    if (fresh) distinct.push_back(std::move(row));
+    p.of_edge.push_back(it->second);
+  }
+  p.rows.resize(static_cast<Eigen::Index>(distinct.size()), F.cols());
+  for (size_t i = 0; i < distinct.size(); ++i)
+    p.rows.row(static_cast<Eigen::Index>(i)) = Eigen::Map<const Eigen::RowVectorXf>(distinct[i].data(), F.cols());
+  return p;
+}
+
+/// difference_mlp on plain matrices; f W_f + b is computed once per distinct edge feature row.
 Matrix difference_mlp_infer(const MLP& m, const Matrix& h, const std::vector<int>& src, const std::vector<int>& dst,
-                            const Matrix* f) {
+                            const EdgePatterns* f) {
   const auto W = m.layers.front().weight->value.mat();
   const int H = static_cast<int>(h.cols());
   const std::vector<float> zero(static_cast<size_t>(W.cols()), 0.0f);
@@ -214,8 +238,9 @@ Matrix difference_mlp_infer(const MLP& m, const Matrix& h, const std::vector<int
   Matrix x(static_cast<Eigen::Index>(src.size()), W.cols());
   for (size_t e = 0; e < src.size(); ++e) x.row(static_cast<Eigen::Index>(e)) = proj.row(src[e]) - proj.row(dst[e]);
   if (f) {
-    x += dense_xwb(*f, W.data() + static_cast<size_t>(H) * W.cols(), static_cast<int>(W.cols()),
-                   m.layers.front().bias->value.data.data());  // W's last rows: f W_f + b
+    const Matrix fw = dense_xwb(f->rows, W.data() + static_cast<size_t>(H) * W.cols(), static_cast<int>(W.cols()),
+                                m.layers.front().bias->value.data.data());  // W's last rows: f W_f + b
+    for (size_t e = 0; e < src.size(); ++e) x.row(static_cast<Eigen::Index>(e)) += fw.row(f->of_edge[e]);
   } else {
     x.rowwise() += row_of(m.layers.front().bias);
   }
@@ -394,7 +419,7 @@ Var Cggn::loss(const CggnBatchOutput& out, const std::vector<const CggnGraph*>& 
 
 Cggn::Logits Cggn::infer(const CggnGraph& graph) const {
   const BatchLayout L = layout_of({&graph}, config_);
-  const Matrix e = L.edge_features.mat();
+  const EdgePatterns e = edge_patterns(L.edge_features);
   Matrix h = Matrix::Zero(L.nodes, config_.hidden);
   const Matrix h0 = dense(L.observed_input.mat(), embed_);
   for (size_t i = 0; i < L.observed_rows.size(); ++i) h.row(L.observed_rows[i]) += h0.row(static_cast<Eigen::Index>(i));

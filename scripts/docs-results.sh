@@ -5,7 +5,7 @@
 # Usage: scripts/docs-results.sh [MP3D_DIR [REVERIE_FILE]]   (run ./scripts/run.sh first)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-B=build/app/toponav
+B=${TOPONAV:-build/app/toponav}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 row() {  # spec buildings episodes
@@ -24,7 +24,8 @@ keep_mapping=$(sed -n '/<!-- mapping:begin/,/<!-- mapping:end -->/p' docs/result
   echo
   echo "Written by \`scripts/docs-results.sh\`. Max 15 steps, seed 0. P is the learned perception"
   echo "(room classifier and same-room classifier of resources/models/), \`P~\` the noisy oracle, \`P*\`"
-  echo "ground truth; G is still the labelled stand-in for the learned predictor (the type-Markov table)."
+  echo "ground truth; G is the learned graph predictor (CGGN, resources/models/predictor.tnw; docs/prediction.md"
+  echo "compares it with the type-Markov stand-in)."
   echo "Numbers are for checking the loop and the rules, not for comparison with the paper."
   echo
   echo "## Area-Goal, default test buildings (out/episodes/test_area.json: 100 episodes, 1–3 instructions each)"
@@ -47,6 +48,8 @@ keep_mapping=$(sed -n '/<!-- mapping:begin/,/<!-- mapping:end -->/p' docs/result
     $B episodes --buildings "$tmp/mp3d" --task area --count 500 --seed 0 --out "$tmp/mp3d.json" 2>/dev/null
     echo "$header"
     for s in random P* P*,M G*,P* G,P*,M G*,P*,M; do row "$s" "$tmp/mp3d" "$tmp/mp3d.json"; done
+    echo
+    echo "G here is the shipped CGGN, trained on generated buildings only (docs/prediction.md also has one trained on MP3D train)."
   fi
   if [ $# -ge 2 ]; then
     echo
