@@ -80,7 +80,9 @@ PredictorEvaluation evaluate_predictor(const std::vector<PredictorGraph>& graphs
     std::vector<bool> blocked(static_cast<size_t>(g.size()), false);
     for (int r : observed) blocked[static_cast<size_t>(r)] = true;
     const int current = observed.back(), end = s.path.back();
-    std::set<std::vector<int>> cut;
+    // the sample's own path is one continuation even when the enumeration stops early
+    std::set<std::vector<int>> cut{std::vector<int>(
+        s.path.begin() + s.observed, s.path.begin() + s.observed + std::min<int>(B, static_cast<int>(s.path.size()) - s.observed))};
     for (auto& c : simple_paths(g, current, end, blocked, kContinuationLimit, g.size()))
       cut.insert(std::vector<int>(c.begin(), c.begin() + std::min<size_t>(c.size(), static_cast<size_t>(B))));
     std::vector<models::CggnTarget> truths;
