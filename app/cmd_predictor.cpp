@@ -10,6 +10,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/output_path.h"
+#include "engine/learned_prediction.h"
 #include "engine/predictor_eval.h"
 #include "engine/predictor_training.h"
 #include "engine/type_markov.h"
@@ -85,6 +86,7 @@ int cmd_eval_predictor(const EvalPredictorArgs& a) {
   toponav::check_output_file(a.out);
   const fs::path weights = a.weights.empty() ? shipped_predictor_file() : fs::path(a.weights);
   const models::Cggn net = models::Cggn::load(weights);
+  engine::check_predictor_classes(net, weights);
   if (net.config().new_nodes != a.nodes)
     throw toponav::Error(weights.string(), "generates " + std::to_string(net.config().new_nodes) + " rooms, not --nodes " +
                                                std::to_string(a.nodes) + " (train with --nodes " + std::to_string(a.nodes) + ")");

@@ -88,15 +88,19 @@ std::pair<models::CggnGraph, std::vector<int>> cggn_input(const PredictionInput&
   return {std::move(g), std::move(rooms)};
 }
 
+void check_predictor_classes(const models::Cggn& net, const std::filesystem::path& file) {
+  if (net.config().classes != sim::kNumRegionCodes)
+    throw toponav::Error(file.string(), "predicts " + std::to_string(net.config().classes) + " room classes, not the " +
+                                            std::to_string(sim::kNumRegionCodes) + " region codes");
+}
+
 std::shared_ptr<const Predictor> make_cggn_predictor(std::shared_ptr<const models::Cggn> net, std::string label) {
   return std::make_shared<const CggnPredictor>(std::move(net), std::move(label));
 }
 
 std::shared_ptr<const Predictor> load_cggn_predictor(const std::filesystem::path& file) {
   auto net = std::make_shared<const models::Cggn>(models::Cggn::load(file));
-  if (net->config().classes != sim::kNumRegionCodes)
-    throw toponav::Error(file.string(), "predicts " + std::to_string(net->config().classes) + " room classes, not the " +
-                                            std::to_string(sim::kNumRegionCodes) + " region codes");
+  check_predictor_classes(*net, file);
   char crc[16];
   std::snprintf(crc, sizeof crc, "%08x", models::weights_checksum(file));
   return make_cggn_predictor(std::move(net), file.filename().string() + " " + crc);

@@ -26,6 +26,9 @@ std::shared_ptr<const Predictor> make_cggn_predictor(std::shared_ptr<const model
 /// @throws toponav::Error "<file>: <what>" on a missing, corrupt or mismatched file
 std::shared_ptr<const Predictor> load_cggn_predictor(const std::filesystem::path& file);
 
+/// @brief Throws toponav::Error("<file>: ...") unless `net` predicts the sim::kRegionCodes classes.
+void check_predictor_classes(const models::Cggn& net, const std::filesystem::path& file);
+
 /// @brief The network's input for an observed room graph (see the file comment).
 /// @return the input and, per observed node, its room index in the scene graph
 std::pair<models::CggnGraph, std::vector<int>> cggn_input(const PredictionInput& in, const models::CggnConfig& c);

@@ -1,12 +1,16 @@
 #include "engine/predictor_training.h"
 
+#include <algorithm>
 #include <chrono>
+
+#include "core/error.h"
 
 #include "models/optim.h"
 
 namespace toponav::engine {
 
 float predictor_loss(const models::Cggn& net, const std::vector<PredictorSample>& samples, int batch) {
+  batch = std::max(1, batch);
   double sum = 0.0;
   int n = 0;
   for (size_t start = 0; start < samples.size(); start += static_cast<size_t>(batch)) {
@@ -24,6 +28,8 @@ float predictor_loss(const models::Cggn& net, const std::vector<PredictorSample>
 models::Cggn train_predictor(const std::vector<PredictorGraph>& train, const std::vector<PredictorGraph>& val,
                              const models::CggnConfig& config, const PredictorTraining& opt, PredictorTrainLog* log,
                              const std::function<void(int, const PredictorTrainLog&)>& progress) {
+  if (opt.iterations < 1 || opt.batch < 1 || opt.val_every < 1)
+    throw toponav::Error("train predictor", "iterations, batch and validation interval must be at least 1");
   models::Rng init_rng(opt.seed);
   models::Cggn net(config, init_rng);
   models::Adam adam(values_of(net.trainable()), {opt.lr});

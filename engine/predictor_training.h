@@ -34,7 +34,7 @@ models::Cggn train_predictor(const std::vector<PredictorGraph>& train, const std
                              const models::CggnConfig& config, const PredictorTraining& opt, PredictorTrainLog* log,
                              const std::function<void(int, const PredictorTrainLog&)>& progress = {});
 
-/// @brief Mean loss of `net` over samples (no gradients kept).
+/// @brief Mean loss of `net` over samples (the tape of each batch is dropped at once).
 float predictor_loss(const models::Cggn& net, const std::vector<PredictorSample>& samples, int batch = 60);
 
 }  // namespace toponav::engine

@@ -337,7 +337,8 @@ Cggn Cggn::load(const std::filesystem::path& path) {
   const std::string where = path.string();
   CggnConfig c;
   bool found = false;
-  for (const auto& [name, t] : read_weights(path)) {
+  const NamedTensors tensors = read_weights(path);
+  for (const auto& [name, t] : tensors) {
     if (name != "config.cggn") continue;
     if (t.size() != 7) throw Error(where, "bad 'config.cggn'");
     int v[7];
@@ -354,6 +355,15 @@ Cggn Cggn::load(const std::filesystem::path& path) {
   } catch (const Error& e) {
     throw Error(where, e.what());
   }
+  // the stored shapes must be the config's before a network of that size is built
+  auto shape_of = [&](const std::string& n) -> Shape {
+    for (const auto& [name, t] : tensors)
+      if (name == n) return t.shape;
+    throw Error(where, "no tensor '" + n + "'");
+  };
+  if (shape_of("embed.weight") != Shape{c.input_dim(), c.hidden} ||
+      shape_of("round0.message.fc0.weight") != Shape{c.hidden + edge_features(c), c.hidden})
+    throw Error(where, "tensor shapes do not match its config.cggn");
   Rng rng(0);
   Cggn m(c, rng);
   load_weights(path, m.all_params());

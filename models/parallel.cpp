@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <exception>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -27,13 +29,24 @@ void parallel_for(int n, const std::function<void(int)>& body) {
     return;
   }
   std::atomic<int> next{0};
+  std::mutex mu;
+  int failed_at = n;  // the lowest index that threw, so the same exception whatever the threads
+  std::exception_ptr failure;
   auto work = [&] {
-    for (int i = next++; i < n; i = next++) body(i);
+    for (int i = next++; i < n; i = next++) {
+      try {
+        body(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (i < failed_at) failed_at = i, failure = std::current_exception();
+      }
+    }
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(work);
   work();
   for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
 }
 
 }  // namespace toponav::models

@@ -162,6 +162,21 @@ TEST(Cggn, WeightFileRoundTripAndRefusals) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("cut.tnw"), std::string::npos) << e.what();
   }
+  // a config far larger than the tensors it comes with: refused before a network is built
+  {
+    NamedTensors t = read_weights(dir / "p.tnw");
+    ASSERT_EQ(t.front().first, "config.cggn");
+    t.front().second[3] = 50000;  // hidden
+    NamedParams as_params;
+    for (auto& [name, v] : t) as_params.emplace_back(name, constant(v));
+    save_weights(dir / "big.tnw", as_params);
+    try {
+      Cggn::load(dir / "big.tnw");
+      FAIL() << "a config that does not match its tensors loaded";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("do not match"), std::string::npos) << e.what();
+    }
+  }
   Rng r2(1);
   const Linear other(2, 2, r2);
   save_weights(dir / "other.tnw", other.params());
@@ -171,6 +186,19 @@ TEST(Cggn, WeightFileRoundTripAndRefusals) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("not a graph predictor"), std::string::npos) << e.what();
   }
+}
+
+TEST(Cggn, ParallelForRethrowsTheLowestIndexException) {
+  set_num_threads(2);
+  try {
+    parallel_for(64, [](int i) {
+      if (i % 7 == 3) throw Error("item", std::to_string(i));
+    });
+    FAIL() << "nothing thrown";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "item: 3");
+  }
+  set_num_threads(0);
 }
 
 TEST(Cggn, TrainingStepsAreTheSameBytesForOneAndTwoThreads) {
