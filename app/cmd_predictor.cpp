@@ -25,9 +25,8 @@ namespace {
 fs::path curve_path(const fs::path& weights) {
   return weights.parent_path() / (weights.stem().string() + "_loss.png");
 }
+fs::path shipped_predictor_file() { return resources_dir() / "models" / engine::kPredictorFile; }
 }  // namespace
-
-fs::path shipped_predictor_file() { return resources_dir() / "models" / "predictor.tnw"; }
 
 int cmd_train_predictor(const TrainArgs& a) {
   const TrainPredictorArgs& p = a.predictor;

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <queue>
 
 #include "core/error.h"
+#include "engine/geodesic.h"
 #include "models/weights_io.h"
 #include "sim/region_codes.h"
 
@@ -57,19 +57,18 @@ std::pair<models::CggnGraph, std::vector<int>> cggn_input(const PredictionInput&
   std::vector<int> rooms;
   if (R <= c.max_nodes) {
     for (int r = 0; r < R; ++r) rooms.push_back(r);
-  } else {  // the max_nodes rooms fewest hops away (BFS order breaks ties), then creation order
+  } else {  // the max_nodes rooms fewest hops away (ties: lower index), then in creation order
     std::vector<std::vector<int>> adj(static_cast<size_t>(R));
     for (const auto& [a, b] : sg.room_edges) adj[static_cast<size_t>(a)].push_back(b), adj[static_cast<size_t>(b)].push_back(a);
-    std::vector<bool> seen(static_cast<size_t>(R), false);
-    std::queue<int> q;
-    q.push(in.current_room), seen[static_cast<size_t>(in.current_room)] = true;
-    while (!q.empty() && static_cast<int>(rooms.size()) < c.max_nodes) {
-      const int u = q.front();
-      q.pop();
-      rooms.push_back(u);
-      for (int v : adj[static_cast<size_t>(u)])
-        if (!seen[static_cast<size_t>(v)]) seen[static_cast<size_t>(v)] = true, q.push(v);
-    }
+    dijkstra(
+        R, {in.current_room},
+        [&](int u, auto&& visit) {
+          for (int v : adj[static_cast<size_t>(u)]) visit(v, 1.0);
+        },
+        [&](int u) {
+          rooms.push_back(u);
+          return static_cast<int>(rooms.size()) >= c.max_nodes;
+        });
     std::sort(rooms.begin(), rooms.end());
   }
   std::vector<int> index(static_cast<size_t>(R), -1);

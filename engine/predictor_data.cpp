@@ -5,6 +5,7 @@
 #include <functional>
 
 #include "core/error.h"
+#include "engine/geodesic.h"
 #include "sim/building_io.h"
 #include "sim/region_codes.h"
 
@@ -14,14 +15,13 @@ namespace fs = std::filesystem;
 namespace {
 constexpr long kExpansionBudget = 200000;  //!< DFS steps per enumeration (dense graphs stay bounded)
 
-/// Hops from every room to `to` (-1: not connected).
+/// Hops from every room to `to` (-1: not connected), by the engine's one shortest-path routine.
 std::vector<int> hops_to(const PredictorGraph& g, int to) {
-  std::vector<int> d(static_cast<size_t>(g.size()), -1);
-  std::vector<int> queue{to};
-  d[static_cast<size_t>(to)] = 0;
-  for (size_t i = 0; i < queue.size(); ++i)
-    for (int v : g.adjacent[static_cast<size_t>(queue[i])])
-      if (d[static_cast<size_t>(v)] < 0) d[static_cast<size_t>(v)] = d[static_cast<size_t>(queue[i])] + 1, queue.push_back(v);
+  const ShortestPaths p = dijkstra(g.size(), {to}, [&](int u, auto&& visit) {
+    for (int v : g.adjacent[static_cast<size_t>(u)]) visit(v, 1.0);
+  });
+  std::vector<int> d;
+  for (double x : p.distance) d.push_back(std::isfinite(x) ? static_cast<int>(x) : -1);
   return d;
 }
 }  // namespace

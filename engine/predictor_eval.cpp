@@ -103,7 +103,6 @@ PredictorEvaluation evaluate_predictor(const std::vector<PredictorGraph>& graphs
                           s.input.features.begin() + s.observed * cfg.classes);
     const MarkovChain chain = type_markov_chain(markov_probs, cur, s.input.destination, B, false);
     GeneratedGraph mk;
-    std::vector<std::vector<double>> theta;
     for (const auto& d : chain.nodes) mk.node_probs.emplace_back(d.begin(), d.end());
     models::CggnPrediction chain_pred;
     chain_pred.alpha = {1.0f};

@@ -7,8 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=${TOPONAV:-build/app/toponav}
-work=${WORK:-$(mktemp -d)}
-mkdir -p "$work"
+if [ -n "${WORK:-}" ]; then work=$WORK; mkdir -p "$work"; else work=$(mktemp -d); trap 'rm -rf "$work"' EXIT; fi
 scores() {  # json label
   python3 - "$1" "$2" <<'PY'
 import json, sys
@@ -21,7 +20,7 @@ PY
 row() {  # label buildings episodes spec [eval args...]
   local label=$1 b=$2 e=$3 s=$4
   shift 4
-  $B eval --buildings "$b" --episodes "$e" --agent "$s" --max-steps 15 --seed 0 --quiet --force --out "$work/r" "$@" >/dev/null
+  $B eval --buildings "$b" --episodes "$e" --agent "$s" --max-steps 15 --seed 0 --quiet --out "$work/r" "$@" >/dev/null
   python3 - "$work/r/metrics.json" "$label" <<'PY'
 import json, sys
 m = json.load(open(sys.argv[1]))

@@ -210,7 +210,7 @@ TEST(LearnedPrediction, InputFromTheSceneGraphAndOutputLayout) {
   c.max_nodes = 2;
   const auto [g2, rooms2] = cggn_input(in, c);
   EXPECT_EQ(g2.observed, 2);
-  EXPECT_EQ(rooms2, (std::vector<int>{0, 1}));  // BFS from 1 reaches 0 first (edge order), creation order kept
+  EXPECT_EQ(rooms2, (std::vector<int>{0, 1}));  // 0, 2, 3 are one hop from 1: the lowest index wins
   EXPECT_EQ(g2.current, 1);
 
   c.max_nodes = 40;
