@@ -13,6 +13,9 @@
 #include "engine/same_room_eval.h"
 #include "engine/learned_perception.h"
 #include "engine/room_classifier_input.h"
+#include "engine/view_features.h"
+#include "app/view_scores.h"
+#include "models/weights_io.h"
 #include "models/error.h"
 #include "models/parallel.h"
 
@@ -75,6 +78,32 @@ int cmd_eval_perception(const EvalPerceptionArgs& a) {
       char line[96];
       std::snprintf(line, sizeof line, ", same-room %.1f %% on %zu pairs", ps.accuracy, pairs.pairs.size());
       same_room_line = line;
+    }
+  }
+  // view_top1: the view model stored beside the classifier, on every candidate of these
+  // panoramas (the share whose top class is the room type of the candidate's viewpoint).
+  const fs::path view_file = weights.parent_path() / engine::kViewModelFile;
+  for (const char* k : {"view_top1", "view_top1_other_room", "view_candidates", "view_other_room_candidates", "view_weights"}) j[k] = nullptr;
+  if (fs::exists(view_file)) {
+    const models::ViewNet net = models::ViewNet::load(view_file);
+    try {
+      models::check_feature_source(net.feature_source(), view_file, weights);
+      if (net.config().input_dim != engine::view_row_dim(model.feature_dim()))
+        throw models::Error(view_file.string(), "reads rows of " + std::to_string(net.config().input_dim) + " values, " +
+                                                     weights.filename().string() + " gives " +
+                                                     std::to_string(engine::view_row_dim(model.feature_dim())));
+      const ViewScores v = score_views(net, engine::view_samples(model, set, sim::list_building_folders(a.buildings), net.classes()));
+      j["view_top1"] = v.top1;
+      j["view_top1_other_room"] = v.top1_other_room;
+      j["view_candidates"] = v.candidates;
+      j["view_other_room_candidates"] = v.other_room_candidates;
+      j["view_weights"] = fs::weakly_canonical(view_file).string();
+      char line[128];
+      std::snprintf(line, sizeof line, ", views %.1f %% (into another room %.1f %%) of %d candidates", v.top1, v.top1_other_room,
+                    v.candidates);
+      same_room_line += line;
+    } catch (const models::Error& e) {
+      std::fprintf(stderr, "eval-perception: view_top1 is null: %s\n", e.what());
     }
   }
   j["buildings"] = set.building_ids.size();

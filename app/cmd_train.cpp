@@ -1,5 +1,5 @@
 // toponav train: models built from train buildings: the type-Markov predictor table (the
-// labelled stand-in for the learned graph predictor), and dispatch to perception, localizer, predictor.
+// labelled stand-in for the learned graph predictor), and dispatch to perception, localizer, view, predictor.
 #include <cstdio>
 #include <filesystem>
 
@@ -16,6 +16,7 @@ int cmd_train(const TrainArgs& a) {
   toponav::check_output_file(a.out);
   if (a.what == "localizer") return cmd_train_localizer(a);
   if (a.what == "perception") return cmd_train_perception(a);
+  if (a.what == "view") return cmd_train_view(a);
   if (a.what == "predictor") return cmd_train_predictor(a);
   if (a.what != "markov") throw sim::Error("train", "unknown model '" + a.what + "'");
   const std::vector<fs::path> dirs = sim::list_building_folders(a.buildings);

@@ -122,6 +122,7 @@ int cmd_diff(const DiffArgs& a);
 /// @brief `train perception` options beyond DESIGN's (docs/perception.md).
 struct TrainPerceptionArgs {
   int epochs = 14;
+  bool epochs_given = false;            //!< --epochs was given (train view keeps its own default otherwise)
   std::string size = "128x64";          //!< classifier input WIDTHxHEIGHT (divides 512x256)
   std::string loss = "focal";           //!< focal (gamma 0.5) | ce
   float gamma = 0.5f;
@@ -150,13 +151,13 @@ struct TrainPredictorArgs {
 };
 
 struct TrainArgs {
-  std::string what;            //!< markov | perception | localizer (predictor | navigator later)
+  std::string what;            //!< markov | perception | localizer | view | predictor
   std::string buildings;
   std::string out;
   uint64_t seed = 0;
   TrainPerceptionArgs perception;
   std::string pose = "fourier";  //!< localizer: none | raw | fourier
-  std::string classifier;        //!< localizer: room classifier weights ("" = the shipped one)
+  std::string classifier;        //!< localizer, view: room classifier weights ("" = the shipped one)
   bool variants = false;         //!< localizer: also train the other two pose variants (<out stem>.<pose>.tnw)
   TrainPredictorArgs predictor;
 };
@@ -164,6 +165,8 @@ int cmd_train(const TrainArgs& a);
 int cmd_train_perception(const TrainArgs& a);
 /// @brief `train localizer`: the same-room MLP (app/cmd_localizer.cpp).
 int cmd_train_localizer(const TrainArgs& a);
+/// @brief `train view`: the view model (app/cmd_view.cpp).
+int cmd_train_view(const TrainArgs& a);
 
 /// @brief `train predictor` (app/cmd_predictor.cpp).
 int cmd_train_predictor(const TrainArgs& a);

@@ -148,15 +148,15 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
 
 /// Training and evaluating the learned models (and the room level of runs).
 void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string& command_line) {
-  auto* t = app.add_subcommand("train", "build or train a model: markov (the type-Markov predictor table), perception (the room classifier), localizer (the same-room MLP), predictor (the CGGN graph predictor)");
+  auto* t = app.add_subcommand("train", "build or train a model: markov (the type-Markov predictor table), perception (the room classifier), localizer (the same-room MLP), view (the view model of candidates), predictor (the CGGN graph predictor)");
   TrainArgs& tr = command<TrainArgs>(table, t, cmd_train);
-  t->add_option("what", tr.what, "markov | perception | localizer | predictor")->required()->check(CLI::IsMember({"markov", "perception", "localizer", "predictor"}));
+  t->add_option("what", tr.what, "markov | perception | localizer | view | predictor")->required()->check(CLI::IsMember({"markov", "perception", "localizer", "view", "predictor"}));
   t->add_option("--buildings", tr.buildings, "train buildings")->required();
   t->add_option("--out", tr.out, "output file")->required();
   t->add_option("--seed", tr.seed, "seed");
   {  // perception (the room classifier); docs/perception.md
     auto& tp = tr.perception;
-    t->add_option("--epochs", tp.epochs, "perception: epochs")->check(CLI::PositiveNumber);
+    t->add_option("--epochs", tp.epochs, "perception, view: epochs (default 14, view 30)")->check(CLI::PositiveNumber)->each([&tp](const std::string&) { tp.epochs_given = true; });
     t->add_option("--size", tp.size, "perception: input WIDTHxHEIGHT dividing 512x256 (default 128x64)");
     t->add_option("--loss", tp.loss, "perception: focal (gamma 0.5) | ce")->check(CLI::IsMember({"focal", "ce"}));
     t->add_option("--gamma", tp.gamma, "perception: focal loss gamma");
@@ -169,14 +169,14 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
     t->add_option("--curve", tp.curve, "perception: loss-curve PNG (default: WEIGHTS with .loss.png)");
     t->add_option("--eval-buildings", tp.eval_buildings, "perception: score on these buildings after training");
     t->add_option("--report", tp.report, "perception: JSON with settings, times and scores");
-    t->add_option("--cache", tp.cache, "perception, localizer: folder caching rendered panorama sets");
-    t->add_option("--threads", tp.threads, "perception, predictor: threads for rendering and training")->check(CLI::Range(1, 64));
-    t->add_flag("--quiet", tp.quiet, "perception, predictor: no progress");
+    t->add_option("--cache", tp.cache, "perception, localizer, view: folder caching rendered panorama sets");
+    t->add_option("--threads", tp.threads, "perception, view, predictor: threads for rendering and training")->check(CLI::Range(1, 64));
+    t->add_flag("--quiet", tp.quiet, "perception, view, predictor: no progress");
   }
 
   t->add_option("--pose", tr.pose, "localizer: pose input none | raw | fourier (default fourier, L = 5)")
       ->check(CLI::IsMember({"none", "raw", "fourier"}));
-  t->add_option("--classifier", tr.classifier, "localizer: room classifier weights (default: resources/models/room_classifier.tnw)");
+  t->add_option("--classifier", tr.classifier, "localizer, view: room classifier weights (default: resources/models/room_classifier.tnw)");
   t->add_flag("--variants", tr.variants, "localizer: also train the other two pose variants next to --out (<stem>.<pose>.tnw)");
 
   {  // predictor (the CGGN); docs/prediction.md

@@ -27,6 +27,8 @@ add_library(toponav_engine
   mapping_metrics.cpp
   room_classifier_data.cpp
   same_room_eval.cpp
+  view_features.cpp
+  view_data.cpp
 )
 add_library(toponav::engine ALIAS toponav_engine)
 target_include_directories(toponav_engine PUBLIC ${PROJECT_SOURCE_DIR})

@@ -4,7 +4,9 @@
 #include <cmath>
 
 #include "models/error.h"
+#include "models/weights_io.h"
 #include "sim/error.h"
+#include "engine/view_features.h"
 #include "sim/simulator.h"
 
 namespace toponav::engine {
@@ -34,33 +36,33 @@ std::vector<RoomClassification> classify_viewpoints(const models::RoomClassifier
   return out;
 }
 
-sim::RenderOutput panorama_sector(const sim::RenderOutput& pano, double heading) {
-  const int w = pano.width, h = pano.height;
-  const int half = static_cast<int>(std::lround(w * kViewHalfWidthDeg / 360.0));
-  // Column x looks along relative heading ((x + 0.5) / W) · 2π − π (DESIGN.md); heading 0 render.
-  double rel = std::remainder(heading, 2.0 * M_PI);
-  const int centre = static_cast<int>(std::floor((rel + M_PI) / (2.0 * M_PI) * w));
-  sim::RenderOutput out;
-  out.width = w;
-  out.height = h;
-  out.rgb.resize(pano.rgb.size());
-  const int span = 2 * half;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const int src = (((centre - half + x % span) % w) + w) % w;
-      const uint8_t* p = pano.rgb.data() + (static_cast<size_t>(y) * w + src) * 3;
-      std::copy(p, p + 3, out.rgb.data() + (static_cast<size_t>(y) * w + x) * 3);
-    }
+std::vector<ClassDistribution> classify_views(const models::ViewNet& net, const FeatureMap& map,
+                                              const std::vector<sim::Candidate>& candidates) {
+  if (candidates.empty()) return {};
+  const int dim = view_row_dim(map.channels), n = static_cast<int>(candidates.size());
+  models::Tensor rows({n, dim});
+  for (int i = 0; i < n; ++i) {
+    const sim::Candidate& c = candidates[static_cast<size_t>(i)];
+    view_row(map, c.heading, c.elevation, c.distance, rows.data.data() + static_cast<size_t>(i) * dim);
+  }
+  const models::Tensor p = net.probabilities(rows);
+  std::vector<ClassDistribution> out;
+  for (int i = 0; i < n; ++i) out.push_back(to_region_distribution(net.classes(), p.data.data() + static_cast<size_t>(i) * p.dim(1)));
   return out;
 }
 
 LearnedPerception::LearnedPerception(std::shared_ptr<const models::RoomClassifier> classifier,
-                                     std::shared_ptr<const models::SameRoomNet> same_room, std::string label)
-    : classifier_(std::move(classifier)), same_room_(std::move(same_room)), label_(std::move(label)) {
+                                     std::shared_ptr<const models::SameRoomNet> same_room,
+                                     std::shared_ptr<const models::ViewNet> views, std::string label)
+    : classifier_(std::move(classifier)), same_room_(std::move(same_room)), views_net_(std::move(views)), label_(std::move(label)) {
   if (same_room_->config().feature_dim != classifier_->feature_dim())
     throw models::Error(label_, "the same-room classifier expects " + std::to_string(same_room_->config().feature_dim) +
                                     " features per camera, the room classifier gives " +
                                     std::to_string(classifier_->feature_dim()));
+  if (views_net_->config().input_dim != view_row_dim(classifier_->feature_dim()))
+    throw models::Error(label_, "the view model reads rows of " + std::to_string(views_net_->config().input_dim) +
+                                    " values, the room classifier's feature map gives " +
+                                    std::to_string(view_row_dim(classifier_->feature_dim())));
 }
 
 const RoomClassification& LearnedPerception::camera(const sim::Observation& o) const {
@@ -71,8 +73,12 @@ const RoomClassification& LearnedPerception::camera(const sim::Observation& o) c
   }
   if (!o.world_panorama)
     throw sim::Error(o.building_id, "the learned perception needs panoramas; the observation at " + o.viewpoint + " has none");
-  auto out = std::make_shared<const RoomClassification>(classify_panorama(*classifier_, o.world_panorama->get()));
+  RoomClassification c = classify_panorama(*classifier_, o.world_panorama->get());
+  const std::vector<ClassDistribution> views = classify_views(*views_net_, c.map, o.candidates);
+  c.map = {};  // the views are made; the map is not kept
+  auto out = std::make_shared<const RoomClassification>(std::move(c));
   std::lock_guard<std::mutex> lock(mu_);
+  for (size_t i = 0; i < views.size(); ++i) views_.emplace(std::make_pair(key, o.candidates[i].viewpoint), views[i]);
   return *cameras_.emplace(key, out).first->second;
 }
 
@@ -87,11 +93,10 @@ ClassDistribution LearnedPerception::view(const sim::Observation& o, const sim::
     std::lock_guard<std::mutex> lock(mu_);
     if (auto it = views_.find(key); it != views_.end()) return it->second;
   }
-  if (!o.world_panorama)
-    throw sim::Error(o.building_id, "the learned perception needs panoramas; the observation at " + o.viewpoint + " has none");
-  const ClassDistribution d = classify_panorama(*classifier_, panorama_sector(o.world_panorama->get(), c.heading)).distribution;
+  camera(o);  // makes the views of all of o's candidates
   std::lock_guard<std::mutex> lock(mu_);
-  return views_.emplace(key, d).first->second;
+  if (auto it = views_.find(key); it != views_.end()) return it->second;
+  throw sim::Error(o.building_id, "candidate " + c.viewpoint + " is not a candidate of the observation at " + o.viewpoint);
 }
 
 std::vector<double> LearnedPerception::same_room(const CameraMemory& here, const std::vector<CameraMemory>& earlier) const {
@@ -106,14 +111,17 @@ std::vector<double> LearnedPerception::same_room(const CameraMemory& here, const
 }
 
 std::shared_ptr<const Perception> load_learned_perception(const std::filesystem::path& classifier_file,
-                                                          const std::filesystem::path& same_room_file) {
+                                                          const std::filesystem::path& same_room_file,
+                                                          const std::filesystem::path& view_file) {
   auto cnn = std::make_shared<const models::RoomClassifier>(models::RoomClassifier::load(classifier_file));
   auto mlp = std::make_shared<const models::SameRoomNet>(models::SameRoomNet::load(same_room_file));
   models::check_feature_source(*mlp, same_room_file, classifier_file);
+  auto views = std::make_shared<const models::ViewNet>(models::ViewNet::load(view_file));
+  models::check_feature_source(views->feature_source(), view_file, classifier_file);
   const std::string label = "learned (room classifier " + classifier_file.filename().string() + ", same-room " +
-                            same_room_file.filename().string() + " " +
-                            models::pose_input_name(mlp->config().pose) + " pose)";
-  return std::make_shared<const LearnedPerception>(std::move(cnn), std::move(mlp), label);
+                            same_room_file.filename().string() + " " + models::pose_input_name(mlp->config().pose) +
+                            " pose, views " + view_file.filename().string() + ")";
+  return std::make_shared<const LearnedPerception>(std::move(cnn), std::move(mlp), std::move(views), label);
 }
 
 }  // namespace toponav::engine

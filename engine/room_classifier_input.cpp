@@ -44,11 +44,25 @@ models::Tensor panorama_input(const sim::RenderOutput& pano, const models::RoomC
   return t;
 }
 
-ClassDistribution to_region_distribution(const models::RoomClassifier& model, const float* probs) {
+FeatureMap feature_map_of(const models::Tensor& maps, int i) {
+  FeatureMap m;
+  m.channels = maps.dim(1);
+  m.rows = maps.dim(2);
+  m.cols = maps.dim(3);
+  const size_t n = static_cast<size_t>(m.channels) * m.rows * m.cols;
+  m.data.assign(maps.data.begin() + static_cast<long>(i * n), maps.data.begin() + static_cast<long>((i + 1) * n));
+  return m;
+}
+
+ClassDistribution to_region_distribution(const std::string& classes, const float* probs) {
   ClassDistribution d(sim::kNumRegionCodes, 0.0);
-  for (int j = 0; j < model.num_classes(); ++j)
-    if (const auto i = sim::region_code_index(model.classes()[static_cast<size_t>(j)])) d[static_cast<size_t>(*i)] += probs[j];
+  for (size_t j = 0; j < classes.size(); ++j)
+    if (const auto i = sim::region_code_index(classes[j])) d[static_cast<size_t>(*i)] += probs[j];
   return d;
+}
+
+ClassDistribution to_region_distribution(const models::RoomClassifier& model, const float* probs) {
+  return to_region_distribution(model.classes(), probs);
 }
 
 std::vector<RoomClassification> classify_panoramas(const models::RoomClassifier& model,
@@ -65,6 +79,7 @@ std::vector<RoomClassification> classify_panoramas(const models::RoomClassifier&
     res[i].distribution = to_region_distribution(model, p.data.data() + i * C);
     res[i].feature.assign(out.features.data.begin() + static_cast<long>(i * F),
                           out.features.data.begin() + static_cast<long>((i + 1) * F));
+    res[i].map = feature_map_of(out.map, static_cast<int>(i));
   }
   return res;
 }

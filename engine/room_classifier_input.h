@@ -31,11 +31,23 @@ void write_panorama_input(const sim::RenderOutput& pano, models::Tensor& batch, 
 /// @brief A [1, 3, H, W] tensor of one panorama for `config`'s input size.
 models::Tensor panorama_input(const sim::RenderOutput& pano, const models::RoomClassifierConfig& config);
 
+/// @brief The classifier's last feature map of one panorama: [channels, rows, cols], column j
+/// looking along the panorama's columns j·W/cols … (j+1)·W/cols (heading 0 render).
+struct FeatureMap {
+  int channels = 0, rows = 0, cols = 0;
+  std::vector<float> data;
+  float at(int c, int y, int x) const { return data[(static_cast<size_t>(c) * rows + y) * cols + x]; }
+};
+
 /// @brief One camera's perception output.
 struct RoomClassification {
   ClassDistribution distribution;  //!< over all sim::kNumRegionCodes codes; 0 for codes the model lacks
   std::vector<float> feature;      //!< [F] penultimate activations (the camera node feature)
+  FeatureMap map;                  //!< what `feature` averages: the views towards candidates read it
 };
+
+/// @brief Image `i`'s map of a forward pass's `map` [N, F, h, w].
+FeatureMap feature_map_of(const models::Tensor& maps, int i);
 
 /// @brief Runs the classifier on one rendered panorama (any multiple of its input size; the
 /// simulator's 512×256 works for 128×64 and 64×32 models).
@@ -47,5 +59,7 @@ std::vector<RoomClassification> classify_panoramas(const models::RoomClassifier&
 
 /// @brief Probabilities over the model's classes [C] spread onto all region codes.
 ClassDistribution to_region_distribution(const models::RoomClassifier& model, const float* probs);
+/// @brief The same for any class list (one region code per output).
+ClassDistribution to_region_distribution(const std::string& classes, const float* probs);
 
 }  // namespace toponav::engine

@@ -17,6 +17,7 @@ add_library(toponav_models STATIC
   same_room.cpp
   room_classifier_training.cpp
   cggn.cpp
+  view_net.cpp
 )
 add_library(toponav::models ALIAS toponav_models)
 target_include_directories(toponav_models PUBLIC ${PROJECT_SOURCE_DIR})

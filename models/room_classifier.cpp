@@ -110,22 +110,23 @@ NamedParams RoomClassifier::params() const {
   return p;
 }
 
-Var RoomClassifier::features_eval(const Var& x) const {
+Var RoomClassifier::map_eval(const Var& x) const {
   Var h = x;
   for (size_t i = 0; i < convs_.size(); ++i) {
     h = relu(norms_[i].eval(convs_[i](h)));
     if (i + 1 < convs_.size()) h = max_pool2d(h, 2, 2);
   }
-  return global_avg_pool(h);
+  return h;
 }
 
 RoomClassifierOutput RoomClassifier::forward(const Tensor& images) const {
   if (images.rank() != 4 || images.dim(1) != 3 || images.dim(2) != config_.height || images.dim(3) != config_.width)
     throw Error("room classifier", "input has shape " + shape_string(images.shape) + ", expected [N, 3, " +
                                        std::to_string(config_.height) + ", " + std::to_string(config_.width) + "]");
-  const Var f = features_eval(constant(images));
+  const Var map = map_eval(constant(images));
+  const Var f = global_avg_pool(map);
   const Var logits = head_(f);
-  return {logits->value, f->value};
+  return {logits->value, f->value, map->value};
 }
 
 RoomClassifier::Graph RoomClassifier::forward_train(const Var& images) {

@@ -42,6 +42,8 @@ struct RoomClassifierConfig {
 struct RoomClassifierOutput {
   Tensor logits;    //!< [N, C], C = config().num_classes()
   Tensor features;  //!< [N, F], F = config().feature_dim(): the camera node feature
+  Tensor map;       //!< [N, F, h, w]: the last stage's activations before the average pool
+                    //!< (column j looks along the panorama's columns j·W/w … (j+1)·W/w)
 };
 
 /// @brief Input pixel normalisation: value = (byte / 255 − kInputMean) / kInputScale, per channel.
@@ -82,7 +84,7 @@ class RoomClassifier {
   NamedParams params() const;
 
  private:
-  Var features_eval(const Var& x) const;
+  Var map_eval(const Var& x) const;  //!< the last stage's activations (eval mode)
   RoomClassifierConfig config_;
   std::vector<Conv2d> convs_;
   std::vector<BatchNorm> norms_;

@@ -145,28 +145,15 @@ NamedParams SameRoomNet::all_params() const {
   return p;
 }
 
-namespace {
-// A checksum as two exactly representable floats (16 bits each).
-Tensor source_tensor(uint32_t crc) {
-  return Tensor::from({2}, {static_cast<float>(crc >> 16), static_cast<float>(crc & 0xffffu)});
-}
-}  // namespace
-
 void SameRoomNet::save(const std::filesystem::path& path) const {
   NamedParams p = all_params();
-  if (feature_source_) p.emplace_back("features_of", constant(source_tensor(*feature_source_)));
+  if (feature_source_) p.emplace_back("features_of", constant(checksum_tensor(*feature_source_)));
   save_weights(path, p);
 }
 
 void check_feature_source(const SameRoomNet& net, const std::filesystem::path& same_room_file,
                           const std::filesystem::path& classifier_file) {
-  if (!net.feature_source()) return;
-  const uint32_t have = weights_checksum(classifier_file);
-  if (have == *net.feature_source()) return;
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "trained on the features of another room classifier (checksum %08x; %s has %08x): retrain it",
-                *net.feature_source(), classifier_file.filename().string().c_str(), have);
-  throw Error(same_room_file.string(), buf);
+  check_feature_source(net.feature_source(), same_room_file, classifier_file);
 }
 
 SameRoomNet SameRoomNet::load(const std::filesystem::path& path) {
@@ -193,12 +180,7 @@ SameRoomNet SameRoomNet::load(const std::filesystem::path& path) {
   Var source_var = constant(Tensor({2}));
   if (source) p.emplace_back("features_of", source_var);
   load_weights(path, p);
-  if (source) {
-    const auto& v = source_var->value.data;
-    if (v[0] < 0 || v[0] > 65535 || v[1] < 0 || v[1] > 65535 || v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]))
-      throw Error(path.string(), "tensor 'features_of' is not a checksum");
-    net.set_feature_source((static_cast<uint32_t>(v[0]) << 16) | static_cast<uint32_t>(v[1]));
-  }
+  if (source) net.set_feature_source(checksum_from_tensor(source_var->value, path));
   return net;
 }
 

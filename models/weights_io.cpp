@@ -2,6 +2,7 @@
 
 #include <zlib.h>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -148,6 +149,28 @@ void load_weights(const std::filesystem::path& path, const NamedParams& params) 
       if (!wanted.count(name)) throw Error(where, "unexpected tensor '" + name + "' (not in the model)");
   }
   for (const auto& [name, v] : params) v->value.data = by_name[name]->data;
+}
+
+Tensor checksum_tensor(uint32_t crc) {
+  return Tensor::from({2}, {static_cast<float>(crc >> 16), static_cast<float>(crc & 0xffffu)});
+}
+
+uint32_t checksum_from_tensor(const Tensor& t, const std::filesystem::path& path) {
+  const auto& v = t.data;
+  if (v.size() != 2 || v[0] < 0 || v[0] > 65535 || v[1] < 0 || v[1] > 65535 || v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]))
+    throw Error(path.string(), "tensor 'features_of' is not a checksum");
+  return (static_cast<uint32_t>(v[0]) << 16) | static_cast<uint32_t>(v[1]);
+}
+
+void check_feature_source(std::optional<uint32_t> source, const std::filesystem::path& file,
+                          const std::filesystem::path& classifier_file) {
+  if (!source) return;
+  const uint32_t have = weights_checksum(classifier_file);
+  if (have == *source) return;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "trained on the features of another room classifier (checksum %08x; %s has %08x): retrain it",
+                *source, classifier_file.filename().string().c_str(), have);
+  throw Error(file.string(), buf);
 }
 
 }  // namespace toponav::models

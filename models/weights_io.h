@@ -7,7 +7,9 @@
 ///   per tensor { u32 name length · name bytes · u32 rank · rank × i32 dims · f32 values } ·
 ///   u32 CRC-32 (zlib) of every preceding byte.
 /// Every failure throws models::Error with one line naming the file and what differs.
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,5 +31,15 @@ NamedTensors read_weights(const std::filesystem::path& path);
 uint32_t weights_checksum(const std::filesystem::path& path);
 /// Reads a weight file into `params`: the file must hold exactly these names with these shapes.
 void load_weights(const std::filesystem::path& path, const NamedParams& params);
+
+/// A checksum as a [2] tensor of two exactly representable floats (16 bits each): how a weight
+/// file records the weight file it depends on (e.g. "features_of": the room classifier).
+Tensor checksum_tensor(uint32_t crc);
+/// Inverse of checksum_tensor. @throws Error "<path>: ..." when `t` is not one.
+uint32_t checksum_from_tensor(const Tensor& t, const std::filesystem::path& path);
+/// @brief Throws Error ("<file>: ...", one line) when `source` is set and `classifier_file`'s
+/// checksum is not it: `file` was trained on another room classifier's features.
+void check_feature_source(std::optional<uint32_t> source, const std::filesystem::path& file,
+                          const std::filesystem::path& classifier_file);
 
 }  // namespace toponav::models

@@ -50,6 +50,7 @@ add_executable(toponav_tests
   models/test_room_classifier.cpp
   models/test_allocator.cpp
   models/test_cggn.cpp
+  models/test_view_net.cpp
   engine/test_predictor.cpp
 )
 target_include_directories(toponav_tests PRIVATE ${PROJECT_SOURCE_DIR})

@@ -60,6 +60,38 @@ TEST(PerceptionCli, TinyTrainAndEvalWriteWeightsCurveAndMetrics) {
   EXPECT_TRUE(fs::exists(dir / "m.confusion.png"));
 }
 
+TEST(PerceptionCli, TrainViewIsDeterministicAndEvalPerceptionScoresItBesideTheClassifier) {
+  const fs::path dir = scratch("view");
+  ASSERT_EQ(run("gen --split train --count 1 --seed 0 --quiet --out " + (dir / "b").string()).code, 0);
+  fs::create_directories(dir / "w");
+  const fs::path rc = dir / "w" / "room_classifier.tnw";
+  ASSERT_EQ(run("train perception --buildings " + (dir / "b").string() + " --out " + rc.string() +
+                " --size 32x16 --width 4,8 --epochs 1 --batch 16 --quiet --cache " + (dir / "cache").string())
+                .code,
+            0);
+  const std::string train = "train view --buildings " + (dir / "b").string() + " --classifier " + rc.string() +
+                            " --epochs 2 --seed 1 --cache " + (dir / "cache").string() + " --out ";
+  const CliRun a = run(train + (dir / "w" / "view.tnw").string());
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_NE(a.err.find("epoch 2/2"), std::string::npos) << a.err;
+  EXPECT_TRUE(fs::exists(dir / "w" / "view_loss.png"));
+  ASSERT_EQ(run(train + (dir / "again.tnw").string() + " --threads 1").code, 0);
+  auto bytes = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+  };
+  EXPECT_EQ(bytes(dir / "w" / "view.tnw"), bytes(dir / "again.tnw"));
+  const CliRun e = run("eval-perception --buildings " + (dir / "b").string() + " --weights " + (dir / "w").string() +
+                       " --quiet --cache " + (dir / "cache").string() + " --out " + (dir / "m.json").string());
+  ASSERT_EQ(e.code, 0) << e.err;
+  const nlohmann::json m = read_json(dir / "m.json");
+  ASSERT_TRUE(m["view_top1"].is_number()) << m.dump();
+  EXPECT_GT(m["view_candidates"].get<int>(), 20);
+  EXPECT_GE(m["view_top1"].get<double>(), 0.0);
+  EXPECT_LE(m["view_top1"].get<double>(), 100.0);
+  EXPECT_LE(m["view_other_room_candidates"].get<int>(), m["view_candidates"].get<int>());
+}
+
 TEST(PerceptionCli, CorruptWeightsAreOneLineNamingTheFile) {
   const fs::path dir = scratch("corrupt");
   fs::create_directories(dir);
@@ -98,4 +130,9 @@ TEST(PerceptionCli, ShippedWeightsReachRecordedAccuracyOnHeldOutBuildings) {
   // The shipped same-room classifier beside it, on pairs of the same panoramas.
   ASSERT_TRUE(m["same_room_accuracy"].is_number()) << m.dump();
   EXPECT_NEAR(m["same_room_accuracy"].get<double>(), check["same_room_accuracy"].get<double>(), check["tolerance"].get<double>());
+  // The shipped view model beside it, on every candidate of the same panoramas.
+  ASSERT_TRUE(m["view_top1"].is_number()) << m.dump();
+  EXPECT_EQ(m["view_candidates"].get<int>(), check["view_candidates"].get<int>());
+  EXPECT_NEAR(m["view_top1"].get<double>(), check["view_top1"].get<double>(), check["tolerance"].get<double>());
+  EXPECT_GT(m["view_top1_other_room"].get<double>(), 3.0 * 100.0 / 19.0);
 }

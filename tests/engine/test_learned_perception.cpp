@@ -1,6 +1,6 @@
 // The learned perception slot: networks with small fresh weights (the fixture catalogue furnishes
 // the buildings, so no shipped accuracy is asserted here), run end to end through the agent;
-// the view sector; pair sampling; weight-file errors through the CLI.
+// the views towards candidates; pair sampling; weight-file errors through the CLI.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -12,6 +12,8 @@
 #include "engine/learned_perception.h"
 #include "engine/same_room_data.h"
 #include "engine/trace.h"
+#include "engine/view_features.h"
+#include "models/weights_io.h"
 #include "models/error.h"
 #include "sim/error.h"
 #include "sim/procgen/generator.h"
@@ -38,6 +40,14 @@ models::RoomClassifierConfig tiny_cnn_config() {
   return c;
 }
 
+std::shared_ptr<const models::ViewNet> tiny_view_net(const models::RoomClassifier& cnn, models::Rng& rng) {
+  models::ViewNetConfig vc;
+  vc.input_dim = view_row_dim(cnn.feature_dim());
+  vc.hidden = {8};
+  vc.classes = cnn.classes();
+  return std::make_shared<const models::ViewNet>(vc, rng);
+}
+
 std::shared_ptr<const LearnedPerception> tiny_perception() {
   auto cnn = std::make_shared<const models::RoomClassifier>(tiny_cnn_config(), 7);
   models::SameRoomConfig sc;
@@ -45,7 +55,7 @@ std::shared_ptr<const LearnedPerception> tiny_perception() {
   sc.hidden = {16, 8, 4};
   models::Rng rng(3);
   auto mlp = std::make_shared<const models::SameRoomNet>(sc, rng);
-  return std::make_shared<const LearnedPerception>(cnn, mlp, "learned (test nets)");
+  return std::make_shared<const LearnedPerception>(cnn, mlp, tiny_view_net(*cnn, rng), "learned (test nets)");
 }
 
 Episode episode_to(const sim::Building& b, char goal) {
@@ -130,23 +140,71 @@ TEST(LearnedPerception, GraphOnlyBuildingIsAOneLineError) {
   }
 }
 
-TEST(LearnedPerception, SectorIsTheColumnsAroundTheCandidateRepeated) {
-  sim::RenderOutput pano;
-  pano.width = 64;
-  pano.height = 2;
-  pano.rgb.resize(64 * 2 * 3);
-  for (int y = 0; y < 2; ++y)
-    for (int x = 0; x < 64; ++x) pano.rgb[(y * 64 + x) * 3] = static_cast<uint8_t>(x);
-  // heading 0 is the centre column (32); ±45° = ±8 columns; heading π/2 (right) is column 48
-  const sim::RenderOutput s0 = panorama_sector(pano, 0.0);
-  EXPECT_EQ(s0.rgb[0], 24);
-  EXPECT_EQ(s0.rgb[15 * 3], 39);
-  EXPECT_EQ(s0.rgb[16 * 3], 24);  // repeated round
-  const sim::RenderOutput s90 = panorama_sector(pano, M_PI / 2);
-  EXPECT_EQ(s90.rgb[8 * 3], 48);
-  const sim::RenderOutput sback = panorama_sector(pano, M_PI);  // wraps across the seam
-  EXPECT_EQ(sback.rgb[0], 56);
-  EXPECT_EQ(sback.rgb[8 * 3], 0);
+TEST(ViewFeatures, ColumnsLookWhereThePanoramaDoes) {
+  // 8 columns of a heading-0 panorama: column 4 starts at heading 0 (the centre), column 0 at −π
+  EXPECT_NEAR(column_heading(3.5, 8), 0.0, 1e-12);
+  EXPECT_NEAR(column_heading(-0.5, 8), -M_PI, 1e-12);
+  EXPECT_NEAR(column_heading(5.5, 8), M_PI / 2, 1e-12);
+}
+
+TEST(ViewFeatures, NarrowPoolsReadTheColumnsTowardsTheCandidate) {
+  FeatureMap m;
+  m.channels = 2;
+  m.rows = 2;
+  m.cols = 8;
+  m.data.assign(2 * 2 * 8, 0.0f);
+  auto set = [&](int c, int y, int x, float v) { m.data[(static_cast<size_t>(c) * 2 + y) * 8 + x] = v; };
+  set(0, 0, 6, 1.0f);  // channel 0, upper row, column 6 (heading 3π/4)
+  set(1, 1, 0, 1.0f);  // channel 1, lower row, column 0 (heading −7π/8, just past the seam)
+  const std::vector<float> towards6 = view_row(m, column_heading(6, 8), 0.1, 2.0);
+  ASSERT_EQ(towards6.size(), static_cast<size_t>(view_row_dim(2)));
+  const std::vector<float> away = view_row(m, column_heading(2, 8), 0.1, 2.0);
+  EXPECT_GT(towards6[0], 0.8f);            // narrow, upper rows, channel 0: mostly column 6
+  EXPECT_LT(away[0], 1e-3f);
+  EXPECT_FLOAT_EQ(towards6[2 + 0], 0.0f);  // narrow, lower rows, channel 0: nothing there
+  EXPECT_GT(towards6[4], away[4]);         // the wide pool leans the same way, less sharply
+  EXPECT_GT(towards6[4], 0.0f);
+  EXPECT_FLOAT_EQ(towards6[6], away[6]);   // the whole-map mean does not depend on the heading
+  EXPECT_FLOAT_EQ(towards6[6], 0.5f / 8);
+  EXPECT_FLOAT_EQ(towards6[8], 2.0f / static_cast<float>(kViewDistanceScale));
+  EXPECT_FLOAT_EQ(towards6[9], 0.1f);
+  // round the seam: heading +π sees column 0 as well as column 7
+  const std::vector<float> back = view_row(m, M_PI, 0.0, 1.0);
+  EXPECT_GT(back[2 + 1], 0.3f);
+  // a map without data, or a NaN heading, is refused
+  FeatureMap empty;
+  EXPECT_THROW(view_row(empty, 0.0, 0.0, 1.0), models::Error);
+  EXPECT_THROW(view_row(m, std::nan(""), 0.0, 1.0), models::Error);
+}
+
+TEST(LearnedPerception, ViewsAreTheViewModelOnTheCameraMap) {
+  const auto b = generated();
+  const auto p = tiny_perception();
+  sim::SimulatorConfig sc;
+  sc.render = false;
+  sc.world_panorama = true;
+  sim::Simulator w(b, sc);
+  const sim::Observation o = w.reset({b->nav.viewpoints[0].id, 0.0});
+  ASSERT_FALSE(o.candidates.empty());
+  // the same numbers by hand: classifier map of the panorama -> view row -> view model
+  auto cnn = std::make_shared<const models::RoomClassifier>(tiny_cnn_config(), 7);
+  models::Rng rng(3);
+  models::SameRoomConfig src;
+  src.feature_dim = cnn->feature_dim();
+  src.hidden = {16, 8, 4};
+  const models::SameRoomNet unused(src, rng);  // drawn first, as tiny_perception does
+  const auto views = tiny_view_net(*cnn, rng);
+  const RoomClassification rc = classify_panorama(*cnn, o.world_panorama->get());
+  const std::vector<ClassDistribution> expect = classify_views(*views, rc.map, o.candidates);
+  for (size_t i = 0; i < o.candidates.size(); ++i) {
+    const ClassDistribution v = p->view(o, o.candidates[i]);
+    ASSERT_EQ(v.size(), expect[i].size());
+    for (size_t k = 0; k < v.size(); ++k) EXPECT_NEAR(v[k], expect[i][k], 1e-6);
+  }
+  // different candidates see different directions, so their views differ
+  if (o.candidates.size() > 1) {
+    EXPECT_NE(p->view(o, o.candidates[0]), p->view(o, o.candidates[1]));
+  }
 }
 
 TEST(SameRoomData, PairsAreBalancedNearAndOnOneFloor) {
@@ -176,7 +234,7 @@ TEST(LearnedPerception, CorruptWeightFileIsAOneLineErrorNamingTheFile) {
   cnn.save(res / "models" / kRoomClassifierFile);
   const fs::path bad = res / "models" / kSameRoomFile;
   std::ofstream(bad, std::ios::binary) << "TOPONAVW this is not a weight file at all, just text";
-  EXPECT_THROW(load_learned_perception(res / "models" / kRoomClassifierFile, bad), models::Error);
+  EXPECT_THROW(load_learned_perception(res / "models" / kRoomClassifierFile, bad, res / "models" / kViewModelFile), models::Error);
   // through the CLI: the unstarred P loads the shipped weights first
   const fs::path err = res / "err.txt", out = res / "never";
   const std::string cmd = "TOPONAV_RESOURCES=" + res.string() + " " + std::string(TOPONAV_BINARY) +
@@ -188,4 +246,31 @@ TEST(LearnedPerception, CorruptWeightFileIsAOneLineErrorNamingTheFile) {
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
   EXPECT_NE(text.find(bad.string()), std::string::npos) << text;
   EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(LearnedPerception, ViewModelOfAnotherClassifierIsRefusedInOneLine) {
+  const fs::path res = scratch("learned_perception_views");
+  const models::RoomClassifier cnn(tiny_cnn_config(), 1), other(tiny_cnn_config(), 2);
+  cnn.save(res / "rc.tnw");
+  other.save(res / "other.tnw");
+  models::Rng rng(4);
+  models::SameRoomConfig sc;
+  sc.feature_dim = cnn.feature_dim();
+  sc.hidden = {4};
+  models::SameRoomNet(sc, rng).save(res / "sr.tnw");
+  models::ViewNet v = *tiny_view_net(cnn, rng);
+  v.set_feature_source(models::weights_checksum(res / "other.tnw"));
+  v.save(res / "view.tnw");
+  try {
+    load_learned_perception(res / "rc.tnw", res / "sr.tnw", res / "view.tnw");
+    FAIL() << "loaded a view model of another classifier";
+  } catch (const models::Error& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.find('\n'), std::string::npos);
+    EXPECT_NE(m.find((res / "view.tnw").string()), std::string::npos) << m;
+    EXPECT_NE(m.find("another room classifier"), std::string::npos) << m;
+  }
+  v.set_feature_source(models::weights_checksum(res / "rc.tnw"));
+  v.save(res / "view.tnw");
+  EXPECT_NO_THROW(load_learned_perception(res / "rc.tnw", res / "sr.tnw", res / "view.tnw"));
 }
