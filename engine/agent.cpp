@@ -132,11 +132,23 @@ void Agent::perceive_and_map(const sim::Observation& obs, StepRecord& rec) {
       for (const CameraNode& c : graph_.cameras) others.push_back(c.viewpoint);
       scores = modules_.perception_oracle->same_room(q, others);
     }
+    for (size_t i = 0; i < scores.size(); ++i) rec.same_room.push_back({graph_.cameras[i].id, scores[i]});
+    // Room scores: the learned slot scores rooms (Perception::room_scores); an oracle's room is its
+    // best camera's (DESIGN's rule, which its scores are made for).
+    std::vector<RoomMemory> rooms(graph_.rooms.size());
+    for (size_t r = 0; r < rooms.size(); ++r) rooms[r].probs = &graph_.rooms[r].probs;
+    for (size_t i = 0; i < scores.size(); ++i) rooms[static_cast<size_t>(graph_.cameras[i].room)].camera_scores.push_back(scores[i]);
+    std::vector<double> room_score;
+    if (modules_.perception) {
+      room_score = modules_.perception->room_scores(percept.probs, rooms);
+    } else {
+      for (const RoomMemory& r : rooms) room_score.push_back(r.camera_scores.empty() ? 0.0 : *std::max_element(r.camera_scores.begin(), r.camera_scores.end()));
+    }
     int room = -1;
     double best = kSameRoomThreshold;
-    for (size_t i = 0; i < scores.size(); ++i) {
-      rec.same_room.push_back({graph_.cameras[i].id, scores[i]});
-      if (scores[i] > best) best = scores[i], room = graph_.cameras[i].room;
+    for (size_t r = 0; r < room_score.size(); ++r) {
+      rec.room_scores.push_back({graph_.rooms[r].id, room_score[r]});
+      if (room_score[r] > best) best = room_score[r], room = graph_.rooms[r].id;
     }
     cam = graph_.add_camera(vp, obs.viewpoint, obs.position, std::move(percept.probs), room, steps_);
     camera_features_.push_back(std::move(percept.feature));

@@ -8,6 +8,23 @@
 #include "sim/rng.h"
 
 namespace toponav::engine {
+
+double type_agreement(const ClassDistribution& p, const ClassDistribution& q) {
+  double bc = 0.0;
+  for (size_t k = 0; k < std::min(p.size(), q.size()); ++k) bc += std::sqrt(std::max(0.0, p[k]) * std::max(0.0, q[k]));
+  return std::min(1.0, bc);
+}
+
+std::vector<double> Perception::room_scores(const ClassDistribution& here, const std::vector<RoomMemory>& rooms) const {
+  std::vector<double> out;
+  for (const RoomMemory& r : rooms) {
+    double mean = 0.0;
+    for (double s : r.camera_scores) mean += s;
+    mean = r.camera_scores.empty() ? 0.0 : mean / static_cast<double>(r.camera_scores.size());
+    out.push_back(mean * (r.probs ? type_agreement(here, *r.probs) : 1.0));
+  }
+  return out;
+}
 namespace {
 
 constexpr int N = sim::kNumRegionCodes;

@@ -47,6 +47,16 @@ struct CameraMemory {
   const std::vector<float>* feature = nullptr;          //!< CameraPercept::feature
 };
 
+/// @brief A room node as the join rule sees it: its cameras' scores against the new camera and
+/// its fused room-type distribution.
+struct RoomMemory {
+  std::vector<double> camera_scores;            //!< same_room() of the new camera against each member
+  const ClassDistribution* probs = nullptr;     //!< the room's fused distribution
+};
+
+/// @brief Bhattacharyya coefficient Σ √(p_k q_k) of two distributions: 1 when equal, 0 when disjoint.
+double type_agreement(const ClassDistribution& p, const ClassDistribution& q);
+
 /// @brief A learned perception slot: observations in, distributions out.
 class Perception {
  public:
@@ -57,6 +67,11 @@ class Perception {
   virtual ClassDistribution view(const sim::Observation& o, const sim::Candidate& c) const = 0;
   /// @brief Scores in [0, 1] that camera `here` is in the same room as each of `earlier`.
   virtual std::vector<double> same_room(const CameraMemory& here, const std::vector<CameraMemory>& earlier) const = 0;
+  /// @brief Scores in [0, 1] that the new camera (room-type distribution `here`) belongs to each
+  /// room; the best above kSameRoomThreshold is joined. Default: the mean of the room's camera
+  /// scores times the agreement of `here` with the room's fused type — one false pair score
+  /// cannot merge a camera into a room of another type (docs/engine.md, Mapping).
+  virtual std::vector<double> room_scores(const ClassDistribution& here, const std::vector<RoomMemory>& rooms) const;
   /// @brief Implementation name for traces and metrics.json.
   virtual std::string name() const = 0;
   /// @brief True when it needs panoramas (so it cannot run on graph-only buildings).

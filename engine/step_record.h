@@ -56,6 +56,7 @@ struct StepRecord {
   ClassDistribution perception;   //!< the current panorama's room-type distribution
   bool new_camera = false;        //!< this step added a camera node (first visit)
   std::vector<std::pair<int, double>> same_room;  //!< (camera id, score) against earlier cameras
+  std::vector<std::pair<int, double>> room_scores;  //!< (room id, score) the join rule compared (docs/engine.md)
   int camera = -1;                //!< camera node of this viewpoint
   int room = -1;                  //!< room node the camera is in
   SceneGraph graph;               //!< after mapping

@@ -73,6 +73,8 @@ json step_json(const StepRecord& r, size_t cameras_before) {
                     {"distance", trace_round(o.distance)}});
   json same = json::array();
   for (const auto& [cam, s] : r.same_room) same.push_back({cam, trace_round(s)});
+  json room_scores = json::array();
+  for (const auto& [room, s] : r.room_scores) room_scores.push_back({room, trace_round(s)});
   return {
       {"step", r.step},
       {"viewpoint", r.viewpoint},
@@ -83,6 +85,7 @@ json step_json(const StepRecord& r, size_t cameras_before) {
       {"perception", dist_json(r.perception)},
       {"new_camera", r.new_camera},
       {"same_room", same},
+      {"room_scores", room_scores},
       {"camera", r.camera},
       {"room", r.room},
       {"graph", {{"rooms", rooms}, {"room_edges", r.graph.room_edges}, {"camera_edges", r.graph.camera_edges},
@@ -114,6 +117,8 @@ StepRecord step_from(const json& j, SceneGraph& graph) {
   r.perception = dist_from(j.at("perception"));
   r.new_camera = j.at("new_camera").get<bool>();
   for (const auto& s : j.at("same_room")) r.same_room.push_back({s.at(0).get<int>(), s.at(1).get<double>()});
+  if (j.contains("room_scores"))  // traces written before the room-level rule lack it
+    for (const auto& s : j.at("room_scores")) r.room_scores.push_back({s.at(0).get<int>(), s.at(1).get<double>()});
   r.camera = j.at("camera").get<int>();
   r.room = j.at("room").get<int>();
   const json& g = j.at("graph");
