@@ -37,10 +37,18 @@ $T train perception --buildings "$W/ship_train" --out resources/models/room_clas
 perception_done=$(date +%s)
 $T train localizer --buildings "$W/ship_train" --out resources/models/same_room.tnw --cache "$W/ship_cache" \
   --classifier resources/models/room_classifier.tnw --seed 0 --variants
+localizer_done=$(date +%s)
+# The view model on the feature maps of train buildings the classifier never saw (train split,
+# seed 1), so its inputs look like the ones it meets on new buildings (docs/perception.md).
+rm -rf "$W/ship_view_train"
+$T gen --split train --count 120 --seed 1 --quiet --out "$W/ship_view_train"
+$T train view --buildings "$W/ship_view_train" --out resources/models/view.tnw --cache "$W/ship_cache" \
+  --classifier resources/models/room_classifier.tnw --seed 0 --quiet
+view_s=$(( $(date +%s) - localizer_done ))
 total=$(( $(date +%s) - start ))
-localizer_s=$(( $(date +%s) - perception_done ))
+localizer_s=$(( localizer_done - perception_done ))
 load_after=$(cut -d' ' -f1 /proc/loadavg)
-printf 'total=%s\nlocalizer_s=%s\nload_before=%s\nload_after=%s\n' "$total" "$localizer_s" "$load_before" "$load_after" > "$W/timing.env"
+printf 'total=%s\nlocalizer_s=%s\nview_s=%s\nload_before=%s\nload_after=%s\n' "$total" "$localizer_s" "$view_s" "$load_before" "$load_after" > "$W/timing.env"
 $T eval-perception --buildings "$W/test" --cache "$W/cache" --out "$W/metrics.json"
 cp "$W/metrics.per_class.png" docs/images/perception_per_class.png
 cp "$W/metrics.confusion.png" docs/images/perception_confusion.png
@@ -52,8 +60,8 @@ rm -rf "$W/check"
 $T gen --split test --count 2 --seed $TEST_SEED --quiet --out "$W/check"
 $T eval-perception --buildings "$W/check" --out "$W/check.json" --quiet
 jq --argjson seed $TEST_SEED '{split: "test", seed: $seed, count: 2, panoramas, top1, class_avg_top1, same_room_accuracy,
-  tolerance: 3.0, class_avg_tolerance: 6.0,
-  note: "written by scripts/docs-perception.sh; tolerances in percentage points (top-1: ~3 of 112 panoramas; class average: one or two panoramas of a small class; same-room: ~7 of 232 pairs), for another compiler or Embree ISA"}' \
+  view_top1, view_candidates, tolerance: 3.0, class_avg_tolerance: 6.0,
+  note: "written by scripts/docs-perception.sh; tolerances in percentage points (top-1: ~3 of 112 panoramas; class average: one or two panoramas of a small class; same-room: ~7 of 232 pairs; views: ~9 of 294 candidates), for another compiler or Embree ISA"}' \
   "$W/check.json" > resources/models/room_classifier.check.json
 $T eval-localizer --buildings "$W/check" --out "$W/check_localizer.json"
 jq --argjson seed $TEST_SEED '{split: "test", seed: $seed, count: 2, pairs, same_room_accuracy, tolerance: 3.0,
