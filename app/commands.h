@@ -119,6 +119,12 @@ struct DiffArgs {
 };
 int cmd_diff(const DiffArgs& a);
 
+/// @brief `parse "INSTRUCTION"`: the parsed goal as JSON (app/cmd_parse.cpp).
+struct ParseArgs {
+  std::string instruction;
+};
+int cmd_parse(const ParseArgs& a);
+
 /// @brief `train perception` options beyond DESIGN's (docs/perception.md).
 struct TrainPerceptionArgs {
   int epochs = 14;

@@ -144,6 +144,10 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
   di->add_option("results_a", df.a, "RESULTS_A")->required();
   di->add_option("results_b", df.b, "RESULTS_B")->required();
 
+  auto* pa = app.add_subcommand("parse", "the goal an instruction names (room code and object class) as JSON");
+  ParseArgs& pr = command<ParseArgs>(table, pa, cmd_parse);
+  pa->add_option("instruction", pr.instruction, "INSTRUCTION (quote it)")->required();
+
 }
 
 /// Training and evaluating the learned models (and the room level of runs).

@@ -8,6 +8,8 @@
 #include <fstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "tests/app/cli_run.h"
 
 namespace fs = std::filesystem;
@@ -305,4 +307,32 @@ TEST(CliOutputs, FileOutputsRefuseAFolder) {
   ASSERT_EQ(run("map " + b.string() + " --out " + (w.root / "new" / "dir" / "map.png").string()).code, 0);
   EXPECT_TRUE(fs::exists(w.root / "new" / "dir" / "map.png"));
   EXPECT_EQ(leftovers(w.root), 0);
+}
+
+namespace {
+std::string stdout_of(const std::string& args) {
+  std::string out;
+  FILE* p = ::popen((std::string(TOPONAV_BINARY) + " " + args + " 2>/dev/null").c_str(), "r");
+  if (!p) return out;
+  std::array<char, 256> buf{};
+  while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
+  ::pclose(p);
+  return out;
+}
+}  // namespace
+
+TEST(Cli, ParsePrintsTheGoalAsJson) {
+  const auto room = nlohmann::json::parse(stdout_of("parse \"Walk into the kitchen and stop by the sink\""));
+  EXPECT_EQ(room["room"], "k");
+  EXPECT_EQ(room["room_name"], "kitchen");
+  EXPECT_EQ(room["instruction"], "Walk into the kitchen and stop by the sink");
+  const auto obj = nlohmann::json::parse(stdout_of("parse \"Go to the bedroom upstairs and touch the pillow on the bed\""));
+  EXPECT_EQ(obj["room"], "b");
+  EXPECT_TRUE(obj["object"].is_string()) << obj.dump();
+  const auto none = nlohmann::json::parse(stdout_of("parse \"wait here\""));
+  EXPECT_TRUE(none["room"].is_null());
+  EXPECT_TRUE(none["object"].is_null());
+  const CliRun missing = run("parse");
+  EXPECT_NE(missing.code, 0);
+  EXPECT_NE(missing.err.find("instruction"), std::string::npos) << missing.err;
 }
