@@ -48,6 +48,8 @@
 #include "engine/learned_prediction.h"
 #include "engine/predictor_training.h"
 #include "models/cggn.h"
+#include "models/view_net.h"
+#include "engine/view_features.h"
 #include "sim/room_graph.h"
 
 namespace toponav::app {
@@ -508,6 +510,26 @@ void bm_room_classifier_infer(benchmark::State& state, std::shared_ptr<const sim
   models::set_num_threads(0);
 }
 
+/// The views towards 5 candidates of one panorama with the shipped view model: rows pooled from
+/// the classifier's feature map (already computed for the camera), then one MLP pass; 1 thread.
+void bm_views_5_candidates(benchmark::State& state, std::shared_ptr<const sim::Building> b) {
+  models::set_num_threads(1);
+  const models::RoomClassifier model = bench_room_classifier();
+  const auto f = resources_dir() / "models" / engine::kViewModelFile;
+  models::Rng rng(0);
+  models::ViewNetConfig vc;
+  vc.input_dim = engine::view_row_dim(model.feature_dim());
+  vc.classes = model.classes();
+  const models::ViewNet net = std::filesystem::exists(f) ? models::ViewNet::load(f) : models::ViewNet(vc, rng);
+  const sim::PanoramaRenderer r(*b);
+  const sim::RenderOutput pano = r.render_panorama(b->nav.viewpoints.front().position.cast<float>(), 0.0, 512, 256);
+  const engine::FeatureMap map = engine::classify_panorama(model, pano).map;
+  std::vector<sim::Candidate> cands(5);
+  for (int i = 0; i < 5; ++i) cands[static_cast<size_t>(i)].heading = 1.2 * i, cands[static_cast<size_t>(i)].distance = 1.0 + i;
+  for (auto _ : state) benchmark::DoNotOptimize(engine::classify_views(net, map, cands).data());
+  models::set_num_threads(0);
+}
+
 /// Room-classifier training throughput (the shipped architecture, batch 32, focal loss, Adam,
 /// augmentation): one epoch over 64 random images per iteration; arg 0 = threads.
 void bm_room_classifier_train(benchmark::State& state) {
@@ -629,6 +651,7 @@ int cmd_bench(int argc, char** argv) {
   benchmark::RegisterBenchmark("models/same_room_16_pairs_1thread", bm_same_room_scores)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("models/room_classifier_infer_512x256_1thread", bm_room_classifier_infer, b)
       ->UseRealTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("models/views_5_candidates_1thread", bm_views_5_candidates, b)->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("models/room_classifier_train_batch32/threads", bm_room_classifier_train)
       ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("models/cggn_infer_30_rooms_1thread", bm_cggn_infer_30_rooms)->UseRealTime()->Unit(benchmark::kMillisecond);
