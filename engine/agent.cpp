@@ -238,16 +238,22 @@ void Agent::record_truth(StepRecord& rec) const {
   }
 }
 
+// Grounding: the nearest visible object of the goal class, else the nearest object (none when
+// nothing is visible).
+void Agent::ground(const std::vector<ObjectRecord>& objects) {
+  const ObjectRecord* pick = nullptr;
+  for (const ObjectRecord& o : objects) {
+    const bool better = !pick || (o.cls == goal_object_class_) > (pick->cls == goal_object_class_) ||
+                        ((o.cls == goal_object_class_) == (pick->cls == goal_object_class_) && o.distance < pick->distance);
+    if (better) pick = &o;
+  }
+  grounded_ = pick ? std::optional<int>(pick->id) : std::nullopt;
+}
+
 void Agent::act(StepRecord& rec) {
   if (rec.chosen < 0) {
-    if (goal_object_) {  // ground: the nearest visible object of the goal class, else the nearest
-      const ObjectRecord* pick = nullptr;
-      for (const ObjectRecord& o : rec.objects) {
-        const bool better = !pick || (o.cls == goal_object_class_) > (pick->cls == goal_object_class_) ||
-                            ((o.cls == goal_object_class_) == (pick->cls == goal_object_class_) && o.distance < pick->distance);
-        if (better) pick = &o;
-      }
-      if (pick) grounded_ = pick->id;
+    if (goal_object_) {
+      ground(rec.objects);
       rec.grounded_object = grounded_;
     }
     sim_.step(sim::Action::stop());
@@ -258,7 +264,14 @@ void Agent::act(StepRecord& rec) {
     headings_.push_back(next.heading);
     map_.visits[next.viewpoint_index]++;
     ++steps_;
-    if (steps_ >= config_.max_steps) done_ = true;
+    if (steps_ >= config_.max_steps) {
+      done_ = true;
+      if (goal_object_) {  // out of steps: the episode still names an object, from where it ended
+        std::vector<ObjectRecord> seen;
+        for (const sim::VisibleObject& o : next.objects) seen.push_back({o.id, o.cls, o.heading, o.distance});
+        ground(seen);
+      }
+    }
   }
 }
 

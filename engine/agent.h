@@ -122,6 +122,7 @@ class Agent {
   int steps_ = 0;
   bool done_ = false, stopped_ = false;
   std::optional<int> grounded_;
+  void ground(const std::vector<ObjectRecord>& objects);
   std::vector<int> trajectory_;
   std::vector<double> headings_;
   uint64_t random_state_ = 0;  //!< the random agent's draws, advanced per step

@@ -83,6 +83,7 @@ JobResult run_job(const EvalConfig& cfg, const Episode& e, size_t instruction, c
   r.outcome = score_episode(*w.scoring, e, run);
   r.result.instr_id = run.instr_id;
   r.result.pred_obj_id = e.obj_id ? run.pred_obj_id : std::nullopt;
+  r.result.object_goal = e.obj_id.has_value();
   for (size_t s = 0; s < run.trajectory.size(); ++s)
     r.result.trajectory.push_back({g.viewpoints[run.trajectory[s]].id, agent.headings()[s], 0.0});
   if (cfg.write_traces) {

@@ -79,7 +79,11 @@ void save_results(const std::vector<ResultEntry>& results, const fs::path& file)
     json traj = json::array();
     for (const TrajectoryPoint& p : r.trajectory) traj.push_back(json::array({p.viewpoint, p.heading, p.elevation}));
     json j = {{"instr_id", r.instr_id}, {"trajectory", std::move(traj)}};
-    if (r.pred_obj_id) j["predObjId"] = *r.pred_obj_id;
+    if (r.pred_obj_id) {
+      j["predObjId"] = *r.pred_obj_id;
+    } else if (r.object_goal) {
+      j["predObjId"] = nullptr;
+    }
     arr.push_back(std::move(j));
   }
   sim::write_json_atomically(file, arr);
@@ -101,6 +105,7 @@ std::vector<ResultEntry> load_results(const fs::path& file) {
         f.fail("a trajectory point is not [viewpoint, heading, elevation]");
       r.trajectory.push_back({p[0].get<std::string>(), p[1].get<double>(), p[2].get<double>()});
     }
+    r.object_goal = f.has("predObjId");
     if (f.has("predObjId") && !f.at("predObjId").is_null()) r.pred_obj_id = f.integer("predObjId");
     out.push_back(std::move(r));
   }

@@ -27,6 +27,7 @@ struct ResultEntry {
   std::string instr_id;
   std::vector<TrajectoryPoint> trajectory;  //!< start first, every hop
   std::optional<int> pred_obj_id;           //!< written as "predObjId" when set
+  bool object_goal = false;                 //!< an object-goal entry: "predObjId" always written (null when nothing was grounded)
 };
 
 /// @brief metrics.json in memory: the metrics and the implementation name of each agent slot.

@@ -129,6 +129,45 @@ TEST(Agent, OracleAgentWalksToTheGoalAndStops) {
   EXPECT_EQ(g.room_edges.size(), 1u);
 }
 
+TEST(Agent, ObjectGoalOutOfStepsStillGroundsAnObjectFromWhereItEnded) {
+  const auto b = generated();
+  const sim::Simulator w = world(b);
+  int tried = 0, grounded = 0;
+  for (const sim::Object& target : b->objects) {
+    if (tried == 6) break;
+    const char goal = b->region_code(target.region);
+    Episode e;
+    for (const Episode& g : generated_episodes(40))
+      if (g.goal_region_label != goal) e = g;
+    if (e.path.empty()) continue;
+    e.obj_id = target.id;
+    e.goal_object_class = target.cls;
+    e.goal_region_label = goal;
+    Agent a = agent(w, e, 0, config("G*,P*,M", 1), modules("G*,P*,M"));
+    run(a);
+    if (a.stopped()) continue;  // a timeout is what this checks
+    ++tried;
+    sim::Simulator probe(w);
+    const sim::Observation end = probe.reset({b->nav.viewpoints[a.trajectory().back()].id, 0.0});
+    if (end.objects.empty()) {
+      EXPECT_FALSE(a.grounded_object().has_value());
+      continue;
+    }
+    // the documented rule: the nearest visible object of the goal class, else the nearest
+    const sim::VisibleObject* pick = nullptr;
+    for (const sim::VisibleObject& o : end.objects) {
+      const bool better = !pick || (o.cls == target.cls) > (pick->cls == target.cls) ||
+                          ((o.cls == target.cls) == (pick->cls == target.cls) && o.distance < pick->distance);
+      if (better) pick = &o;
+    }
+    ASSERT_TRUE(a.grounded_object().has_value());
+    EXPECT_EQ(*a.grounded_object(), pick->id);
+    ++grounded;
+  }
+  EXPECT_GE(tried, 3);
+  EXPECT_GE(grounded, 1);
+}
+
 TEST(Agent, StopIsNeverChosenWhileMasked) {
   int masked_stops = 0;
   for (const Episode& e : generated_episodes(30))

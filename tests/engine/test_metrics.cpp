@@ -423,14 +423,16 @@ TEST(ResultsIo, ResultsRoundTrip) {
   const fs::path dir = scratch("results");
   const std::vector<ResultEntry> rs = {
       {"1_0", {{"v0", 0.1 + 0.2, 0.0}, {"v1", -1.5707963267948966, 0.25}}, std::nullopt},
-      {"o1_0", {{"v0", 0.0, 0.0}}, 7},
+      {"o1_0", {{"v0", 0.0, 0.0}}, 7, true},
+      {"o2_0", {{"v0", 0.0, 0.0}}, std::nullopt, true},  // an object goal that grounded nothing
   };
   save_results(rs, dir / "results.json");
   const std::vector<ResultEntry> back = load_results(dir / "results.json");
-  ASSERT_EQ(back.size(), 2u);
+  ASSERT_EQ(back.size(), 3u);
   for (size_t i = 0; i < rs.size(); ++i) {
     EXPECT_EQ(back[i].instr_id, rs[i].instr_id);
     EXPECT_EQ(back[i].pred_obj_id, rs[i].pred_obj_id);
+    EXPECT_EQ(back[i].object_goal, rs[i].object_goal);
     ASSERT_EQ(back[i].trajectory.size(), rs[i].trajectory.size());
     for (size_t k = 0; k < rs[i].trajectory.size(); ++k) {
       EXPECT_EQ(back[i].trajectory[k].viewpoint, rs[i].trajectory[k].viewpoint);
@@ -439,7 +441,9 @@ TEST(ResultsIo, ResultsRoundTrip) {
     }
   }
   const std::string text = slurp(dir / "results.json");
-  EXPECT_EQ(text.find("predObjId"), text.rfind("predObjId"));  // only the object-goal entry
+  // only the object-goal entries, the second as null
+  EXPECT_EQ(std::count_if(text.begin(), text.end(), [&, i = size_t{0}](char) mutable { return text.compare(i++, 9, "predObjId") == 0; }), 2);
+  EXPECT_NE(text.find("\"predObjId\": null"), std::string::npos) << text;
 }
 
 TEST(ResultsIo, BadFilesNameTheFileAndTheProblem) {
