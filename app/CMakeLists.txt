@@ -32,6 +32,7 @@ add_library(toponav_app_commands STATIC
   cmd_localizer.cpp
   cmd_view.cpp
   cmd_parse.cpp
+  cmd_experiment.cpp
   cmd_eval_mapping.cpp
   cmd_train_perception.cpp
   cmd_eval_perception.cpp

@@ -119,6 +119,22 @@ struct DiffArgs {
 };
 int cmd_diff(const DiffArgs& a);
 
+/// @brief `experiment ablation`: the paper's ablation rows on one episode set (app/cmd_experiment.cpp).
+struct ExperimentArgs {
+  std::string what;            //!< ablation
+  std::string buildings;
+  std::string episodes;
+  std::string predictor;       //!< as eval's --predictor
+  uint64_t seed = 0;
+  int threads = 0;
+  std::string out;
+  bool force = false;
+  bool quiet = false;
+};
+int cmd_experiment(const ExperimentArgs& a);
+/// @brief The rows of `experiment ablation`, in table order ("@50" = 50 steps, else 15).
+const std::vector<std::string>& ablation_rows();
+
 /// @brief `parse "INSTRUCTION"`: the parsed goal as JSON (app/cmd_parse.cpp).
 struct ParseArgs {
   std::string instruction;

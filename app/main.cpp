@@ -144,6 +144,18 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
   di->add_option("results_a", df.a, "RESULTS_A")->required();
   di->add_option("results_b", df.b, "RESULTS_B")->required();
 
+  auto* ex = app.add_subcommand("experiment", "the paper's experiments as one command each: ablation (DIR/table.json, table.md, runs/, stop_confusion/)");
+  ExperimentArgs& xa = command<ExperimentArgs>(table, ex, cmd_experiment);
+  ex->add_option("what", xa.what, "ablation")->required()->check(CLI::IsMember({"ablation"}));
+  ex->add_option("--buildings", xa.buildings, "folder of building folders")->required();
+  ex->add_option("--episodes", xa.episodes, "episodes file")->required();
+  ex->add_option("--predictor", xa.predictor, "G's weights for every row (as eval)");
+  ex->add_option("--seed", xa.seed, "seed");
+  ex->add_option("--threads", xa.threads, "threads (0 = all cores)")->check(CLI::Range(0, 64));
+  ex->add_option("--out", xa.out, "DIR")->required();
+  ex->add_flag("--force", xa.force, "replace --out even when it holds files toponav did not write");
+  ex->add_flag("--quiet", xa.quiet, "no progress");
+
   auto* pa = app.add_subcommand("parse", "the goal an instruction names (room code and object class) as JSON");
   ParseArgs& pr = command<ParseArgs>(table, pa, cmd_parse);
   pa->add_option("instruction", pr.instruction, "INSTRUCTION (quote it)")->required();

@@ -7,7 +7,7 @@
 # Usage: scripts/docs-results-mapping.sh [TEST_BUILDINGS [EPISODES_COUNT]]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-B=build/app/toponav
+B=${TOPONAV:-build/app/toponav}
 T=${1:-out/buildings/test7}
 N=${2:-40}
 M=resources/models

@@ -84,12 +84,13 @@ cv::Mat draw_per_class_accuracy(const std::string& codes, const std::vector<doub
   return m;
 }
 
-cv::Mat draw_confusion_matrix(const std::string& codes, const std::vector<std::vector<int>>& confusion, const std::string& title) {
+cv::Mat draw_confusion_matrix(const std::string& codes, const std::vector<std::vector<int>>& confusion, const std::string& title,
+                              const std::string& columns, const std::string& rows) {
   const int n = static_cast<int>(codes.size());
   const int cell = 26, l = 40, t = 60, W = l + n * cell + 20, H = t + n * cell + 40;
   cv::Mat m(H, std::max(W, 420), CV_8UC3, cv::Scalar(255, 255, 255));
   text(m, title, {10, 22}, 0.5);
-  text(m, "predicted ->", {l, 42}, 0.4);
+  text(m, columns, {l, 42}, 0.4);
   for (int i = 0; i < n; ++i) {
     int total = 0;
     for (int v : confusion[static_cast<size_t>(i)]) total += v;
@@ -108,7 +109,7 @@ cv::Mat draw_confusion_matrix(const std::string& codes, const std::vector<std::v
       }
     }
   }
-  text(m, "rows: true class, normalised to 100; cells < 5 unlabelled", {l, t + n * cell + 25}, 0.4);
+  text(m, rows + ", normalised to 100; cells < 5 unlabelled", {l, t + n * cell + 25}, 0.4);
   return m;
 }
 

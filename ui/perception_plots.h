@@ -20,8 +20,10 @@ cv::Mat draw_per_class_accuracy(const std::string& codes, const std::vector<doub
                                 const std::vector<double>& top5, const std::vector<int>& count,
                                 const std::string& title);
 
-/// @brief Confusion matrix, each row normalised to its count (true class down, predicted across).
+/// @brief Confusion matrix, each row normalised to its count (true class down, predicted across;
+/// `columns` and `rows` name the axes for other uses, e.g. goal type vs the type stopped in).
 cv::Mat draw_confusion_matrix(const std::string& codes, const std::vector<std::vector<int>>& confusion,
-                              const std::string& title);
+                              const std::string& title, const std::string& columns = "predicted ->",
+                              const std::string& rows = "rows: true class");
 
 }  // namespace toponav::ui

@@ -1,0 +1,54 @@
+// experiment ablation through the CLI on one generated building: every row of the paper's table
+// is present with DESIGN's keys, each row's results folder and stop-location image exist, and a
+// folder toponav did not write is refused before any work.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.h"
+#include "tests/app/cli_run.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+toponav::test::CliRun run(const std::string& args) { return toponav::test::run_toponav("experiment_cli", args); }
+}  // namespace
+
+TEST(ExperimentCli, AblationWritesEveryRowItsRunsAndItsImages) {
+  const fs::path dir = fs::path(TOPONAV_TEST_OUTPUT) / "experiment_cli" / "ablation";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  ASSERT_EQ(run("gen --split test --count 1 --seed 3 --quiet --out " + (dir / "b").string()).code, 0);
+  ASSERT_EQ(run("episodes --buildings " + (dir / "b").string() + " --task area --count 2 --seed 0 --out " + (dir / "e.json").string()).code, 0);
+  const std::string cmd = "experiment ablation --buildings " + (dir / "b").string() + " --episodes " + (dir / "e.json").string() +
+                          " --quiet --out ";
+  const toponav::test::CliRun r = run(cmd + (dir / "out").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream f(dir / "out" / "table.json");
+  const nlohmann::json t = nlohmann::json::parse(f);
+  ASSERT_EQ(t["rows"].size(), toponav::app::ablation_rows().size());
+  for (const std::string& row : toponav::app::ablation_rows()) {
+    SCOPED_TRACE(row);
+    ASSERT_TRUE(t["rows"].contains(row));
+    const nlohmann::json& m = t["rows"][row];
+    for (const char* k : {"episodes", "sr", "osr", "spl", "rgs", "rgspl", "wrong_room_stop_rate"}) EXPECT_TRUE(m.contains(k)) << k;
+    EXPECT_GT(m["episodes"].get<int>(), 0);
+    EXPECT_GE(m["sr"].get<double>(), 0.0);
+    EXPECT_LE(m["sr"].get<double>(), m["osr"].get<double>() + 1e-9);
+    EXPECT_EQ(m["max_steps"].get<int>(), row.find("@50") != std::string::npos ? 50 : 15);
+    EXPECT_TRUE(fs::exists(dir / "out" / m["results"].get<std::string>() / "metrics.json"));
+    EXPECT_TRUE(t["slots"][row].contains("navigation"));
+  }
+  EXPECT_TRUE(fs::exists(dir / "out" / "table.md"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "stop_confusion" / "G_PS_M_at50.png"));
+  // the same command again replaces its own output; a folder with someone else's file is refused
+  EXPECT_EQ(run(cmd + (dir / "out").string()).code, 0);
+  fs::create_directories(dir / "mine");
+  std::ofstream(dir / "mine" / "notes.txt") << "mine";
+  const toponav::test::CliRun refused = run(cmd + (dir / "mine").string());
+  EXPECT_NE(refused.code, 0);
+  EXPECT_NE(refused.err.find("notes.txt"), std::string::npos) << refused.err;
+  EXPECT_TRUE(fs::exists(dir / "mine" / "notes.txt"));
+}
