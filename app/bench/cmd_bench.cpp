@@ -253,6 +253,43 @@ void bm_agent_step(benchmark::State& state, const std::string& spec, Furniture f
   state.counters["viewpoints"] = b->nav.size();
 }
 
+/// One step of the learned agent (G,P,M: room classifier + views + same-room + CGGN + navigator)
+/// on a 30-room building with its panoramas rendered beforehand (a panorama cache warmed on every
+/// viewpoint), so the figure is the compute only. Each episode gets fresh learned modules, so
+/// every first visit runs the classifier (eval shares them across episodes and memoises more).
+void bm_agent_step_learned(benchmark::State& state, Furniture furniture) {
+  const auto b = building_with_rooms(30, furniture);
+  const auto episodes = bench_episodes(*b, 64);
+  engine::AgentConfig cfg;
+  cfg.spec = engine::AgentSpec::parse("G,P,M");
+  cfg.max_steps = 50;
+  models::set_num_threads(1);
+  auto modules = shipped_modules(cfg.spec);
+  sim::SimulatorConfig sc = engine::agent_simulator_config(cfg.spec, modules);
+  sc.cache_bytes = size_t{1} << 30;
+  const sim::Simulator world(b, sc);
+  {
+    sim::Simulator warm(world);
+    for (const sim::Viewpoint& v : b->nav.viewpoints)
+      if (v.included) benchmark::DoNotOptimize(warm.reset({v.id, 0.0}).world_panorama->get().rgb.data());
+  }
+  const auto truth = engine::GroundTruth::of(world);
+  size_t e = 0;
+  auto agent = std::make_unique<engine::Agent>(world, truth, episodes[e], 0, cfg, modules);
+  for (auto _ : state) {
+    if (agent->done()) {
+      state.PauseTiming();
+      e = (e + 1) % episodes.size();
+      modules = shipped_modules(cfg.spec);
+      agent = std::make_unique<engine::Agent>(world, truth, episodes[e], 0, cfg, modules);
+      state.ResumeTiming();
+    }
+    benchmark::DoNotOptimize(agent->step());
+  }
+  models::set_num_threads(0);
+  state.counters["rooms"] = static_cast<double>(b->regions.size());
+}
+
 /// `toponav eval` with oracle perception (G*,P*,M; no rendering), traces and files included.
 void bm_eval_oracle(benchmark::State& state, Furniture furniture) {
   namespace fs = std::filesystem;
@@ -636,6 +673,8 @@ int cmd_bench(int argc, char** argv) {
   benchmark::RegisterBenchmark("gen/building_with_files", bm_generate_building, furniture)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("agent/step/G,P~,M", bm_agent_step, std::string("G,P~,M"), furniture)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("agent/step/G*,P*,M", bm_agent_step, std::string("G*,P*,M"), furniture)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("agent/step/G,P,M_learned_prerendered_1thread", bm_agent_step_learned, furniture)
+      ->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("eval/oracle_G*,P*,M/threads", bm_eval_oracle, furniture)
       ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
   // Furniture instancing: Embree scene build and single-thread primary rays, instanced vs flat.
