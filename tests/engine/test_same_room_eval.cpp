@@ -3,9 +3,12 @@
 // graph-only ones, so its k-th building need not be the k-th folder).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "engine/same_room_eval.h"
+#include "engine/view_data.h"
+#include "engine/view_features.h"
 #include "sim/building_io.h"
 #include "tests/app/cli_run.h"
 
@@ -35,4 +38,45 @@ TEST(SameRoomEval, PairsComeFromEachSetBuildingsOwnFolder) {
   EXPECT_EQ(used, 1);
   EXPECT_GT(pairs.pairs.size(), 0u);
   EXPECT_EQ(pairs.positions.size(), static_cast<size_t>(ps.images.front().size()));
+}
+
+// engine/view_data: one row per navigable neighbour of every panorama whose region type is a
+// class, labelled with that neighbour's type, flagged when it lies in another region — counted
+// here independently from the building's graph.
+TEST(ViewData, EveryLabelledNeighbourIsARowWithItsOwnType) {
+  const fs::path dir = fs::path(TOPONAV_TEST_OUTPUT) / "view_data";
+  fs::remove_all(dir);
+  ASSERT_EQ(test::run_toponav("view_data", "gen --split train --count 1 --seed 2 --quiet --out " + (dir / "b").string()).code, 0);
+  const std::vector<fs::path> dirs = sim::list_building_folders(dir / "b");
+  models::RoomClassifierConfig rc;
+  rc.width = 32;
+  rc.height = 16;
+  rc.channels = {4, 8};
+  const models::RoomClassifier cnn(rc, 0);
+  engine::PanoramaSetConfig pc;
+  pc.sizes = {{32, 16}};
+  pc.render_width = 64;
+  pc.render_height = 32;
+  const engine::PanoramaSet ps = engine::render_panorama_set(dirs, pc);
+  const std::string classes = cnn.classes();
+  const engine::ViewSamples v = engine::view_samples(cnn, ps, dirs, classes);
+  const sim::Building b = sim::load_building(dirs.front(), false);
+  std::vector<int> labels;
+  std::vector<uint8_t> other;
+  for (const std::string& id : ps.viewpoint) {
+    const int i = *b.nav.find(id);
+    for (int j : b.nav.neighbours(i)) {
+      const sim::Viewpoint& to = b.nav.viewpoints[static_cast<size_t>(j)];
+      if (to.region_index < 0 || classes.find(to.region_code) == std::string::npos) continue;
+      labels.push_back(static_cast<int>(classes.find(to.region_code)));
+      other.push_back(to.region_index != b.nav.viewpoints[static_cast<size_t>(i)].region_index);
+    }
+  }
+  ASSERT_GT(labels.size(), 20u);
+  EXPECT_EQ(v.set.labels, labels);
+  EXPECT_EQ(v.other_room, other);
+  EXPECT_EQ(v.set.rows.dim(0), static_cast<int>(labels.size()));
+  EXPECT_EQ(v.set.rows.dim(1), engine::view_row_dim(cnn.feature_dim()));
+  EXPECT_EQ(v.buildings, 1);
+  EXPECT_GT(std::count(other.begin(), other.end(), 1), 0);  // some views lead into another room
 }
