@@ -1,5 +1,6 @@
 #include "models/layers.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <string>
@@ -144,6 +145,22 @@ NamedParams MultiHeadAttention::params() const {
   append(out, "v.", wv.params());
   append(out, "o.", wo.params());
   return out;
+}
+
+void column_standardisation(const Tensor& rows, std::vector<float>& mean, std::vector<float>& inv_std) {
+  const auto f = rows.mat();
+  const int d = static_cast<int>(f.cols());
+  mean.assign(static_cast<size_t>(d), 0.0f);
+  inv_std.assign(static_cast<size_t>(d), 1.0f);
+  for (int j = 0; j < d; ++j) {
+    double s = 0.0, s2 = 0.0;
+    for (int i = 0; i < f.rows(); ++i) s += f(i, j);
+    const double m = f.rows() ? s / static_cast<double>(f.rows()) : 0.0;
+    for (int i = 0; i < f.rows(); ++i) s2 += (f(i, j) - m) * (f(i, j) - m);
+    const double sd = f.rows() > 1 ? std::sqrt(s2 / static_cast<double>(f.rows() - 1)) : 1.0;
+    mean[static_cast<size_t>(j)] = static_cast<float>(m);
+    inv_std[static_cast<size_t>(j)] = static_cast<float>(1.0 / std::max(sd, 1e-4));
+  }
 }
 
 }  // namespace toponav::models

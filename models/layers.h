@@ -27,6 +27,10 @@ struct MLP {
   NamedParams params() const;
 };
 
+/// Input standardisation from training rows [N, D]: per column the mean and 1 / sample standard
+/// deviation (at least 1e-4; 1 for fewer than two rows), written into `mean` and `inv_std` [D].
+void column_standardisation(const Tensor& rows, std::vector<float>& mean, std::vector<float>& inv_std);
+
 /// Layer normalisation of each row of [M, D], then per-feature gain [D] and bias [D].
 Var layer_norm(const Var& x, const Var& gain, const Var& bias, float eps = 1e-5f);
 

@@ -124,19 +124,9 @@ std::vector<double> SameRoomNet::scores(const CameraInput& a, const std::vector<
 double SameRoomNet::score(const CameraInput& a, const CameraInput& b) const { return scores(a, {b})[0]; }
 
 void SameRoomNet::set_normalisation(const Tensor& features) {
-  const int d = config_.feature_dim;
-  const auto f = features.mat();
-  std::vector<float>& mu = mean_->value.data;
-  std::vector<float>& is = inv_std_->value.data;
-  for (int j = 0; j < d; ++j) {
-    double s = 0.0, s2 = 0.0;
-    for (int i = 0; i < f.rows(); ++i) s += f(i, j);
-    const double m = f.rows() ? s / static_cast<double>(f.rows()) : 0.0;
-    for (int i = 0; i < f.rows(); ++i) s2 += (f(i, j) - m) * (f(i, j) - m);
-    const double sd = f.rows() > 1 ? std::sqrt(s2 / static_cast<double>(f.rows() - 1)) : 1.0;
-    mu[static_cast<size_t>(j)] = static_cast<float>(m);
-    is[static_cast<size_t>(j)] = static_cast<float>(1.0 / std::max(sd, 1e-4));
-  }
+  if (features.rank() != 2 || features.dim(1) != config_.feature_dim)
+    throw Error("same-room classifier", "normalisation rows of the wrong width");
+  column_standardisation(features, mean_->value.data, inv_std_->value.data);
 }
 
 NamedParams SameRoomNet::all_params() const {

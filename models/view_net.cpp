@@ -66,19 +66,9 @@ Var ViewNet::logits(const Tensor& rows) const {
 Tensor ViewNet::probabilities(const Tensor& rows) const { return softmax_rows(logits(rows))->value; }
 
 void ViewNet::set_normalisation(const Tensor& rows) {
-  const int d = config_.input_dim;
-  const auto f = rows.mat();
-  std::vector<float>& mu = mean_->value.data;
-  std::vector<float>& is = inv_std_->value.data;
-  for (int j = 0; j < d; ++j) {
-    double s = 0.0, s2 = 0.0;
-    for (int i = 0; i < f.rows(); ++i) s += f(i, j);
-    const double m = f.rows() ? s / static_cast<double>(f.rows()) : 0.0;
-    for (int i = 0; i < f.rows(); ++i) s2 += (f(i, j) - m) * (f(i, j) - m);
-    const double sd = f.rows() > 1 ? std::sqrt(s2 / static_cast<double>(f.rows() - 1)) : 1.0;
-    mu[static_cast<size_t>(j)] = static_cast<float>(m);
-    is[static_cast<size_t>(j)] = static_cast<float>(1.0 / std::max(sd, 1e-4));
-  }
+  if (rows.rank() != 2 || rows.dim(1) != config_.input_dim)
+    throw Error("view model", "normalisation rows of the wrong width");
+  column_standardisation(rows, mean_->value.data, inv_std_->value.data);
 }
 
 NamedParams ViewNet::all_params() const {

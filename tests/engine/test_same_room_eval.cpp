@@ -15,21 +15,32 @@
 namespace fs = std::filesystem;
 using namespace toponav;
 
+namespace {
+models::RoomClassifier tiny_classifier() {
+  models::RoomClassifierConfig rc;
+  rc.width = 32;
+  rc.height = 16;
+  rc.channels = {4, 8};
+  return models::RoomClassifier(rc, 0);
+}
+
+engine::PanoramaSetConfig tiny_set_config() {  // renders at 64x32, filtered to the classifier's 32x16
+  engine::PanoramaSetConfig pc;
+  pc.sizes = {{32, 16}};
+  pc.render_width = 64;
+  pc.render_height = 32;
+  return pc;
+}
+}  // namespace
+
 TEST(SameRoomEval, PairsComeFromEachSetBuildingsOwnFolder) {
   const fs::path dir = fs::path(TOPONAV_TEST_OUTPUT) / "same_room_eval";
   fs::remove_all(dir);
   ASSERT_EQ(test::run_toponav("same_room_eval", "gen --split train --count 2 --seed 0 --quiet --out " + (dir / "b").string()).code, 0);
   const std::vector<fs::path> dirs = sim::list_building_folders(dir / "b");
   ASSERT_EQ(dirs.size(), 2u);
-  models::RoomClassifierConfig rc;
-  rc.width = 32;
-  rc.height = 16;
-  rc.channels = {4, 8};
-  const models::RoomClassifier cnn(rc, 0);
-  engine::PanoramaSetConfig pc;
-  pc.sizes = {{32, 16}};
-  pc.render_width = 64;
-  pc.render_height = 32;
+  const models::RoomClassifier cnn = tiny_classifier();
+  const engine::PanoramaSetConfig pc = tiny_set_config();
   const engine::PanoramaSet ps = engine::render_panorama_set({dirs[1]}, pc);  // the second building only
   ASSERT_EQ(ps.building_ids.size(), 1u);
   int used = 0;
@@ -48,15 +59,8 @@ TEST(ViewData, EveryLabelledNeighbourIsARowWithItsOwnType) {
   fs::remove_all(dir);
   ASSERT_EQ(test::run_toponav("view_data", "gen --split train --count 1 --seed 2 --quiet --out " + (dir / "b").string()).code, 0);
   const std::vector<fs::path> dirs = sim::list_building_folders(dir / "b");
-  models::RoomClassifierConfig rc;
-  rc.width = 32;
-  rc.height = 16;
-  rc.channels = {4, 8};
-  const models::RoomClassifier cnn(rc, 0);
-  engine::PanoramaSetConfig pc;
-  pc.sizes = {{32, 16}};
-  pc.render_width = 64;
-  pc.render_height = 32;
+  const models::RoomClassifier cnn = tiny_classifier();
+  const engine::PanoramaSetConfig pc = tiny_set_config();
   const engine::PanoramaSet ps = engine::render_panorama_set(dirs, pc);
   const std::string classes = cnn.classes();
   const engine::ViewSamples v = engine::view_samples(cnn, ps, dirs, classes);
