@@ -39,8 +39,7 @@ keep_mapping=$(sed -n '/<!-- mapping:begin/,/<!-- mapping:end -->/p' docs/result
   echo
   $B experiment ablation --buildings out/buildings/test --episodes out/episodes/test_area.json --seed 0 --quiet \
     --out "$tmp/ablation" >/dev/null
-  sed -n '/^| row/,/^$/p' "$tmp/ablation/table.md"
-  echo
+  sed -n '/^| row/,/^$/p' "$tmp/ablation/table.md"  # the table and the blank line after it
   echo "## Object goals, default test buildings (100 episodes, seed 0)"
   echo
   $B episodes --buildings out/buildings/test --task object --count 100 --seed 0 --out "$tmp/object.json" 2>/dev/null
