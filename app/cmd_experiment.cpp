@@ -102,7 +102,7 @@ int cmd_experiment(const ExperimentArgs& a) {
   }
   nlohmann::json j = {{"experiment", "ablation"}, {"buildings", fs::absolute(a.buildings).string()},
                       {"episodes", fs::absolute(a.episodes).string()}, {"seed", a.seed},
-                      {"rows", rows}, {"slots", slots},
+                      {"rows", rows}, {"order", ablation_rows()}, {"slots", slots},
                       {"note", "max_steps 15 unless the row ends in @50; navigation: the heuristic navigator (docs/engine.md)"}};
   sim::write_json_atomically(staging.path() / "table.json", j);
   {

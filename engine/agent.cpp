@@ -112,8 +112,8 @@ OracleQuery Agent::oracle_query() const {
   return {truth_.get(), sim_.current().viewpoint_index, to_goal_.get(), episode_seed_};
 }
 
-// Perceive & map: a camera node per viewpoint, joining the room of the best-scoring earlier
-// camera when its same-room score exceeds kSameRoomThreshold.
+// Perceive & map: a camera node per viewpoint, joining the best-scoring room when its score
+// exceeds kSameRoomThreshold (the learned slot scores rooms; an oracle's room scores its best camera).
 void Agent::perceive_and_map(const sim::Observation& obs, StepRecord& rec) {
   const int vp = obs.viewpoint_index;
   int cam = graph_.camera_at(vp);
@@ -270,6 +270,7 @@ void Agent::act(StepRecord& rec) {
         std::vector<ObjectRecord> seen;
         for (const sim::VisibleObject& o : next.objects) seen.push_back({o.id, o.cls, o.heading, o.distance});
         ground(seen);
+        rec.grounded_object = grounded_;
       }
     }
   }

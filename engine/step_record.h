@@ -71,7 +71,7 @@ struct StepRecord {
   bool forced = false;            //!< the user's override
   std::string teacher;            //!< the teacher's viewpoint ("" = STOP)
   std::vector<ObjectRecord> objects;  //!< visible objects
-  std::optional<int> grounded_object;  //!< at STOP on object goals
+  std::optional<int> grounded_object;  //!< object goals: at STOP, or on the last step when out of steps
   StepTruth truth;
 
   bool stopped() const { return chosen < 0; }

@@ -94,6 +94,8 @@ ViewNet ViewNet::load(const std::filesystem::path& path) {
   if (!meta) throw Error(path.string(), "missing tensor 'meta' (not a view model)");
   const std::vector<float>& m = meta->data;
   auto bad = [&] { return Error(path.string(), "tensor 'meta' does not describe a view model this build reads"); };
+  for (float v : m)
+    if (!std::isfinite(v)) throw bad();
   if (m.size() < 4 || m[0] != kMetaVersion || m[1] < 1 || m[2] < 2 || m[3] < 0 || m[1] > 1e6 || m[2] > 256 || m[3] > 16)
     throw bad();
   const size_t nh = static_cast<size_t>(m[3]), nc = static_cast<size_t>(m[2]);
@@ -117,6 +119,9 @@ ViewNet ViewNet::load(const std::filesystem::path& path) {
   if (source) p.emplace_back("features_of", source_var);
   load_weights(path, p);
   if (source) net.set_feature_source(checksum_from_tensor(source_var->value, path));
+  for (const auto& [name, var] : p)
+    for (float v : var->value.data)
+      if (!std::isfinite(v)) throw Error(path.string(), "tensor '" + name + "' holds a non-finite value");
   return net;
 }
 

@@ -47,12 +47,23 @@ void draw_perception_panel(const EpisodeView& view, const UiState& ui, const Pan
       y = bar(dl, c.x, y, c.w, std::string(sim::kRegionCodes[i].name), p, region_code_color(sim::kRegionCodes[i].code));
   }
   y += 4;
-  y = heading(dl, c.x, y, r.new_camera ? "same-room scores (new camera; > 0.5 joins)" : "same-room scores (revisit)");
+  const float bottom = c.y + c.h;
+  // The join decision: the best room above 0.5 (docs/engine.md, Mapping), best first.
+  if (!r.room_scores.empty()) {
+    y = heading(dl, c.x, y, "room scores (new camera; best > 0.5 joins)");
+    auto rooms = r.room_scores;
+    std::stable_sort(rooms.begin(), rooms.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+    for (size_t i = 0; i < rooms.size() && y + 16 < bottom; ++i) {
+      const auto [room, s] = rooms[i];
+      const bool joined = i == 0 && s > 0.5;
+      y = bar(dl, c.x, y, c.w, "room " + std::to_string(room), s, joined ? Rgb{94, 201, 98} : Rgb{120, 130, 150});
+    }
+    y += 4;
+  }
+  y = heading(dl, c.x, y, r.new_camera ? "same-room scores per camera" : "same-room scores (revisit)");
   if (r.same_room.empty()) text_at(dl, {c.x, y}, u32(kDimText), "none: first camera or revisit");
-  // best first: the join decision is the top one
   auto scores = r.same_room;
   std::stable_sort(scores.begin(), scores.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
-  const float bottom = c.y + c.h;
   for (size_t i = 0; i < scores.size() && y + 16 < bottom; ++i) {
     const auto [cam, s] = scores[i];
     std::string label = "cam " + std::to_string(cam);

@@ -29,6 +29,7 @@ TEST(ExperimentCli, AblationWritesEveryRowItsRunsAndItsImages) {
   std::ifstream f(dir / "out" / "table.json");
   const nlohmann::json t = nlohmann::json::parse(f);
   ASSERT_EQ(t["rows"].size(), toponav::app::ablation_rows().size());
+  EXPECT_EQ(t["order"].get<std::vector<std::string>>(), toponav::app::ablation_rows());  // JSON objects lose order
   for (const std::string& row : toponav::app::ablation_rows()) {
     SCOPED_TRACE(row);
     ASSERT_TRUE(t["rows"].contains(row));

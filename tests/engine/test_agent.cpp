@@ -356,3 +356,55 @@ TEST(Perception, NoisyOracleIsCalibratedToSeventyPercentWithSimilarErrors) {
   EXPECT_EQ(argmax_code(gt->classify({gt_handle.get(), 3, nullptr, 0})), b.nav.viewpoints[3].region_code);
   EXPECT_EQ(noisy->classify({gt_handle.get(), 3, nullptr, 7}), noisy->classify({gt_handle.get(), 3, nullptr, 7}));
 }
+
+// The learned slot's room-level join rule (docs/engine.md, Mapping), by hand.
+namespace {
+struct FixedScores final : Perception {
+  CameraPercept perceive(const sim::Observation&) const override { return {}; }
+  ClassDistribution view(const sim::Observation&, const sim::Candidate&) const override { return {}; }
+  std::vector<double> same_room(const CameraMemory&, const std::vector<CameraMemory>&) const override { return {}; }
+  std::string name() const override { return "fixed"; }
+};
+ClassDistribution dist(std::initializer_list<std::pair<char, double>> p) {
+  ClassDistribution d(sim::kNumRegionCodes, 0.0);
+  for (const auto& [c, v] : p) d[static_cast<size_t>(*sim::region_code_index(c))] = v;
+  return d;
+}
+}  // namespace
+
+TEST(Mapping, LearnedRoomScoreIsTheMeanCameraScoreTimesTheTypeAgreement) {
+  EXPECT_NEAR(type_agreement(dist({{'k', 1.0}}), dist({{'k', 1.0}})), 1.0, 1e-12);
+  EXPECT_NEAR(type_agreement(dist({{'k', 1.0}}), dist({{'b', 1.0}})), 0.0, 1e-12);
+  EXPECT_NEAR(type_agreement(dist({{'k', 0.5}, {'d', 0.5}}), dist({{'k', 0.5}, {'b', 0.5}})), 0.5, 1e-12);
+  const ClassDistribution here = dist({{'k', 0.8}, {'d', 0.2}});
+  const ClassDistribution kitchen = dist({{'k', 1.0}}), bedroom = dist({{'b', 0.9}, {'k', 0.1}});
+  std::vector<RoomMemory> rooms(2);
+  rooms[0].camera_scores = {0.9, 0.5};  // mean 0.7
+  rooms[0].probs = &kitchen;
+  rooms[1].camera_scores = {0.99};  // one near-certain pair score, but another type
+  rooms[1].probs = &bedroom;
+  const std::vector<double> s = FixedScores().room_scores(here, rooms);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_NEAR(s[0], 0.7 * std::sqrt(0.8), 1e-12);
+  EXPECT_NEAR(s[1], 0.99 * std::sqrt(0.8 * 0.1), 1e-12);
+  EXPECT_LT(s[1], kSameRoomThreshold);  // the camera does not join the bedroom
+  EXPECT_GT(s[0], kSameRoomThreshold);
+}
+
+TEST(Mapping, OraclesJoinTheRoomOfTheirBestCamera) {
+  // P*: true membership, so every camera of a room is in one room node and room scores are 0/1
+  const auto b = test::toy_building(
+      {{0, 0, 0, 'h'}, {2, 0, 0, 'h'}, {4, 0, 1, 'k'}, {6, 0, 1, 'k'}, {2, 2, 2, 'b'}}, {{0, 1}, {1, 2}, {2, 3}, {1, 4}});
+  Agent a = agent(world(b), toy_episode(*b, 0, 'k'), 0, config("G*,P*,M"), modules("G*,P*,M"));
+  const auto recs = run(a);
+  for (const StepRecord& r : recs) {
+    if (!r.new_camera || r.room_scores.empty()) continue;
+    for (const auto& [room, score] : r.room_scores) {
+      double best = 0.0;
+      for (const auto& [cam, s] : r.same_room)
+        if (r.graph.cameras[static_cast<size_t>(cam)].room == room) best = std::max(best, s);
+      EXPECT_DOUBLE_EQ(score, best);
+    }
+  }
+  EXPECT_EQ(recs.back().graph.rooms.size(), 2u);
+}

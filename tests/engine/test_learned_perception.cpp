@@ -154,7 +154,7 @@ TEST(ViewFeatures, NarrowPoolsReadTheColumnsTowardsTheCandidate) {
   m.cols = 8;
   m.data.assign(2 * 2 * 8, 0.0f);
   auto set = [&](int c, int y, int x, float v) { m.data[(static_cast<size_t>(c) * 2 + y) * 8 + x] = v; };
-  set(0, 0, 6, 1.0f);  // channel 0, upper row, column 6 (heading 3π/4)
+  set(0, 0, 6, 1.0f);  // channel 0, upper row, column 6 (heading 5π/8)
   set(1, 1, 0, 1.0f);  // channel 1, lower row, column 0 (heading −7π/8, just past the seam)
   const std::vector<float> towards6 = view_row(m, column_heading(6, 8), 0.1, 2.0);
   ASSERT_EQ(towards6.size(), static_cast<size_t>(view_row_dim(2)));

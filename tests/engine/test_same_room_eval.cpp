@@ -4,12 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "engine/same_room_eval.h"
 #include "engine/view_data.h"
 #include "engine/view_features.h"
 #include "sim/building_io.h"
+#include "sim/simulator.h"
 #include "tests/app/cli_run.h"
 
 namespace fs = std::filesystem;
@@ -83,4 +85,21 @@ TEST(ViewData, EveryLabelledNeighbourIsARowWithItsOwnType) {
   EXPECT_EQ(v.set.rows.dim(1), engine::view_row_dim(cnn.feature_dim()));
   EXPECT_EQ(v.buildings, 1);
   EXPECT_GT(std::count(other.begin(), other.end(), 1), 0);  // some views lead into another room
+  // the first panorama's rows, by hand: its feature map pooled at each labelled neighbour's heading
+  models::Tensor one({1, 3, 16, 32});
+  ps.images.front().write(0, one, 0);
+  const engine::FeatureMap map = engine::feature_map_of(cnn.forward(one).map, 0);
+  const int first = *b.nav.find(ps.viewpoint.front());
+  const sim::Viewpoint& here = b.nav.viewpoints[static_cast<size_t>(first)];
+  size_t row = 0;
+  for (int j : b.nav.neighbours(first)) {
+    const sim::Viewpoint& to = b.nav.viewpoints[static_cast<size_t>(j)];
+    if (to.region_index < 0 || classes.find(to.region_code) == std::string::npos) continue;
+    const Eigen::Vector3d d = to.position - here.position;
+    const std::vector<float> expect =
+        engine::view_row(map, sim::heading_between(here.position, to.position), std::atan2(d.z(), std::hypot(d.x(), d.y())), d.norm());
+    for (size_t k = 0; k < expect.size(); ++k) EXPECT_NEAR(v.set.rows.mat()(static_cast<int>(row), static_cast<int>(k)), expect[k], 1e-5);
+    ++row;
+  }
+  EXPECT_GT(row, 0u);
 }

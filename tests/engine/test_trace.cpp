@@ -72,6 +72,11 @@ TEST(Trace, RoundTrip) {
     EXPECT_EQ(a.graph.cameras.size(), b.graph.cameras.size());
     EXPECT_EQ(a.graph.rooms.size(), b.graph.rooms.size());
     EXPECT_EQ(a.candidates.size(), b.candidates.size());
+    ASSERT_EQ(a.room_scores.size(), b.room_scores.size());
+    for (size_t k = 0; k < a.room_scores.size(); ++k) {
+      EXPECT_EQ(a.room_scores[k].first, b.room_scores[k].first);
+      EXPECT_NEAR(a.room_scores[k].second, b.room_scores[k].second, 1e-4);
+    }
     for (size_t c = 0; c < a.candidates.size(); ++c) {
       EXPECT_EQ(a.candidates[c].masked, b.candidates[c].masked);
       EXPECT_EQ(a.candidates[c].mask_rule, b.candidates[c].mask_rule);
@@ -83,6 +88,14 @@ TEST(Trace, RoundTrip) {
   }
   EXPECT_EQ(u.trajectory, t.trajectory);
   EXPECT_EQ(u.slots, t.slots);
+  // a new camera after the first scores every room the graph had
+  size_t scored = 0;
+  for (size_t i = 1; i < t.steps.size(); ++i)
+    if (t.steps[i].new_camera) {
+      EXPECT_EQ(t.steps[i].room_scores.size(), t.steps[i - 1].graph.rooms.size());
+      ++scored;
+    }
+  EXPECT_GT(scored, 0u);
 }
 
 TEST(Trace, BadFilesAreOneLineErrors) {

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "models/error.h"
 #include "models/view_net.h"
@@ -114,6 +115,21 @@ TEST(ViewNet, BadInputAndBadFilesAreOneLineErrors) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find((d / "other.tnw").string()), std::string::npos) << e.what();
     EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+  }
+  // a NaN weight in an otherwise valid file
+  ViewNet nan_net(toy_config(), rng);
+  NamedParams np = nan_net.all_params();
+  for (auto& [name, var] : np)
+    if (name.find("weight") != std::string::npos) {
+      var->value.data[0] = std::numeric_limits<float>::quiet_NaN();
+      break;
+    }
+  save_weights(d / "nan.tnw", np);
+  try {
+    ViewNet::load(d / "nan.tnw");
+    FAIL() << "loaded a NaN weight";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("non-finite"), std::string::npos) << e.what();
   }
   std::ofstream(d / "text.tnw") << "not weights";
   EXPECT_THROW(ViewNet::load(d / "text.tnw"), Error);

@@ -88,6 +88,7 @@ struct UiFixture {
     r.camera = k + 1;
     r.room = r.graph.cameras[static_cast<size_t>(r.camera)].room;
     r.same_room = {{0, 0.12}, {1, 0.81}};
+    r.room_scores = {{1, 0.74}, {0, 0.05}};  // what the join rule compared: room 1 wins
     r.prediction.source = "oracle";
     r.prediction.nodes = {{mix('h', 0.6, 'e'), 1}, {mix('l', 0.7, 'f'), 2}};
     r.prediction.edge_probs = {{}, {0.9}, {0.2, 0.8}};
