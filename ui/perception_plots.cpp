@@ -27,10 +27,11 @@ cv::Mat draw_loss_curve(const std::vector<float>& batch_loss, const std::vector<
   const int W = 800, H = 420, l = 60, r = 20, t = 40, b = 50;
   cv::Mat m(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
   text(m, title, {l, 25}, 0.55);
-  if (batch_loss.empty() || epoch_loss.empty()) return m;
-  const float top = *std::max_element(batch_loss.begin(), batch_loss.end()) * 1.05f;
+  if (epoch_loss.empty()) return m;
+  const float top = std::max(batch_loss.empty() ? 0.0f : *std::max_element(batch_loss.begin(), batch_loss.end()),
+                             *std::max_element(epoch_loss.begin(), epoch_loss.end())) * 1.05f;
   const double epochs = static_cast<double>(epoch_loss.size());
-  const double per_epoch = static_cast<double>(batch_loss.size()) / epochs;
+  const double per_epoch = static_cast<double>(batch_loss.size()) / epochs;  // 0 without per-batch values
   auto px = [&](double epoch) { return l + static_cast<int>(epoch / epochs * (W - l - r)); };
   auto py = [&](double v) { return t + static_cast<int>((1.0 - v / top) * (H - t - b)); };
   for (int k = 0; k <= 5; ++k) {
@@ -45,14 +46,14 @@ cv::Mat draw_loss_curve(const std::vector<float>& batch_loss, const std::vector<
   text(m, x_label, {W / 2 - 20 - 4 * (static_cast<int>(x_label.size()) - 5), H - 12}, 0.45);
   std::vector<cv::Point> pts;
   for (size_t i = 0; i < batch_loss.size(); ++i) pts.emplace_back(px((static_cast<double>(i) + 0.5) / per_epoch), py(batch_loss[i]));
-  cv::polylines(m, pts, false, cv::Scalar(230, 190, 150), 1, cv::LINE_AA);
+  if (!pts.empty()) cv::polylines(m, pts, false, cv::Scalar(230, 190, 150), 1, cv::LINE_AA);
   pts.clear();
   for (size_t e = 0; e < epoch_loss.size(); ++e) pts.emplace_back(px(static_cast<double>(e) + 1.0), py(epoch_loss[e]));
   cv::polylines(m, pts, false, kBlue, 2, cv::LINE_AA);
   for (const auto& p : pts) cv::circle(m, p, 3, kBlue, cv::FILLED, cv::LINE_AA);
   cv::rectangle(m, {l, t}, {W - r, H - b}, kInk);
   const int label_x = W - 30 - 8 * static_cast<int>(point_label.size());
-  text(m, "per batch", {label_x - 90, t + 18}, 0.4, cv::Scalar(200, 150, 100));
+  if (!batch_loss.empty()) text(m, "per batch", {label_x - 90, t + 18}, 0.4, cv::Scalar(200, 150, 100));
   text(m, point_label, {label_x, t + 18}, 0.4, kBlue);
   return m;
 }

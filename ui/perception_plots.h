@@ -8,8 +8,8 @@
 
 namespace toponav::ui {
 
-/// @brief Loss per batch (thin, light) and one value per epoch (thick: by default the epoch's
-/// mean) against epochs; `x_label` and `point_label` rename the two for other units (e.g. a
+/// @brief Loss per batch (thin, light; may be empty) and one value per epoch (thick: by default
+/// the epoch's mean) against epochs; `x_label` and `point_label` rename the two for other units (e.g. a
 /// validation loss every 100 iterations).
 cv::Mat draw_loss_curve(const std::vector<float>& batch_loss, const std::vector<float>& epoch_loss,
                         const std::string& title, const std::string& x_label = "epoch",

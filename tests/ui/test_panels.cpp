@@ -13,6 +13,7 @@
 #include "ui/draw_util.h"
 #include "ui/episode_browser_panel.h"
 #include "ui/panorama_panel.h"
+#include "ui/perception_plots.h"
 #include "ui/scene_graph_panel.h"
 
 using namespace toponav;
@@ -219,4 +220,18 @@ TEST(UiGolden, GraphOnlyPlaceholderAndSideBySide) {
   in.views[1] = &b;
   in.view_count = 2;
   expect_matches_golden(scene().renderer.render(in, ui), "frame_side_by_side");
+}
+
+TEST(LossCurve, DrawsTheEpochCurveWithOrWithoutPerBatchValues) {
+  const cv::Mat blank = ui::draw_loss_curve({}, {}, "t");
+  auto drawn = [&](const cv::Mat& m) {
+    cv::Mat d;
+    cv::absdiff(m, blank, d);
+    cv::cvtColor(d, d, cv::COLOR_BGR2GRAY);
+    return cv::countNonZero(d > 40);
+  };
+  const int epochs_only = drawn(ui::draw_loss_curve({}, {0.9f, 0.5f, 0.3f, 0.2f}, "t"));
+  const int both = drawn(ui::draw_loss_curve({1.0f, 0.8f, 0.6f, 0.5f, 0.4f, 0.35f, 0.3f, 0.2f}, {0.9f, 0.5f, 0.3f, 0.2f}, "t"));
+  EXPECT_GT(epochs_only, 1000);  // axes, grid labels and the curve: not an empty frame
+  EXPECT_GT(both, epochs_only);  // the per-batch line adds pixels
 }
