@@ -133,17 +133,13 @@ void Agent::perceive_and_map(const sim::Observation& obs, StepRecord& rec) {
       scores = modules_.perception_oracle->same_room(q, others);
     }
     for (size_t i = 0; i < scores.size(); ++i) rec.same_room.push_back({graph_.cameras[i].id, scores[i]});
-    // Room scores: the learned slot scores rooms (Perception::room_scores); an oracle's room is its
-    // best camera's (DESIGN's rule, which its scores are made for).
+    // Each slot scores the rooms (Perception / OraclePerception::room_scores); the best above the
+    // threshold is joined.
     std::vector<RoomMemory> rooms(graph_.rooms.size());
     for (size_t r = 0; r < rooms.size(); ++r) rooms[r].probs = &graph_.rooms[r].probs;
     for (size_t i = 0; i < scores.size(); ++i) rooms[static_cast<size_t>(graph_.cameras[i].room)].camera_scores.push_back(scores[i]);
-    std::vector<double> room_score;
-    if (modules_.perception) {
-      room_score = modules_.perception->room_scores(percept.probs, rooms);
-    } else {
-      for (const RoomMemory& r : rooms) room_score.push_back(r.camera_scores.empty() ? 0.0 : *std::max_element(r.camera_scores.begin(), r.camera_scores.end()));
-    }
+    const std::vector<double> room_score = modules_.perception ? modules_.perception->room_scores(percept.probs, rooms)
+                                                               : modules_.perception_oracle->room_scores(rooms);
     int room = -1;
     double best = kSameRoomThreshold;
     for (size_t r = 0; r < room_score.size(); ++r) {

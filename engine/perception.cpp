@@ -15,6 +15,13 @@ double type_agreement(const ClassDistribution& p, const ClassDistribution& q) {
   return std::min(1.0, bc);
 }
 
+std::vector<double> OraclePerception::room_scores(const std::vector<RoomMemory>& rooms) const {
+  std::vector<double> out;
+  for (const RoomMemory& r : rooms)
+    out.push_back(r.camera_scores.empty() ? 0.0 : *std::max_element(r.camera_scores.begin(), r.camera_scores.end()));
+  return out;
+}
+
 std::vector<double> Perception::room_scores(const ClassDistribution& here, const std::vector<RoomMemory>& rooms) const {
   std::vector<double> out;
   for (const RoomMemory& r : rooms) {

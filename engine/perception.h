@@ -92,6 +92,9 @@ class OraclePerception {
   /// @brief Scores in [0, 1] that the camera at the query's viewpoint is in the same room as the
   /// cameras at each of `others` (viewpoint indices).
   virtual std::vector<double> same_room(const OracleQuery& q, const std::vector<int>& others) const = 0;
+  /// @brief Scores that the new camera belongs to each room: the room's best camera score —
+  /// DESIGN's rule, which the oracles' per-decision scores are made for (docs/engine.md, Mapping).
+  virtual std::vector<double> room_scores(const std::vector<RoomMemory>& rooms) const;
   /// @brief One viewpoint's room type as seen from `from` (-1: its own panorama).
   virtual ClassDistribution observe(const OracleQuery& q, int vp, int from) const = 0;
   virtual std::string name() const = 0;

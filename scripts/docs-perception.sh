@@ -40,8 +40,7 @@ $T train localizer --buildings "$W/ship_train" --out resources/models/same_room.
 localizer_done=$(date +%s)
 # The view model on the feature maps of train buildings the classifier never saw (train split,
 # seed 1), so its inputs look like the ones it meets on new buildings (docs/perception.md).
-rm -rf "$W/ship_view_train"
-$T gen --split train --count 120 --seed 1 --quiet --out "$W/ship_view_train"
+$T gen --split train --count 120 --seed 1 --quiet --out "$W/ship_view_train"  # gen replaces only its own earlier output
 $T train view --buildings "$W/ship_view_train" --out resources/models/view.tnw --cache "$W/ship_cache" \
   --classifier resources/models/room_classifier.tnw --seed 0 --quiet
 view_s=$(( $(date +%s) - localizer_done ))
