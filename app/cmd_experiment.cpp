@@ -62,7 +62,9 @@ cv::Mat stop_confusion_image(const engine::Metrics& m, const std::string& title)
 }  // namespace
 
 int cmd_experiment(const ExperimentArgs& a) {
-  if (a.what != "ablation") throw sim::Error("experiment", "unknown experiment '" + a.what + "' (ablation)");
+  if (a.what == "area-goal-rooms") return experiment_area_goal_rooms(a);
+  if (a.what != "ablation") throw sim::Error("experiment", "unknown experiment '" + a.what + "' (ablation, area-goal-rooms)");
+  if (a.buildings.empty() || a.episodes.empty()) throw sim::Error("experiment ablation", "--buildings and --episodes are required");
   static const toponav::OutputLayout layout{{"table.json"}, {"table.md"}, {"runs", true}, {"stop_confusion", true}};
   const fs::path out = toponav::check_output_folder(a.out, layout, a.force);
   toponav::StagingDir staging(out);

@@ -121,9 +121,14 @@ int cmd_diff(const DiffArgs& a);
 
 /// @brief `experiment ablation`: the paper's ablation rows on one episode set (app/cmd_experiment.cpp).
 struct ExperimentArgs {
-  std::string what;            //!< ablation
-  std::string buildings;
-  std::string episodes;
+  std::string what;            //!< ablation | area-goal-rooms
+  std::string buildings;       //!< ablation
+  std::string episodes;        //!< ablation
+  std::string train, eval;     //!< area-goal-rooms: folders of building folders (either kind)
+  int max_steps = 15;          //!< area-goal-rooms: room steps
+  int epochs = 4;              //!< area-goal-rooms: navigator epochs (student forcing)
+  int predictor_iterations = 2000;  //!< area-goal-rooms: CGGN training steps when --predictor is not given
+  bool map_rule = false;       //!< area-goal-rooms: the learned rows also apply M
   std::string predictor;       //!< as eval's --predictor
   uint64_t seed = 0;
   int threads = 0;
@@ -134,6 +139,10 @@ struct ExperimentArgs {
 int cmd_experiment(const ExperimentArgs& a);
 /// @brief The rows of `experiment ablation`, in table order ("@50" = 50 steps, else 15).
 const std::vector<std::string>& ablation_rows();
+/// @brief `experiment area-goal-rooms` (app/cmd_area_goal_rooms.cpp).
+int experiment_area_goal_rooms(const ExperimentArgs& a);
+/// @brief Its rows, in table order.
+const std::vector<std::string>& area_goal_room_rows();
 
 /// @brief `parse "INSTRUCTION"`: the parsed goal as JSON (app/cmd_parse.cpp).
 struct ParseArgs {

@@ -146,10 +146,16 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
 
   auto* ex = app.add_subcommand("experiment", "the paper's experiments as one command each: ablation (DIR/table.json, table.md, runs/, stop_confusion/)");
   ExperimentArgs& xa = command<ExperimentArgs>(table, ex, cmd_experiment);
-  ex->add_option("what", xa.what, "ablation")->required()->check(CLI::IsMember({"ablation"}));
-  ex->add_option("--buildings", xa.buildings, "folder of building folders")->required();
-  ex->add_option("--episodes", xa.episodes, "episodes file")->required();
-  ex->add_option("--predictor", xa.predictor, "G's weights for every row (as eval)");
+  ex->add_option("what", xa.what, "ablation | area-goal-rooms")->required()->check(CLI::IsMember({"ablation", "area-goal-rooms"}));
+  ex->add_option("--buildings", xa.buildings, "ablation: folder of building folders");
+  ex->add_option("--episodes", xa.episodes, "ablation: episodes file");
+  ex->add_option("--train", xa.train, "area-goal-rooms: buildings to train on (room graphs)");
+  ex->add_option("--eval", xa.eval, "area-goal-rooms: buildings to evaluate on (room graphs)");
+  ex->add_option("--max-steps", xa.max_steps, "area-goal-rooms: room steps (default 15)")->check(CLI::Range(1, 1000));
+  ex->add_option("--epochs", xa.epochs, "area-goal-rooms: navigator epochs (default 4)")->check(CLI::Range(1, 1000));
+  ex->add_option("--predictor-iterations", xa.predictor_iterations, "area-goal-rooms: CGGN steps when --predictor is not given (default 2000)")->check(CLI::Range(1, 1000000));
+  ex->add_flag("--map-rule", xa.map_rule, "area-goal-rooms: the learned rows also apply M");
+  ex->add_option("--predictor", xa.predictor, "G's weights for every row (as eval); area-goal-rooms: instead of training one");
   ex->add_option("--seed", xa.seed, "seed");
   ex->add_option("--threads", xa.threads, "threads (0 = all cores)")->check(CLI::Range(0, 64));
   ex->add_option("--out", xa.out, "DIR")->required();

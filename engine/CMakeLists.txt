@@ -29,6 +29,8 @@ add_library(toponav_engine
   same_room_eval.cpp
   view_features.cpp
   view_data.cpp
+  navigator_features.cpp
+  room_navigation.cpp
 )
 add_library(toponav::engine ALIAS toponav_engine)
 target_include_directories(toponav_engine PUBLIC ${PROJECT_SOURCE_DIR})

@@ -43,6 +43,17 @@ int code_index(char c) { return sim::region_code_index(c).value_or(sim::kOtherRo
 
 }  // namespace
 
+ClassDistribution noisy_posterior(int truth, sim::Rng& rng) {
+  const auto& m = noisy_confusion_matrix();
+  const int observed = rng.weighted(m[static_cast<size_t>(truth)]);
+  // Posterior of the observation under a uniform prior: p(t | o) ∝ C[t][o].
+  ClassDistribution p(N);
+  double sum = 0.0;
+  for (int t = 0; t < N; ++t) sum += p[static_cast<size_t>(t)] = m[static_cast<size_t>(t)][static_cast<size_t>(observed)];
+  for (double& x : p) x /= sum;
+  return p;
+}
+
 const std::vector<std::string>& similarity_groups() {
   static const std::vector<std::string> groups = {
       "lfnvr",  // living room, family room, lounge, tv room, rec room
@@ -138,17 +149,10 @@ class NoisyOracle final : public OraclePerception {
   ClassDistribution classify(const OracleQuery& q) const override { return observe(q, q.viewpoint, -1); }
   ClassDistribution observe(const OracleQuery& q, int vp, int from) const override {
     const sim::NavGraph& g = q.truth->nav();
-    const auto& m = noisy_confusion_matrix();
     const int truth = code_index(g.viewpoints[vp].region_code);
     sim::Rng rng(sim::hash64("classify/" + std::to_string(q.seed) + "/" + g.viewpoints[vp].id + "/" +
                              (from >= 0 ? g.viewpoints[from].id : std::string("pano"))));
-    const int observed = rng.weighted(m[truth]);
-    // Posterior of the observation under a uniform prior: p(t | o) ∝ C[t][o].
-    ClassDistribution p(N);
-    double sum = 0.0;
-    for (int t = 0; t < N; ++t) sum += p[t] = m[t][observed];
-    for (double& x : p) x /= sum;
-    return p;
+    return noisy_posterior(truth, rng);
   }
   /// One decision error per camera (probability kSameRoomError), not per pair: flipping pairs
   /// independently makes a camera scored against many earlier ones merge almost surely. An

@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 
 #include "engine/ground_truth.h"
+#include "sim/rng.h"
 #include "sim/simulator.h"
 
 namespace toponav::engine {
@@ -31,6 +32,9 @@ inline constexpr double kSameRoomThreshold = 0.5;
 
 /// @brief The confusion matrix of the noisy oracle: row = true code index, column = observed.
 const std::vector<std::vector<double>>& noisy_confusion_matrix();
+/// @brief One noisy-oracle observation of a room of true class index `truth`: a type drawn from
+/// the matrix's row, reported as its posterior under a uniform prior (p(t | o) ∝ C[t][o]).
+ClassDistribution noisy_posterior(int truth, sim::Rng& rng);
 /// @brief Similarity groups the matrix confuses within ("lfnvr", "atS", ...).
 const std::vector<std::string>& similarity_groups();
 

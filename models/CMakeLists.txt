@@ -18,6 +18,7 @@ add_library(toponav_models STATIC
   room_classifier_training.cpp
   cggn.cpp
   view_net.cpp
+  navigator_net.cpp
 )
 add_library(toponav::models ALIAS toponav_models)
 target_include_directories(toponav_models PUBLIC ${PROJECT_SOURCE_DIR})

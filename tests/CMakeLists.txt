@@ -53,6 +53,8 @@ add_executable(toponav_tests
   models/test_cggn.cpp
   models/test_view_net.cpp
   engine/test_predictor.cpp
+  engine/test_room_navigation.cpp
+  models/test_navigator_net.cpp
 )
 target_include_directories(toponav_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(toponav_tests PRIVATE

@@ -53,3 +53,45 @@ TEST(ExperimentCli, AblationWritesEveryRowItsRunsAndItsImages) {
   EXPECT_NE(refused.err.find("notes.txt"), std::string::npos) << refused.err;
   EXPECT_TRUE(fs::exists(dir / "mine" / "notes.txt"));
 }
+
+TEST(ExperimentCli, AreaGoalRoomsTrainsAndScoresEveryRow) {
+  const fs::path dir = fs::path(TOPONAV_TEST_OUTPUT) / "experiment_cli" / "area_goal_rooms";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  ASSERT_EQ(run("gen --split train --count 2 --seed 3 --quiet --out " + (dir / "train").string()).code, 0);
+  ASSERT_EQ(run("gen --split test --count 1 --seed 5 --quiet --out " + (dir / "eval").string()).code, 0);
+  const std::string cmd = "experiment area-goal-rooms --train " + (dir / "train").string() + " --eval " + (dir / "eval").string() +
+                          " --epochs 1 --predictor-iterations 3 --max-steps 6 --quiet --out ";
+  const toponav::test::CliRun r = run(cmd + (dir / "out").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream f(dir / "out" / "table.json");
+  const nlohmann::json t = nlohmann::json::parse(f);
+  EXPECT_EQ(t["order"].get<std::vector<std::string>>(), toponav::app::area_goal_room_rows());
+  ASSERT_EQ(t["rows"].size(), 7u);
+  int episodes = -1;
+  for (const std::string& row : toponav::app::area_goal_room_rows()) {
+    SCOPED_TRACE(row);
+    ASSERT_TRUE(t["rows"].contains(row));
+    const nlohmann::json& m = t["rows"][row];
+    for (const char* k : {"episodes", "sr", "spl"}) EXPECT_TRUE(m.contains(k)) << k;
+    if (episodes < 0) episodes = m["episodes"].get<int>();
+    EXPECT_EQ(m["episodes"].get<int>(), episodes);  // every row runs the same episodes
+    EXPECT_GE(m["sr"].get<double>(), 0.0);
+    EXPECT_LE(m["sr"].get<double>(), 100.0);
+    EXPECT_LE(m["spl"].get<double>(), m["sr"].get<double>() + 1e-9);
+    const bool learned = row != "random" && row != "rule_dfs_prior";
+    EXPECT_EQ(fs::exists(dir / "out" / "models" / (row + ".tnw")), learned);
+  }
+  EXPECT_GT(episodes, 0);
+  EXPECT_TRUE(fs::exists(dir / "out" / "models" / "predictor.tnw"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "table.md"));
+  // a missing flag and a foreign folder are refused in one line
+  const toponav::test::CliRun missing = run("experiment area-goal-rooms --eval " + (dir / "eval").string() + " --out " + (dir / "x").string());
+  EXPECT_NE(missing.code, 0);
+  EXPECT_NE(missing.err.find("--train"), std::string::npos) << missing.err;
+  fs::create_directories(dir / "mine");
+  std::ofstream(dir / "mine" / "notes.txt") << "mine";
+  const toponav::test::CliRun refused = run(cmd + (dir / "mine").string());
+  EXPECT_NE(refused.code, 0);
+  EXPECT_TRUE(fs::exists(dir / "mine" / "notes.txt"));
+}

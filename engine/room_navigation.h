@@ -1,0 +1,146 @@
+#pragma once
+/// @file
+/// @brief The supplementary's Area-Goal task on room graphs (`experiment area-goal-rooms`,
+/// `train navigator --level room`): the agent stands in a room, its actions are the rooms
+/// adjacent to it and STOP (choosing the current room ends the episode); one step is one room
+/// hop. docs/navigation.md gives the definitions:
+///
+/// - Episodes: every room paired with every room type present in the rooms reachable from it,
+///   except its own type (the agent would already be there).
+/// - Perception: perfect (the star rows: one-hot true types) or the noisy oracle's confusion
+///   matrix (engine/perception.h noisy_posterior), drawn per (episode, room, where from), so a
+///   room seen twice from the same place looks the same. The current room is seen from inside;
+///   each adjacent room through the doorway from the current one.
+/// - What the agent knows (its observed graph): the rooms it entered, with their inside
+///   observations, and the edges it walked; the predictor (G) reads exactly that.
+/// - Success: the final room (STOP or out of steps) has the goal type. SPL: S · ℓ / max(ℓ, p),
+///   ℓ = hops from the start to the final room, p = hops taken (DESIGN's Area-Goal rule).
+/// - Teacher: STOP in a goal-type room, else the adjacent room one hop closer to the nearest
+///   goal-type room (lowest index among ties).
+/// - M (map rule): unvisited adjacent rooms first; when every adjacent room is visited, only the
+///   first hop towards the nearest entered room with an unvisited neighbour. STOP is never masked.
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/navigator_features.h"
+#include "engine/prediction.h"
+#include "engine/predictor_data.h"
+#include "models/navigator_net.h"
+
+namespace toponav::engine {
+
+struct RoomEpisode {
+  int graph = 0;   //!< index into the graph list
+  int start = 0;   //!< room index
+  int goal = 0;    //!< class index (sim::kRegionCodes order)
+};
+
+/// @brief Every (start room, reachable type other than its own) of every graph, graph by graph,
+/// rooms ascending, types ascending.
+std::vector<RoomEpisode> room_episodes(const std::vector<PredictorGraph>& graphs);
+
+/// @brief Hops from every room to the nearest room of class `goal` (-1: unreachable).
+std::vector<int> hops_to_type(const PredictorGraph& g, int goal);
+
+/// @brief The rule agent's type prior, counted on training graphs: prior[a][t] = mean over rooms
+/// of type a (in graphs with a type-t room reachable from them) of 1 / (1 + hops to the
+/// nearest type-t room); 0 where never counted.
+using TypePrior = std::vector<std::vector<double>>;
+TypePrior count_type_prior(const std::vector<PredictorGraph>& graphs);
+
+/// @brief What the agent perceives and knows at one step.
+struct RoomView {
+  int goal = 0;
+  int step = 0, max_steps = 15;
+  ClassDistribution current;                      //!< the current room, seen from inside
+  std::vector<ClassDistribution> candidates;      //!< adjacent rooms, seen from here
+  std::vector<int> candidate_visits;              //!< times each was entered
+  int current_visits = 0;
+  const SceneGraph* known = nullptr;              //!< rooms entered (inside observations), walked edges
+  int known_current = 0;                          //!< the current room's index in `known`
+  std::vector<int> known_visits;                  //!< per known room
+  const Prediction* prediction = nullptr;         //!< G's imagined rooms (empty without G)
+  std::vector<float> previous;                    //!< previous_row() of the last action
+};
+
+/// @brief Scores the adjacent rooms, then STOP (last); the highest unmasked one is taken.
+class RoomPolicy {
+ public:
+  virtual ~RoomPolicy() = default;
+  virtual void begin(int goal) { (void)goal; }
+  virtual std::vector<double> scores(const RoomView& v) = 0;
+};
+
+/// @brief Uniform among the adjacent rooms and STOP (the random agent; it perceives nothing).
+std::unique_ptr<RoomPolicy> make_random_room_policy(uint64_t seed);
+/// @brief The depth-first rule agent: STOP when the current room's most likely type is the
+/// goal, else adjacent rooms by prior[most likely type][goal] (with M this is depth first).
+std::unique_ptr<RoomPolicy> make_prior_room_policy(std::shared_ptr<const TypePrior> prior);
+/// @brief The learned navigator's logits (the rows of engine/navigator_features.h). With
+/// `keep_tape` the logits keep their tape (training); `last_logits()` holds them.
+class LearnedRoomPolicy final : public RoomPolicy {
+ public:
+  LearnedRoomPolicy(const models::NavigatorNet& net, bool keep_tape) : net_(net), keep_(keep_tape) {}
+  void begin(int goal) override;
+  std::vector<double> scores(const RoomView& v) override;
+  const std::vector<models::Var>& logits() const { return logits_; }
+
+ private:
+  const models::NavigatorNet& net_;
+  bool keep_;
+  models::LSTMState state_;
+  std::vector<models::Var> logits_;
+};
+
+struct RoomRunConfig {
+  int max_steps = 15;
+  bool perfect = true;        //!< star: true types; else the noisy oracle
+  bool map_rule = false;      //!< M
+  const Predictor* predictor = nullptr;  //!< G; null without
+  uint64_t seed = 0;          //!< the run's seed (noisy draws derive from it and the episode)
+  /// student forcing: draw the action from the softmax of the unmasked scores with this RNG
+  /// (training) instead of taking the best
+  std::function<double()> sample;
+};
+
+struct RoomRun {
+  std::vector<int> rooms;           //!< start, then every room entered
+  std::vector<int> teacher;         //!< per step: teacher's action index (STOP = candidates' count)
+  std::vector<int> actions;         //!< per step: the action taken (same indexing)
+  bool stopped = false;
+  bool success = false;
+  int hops = 0;
+  int shortest = 0;                 //!< ℓ: hops from the start to the final room
+  double spl = 0.0;                 //!< S · ℓ / max(ℓ, hops)
+};
+
+/// @brief Runs one episode. @throws toponav::Error on an episode the graph does not have
+RoomRun run_room_episode(const PredictorGraph& g, const RoomEpisode& e, RoomPolicy& policy, const RoomRunConfig& c);
+
+/// @brief SR and SPL (percent) of runs.
+struct RoomScores {
+  int episodes = 0;
+  double sr = 0.0, spl = 0.0;
+};
+RoomScores score_room_runs(const std::vector<RoomRun>& runs);
+
+struct RoomTraining {
+  int epochs = 4;
+  int batch = 16;             //!< episodes per Adam step
+  float lr = 1e-3f;
+  int episodes_per_epoch = 0; //!< 0 = all; else a random subset each epoch
+  uint64_t seed = 0;
+};
+
+/// @brief Student-forcing imitation on the training graphs' episodes: each episode is rolled
+/// out with actions drawn from the current policy (rule layers of `run` applied), the loss is
+/// the cross-entropy of every step's logits against the teacher. `curve` receives the mean
+/// loss of every epoch; `progress(epoch, loss)` after each.
+models::NavigatorNet train_room_navigator(const std::vector<PredictorGraph>& graphs, bool graph_variant,
+                                          const RoomRunConfig& run, const RoomTraining& opt,
+                                          std::vector<float>* curve = nullptr,
+                                          const std::function<void(int, float)>& progress = {});
+
+}  // namespace toponav::engine
