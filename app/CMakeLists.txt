@@ -34,6 +34,7 @@ add_library(toponav_app_commands STATIC
   cmd_parse.cpp
   cmd_experiment.cpp
   cmd_area_goal_rooms.cpp
+  cmd_navigator.cpp
   cmd_eval_mapping.cpp
   cmd_train_perception.cpp
   cmd_eval_perception.cpp

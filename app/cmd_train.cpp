@@ -18,6 +18,7 @@ int cmd_train(const TrainArgs& a) {
   if (a.what == "perception") return cmd_train_perception(a);
   if (a.what == "view") return cmd_train_view(a);
   if (a.what == "predictor") return cmd_train_predictor(a);
+  if (a.what == "navigator") return cmd_train_navigator(a);
   if (a.what != "markov") throw sim::Error("train", "unknown model '" + a.what + "'");
   const std::vector<fs::path> dirs = sim::list_building_folders(a.buildings);
   engine::TypeMarkovTable t;

@@ -104,6 +104,7 @@ struct EvalArgs {
   std::string episodes;
   std::string agent = "G,P,M";
   std::string predictor;       //!< G's weights ("" = resources/models/predictor.tnw; "markov" = the stand-in)
+  std::string navigator = "heuristic";  //!< a navigator weight file, or "heuristic"
   int max_steps = 15;
   int top_k = 3;
   uint64_t seed = 0;
@@ -181,8 +182,16 @@ struct TrainPredictorArgs {
   double nearest_share = -1;   //!< < 0 = the default
 };
 
+struct TrainNavigatorArgs {
+  std::string agent = "G";        //!< SPEC of the variant
+  std::string level = "viewpoint";  //!< viewpoint | room
+  std::string predictor;          //!< G's weights ("" = the shipped CGGN)
+  int max_steps = 15;
+  int count = 1000;               //!< viewpoint level: training episodes generated on the buildings
+};
+
 struct TrainArgs {
-  std::string what;            //!< markov | perception | localizer | view | predictor
+  std::string what;            //!< markov | perception | localizer | view | predictor | navigator
   std::string buildings;
   std::string out;
   uint64_t seed = 0;
@@ -191,6 +200,7 @@ struct TrainArgs {
   std::string classifier;        //!< localizer, view: room classifier weights ("" = the shipped one)
   bool variants = false;         //!< localizer: also train the other two pose variants (<out stem>.<pose>.tnw)
   TrainPredictorArgs predictor;
+  TrainNavigatorArgs navigator;
 };
 int cmd_train(const TrainArgs& a);
 int cmd_train_perception(const TrainArgs& a);
@@ -201,6 +211,8 @@ int cmd_train_view(const TrainArgs& a);
 
 /// @brief `train predictor` (app/cmd_predictor.cpp).
 int cmd_train_predictor(const TrainArgs& a);
+/// @brief `train navigator` (app/cmd_navigator.cpp).
+int cmd_train_navigator(const TrainArgs& a);
 
 struct EvalPredictorArgs {
   std::string buildings;

@@ -135,6 +135,7 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
   e->add_option("--seed", ev.seed, "seed of the random agent and the noisy oracles");
   e->add_option("--threads", ev.threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   e->add_option("--predictor", ev.predictor, "G: CGGN weights (default resources/models/predictor.tnw), or 'markov' for the type-Markov stand-in");
+  e->add_option("--navigator", ev.navigator, "navigator weights (train navigator), or 'heuristic' (default)");
   e->add_option("--out", ev.out, "results directory")->required();
   e->add_flag("--quiet", ev.quiet, "no progress bar");
   add_force_flag(e, ev.force);
@@ -170,9 +171,9 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
 
 /// Training and evaluating the learned models (and the room level of runs).
 void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string& command_line) {
-  auto* t = app.add_subcommand("train", "build or train a model: markov (the type-Markov predictor table), perception (the room classifier), localizer (the same-room MLP), view (the view model of candidates), predictor (the CGGN graph predictor)");
+  auto* t = app.add_subcommand("train", "build or train a model: markov (the type-Markov predictor table), perception (the room classifier), localizer (the same-room MLP), view (the view model of candidates), predictor (the CGGN graph predictor), navigator (the learned navigator)");
   TrainArgs& tr = command<TrainArgs>(table, t, cmd_train);
-  t->add_option("what", tr.what, "markov | perception | localizer | view | predictor")->required()->check(CLI::IsMember({"markov", "perception", "localizer", "view", "predictor"}));
+  t->add_option("what", tr.what, "markov | perception | localizer | view | predictor | navigator")->required()->check(CLI::IsMember({"markov", "perception", "localizer", "view", "predictor", "navigator"}));
   t->add_option("--buildings", tr.buildings, "train buildings")->required();
   t->add_option("--out", tr.out, "output file")->required();
   t->add_option("--seed", tr.seed, "seed");
@@ -201,6 +202,14 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
   t->add_option("--classifier", tr.classifier, "localizer, view: room classifier weights (default: resources/models/room_classifier.tnw)");
   t->add_flag("--variants", tr.variants, "localizer: also train the other two pose variants next to --out (<stem>.<pose>.tnw)");
 
+  {  // navigator; docs/navigation.md
+    auto& tn = tr.navigator;
+    t->add_option("--agent", tn.agent, "navigator: the variant's SPEC (G: graph + CGGN; no G: the Baseline; P*: perfect types; P, M: rule layers)");
+    t->add_option("--level", tn.level, "navigator: viewpoint (default) | room")->check(CLI::IsMember({"viewpoint", "room"}));
+    t->add_option("--count", tn.count, "navigator, viewpoint level: area episodes generated on --buildings (default 1000)")->check(CLI::Range(1, 1000000));
+    t->add_option("--max-steps", tn.max_steps, "navigator: steps per training episode (default 15)")->check(CLI::Range(1, 1000));
+    t->add_option("--predictor", tn.predictor, "navigator: G's CGGN weights (default resources/models/predictor.tnw)");
+  }
   {  // predictor (the CGGN); docs/prediction.md
     auto& tp = tr.predictor;
     t->add_option("--val", tp.val, "predictor: validation buildings (validation loss on the curve)");

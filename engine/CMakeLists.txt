@@ -31,6 +31,8 @@ add_library(toponav_engine
   view_data.cpp
   navigator_features.cpp
   room_navigation.cpp
+  learned_navigator.cpp
+  navigator_training.cpp
 )
 add_library(toponav::engine ALIAS toponav_engine)
 target_include_directories(toponav_engine PUBLIC ${PROJECT_SOURCE_DIR})

@@ -46,7 +46,7 @@ std::map<std::string, std::string> AgentModules::slot_names(const AgentSpec& spe
   s["perception"] = perception_name();
   s["localisation"] = perception_name();
   s["prediction"] = predictor_name();
-  s["navigation"] = "heuristic (docs/engine.md)";
+  s["navigation"] = navigator.net ? navigator.name : "heuristic (docs/engine.md)";
   s["rules"] = std::string(spec.stop_rule ? "P" : "") + (spec.map_rule ? (spec.stop_rule ? ",M" : "M") : "");
   return s;
 }
@@ -197,7 +197,14 @@ int Agent::choose(StepRecord& rec, bool goal_object_visible, const std::optional
   nin.goal_object_visible = goal_object_visible;
   nin.map = &map_;
   nin.viewpoint = rec.viewpoint_index;
-  int chosen = navigate(rec, nin);
+  int chosen;
+  if (modules_.navigator.net && !config_.spec.random) {
+    score_heuristic(rec, nin);  // visited and map progress: features of the learned rows
+    score_learned(rec, nin, *modules_.navigator.net, nav_, config_.max_steps);
+    chosen = apply_rules(rec, nin, sample_ ? sample_() : -1.0);
+  } else {
+    chosen = navigate(rec, nin);
+  }
   if (config_.spec.random) {
     sim::Rng rng(random_state_);
     const int pick = rng.range(0, static_cast<int>(rec.candidates.size()));
@@ -288,6 +295,7 @@ StepRecord Agent::step(const std::optional<std::string>& forced) {
   for (const ObjectRecord& o : rec.objects) goal_object_visible = goal_object_visible || o.cls == goal_object_class_;
   predict(rec);
   rec.chosen = choose(rec, goal_object_visible, forced);
+  if (modules_.navigator.net) remember_action(nav_, rec);
   record_truth(rec);
   act(rec);
   return rec;

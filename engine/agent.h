@@ -3,6 +3,7 @@
 /// @brief The agent: each step = observe → perceive → map → predict → navigate → act, returning
 /// a StepRecord. Copyable (copies share the immutable building, models and renderer), so a
 /// debugger can branch it; `step` takes an optional forced action (a user's override).
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -12,6 +13,7 @@
 #include "engine/episode.h"
 #include "engine/geodesic.h"
 #include "engine/ground_truth.h"
+#include "engine/learned_navigator.h"
 #include "engine/navigator.h"
 #include "engine/perception.h"
 #include "engine/prediction.h"
@@ -28,6 +30,8 @@ struct AgentModules {
   std::shared_ptr<const OraclePerception> perception_oracle;  //!< P*, P~ (and the random agent's)
   std::shared_ptr<const Predictor> predictor;                 //!< G (the CGGN, or the type-Markov stand-in); null without G
   std::shared_ptr<const OraclePredictor> predictor_oracle;    //!< G*
+  /// the learned navigator (engine/learned_navigator.h); empty = the heuristic navigator
+  LearnedNavigator navigator;
   /// @brief Resolves a spec: P* → ground truth, P~ → the noisy oracle, otherwise `learned` (the
   /// learned perception, engine/learned_perception.h; required then); G* → oracle, G →
   /// `predictor` (required then: the CGGN, engine/learned_prediction.h, or the type-Markov
@@ -75,6 +79,14 @@ class Agent {
   /// slots, the teacher and the records' truth fields
   Agent(const sim::Simulator& world, std::shared_ptr<const GroundTruth> truth, const Episode& episode,
         size_t instruction, AgentConfig config, AgentModules modules);
+
+  /// @brief Student forcing (training the learned navigator): each step's action is drawn from
+  /// the navigator's probabilities with `uniform()` ∈ [0, 1) instead of taking the best.
+  void set_student_forcing(std::function<double()> uniform) { sample_ = std::move(uniform); }
+  /// @brief The learned navigator's logits of the last step (with their tape), or null.
+  const models::Var& navigator_logits() const { return nav_.logits; }
+  /// @brief The viewpoint's geodesic distance to the nearest success viewpoint (the teacher's).
+  double distance_to_goal(int viewpoint) const { return to_goal_->distance[static_cast<size_t>(viewpoint)]; }
 
   /// @brief One step. `forced`: a viewpoint id among the candidates, or "" for STOP.
   /// @throws sim::Error when done or when `forced` names no candidate
@@ -126,6 +138,8 @@ class Agent {
   std::vector<int> trajectory_;
   std::vector<double> headings_;
   uint64_t random_state_ = 0;  //!< the random agent's draws, advanced per step
+  LearnedNavigatorState nav_;
+  std::function<double()> sample_;
 };
 
 }  // namespace toponav::engine

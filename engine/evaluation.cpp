@@ -162,7 +162,8 @@ const toponav::OutputLayout& results_dir_layout() {
 
 EvalSummary run_eval(const EvalConfig& cfg) {
   const std::vector<Episode> episodes = load_episodes(cfg.episodes);
-  const AgentModules modules = AgentModules::resolve(cfg.agent.spec, cfg.predictor, cfg.learned);
+  AgentModules modules = AgentModules::resolve(cfg.agent.spec, cfg.predictor, cfg.learned);
+  modules.navigator = cfg.navigator;
   EvalSummary summary;
   summary.slots = modules.slot_names(cfg.agent.spec);
   const std::map<std::string, World> worlds = load_worlds(cfg, episodes, modules);

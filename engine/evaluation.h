@@ -23,6 +23,7 @@ struct EvalConfig {
   AgentConfig agent;
   std::shared_ptr<const Predictor> predictor;     //!< required for an unstarred G
   std::shared_ptr<const Perception> learned;      //!< required for an unstarred P (neither P* nor P~)
+  LearnedNavigator navigator;                     //!< empty: the heuristic navigator
   std::shared_ptr<sim::TextureStore> textures;    //!< where the buildings' furniture textures resolve
   int threads = 0;                   //!< 0 = hardware concurrency
   std::filesystem::path out;         //!< results directory (written atomically)

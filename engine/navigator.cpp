@@ -76,6 +76,11 @@ int KnownMap::backtrack_hop(int from) const {
 }
 
 int navigate(StepRecord& rec, const NavigatorInput& in) {
+  score_heuristic(rec, in);
+  return apply_rules(rec, in);
+}
+
+void score_heuristic(StepRecord& rec, const NavigatorInput& in) {
   const NavigatorWeights& w = *in.weights;
   const AgentSpec& spec = *in.spec;
   const int goal = code_index(in.goal);
@@ -119,8 +124,11 @@ int navigate(StepRecord& rec, const NavigatorInput& in) {
     c.logit = s;
   }
   rec.stop_logit = spec.random ? 0.0 : w.stop_gain * room[goal] * (in.object_goal && !in.goal_object_visible ? 0.0 : 1.0) + w.stop_bias;
+}
 
-  // Rule layers.
+int apply_rules(StepRecord& rec, const NavigatorInput& in, double sample) {
+  const AgentSpec& spec = *in.spec;
+  const int goal = code_index(in.goal);
   if (spec.stop_rule) {
     const int rank = goal_rank(rec.perception, goal);
     if (rank == 0 || rank > in.top_k) {
@@ -156,6 +164,14 @@ int navigate(StepRecord& rec, const NavigatorInput& in) {
     if (!c.masked && c.logit > best_logit) best_logit = c.logit, best = static_cast<int>(i);
   }
   rec.stop_prob = rec.stop_masked ? 0.0 : std::exp(rec.stop_logit - top) / sum;
+  if (sample >= 0.0) {  // student forcing: an action drawn from the probabilities
+    double r = sample;
+    for (size_t i = 0; i < rec.candidates.size(); ++i) {
+      if (!rec.candidates[i].masked && r < rec.candidates[i].prob) return static_cast<int>(i);
+      r -= rec.candidates[i].prob;
+    }
+    if (!rec.stop_masked) return -1;
+  }
   if (!rec.stop_masked && (best == -2 || rec.stop_logit > best_logit)) best = -1;
   if (best == -2) best = -1;  // everything masked (no candidates): STOP is the only way out
   return best;

@@ -52,6 +52,16 @@ struct NavigatorInput {
 /// @brief Fills the candidates' logits, probabilities and masks and the STOP fields of `rec`
 /// (whose perception, graph, room and prediction are set), and returns the chosen action:
 /// the highest unmasked logit (ties: lowest candidate index, STOP last); -1 = STOP.
+/// = score_heuristic, then apply_rules.
 int navigate(StepRecord& rec, const NavigatorInput& in);
+
+/// @brief The scoring layer of the heuristic navigator: every candidate's logit (and its
+/// `visited` and `progress`) and the STOP logit (docs/engine.md).
+void score_heuristic(StepRecord& rec, const NavigatorInput& in);
+/// @brief The rule layers on whatever scored the record (the heuristic or the learned
+/// navigator): P masks STOP, M masks candidates (needs `visited` set); then the softmax over
+/// unmasked actions and the choice — the best, or with `sample` in [0, 1) the action whose
+/// cumulative probability passes it (student forcing). -1 = STOP.
+int apply_rules(StepRecord& rec, const NavigatorInput& in, double sample = -1.0);
 
 }  // namespace toponav::engine

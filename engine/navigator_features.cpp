@@ -37,7 +37,7 @@ void NavigatorRows::add_node(const ClassDistribution& probs, bool current, int v
   nodes_.push_back(static_cast<float>(link));
 }
 
-void NavigatorRows::add_candidate(const ClassDistribution& probs, int visits, bool stop) {
+void NavigatorRows::add_candidate(const ClassDistribution& probs, int visits, bool stop, double distance_m, double progress) {
   append_probs(candidates_, probs);
   candidates_.push_back(static_cast<float>(probs[static_cast<size_t>(goal_)]));
   double match = 0.0;
@@ -46,6 +46,8 @@ void NavigatorRows::add_candidate(const ClassDistribution& probs, int visits, bo
   candidates_.push_back(visits > 0 ? 1.0f : 0.0f);
   candidates_.push_back(visits_feature(visits));
   candidates_.push_back(stop ? 1.0f : 0.0f);
+  candidates_.push_back(static_cast<float>(std::min(distance_m / 5.0, 2.0)));
+  candidates_.push_back(static_cast<float>(progress));
 }
 
 models::NavigatorStep NavigatorRows::finish(const ClassDistribution& current, int step, int max_steps,

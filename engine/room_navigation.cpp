@@ -93,6 +93,15 @@ std::vector<bool> map_mask(const PredictorGraph& g, int cur, const std::vector<i
   return masked;
 }
 
+/// Whether `goal` is among the k most likely classes with p > 0 (ties: lower index first).
+bool goal_in_top_k(const ClassDistribution& p, int goal, int k) {
+  if (p[static_cast<size_t>(goal)] <= 0) return false;
+  int rank = 1;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (static_cast<int>(i) != goal && (p[i] > p[static_cast<size_t>(goal)] || (p[i] == p[static_cast<size_t>(goal)] && static_cast<int>(i) < goal))) ++rank;
+  return rank <= k;
+}
+
 }  // namespace
 
 std::vector<int> hops_to_type(const PredictorGraph& g, int goal) {
@@ -225,7 +234,7 @@ RoomRun run_room_episode(const PredictorGraph& g, const RoomEpisode& e, RoomPoli
     const std::vector<double> s = policy.scores(v);
     if (s.size() != nb.size() + 1) throw toponav::Error(g.building, "a room policy scored the wrong number of actions");
     std::vector<bool> masked = c.map_rule ? map_mask(g, cur, visits) : std::vector<bool>(nb.size(), false);
-    masked.push_back(false);  // STOP
+    masked.push_back(c.stop_rule && !goal_in_top_k(v.current, e.goal, c.top_k));  // STOP
     // Teacher: STOP in a goal-type room, else one hop closer (lowest index among ties).
     int teacher = static_cast<int>(nb.size());
     if (g.type[static_cast<size_t>(cur)] != e.goal)
@@ -252,9 +261,18 @@ RoomRun run_room_episode(const PredictorGraph& g, const RoomEpisode& e, RoomPoli
       double best = -std::numeric_limits<double>::infinity();
       for (size_t i = 0; i + 1 < s.size(); ++i)
         if (!masked[i] && s[i] > best) best = s[i], action = static_cast<int>(i);
-      if (action < 0 || s.back() > best) action = static_cast<int>(nb.size());
+      if (action < 0 || (!masked.back() && s.back() > best)) action = static_cast<int>(nb.size());
     }
+    int open_teacher = -1;
+    if (g.type[static_cast<size_t>(cur)] == e.goal && !masked.back()) open_teacher = static_cast<int>(nb.size());
+    else
+      for (size_t i = 0; i < nb.size(); ++i)
+        if (!masked[i] && (open_teacher < 0 || to_goal[static_cast<size_t>(nb[i])] < to_goal[static_cast<size_t>(nb[static_cast<size_t>(open_teacher)])]))
+          open_teacher = static_cast<int>(i);
+    if (open_teacher < 0) open_teacher = teacher;
     run.teacher.push_back(teacher);
+    run.open_teacher.push_back(open_teacher);
+    run.masked.push_back(masked);
     run.actions.push_back(action);
     if (action == static_cast<int>(nb.size())) {
       run.stopped = true;
@@ -311,7 +329,15 @@ models::NavigatorNet train_room_navigator(const std::vector<PredictorGraph>& gra
         const RoomEpisode& e = episodes[order[k]];
         LearnedRoomPolicy policy(net, true);
         const RoomRun r = run_room_episode(graphs[static_cast<size_t>(e.graph)], e, policy, rc);
-        const models::Var loss = models::episode_loss(policy.logits(), r.teacher);
+        std::vector<models::Var> logits = policy.logits();
+        for (size_t t = 0; t < logits.size(); ++t) {  // closed actions leave the softmax
+          models::Tensor m({1, static_cast<int>(r.masked[t].size())});
+          bool any = false;
+          for (size_t i = 0; i < r.masked[t].size(); ++i)
+            if (r.masked[t][i] && static_cast<int>(i) != r.open_teacher[t]) m[i] = -1e4f, any = true;
+          if (any) logits[t] = models::add(logits[t], models::constant(std::move(m)));
+        }
+        const models::Var loss = models::episode_loss(logits, r.open_teacher);
         total += static_cast<double>(loss->value[0]);
         models::backward(models::scale(loss, 1.0f / static_cast<float>(end - start)));
       }

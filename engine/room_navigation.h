@@ -18,7 +18,8 @@
 /// - Teacher: STOP in a goal-type room, else the adjacent room one hop closer to the nearest
 ///   goal-type room (lowest index among ties).
 /// - M (map rule): unvisited adjacent rooms first; when every adjacent room is visited, only the
-///   first hop towards the nearest entered room with an unvisited neighbour. STOP is never masked.
+///   first hop towards the nearest entered room with an unvisited neighbour. STOP is never masked
+///   by M; P masks it unless the goal is among the top-k classes (p > 0) of the current room.
 #include <functional>
 #include <memory>
 #include <string>
@@ -98,6 +99,8 @@ struct RoomRunConfig {
   int max_steps = 15;
   bool perfect = true;        //!< star: true types; else the noisy oracle
   bool map_rule = false;      //!< M
+  bool stop_rule = false;     //!< P: STOP masked unless the goal is in the top-k of the current room's distribution
+  int top_k = 3;
   const Predictor* predictor = nullptr;  //!< G; null without
   uint64_t seed = 0;          //!< the run's seed (noisy draws derive from it and the episode)
   /// student forcing: draw the action from the softmax of the unmasked scores with this RNG
@@ -108,6 +111,10 @@ struct RoomRunConfig {
 struct RoomRun {
   std::vector<int> rooms;           //!< start, then every room entered
   std::vector<int> teacher;         //!< per step: teacher's action index (STOP = candidates' count)
+  /// per step: the teacher among the actions the rule layers leave open — STOP in a goal-type
+  /// room, else the open adjacent room nearest (hops) to a goal-type room; what training imitates
+  std::vector<int> open_teacher;
+  std::vector<std::vector<bool>> masked;  //!< per step: masked actions (STOP last)
   std::vector<int> actions;         //!< per step: the action taken (same indexing)
   bool stopped = false;
   bool success = false;
@@ -136,7 +143,8 @@ struct RoomTraining {
 
 /// @brief Student-forcing imitation on the training graphs' episodes: each episode is rolled
 /// out with actions drawn from the current policy (rule layers of `run` applied), the loss is
-/// the cross-entropy of every step's logits against the teacher. `curve` receives the mean
+/// the cross-entropy of every step's logits over the open actions against the open teacher
+/// (RoomRun::open_teacher: without rule layers, the shortest-path teacher). `curve` receives the mean
 /// loss of every epoch; `progress(epoch, loss)` after each.
 models::NavigatorNet train_room_navigator(const std::vector<PredictorGraph>& graphs, bool graph_variant,
                                           const RoomRunConfig& run, const RoomTraining& opt,

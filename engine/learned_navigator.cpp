@@ -1,0 +1,58 @@
+#include "engine/learned_navigator.h"
+
+#include <cstdio>
+
+#include "core/error.h"
+#include "engine/navigator_features.h"
+#include "models/weights_io.h"
+#include "sim/region_codes.h"
+
+namespace toponav::engine {
+
+LearnedNavigator load_learned_navigator(const std::filesystem::path& file) {
+  auto net = std::make_shared<const models::NavigatorNet>(models::NavigatorNet::load(file));
+  const models::NavigatorConfig want = navigator_config(net->config().graph), c = net->config();
+  if (c.classes != want.classes || c.node_dim != want.node_dim || c.candidate_dim != want.candidate_dim ||
+      c.current_dim != want.current_dim || c.previous_dim != want.previous_dim)
+    throw toponav::Error(file.string(), "a navigator whose input rows are not this build's (engine/navigator_features.h)");
+  char crc[16];
+  std::snprintf(crc, sizeof crc, "%08x", models::weights_checksum(file));
+  return {net, std::string("learned navigator (") + (c.graph ? "graph" : "no graph: Baseline") + ", " +
+                   file.filename().string() + " " + crc + ")"};
+}
+
+void score_learned(StepRecord& rec, const NavigatorInput& in, const models::NavigatorNet& net, LearnedNavigatorState& state,
+                   int max_steps) {
+  const int goal = sim::region_code_index(in.goal).value_or(sim::kOtherRoomIndex);
+  if (!state.started) {
+    state.lstm = net.initial(goal);
+    state.previous = previous_row(nullptr, false);
+    state.started = true;
+  }
+  const ClassDistribution subgoal = in.spec->subgoal ? rec.prediction.subgoal() : ClassDistribution{};
+  const ClassDistribution& room = rec.graph.rooms[static_cast<size_t>(rec.room)].probs;
+  NavigatorRows rows(goal, subgoal);
+  if (net.config().graph) {
+    for (const RoomNode& r : rec.graph.rooms)
+      rows.add_node(r.probs, r.id == rec.room, static_cast<int>(r.cameras.size()), false, 1.0);
+    for (size_t k = 0; k < rec.prediction.nodes.size(); ++k)
+      rows.add_node(rec.prediction.nodes[k].probs, false, 0, true, rec.prediction.edge_probs[k + 1][k]);
+  }
+  for (const CandidateRecord& c : rec.candidates) {
+    const auto v = in.map->visits.find(c.index);
+    rows.add_candidate(c.view, v == in.map->visits.end() ? 0 : v->second, false, c.distance, c.progress);
+  }
+  const auto here = in.map->visits.find(in.viewpoint);
+  rows.add_candidate(room, here == in.map->visits.end() ? 1 : here->second, true);
+  state.logits = net.step(rows.finish(room, rec.step, max_steps, state.previous), state.lstm);
+  const std::vector<float>& l = state.logits->value.data;
+  for (size_t i = 0; i < rec.candidates.size(); ++i) rec.candidates[i].logit = static_cast<double>(l[i]);
+  rec.stop_logit = static_cast<double>(l.back());
+}
+
+void remember_action(LearnedNavigatorState& state, const StepRecord& rec) {
+  state.previous = rec.chosen < 0 ? previous_row(nullptr, false)
+                                  : previous_row(&rec.candidates[static_cast<size_t>(rec.chosen)].view, true);
+}
+
+}  // namespace toponav::engine
