@@ -42,6 +42,7 @@ add_executable(toponav_tests
   app/test_perception_cli.cpp
   app/test_predictor_cli.cpp
   app/test_experiment_cli.cpp
+  app/test_navigator_cli.cpp
   engine/test_same_room_eval.cpp
   models/test_gradients.cpp
   models/test_training.cpp
