@@ -28,7 +28,7 @@ int cmd_eval(const EvalArgs& a) {
   cfg.force = a.force;
   cfg.predictor = predictor_for(cfg.agent.spec, a.predictor);
   cfg.learned = learned_perception_for(cfg.agent.spec);
-  if (a.navigator != "heuristic") cfg.navigator = engine::load_learned_navigator(a.navigator);
+  cfg.navigator = navigator_for(cfg.agent.spec, a.navigator);
   const bool tty = ::isatty(2);
   if (!a.quiet && tty)
     cfg.progress = [](int done, int total) {

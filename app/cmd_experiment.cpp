@@ -86,6 +86,7 @@ int cmd_experiment(const ExperimentArgs& a) {
     cfg.out = staging.path() / "runs" / row_folder(row);
     cfg.predictor = predictor_for(cfg.agent.spec, a.predictor);
     cfg.learned = learned_perception_for(cfg.agent.spec);
+    cfg.navigator = navigator_for(cfg.agent.spec, a.navigator);
     const engine::EvalSummary s = engine::run_eval(cfg);
     const engine::Metrics& m = s.metrics;
     rows[row] = {{"episodes", m.episodes}, {"sr", m.sr},       {"osr", m.osr},

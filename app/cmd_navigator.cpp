@@ -34,7 +34,7 @@ int train_viewpoint(const TrainArgs& a, const engine::AgentSpec& spec, const fs:
   const bool quiet = a.perception.quiet;
   const std::vector<engine::Episode> episodes =
       engine::generate_episodes(engine::load_episode_sites(a.buildings, engine::Task::kArea), engine::Task::kArea, a.seed, n.count);
-  const engine::AgentModules modules = shipped_modules(spec, n.predictor);
+  const engine::AgentModules modules = shipped_modules(spec, n.predictor, kHeuristicNavigator);  // its navigator slot is the net in training
   if (a.perception.threads > 0) models::set_num_threads(a.perception.threads);
   engine::AgentConfig cfg;
   cfg.spec = spec;

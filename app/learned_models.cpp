@@ -23,8 +23,16 @@ std::shared_ptr<const engine::Predictor> predictor_for(const engine::AgentSpec& 
                                                        : std::filesystem::path(predictor));
 }
 
-engine::AgentModules shipped_modules(const engine::AgentSpec& spec, const std::string& predictor) {
-  return engine::AgentModules::resolve(spec, predictor_for(spec, predictor), learned_perception_for(spec));
+engine::LearnedNavigator navigator_for(const engine::AgentSpec& spec, const std::string& navigator) {
+  if (spec.random || navigator == kHeuristicNavigator) return {};
+  if (!navigator.empty()) return engine::load_learned_navigator(navigator);
+  return engine::load_learned_navigator(resources_dir() / "models" / (spec.subgoal ? engine::kNavigatorFile : engine::kBaselineNavigatorFile));
+}
+
+engine::AgentModules shipped_modules(const engine::AgentSpec& spec, const std::string& predictor, const std::string& navigator) {
+  engine::AgentModules m = engine::AgentModules::resolve(spec, predictor_for(spec, predictor), learned_perception_for(spec));
+  m.navigator = navigator_for(spec, navigator);
+  return m;
 }
 
 }  // namespace toponav::app

@@ -23,8 +23,16 @@ std::shared_ptr<const engine::Perception> learned_perception_for(const engine::A
 /// when `predictor` is "markov".
 /// @throws toponav::Error "<file>: <what>" when the file is missing or corrupt
 std::shared_ptr<const engine::Predictor> predictor_for(const engine::AgentSpec& spec, const std::string& predictor = "");
-/// @brief The slot implementations `spec` resolves to with the shipped resources (and `predictor`
-/// as predictor_for takes it).
-engine::AgentModules shipped_modules(const engine::AgentSpec& spec, const std::string& predictor = "");
+/// `--navigator` value that selects the heuristic navigator (docs/engine.md).
+inline constexpr char kHeuristicNavigator[] = "heuristic";
+/// @brief The navigator `spec` runs with: `navigator` names a weight file, or "heuristic", or is
+/// "" for the shipped default — resources/models/navigator.tnw (the graph variant) for a spec
+/// with G, navigator_baseline.tnw (the Baseline) without; the random agent has none.
+/// @throws toponav::Error "<file>: <what>" when the file is missing or corrupt
+engine::LearnedNavigator navigator_for(const engine::AgentSpec& spec, const std::string& navigator = "");
+/// @brief The slot implementations `spec` resolves to with the shipped resources (and `predictor`,
+/// `navigator` as predictor_for and navigator_for take them).
+engine::AgentModules shipped_modules(const engine::AgentSpec& spec, const std::string& predictor = "",
+                                     const std::string& navigator = kHeuristicNavigator);
 
 }  // namespace toponav::app

@@ -16,7 +16,8 @@
 
 namespace toponav::engine {
 
-inline constexpr char kNavigatorFile[] = "navigator.tnw";
+inline constexpr char kNavigatorFile[] = "navigator.tnw";                  //!< the graph variant
+inline constexpr char kBaselineNavigatorFile[] = "navigator_baseline.tnw";  //!< the Baseline (no graph)
 
 /// @brief A navigator network with the name traces and metrics.json record.
 struct LearnedNavigator {
