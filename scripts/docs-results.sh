@@ -55,6 +55,16 @@ keep_mapping=$(sed -n '/<!-- mapping:begin/,/<!-- mapping:end -->/p' docs/result
     for s in random P* P*,M G*,P* G,P*,M G*,P*,M; do row "$s" "$tmp/mp3d" "$tmp/mp3d.json"; done
     echo
     echo "G here is the shipped CGGN, trained on generated buildings only (docs/prediction.md also has one trained on MP3D train)."
+    echo
+    echo "## Area-Goal on room graphs, MP3D train -> MP3D val (\`experiment area-goal-rooms\`, 15 room steps, seed 0; docs/navigation.md)"
+    echo
+    $B import-mp3d --connectivity "$1/connectivity" --labels "$1/vp2room_label.trainval.json" --scans "$1/scenes_train.txt" \
+      --out "$tmp/mp3d_train" >/dev/null 2>&1
+    $B import-mp3d --connectivity "$1/connectivity" --labels "$1/vp2room_label.trainval.json" --scans "$1/scenes_val.txt" \
+      --out "$tmp/mp3d_val" >/dev/null 2>&1
+    $B experiment area-goal-rooms --train "$tmp/mp3d_train" --eval "$tmp/mp3d_val" --map-rule --seed 0 --quiet \
+      --out "$tmp/area_goal_rooms" >/dev/null
+    sed -n '/^| row/,/^$/p' "$tmp/area_goal_rooms/table.md"
   fi
   if [ $# -ge 2 ]; then
     echo
