@@ -82,7 +82,8 @@ void bm_agent_step(benchmark::State& state, const std::string& spec, Furniture f
 /// on a 30-room building with its panoramas rendered beforehand (a panorama cache warmed on every
 /// viewpoint), so the figure is the compute only. Each episode gets fresh learned modules, so
 /// every first visit runs the classifier (eval shares them across episodes and memoises more).
-void bm_agent_step_learned(benchmark::State& state, Furniture furniture) {
+/// `navigator`: "heuristic", or "" for the shipped learned navigator.
+void bm_agent_step_learned(benchmark::State& state, Furniture furniture, std::string navigator) {
   const auto b = building_with_rooms(30, furniture);
   engine::AgentConfig cfg;
   cfg.spec = engine::AgentSpec::parse("G,P,M");
@@ -96,7 +97,7 @@ void bm_agent_step_learned(benchmark::State& state, Furniture furniture) {
     for (const sim::Viewpoint& v : b->nav.viewpoints)
       if (v.included) benchmark::DoNotOptimize(warm.reset({v.id, 0.0}).world_panorama->get().rgb.data());
   }
-  step_agents(state, world, bench_episodes(*b, 64), cfg, [&] { return shipped_modules(cfg.spec); });
+  step_agents(state, world, bench_episodes(*b, 64), cfg, [&] { return shipped_modules(cfg.spec, "", navigator); });
   models::set_num_threads(0);
   state.counters["rooms"] = static_cast<double>(b->regions.size());
 }
@@ -130,7 +131,11 @@ void bm_eval_oracle(benchmark::State& state, Furniture furniture) {
 void register_agent_benchmarks(Furniture furniture) {
   benchmark::RegisterBenchmark("agent/step/G,P~,M", bm_agent_step, std::string("G,P~,M"), furniture)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("agent/step/G*,P*,M", bm_agent_step, std::string("G*,P*,M"), furniture)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("agent/step/G,P,M_learned_prerendered_1thread", bm_agent_step_learned, furniture)
+  benchmark::RegisterBenchmark("agent/step/G,P,M_learned_prerendered_1thread", bm_agent_step_learned, furniture,
+                               std::string(kHeuristicNavigator))
+      ->UseRealTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("agent/step/G,P,M_learned_prerendered_learned_navigator_1thread", bm_agent_step_learned,
+                               furniture, std::string())
       ->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("eval/oracle_G*,P*,M/threads", bm_eval_oracle, furniture)
       ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
