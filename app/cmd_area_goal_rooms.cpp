@@ -69,6 +69,7 @@ int experiment_area_goal_rooms(const ExperimentArgs& a) {
   const std::vector<engine::PredictorGraph> eval = engine::load_predictor_graphs(a.eval);
   const std::vector<engine::RoomEpisode> episodes = engine::room_episodes(eval);
   if (episodes.empty()) throw sim::Error(a.eval, "no room episode (every room graph has a single room type)");
+  if (engine::room_episodes(train).empty()) throw sim::Error(a.train, "no room episode to train on (every room graph has a single room type)");
   models::set_num_threads(a.threads);
   toponav::StagingDir staging(out);
   fs::create_directories(staging.path() / "models");

@@ -75,8 +75,7 @@ int cmd_train_navigator(const TrainArgs& a) {
   if (spec.subgoal_oracle) throw sim::Error("--agent", "G* is not built at room level (use G: the CGGN)");
   const std::vector<engine::PredictorGraph> graphs = engine::load_predictor_graphs(a.buildings);
   std::shared_ptr<const engine::Predictor> predictor;
-  if (spec.subgoal)
-    predictor = engine::load_cggn_predictor(n.predictor.empty() ? resources_dir() / "models" / engine::kPredictorFile : fs::path(n.predictor));
+  if (spec.subgoal) predictor = predictor_for(spec, n.predictor);
   engine::RoomRunConfig rc;
   rc.max_steps = n.max_steps;
   rc.perfect = spec.perception_oracle;

@@ -5,7 +5,8 @@
 /// serves both. Every row is distributions over the sim::kRegionCodes classes plus a few flags:
 ///
 /// - node (observed room or imagined room): [probs, is current room, min(visits, 3) / 3,
-///   imagined, link] — link: for an imagined node the predictor's probability of its edge to the
+///   imagined, link] — visits: times entered at room level, the room's camera count at
+///   viewpoint level; — link: for an imagined node the predictor's probability of its edge to the
 ///   node before it, 1 for observed rooms;
 /// - candidate u_i: [probs, p(goal), Σ_k subgoal_k probs_k, visited, min(visits, 3) / 3, is STOP,
 ///   min(distance / 5 m, 2), map progress] — STOP is the last row, described by the current

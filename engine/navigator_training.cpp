@@ -48,7 +48,8 @@ Rollout roll_out(const World& w, const Episode& e, const AgentConfig& cfg, const
         const double d = c.distance + agent.distance_to_goal(c.index);
         if (!c.masked && d < best) best = d, teacher = i;
       }
-      if (teacher < 0) teacher = C;  // nothing open but STOP
+      if (teacher < 0 && rec.stop_masked) continue;  // no open action leads anywhere: nothing to imitate
+      if (teacher < 0) teacher = C;                     // nothing open but STOP
     }
     models::Tensor mask({1, C + 1});
     bool any = false;
@@ -106,6 +107,7 @@ models::NavigatorNet train_viewpoint_navigator(const fs::path& buildings, const 
       });
       adam.zero_grad();
       for (const Rollout& r : rollouts) {
+        if (r.logits.empty()) continue;
         const models::Var loss = models::episode_loss(r.logits, r.teacher);
         total += static_cast<double>(loss->value[0]);
         models::backward(models::scale(loss, 1.0f / static_cast<float>(n)));

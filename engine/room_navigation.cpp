@@ -256,6 +256,8 @@ RoomRun run_room_episode(const PredictorGraph& g, const RoomEpisode& e, RoomPoli
         if (w[i] > 0 && r < w[i]) action = static_cast<int>(i);
         r -= w[i];
       }
+      for (size_t i = s.size(); action < 0 && i-- > 0;)  // rounding ran past the end: the last open action
+        if (!masked[i]) action = static_cast<int>(i);
       if (action < 0) action = static_cast<int>(s.size()) - 1;
     } else {
       double best = -std::numeric_limits<double>::infinity();

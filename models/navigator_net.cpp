@@ -133,6 +133,19 @@ NavigatorNet NavigatorNet::load(const std::filesystem::path& path) {
   } catch (const Error&) {
     throw bad();
   }
+  // The stored tensors must have the shapes the meta implies before anything that size is built.
+  auto shape_of = [&](const std::string& name) -> Shape {
+    for (const auto& [n, t] : file)
+      if (n == name) return t.shape;
+    return {};
+  };
+  const std::vector<std::pair<std::string, Shape>> expect = {
+      {"init_h.fc0.weight", {c.classes, c.hidden}},
+      {"lstm.input.weight", {c.model_dim + c.current_dim + c.previous_dim, 4 * c.hidden}},
+      {"w4.weight", {c.candidate_dim, c.model_dim}}};
+  for (const auto& [name, shape] : expect)
+    if (shape_of(name) != shape) throw bad();
+  if (c.graph && shape_of("node.weight") != Shape{c.node_dim, c.model_dim}) throw bad();
   Rng rng(0);
   NavigatorNet net(c, rng);
   const NamedParams p = net.all_params();

@@ -1,7 +1,9 @@
 // train navigator and eval --navigator through the CLI: a tiny student-forcing run at viewpoint
-// level lowers its loss and, as the agent's navigator, beats the random agent on held-out
-// episodes; metrics.json names it; a corrupt weight file is a one-line error; the room level
-// trains on the same buildings' room graphs.
+// level lowers its loss and runs as the agent's navigator on held-out episodes (ending better than
+// the random agent; with P* and M that says more about the rules than about the net — the learning
+// itself is tested at room level, tests/engine/test_room_navigation.cpp, without rules);
+// metrics.json names it; a corrupt weight file is a one-line error; the room level trains on the
+// same buildings' room graphs.
 #include <gtest/gtest.h>
 
 #include <filesystem>

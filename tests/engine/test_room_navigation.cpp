@@ -7,6 +7,7 @@
 #include <deque>
 
 #include "core/error.h"
+#include "engine/navigator.h"
 #include "engine/room_navigation.h"
 #include "sim/region_codes.h"
 
@@ -229,4 +230,40 @@ TEST(RoomNavigation, TypePriorCountsClosenessToEachType) {
   EXPECT_DOUBLE_EQ(p[static_cast<size_t>(T('k'))][static_cast<size_t>(T('k'))], 1.0);
   // kitchens to the bedroom: kitchen 3 is one hop, kitchen 1 two → mean of 1/2 and 1/3
   EXPECT_NEAR(p[static_cast<size_t>(T('k'))][static_cast<size_t>(T('b'))], (0.5 + 1.0 / 3.0) / 2.0, 1e-12);
+}
+
+TEST(Navigator, RuleLayersOnAnyScoresAndStudentForcingNeverPicksAMaskedAction) {
+  // three candidates, the first visited (M masks it while others are unvisited); perception
+  // one-hot bedroom, goal kitchen: P masks STOP
+  StepRecord rec;
+  rec.perception = one_hot('b');
+  for (int i = 0; i < 3; ++i) {
+    CandidateRecord c;
+    c.index = i + 1;
+    c.viewpoint = "v" + std::to_string(i + 1);
+    c.visited = i == 0;
+    c.logit = i == 0 ? 5.0 : 1.0 * i;
+    rec.candidates.push_back(c);
+  }
+  rec.stop_logit = 9.0;
+  AgentSpec spec;
+  spec.stop_rule = spec.map_rule = true;
+  NavigatorWeights w;
+  KnownMap map;
+  NavigatorInput in;
+  in.spec = &spec, in.weights = &w, in.goal = 'k', in.map = &map, in.viewpoint = 0;
+  StepRecord best = rec;
+  EXPECT_EQ(apply_rules(best, in), 2);  // the best open one: candidate 2 (logit 2), not the masked 0 or STOP
+  EXPECT_TRUE(best.stop_masked);
+  EXPECT_TRUE(best.candidates[0].masked);
+  EXPECT_NEAR(best.candidates[1].prob + best.candidates[2].prob, 1.0, 1e-12);
+  for (double u : {0.0, 0.1, 0.26, 0.5, 0.9, 0.999999999}) {
+    StepRecord r = rec;
+    const int a = apply_rules(r, in, u);
+    EXPECT_TRUE(a == 1 || a == 2) << u;
+  }
+  // cumulative: u below candidate 1's probability picks it
+  StepRecord r = rec;
+  apply_rules(r, in);
+  EXPECT_EQ(apply_rules(r, in, r.candidates[1].prob * 0.5), 1);
 }

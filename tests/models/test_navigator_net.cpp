@@ -122,4 +122,9 @@ TEST(NavigatorNet, BadRowsAndBadFilesAreOneLineErrors) {
   save_weights(d / "nan.tnw", p);
   EXPECT_THROW(NavigatorNet::load(d / "nan.tnw"), Error);
   p[1].second->value.data[0] = 0.0f;
+  // a meta asking for a huge network is refused from the stored shapes, before building it
+  NamedParams huge = net.all_params();
+  huge[0].second = constant(Tensor::from({10}, {1.0f, 3.0f, 4.0f, 5.0f, 2.0f, 3.0f, 100000.0f, 4.0f, 2.0f, 1.0f}));
+  save_weights(d / "huge.tnw", huge);
+  EXPECT_THROW(NavigatorNet::load(d / "huge.tnw"), Error);
 }
