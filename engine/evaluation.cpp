@@ -19,9 +19,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct World {
-  std::unique_ptr<sim::Simulator> sim;
-  std::shared_ptr<const GroundTruth> truth;
+struct World : EpisodeWorld {
   std::unique_ptr<ScoringContext> scoring;
 };
 
@@ -49,19 +47,11 @@ std::string file_name(const std::string& instr_id) {
 std::map<std::string, World> load_worlds(const EvalConfig& cfg, const std::vector<Episode>& episodes,
                                          const AgentModules& modules) {
   std::map<std::string, World> worlds;
-  for (const Episode& e : episodes) {
-    if (worlds.count(e.scan)) continue;
-    const fs::path dir = cfg.buildings / e.scan;
-    if (!fs::is_directory(dir)) throw sim::Error(dir.string(), "building of episode " + e.path_id + " not found");
-    auto b = std::make_shared<const sim::Building>(sim::load_building(dir, true, cfg.textures));
-    if (cfg.agent.spec.needs_pixels() && !b->has_geometry())
-      throw sim::Error(dir.string(), "agent '" + cfg.agent.spec.str() +
-                                         "' needs panoramas (its perception is the learned one: neither P* nor P~); this building is graph-only");
+  for (auto& [scan, base] : load_episode_worlds(cfg.buildings, episodes, cfg.agent.spec, modules, cfg.textures)) {
     World w;
-    w.sim = std::make_unique<sim::Simulator>(b, agent_simulator_config(cfg.agent.spec, modules));
-    w.truth = GroundTruth::of(*w.sim);
-    w.scoring = std::make_unique<ScoringContext>(*b, w.sim->visibility());
-    worlds.emplace(e.scan, std::move(w));
+    static_cast<EpisodeWorld&>(w) = std::move(base);
+    w.scoring = std::make_unique<ScoringContext>(w.sim->building(), w.sim->visibility());
+    worlds.emplace(scan, std::move(w));
   }
   return worlds;
 }
@@ -153,6 +143,26 @@ void write_results_dir(const EvalConfig& cfg, const EvalSummary& summary, const 
 }
 
 }  // namespace
+
+std::map<std::string, EpisodeWorld> load_episode_worlds(const fs::path& buildings, const std::vector<Episode>& episodes,
+                                                        const AgentSpec& spec, const AgentModules& modules,
+                                                        std::shared_ptr<sim::TextureStore> textures) {
+  std::map<std::string, EpisodeWorld> worlds;
+  for (const Episode& e : episodes) {
+    if (worlds.count(e.scan)) continue;
+    const fs::path dir = buildings / e.scan;
+    if (!fs::is_directory(dir)) throw sim::Error(dir.string(), "building of episode " + e.path_id + " not found");
+    auto b = std::make_shared<const sim::Building>(sim::load_building(dir, true, textures));
+    if (spec.needs_pixels() && !b->has_geometry())
+      throw sim::Error(dir.string(), "agent '" + spec.str() +
+                                         "' needs panoramas (its perception is the learned one: neither P* nor P~); this building is graph-only");
+    EpisodeWorld w;
+    w.sim = std::make_unique<sim::Simulator>(b, agent_simulator_config(spec, modules));
+    w.truth = GroundTruth::of(*w.sim);
+    worlds.emplace(e.scan, std::move(w));
+  }
+  return worlds;
+}
 
 const toponav::OutputLayout& results_dir_layout() {
   static const toponav::OutputLayout layout{

@@ -48,4 +48,17 @@ struct EvalSummary {
 /// on a graph-only building); nothing is written then.
 EvalSummary run_eval(const EvalConfig& config);
 
+/// @brief A building as episodes run on it: one simulator (copied per agent) and its ground truth.
+struct EpisodeWorld {
+  std::unique_ptr<sim::Simulator> sim;
+  std::shared_ptr<const GroundTruth> truth;
+};
+/// @brief One EpisodeWorld per building of `episodes` (`buildings`/<scan>), simulators set up for
+/// `spec` with `modules` (eval, navigator training).
+/// @throws sim::Error for a missing building or a spec that needs pixels on a graph-only one
+std::map<std::string, EpisodeWorld> load_episode_worlds(const std::filesystem::path& buildings,
+                                                        const std::vector<Episode>& episodes, const AgentSpec& spec,
+                                                        const AgentModules& modules,
+                                                        std::shared_ptr<sim::TextureStore> textures);
+
 }  // namespace toponav::engine

@@ -6,6 +6,7 @@
 #include <map>
 #include <numeric>
 
+#include "engine/evaluation.h"
 #include "engine/navigator_features.h"
 #include "models/ops.h"
 #include "models/optim.h"
@@ -18,18 +19,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct World {
-  std::unique_ptr<sim::Simulator> sim;
-  std::shared_ptr<const GroundTruth> truth;
-};
-
 /// One episode's logits (open actions only) and teacher indices.
 struct Rollout {
   std::vector<models::Var> logits;
   std::vector<int> teacher;
 };
 
-Rollout roll_out(const World& w, const Episode& e, const AgentConfig& cfg, const AgentModules& modules, uint64_t seed) {
+Rollout roll_out(const EpisodeWorld& w, const Episode& e, const AgentConfig& cfg, const AgentModules& modules, uint64_t seed) {
   Agent agent(*w.sim, w.truth, e, 0, cfg, modules);
   models::Rng rng(seed);
   agent.set_student_forcing([&rng] { return rng.uniform(); });
@@ -73,17 +69,7 @@ models::NavigatorNet train_viewpoint_navigator(const fs::path& buildings, const 
   if (episodes.empty()) throw sim::Error("train navigator", "no training episodes");
   if (opt.epochs < 1 || opt.batch < 1) throw sim::Error("train navigator", "epochs and batch must be at least 1");
   if (agent.spec.random) throw sim::Error("--agent", "the random agent has nothing to train");
-  std::map<std::string, World> worlds;
-  for (const Episode& e : episodes) {
-    if (worlds.count(e.scan)) continue;
-    const fs::path dir = buildings / e.scan;
-    if (!fs::is_directory(dir)) throw sim::Error(dir.string(), "building of episode " + e.path_id + " not found");
-    auto b = std::make_shared<const sim::Building>(sim::load_building(dir, true, textures));
-    World w;
-    w.sim = std::make_unique<sim::Simulator>(b, agent_simulator_config(agent.spec, modules));
-    w.truth = GroundTruth::of(*w.sim);
-    worlds.emplace(e.scan, std::move(w));
-  }
+  const std::map<std::string, EpisodeWorld> worlds = load_episode_worlds(buildings, episodes, agent.spec, modules, std::move(textures));
   models::Rng rng(opt.seed);
   auto net = std::make_shared<models::NavigatorNet>(navigator_config(graph), rng);
   AgentModules m = modules;
