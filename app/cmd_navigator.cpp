@@ -8,6 +8,7 @@
 // graphs hold no pixels); P and M the rule layers. Writes WEIGHTS and <stem>_loss.png.
 #include <chrono>
 #include <cstdio>
+#include <functional>
 
 #include "app/commands.h"
 #include "app/learned_models.h"
@@ -28,10 +29,27 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// --level viewpoint: the agent itself, on area episodes generated on the buildings.
-int train_viewpoint(const TrainArgs& a, const engine::AgentSpec& spec, const fs::path& out, const fs::path& curve) {
-  const TrainNavigatorArgs& n = a.navigator;
+using Trainer = std::function<models::NavigatorNet(std::vector<float>* losses, const std::function<void(int, float)>& progress)>;
+
+/// Runs `train` with progress lines, then writes the weights and the loss curve.
+int train_and_save(const TrainArgs& a, const std::string& title, int epochs, const fs::path& out, const fs::path& curve,
+                   const Trainer& train) {
   const bool quiet = a.perception.quiet;
+  std::vector<float> losses;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  const models::NavigatorNet net = train(&losses, [&](int epoch, float loss) {
+    if (!quiet) std::fprintf(stderr, "train navigator: epoch %d/%d loss %.3f (%.0f s)\n", epoch + 1, epochs, loss, seconds());
+  });
+  net.save(out);
+  ui::write_png_atomically(ui::draw_loss_curve({}, losses, "navigator " + title + " (student forcing), loss per epoch"), curve);
+  std::fprintf(stderr, "train navigator: %.0f s -> %s, %s\n", seconds(), out.string().c_str(), curve.string().c_str());
+  return 0;
+}
+
+/// --level viewpoint: the agent itself, on area episodes generated on the buildings.
+int train_viewpoint(const TrainArgs& a, const engine::AgentSpec& spec, int epochs, const fs::path& out, const fs::path& curve) {
+  const TrainNavigatorArgs& n = a.navigator;
   const std::vector<engine::Episode> episodes =
       engine::generate_episodes(engine::load_episode_sites(a.buildings, engine::Task::kArea), engine::Task::kArea, a.seed, n.count);
   const engine::AgentModules modules = shipped_modules(spec, n.predictor, kHeuristicNavigator);  // its navigator slot is the net in training
@@ -42,36 +60,19 @@ int train_viewpoint(const TrainArgs& a, const engine::AgentSpec& spec, const fs:
   cfg.seed = a.seed;
   engine::ViewpointTraining opt;
   opt.seed = a.seed;
-  opt.epochs = a.perception.epochs_given ? a.perception.epochs : 4;
+  opt.epochs = epochs;
   const bool graph = spec.subgoal;
-  if (!quiet)
+  if (!a.perception.quiet)
     std::fprintf(stderr, "train navigator: viewpoint level, %s (%s; perception %s), %zu episodes, %d epochs\n", spec.str().c_str(),
-                 graph ? "graph + imagined rooms" : "Baseline: no graph", modules.perception_name().c_str(), episodes.size(), opt.epochs);
-  std::vector<float> losses;
-  const auto t0 = std::chrono::steady_clock::now();
-  const models::NavigatorNet net =
-      engine::train_viewpoint_navigator(a.buildings, episodes, cfg, modules, graph, opt, furniture_textures(), &losses, [&](int epoch, float loss) {
-        if (!quiet)
-          std::fprintf(stderr, "train navigator: epoch %d/%d loss %.3f (%.0f s)\n", epoch + 1, opt.epochs, loss,
-                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-      });
-  net.save(out);
-  ui::write_png_atomically(ui::draw_loss_curve({}, losses, "navigator " + spec.str() + " (viewpoint level, student forcing), loss per epoch"), curve);
-  std::fprintf(stderr, "train navigator: %.0f s -> %s, %s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-               out.string().c_str(), curve.string().c_str());
-  return 0;
+                 graph ? "graph + imagined rooms" : "Baseline: no graph", modules.perception_name().c_str(), episodes.size(), epochs);
+  return train_and_save(a, spec.str() + ", viewpoint level", epochs, out, curve, [&](std::vector<float>* losses, const auto& progress) {
+    return engine::train_viewpoint_navigator(a.buildings, episodes, cfg, modules, graph, opt, furniture_textures(), losses, progress);
+  });
 }
 
-}  // namespace
-
-int cmd_train_navigator(const TrainArgs& a) {
+/// --level room: the room task on the buildings' room graphs.
+int train_room(const TrainArgs& a, const engine::AgentSpec& spec, int epochs, const fs::path& out, const fs::path& curve) {
   const TrainNavigatorArgs& n = a.navigator;
-  const engine::AgentSpec spec = engine::AgentSpec::parse(n.agent);
-  if (spec.random) throw sim::Error("--agent", "the random agent has nothing to train");
-  const fs::path out = a.out;
-  const fs::path curve = out.parent_path() / (out.stem().string() + "_loss.png");
-  toponav::check_output_file(curve);
-  if (n.level == "viewpoint") return train_viewpoint(a, spec, out, curve);
   if (spec.subgoal_oracle) throw sim::Error("--agent", "G* is not built at room level (use G: the CGGN)");
   const std::vector<engine::PredictorGraph> graphs = engine::load_predictor_graphs(a.buildings);
   std::shared_ptr<const engine::Predictor> predictor;
@@ -85,24 +86,26 @@ int cmd_train_navigator(const TrainArgs& a) {
   rc.seed = a.seed;
   engine::RoomTraining opt;
   opt.seed = a.seed;
-  opt.epochs = a.perception.epochs_given ? a.perception.epochs : 4;
-  const bool quiet = a.perception.quiet;
-  if (!quiet)
+  opt.epochs = epochs;
+  if (!a.perception.quiet)
     std::fprintf(stderr, "train navigator: room level, %s (%s, %s perception), %zu graphs, %zu episodes, %d epochs\n",
                  spec.str().c_str(), spec.subgoal ? "graph + CGGN" : "Baseline: no graph",
-                 spec.perception_oracle ? "perfect" : "noisy-oracle", graphs.size(), engine::room_episodes(graphs).size(), opt.epochs);
-  std::vector<float> losses;
-  const auto t0 = std::chrono::steady_clock::now();
-  const models::NavigatorNet net = engine::train_room_navigator(graphs, spec.subgoal, rc, opt, &losses, [&](int epoch, float loss) {
-    if (!quiet)
-      std::fprintf(stderr, "train navigator: epoch %d/%d loss %.3f (%.0f s)\n", epoch + 1, opt.epochs, loss,
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+                 spec.perception_oracle ? "perfect" : "noisy-oracle", graphs.size(), engine::room_episodes(graphs).size(), epochs);
+  return train_and_save(a, spec.str() + ", room level", epochs, out, curve, [&](std::vector<float>* losses, const auto& progress) {
+    return engine::train_room_navigator(graphs, spec.subgoal, rc, opt, losses, progress);
   });
-  net.save(out);
-  ui::write_png_atomically(ui::draw_loss_curve({}, losses, "navigator " + spec.str() + " (room level, student forcing), loss per epoch"), curve);
-  std::fprintf(stderr, "train navigator: %.0f s -> %s, %s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-               out.string().c_str(), curve.string().c_str());
-  return 0;
+}
+
+}  // namespace
+
+int cmd_train_navigator(const TrainArgs& a) {
+  const engine::AgentSpec spec = engine::AgentSpec::parse(a.navigator.agent);
+  if (spec.random) throw sim::Error("--agent", "the random agent has nothing to train");
+  const fs::path out = a.out;
+  const fs::path curve = out.parent_path() / (out.stem().string() + "_loss.png");
+  toponav::check_output_file(curve);
+  const int epochs = a.perception.epochs_given ? a.perception.epochs : 4;
+  return a.navigator.level == "room" ? train_room(a, spec, epochs, out, curve) : train_viewpoint(a, spec, epochs, out, curve);
 }
 
 }  // namespace toponav::app
