@@ -35,10 +35,8 @@ int cmd_eval_perception(const EvalPerceptionArgs& a) {
   models::set_num_threads(a.threads);
   const auto& mc = model.config();
 
-  engine::PanoramaSetConfig dc;
+  engine::PanoramaSetConfig dc = engine::panorama_set_config(mc);
   dc.textures = furniture_textures();
-  dc.sizes = {{mc.width, mc.height}};
-  dc.classes = mc.classes;
   dc.render.threads = a.threads;
   const bool tty = !a.quiet && ::isatty(2);
   const engine::PanoramaSet set = engine::cached_panorama_set(a.cache, sim::list_building_folders(a.buildings), dc, [&](int d, int n) {

@@ -35,10 +35,8 @@ fs::path classifier_path(const std::string& given) {
 /// of each building.
 models::PairSet extract(const models::RoomClassifier& cnn, const std::vector<fs::path>& dirs, const std::string& cache,
                         const engine::PairSampling& sampling, uint64_t seed, const char* what, int* buildings_used) {
-  engine::PanoramaSetConfig pc;
+  engine::PanoramaSetConfig pc = engine::panorama_set_config(cnn.config());
   pc.textures = furniture_textures();
-  pc.sizes = {{cnn.config().width, cnn.config().height}};
-  pc.classes = cnn.classes();
   const auto t0 = std::chrono::steady_clock::now();
   auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   auto progress = [&](int done, int total) {

@@ -45,6 +45,9 @@ int cmd_train_perception(const TrainArgs& a) {
   const TrainPerceptionArgs& p = a.perception;
   models::RoomClassifierConfig mc;
   std::tie(mc.width, mc.height) = parse_size(p.size, "--size");
+  std::tie(mc.render_width, mc.render_height) = parse_size(p.render_size, "--render-size");
+  if (mc.render_width % mc.width || mc.render_height % mc.height)
+    throw sim::Error("--render-size", p.render_size + " is not a multiple of --size " + p.size);
   mc.channels = parse_widths(p.width);
   mc.stem_stride = p.stem_stride;
   if (!p.classes.empty()) mc.classes = p.classes;
@@ -67,10 +70,8 @@ int cmd_train_perception(const TrainArgs& a) {
   models::RoomClassifier model(mc, a.seed);  // checks the config before any rendering
   models::set_num_threads(p.threads);
 
-  engine::PanoramaSetConfig dc;
+  engine::PanoramaSetConfig dc = engine::panorama_set_config(mc);
   dc.textures = furniture_textures();
-  dc.sizes = {{mc.width, mc.height}};
-  dc.classes = mc.classes;
   dc.render.threads = p.threads;
   const bool tty = !p.quiet && ::isatty(2);
   auto render_progress = [&](const char* what) {
@@ -112,6 +113,7 @@ int cmd_train_perception(const TrainArgs& a) {
                }(), model.feature_dim(), model.num_classes(), curve.c_str(), total_s, render_s, log.seconds);
 
   nlohmann::json report = {{"size", p.size},
+                           {"render_size", p.render_size},
                            {"width", p.width},
                            {"stem_stride", p.stem_stride},
                            {"params", [&] {

@@ -24,10 +24,8 @@ namespace fs = std::filesystem;
 
 engine::PanoramaSet panorama_set_for(const models::RoomClassifier& cnn, const std::vector<fs::path>& dirs,
                                      const std::string& cache, int threads, bool quiet, const char* what) {
-  engine::PanoramaSetConfig pc;
+  engine::PanoramaSetConfig pc = engine::panorama_set_config(cnn.config());
   pc.textures = furniture_textures();
-  pc.sizes = {{cnn.config().width, cnn.config().height}};
-  pc.classes = cnn.classes();
   pc.render.threads = threads;
   const auto t0 = std::chrono::steady_clock::now();
   auto progress = [&](int done, int total) {

@@ -156,7 +156,8 @@ int cmd_parse(const ParseArgs& a);
 struct TrainPerceptionArgs {
   int epochs = 14;
   bool epochs_given = false;            //!< --epochs was given (train view keeps its own default otherwise)
-  std::string size = "128x64";          //!< classifier input WIDTHxHEIGHT (divides 512x256)
+  std::string size = "128x64";          //!< classifier input WIDTHxHEIGHT (divides render_size)
+  std::string render_size = "512x256";  //!< panoramas rendered at, then box-filtered to `size`; stored in the weights
   std::string loss = "focal";           //!< focal (gamma 0.5) | ce
   float gamma = 0.5f;
   std::string width = "16,32,64,128";   //!< channels per conv stage

@@ -181,7 +181,10 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
   {  // perception (the room classifier); docs/perception.md
     auto& tp = tr.perception;
     t->add_option("--epochs", tp.epochs, "perception, view: epochs (default 14, view 30)")->check(CLI::PositiveNumber)->each([&tp](const std::string&) { tp.epochs_given = true; });
-    t->add_option("--size", tp.size, "perception: input WIDTHxHEIGHT dividing 512x256 (default 128x64)");
+    t->add_option("--size", tp.size, "perception: input WIDTHxHEIGHT dividing --render-size (default 128x64)");
+    t->add_option("--render-size", tp.render_size,
+                  "perception: panoramas rendered at WIDTHxHEIGHT, then box-filtered to --size; every user of the weights renders so "
+                  "(default 512x256)");
     t->add_option("--loss", tp.loss, "perception: focal (gamma 0.5) | ce")->check(CLI::IsMember({"focal", "ce"}));
     t->add_option("--gamma", tp.gamma, "perception: focal loss gamma");
     t->add_option("--width", tp.width, "perception: channels per conv stage (default 16,32,64,128)");

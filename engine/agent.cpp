@@ -61,6 +61,7 @@ sim::SimulatorConfig agent_simulator_config(const AgentSpec& spec, const AgentMo
   sim::SimulatorConfig sc;
   sc.render = false;
   sc.world_panorama = modules.perception && modules.perception->needs_pixels() && !spec.random;
+  if (sc.world_panorama) std::tie(sc.world_pano_width, sc.world_pano_height) = modules.perception->panorama_size();
   sc.render_config.threads = 1;
   sc.cache_bytes = 0;  // the learned perception remembers each viewpoint; a panorama cache would only hold memory
   return sc;

@@ -10,32 +10,6 @@
 #include "sim/simulator.h"
 
 namespace toponav::engine {
-namespace {
-
-sim::RenderOutput render(const sim::PanoramaRenderer& r, const sim::Building& b, int vp) {
-  return r.render_panorama(b.nav.viewpoints[static_cast<size_t>(vp)].position.cast<float>(), 0.0,
-                           kPerceptionPanoWidth, kPerceptionPanoHeight);
-}
-
-}  // namespace
-
-std::vector<RoomClassification> classify_viewpoints(const models::RoomClassifier& model,
-                                                    const sim::PanoramaRenderer& renderer, const sim::Building& b,
-                                                    const std::vector<int>& viewpoints,
-                                                    const std::function<void(int)>& progress) {
-  std::vector<RoomClassification> out;
-  constexpr size_t kBatch = 16;
-  for (size_t i = 0; i < viewpoints.size(); i += kBatch) {
-    std::vector<sim::RenderOutput> panos;
-    for (size_t k = i; k < std::min(viewpoints.size(), i + kBatch); ++k) panos.push_back(render(renderer, b, viewpoints[k]));
-    std::vector<const sim::RenderOutput*> ptrs;
-    for (const auto& p : panos) ptrs.push_back(&p);
-    for (auto& c : classify_panoramas(model, ptrs)) out.push_back(std::move(c));
-    if (progress) progress(static_cast<int>(out.size()));
-  }
-  return out;
-}
-
 std::vector<ClassDistribution> classify_views(const models::ViewNet& net, const FeatureMap& map,
                                               const std::vector<sim::Candidate>& candidates) {
   if (candidates.empty()) return {};
@@ -65,6 +39,10 @@ LearnedPerception::LearnedPerception(std::shared_ptr<const models::RoomClassifie
                                     std::to_string(view_row_dim(classifier_->feature_dim())));
 }
 
+std::pair<int, int> LearnedPerception::panorama_size() const {
+  return {classifier_->config().render_width, classifier_->config().render_height};
+}
+
 const RoomClassification& LearnedPerception::camera(const sim::Observation& o) const {
   const Key key{o.building_id, o.viewpoint};
   {
@@ -73,7 +51,12 @@ const RoomClassification& LearnedPerception::camera(const sim::Observation& o) c
   }
   if (!o.world_panorama)
     throw sim::Error(o.building_id, "the learned perception needs panoramas; the observation at " + o.viewpoint + " has none");
-  RoomClassification c = classify_panorama(*classifier_, o.world_panorama->get());
+  const sim::RenderOutput& pano = o.world_panorama->get();
+  if (std::make_pair(pano.width, pano.height) != panorama_size())
+    throw sim::Error(o.building_id, "the learned perception reads " + std::to_string(panorama_size().first) + "x" +
+                                        std::to_string(panorama_size().second) + " panoramas (its classifier was trained on them); got " +
+                                        std::to_string(pano.width) + "x" + std::to_string(pano.height));
+  RoomClassification c = classify_panorama(*classifier_, pano);
   const std::vector<ClassDistribution> views = classify_views(*views_net_, c.map, o.candidates);
   c.map = {};  // the views are made; the map is not kept
   auto out = std::make_shared<const RoomClassification>(std::move(c));

@@ -34,16 +34,6 @@ inline constexpr const char* kSameRoomFile = "same_room.tnw";
 /// @brief File name of the shipped view model inside resources/models/.
 inline constexpr const char* kViewModelFile = "view.tnw";
 
-inline constexpr int kPerceptionPanoWidth = 512;   //!< px, rendered panorama
-inline constexpr int kPerceptionPanoHeight = 256;  //!< px
-
-/// @brief Renders the panorama at each of `viewpoints` (heading 0) and classifies them, in
-/// batches of 16. `progress(done)` after each batch.
-std::vector<RoomClassification> classify_viewpoints(const models::RoomClassifier& model,
-                                                    const sim::PanoramaRenderer& renderer,
-                                                    const sim::Building& b, const std::vector<int>& viewpoints,
-                                                    const std::function<void(int)>& progress = {});
-
 class LearnedPerception final : public Perception {
  public:
   /// @throws models::Error when the networks' widths or classes do not fit together
@@ -55,6 +45,8 @@ class LearnedPerception final : public Perception {
   std::vector<double> same_room(const CameraMemory& here, const std::vector<CameraMemory>& earlier) const override;
   std::string name() const override { return label_; }
   bool needs_pixels() const override { return true; }
+  /// The classifier's render size (models::RoomClassifierConfig::render_width/height).
+  std::pair<int, int> panorama_size() const override;
 
  private:
   /// A viewpoint's world-aligned panorama is always the same image, so the networks' outputs are

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -80,6 +81,9 @@ class Perception {
   virtual std::string name() const = 0;
   /// @brief True when it needs panoramas (so it cannot run on graph-only buildings).
   virtual bool needs_pixels() const { return true; }
+  /// @brief The world-aligned panorama's size it reads (width, height; the simulator renders
+  /// Observation::world_panorama at it): the size its models were trained on.
+  virtual std::pair<int, int> panorama_size() const = 0;
 };
 
 /// @brief An oracle perception slot (P*, P~): reads the ground truth through the query.

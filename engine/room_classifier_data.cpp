@@ -22,6 +22,15 @@ void append_panorama(const sim::RenderOutput& pano, int label, models::ImageSet&
   set.labels.push_back(label);
 }
 
+PanoramaSetConfig panorama_set_config(const models::RoomClassifierConfig& c) {
+  PanoramaSetConfig pc;
+  pc.sizes = {{c.width, c.height}};
+  pc.classes = c.classes;
+  pc.render_width = c.render_width;
+  pc.render_height = c.render_height;
+  return pc;
+}
+
 PanoramaSet render_panorama_set(const std::vector<fs::path>& buildings, const PanoramaSetConfig& config,
                                 const PanoramaSetProgress& progress) {
   PanoramaSet set;

@@ -24,6 +24,10 @@ struct PanoramaSetConfig {
   std::string classes = models::kDefaultRoomClasses;  //!< codes kept; others are counted in `dropped`
 };
 
+/// @brief The set a classifier of `c` is trained or scored on: its input size and classes,
+/// rendered at its render size (the caller sets textures and render threads).
+PanoramaSetConfig panorama_set_config(const models::RoomClassifierConfig& c);
+
 /// @brief Images of every requested size plus where each came from.
 struct PanoramaSet {
   std::vector<models::ImageSet> images;   //!< one per PanoramaSetConfig::sizes entry, same order of samples

@@ -20,17 +20,25 @@ void check_config(const RoomClassifierConfig& c) {
     throw Error("room classifier", "input " + std::to_string(c.width) + "x" + std::to_string(c.height) +
                                        " too small for " + std::to_string(pools) + " pooling stages");
   if (c.classes.size() < 2) throw Error("room classifier", "fewer than two classes");
+  if (c.render_width < c.width || c.render_height < c.height || c.render_width % c.width || c.render_height % c.height)
+    throw Error("room classifier", "render size " + std::to_string(c.render_width) + "x" + std::to_string(c.render_height) +
+                                       " is not a multiple of the input size " + std::to_string(c.width) + "x" +
+                                       std::to_string(c.height));
 }
 
-/// The config as tensors, so a weight file is self-describing.
-NamedParams config_tensors(const RoomClassifierConfig& c) {
+/// The config as tensors, so a weight file is self-describing. `render_size`: false only to read
+/// files written before 'config.render_size' existed.
+NamedParams config_tensors(const RoomClassifierConfig& c, bool render_size = true) {
   std::vector<float> ch(c.channels.begin(), c.channels.end());
   std::vector<float> cls;
   for (char code : c.classes) cls.push_back(static_cast<float>(static_cast<unsigned char>(code)));
-  return {{"config.input_size", constant(Tensor::from({2}, {float(c.width), float(c.height)}))},
-          {"config.stem_stride", constant(Tensor::from({1}, {float(c.stem_stride)}))},
-          {"config.channels", constant(Tensor::from({int(ch.size())}, ch))},
-          {"config.classes", constant(Tensor::from({int(cls.size())}, cls))}};
+  NamedParams p{{"config.input_size", constant(Tensor::from({2}, {float(c.width), float(c.height)}))},
+                {"config.stem_stride", constant(Tensor::from({1}, {float(c.stem_stride)}))},
+                {"config.channels", constant(Tensor::from({int(ch.size())}, ch))},
+                {"config.classes", constant(Tensor::from({int(cls.size())}, cls))}};
+  if (render_size)
+    p.emplace_back("config.render_size", constant(Tensor::from({2}, {float(c.render_width), float(c.render_height)})));
+  return p;
 }
 
 int as_int(float v, const std::string& where, const std::string& what) {
@@ -62,10 +70,12 @@ RoomClassifier RoomClassifier::load(const std::filesystem::path& file) {
   RoomClassifierConfig c;
   c.channels.clear();
   c.classes.clear();
-  bool size = false, channels = false, classes = false, stride = false;
+  bool size = false, channels = false, classes = false, stride = false, render = false;
   for (const auto& [name, t] : tensors) {
     if (name == "config.input_size" && t.size() == 2) {
       c.width = as_int(t[0], where, name), c.height = as_int(t[1], where, name), size = true;
+    } else if (name == "config.render_size" && t.size() == 2) {
+      c.render_width = as_int(t[0], where, name), c.render_height = as_int(t[1], where, name), render = true;
     } else if (name == "config.stem_stride" && t.size() == 1) {
       c.stem_stride = as_int(t[0], where, name), stride = true;
     } else if (name == "config.channels") {
@@ -89,7 +99,7 @@ RoomClassifier RoomClassifier::load(const std::filesystem::path& file) {
   }
   RoomClassifier m(c, 0);
   NamedParams all = m.params();
-  append(all, "", config_tensors(c));
+  append(all, "", config_tensors(c, render));
   load_weights(file, all);
   return m;
 }

@@ -33,6 +33,11 @@ struct RoomClassifierConfig {
                                                //!< then 2×2 max pool after every stage but the last
   std::string classes = kDefaultRoomClasses;   //!< region codes, one char per output, in order
   int stem_stride = 1;                         //!< stride of the first conv (2 halves the cost of every later stage)
+  /// The panorama size the training images were rendered at before the box filter down to
+  /// width × height (an integer multiple of it): what every user of the model must render, so it
+  /// sees the pixel statistics it was trained on. Files without 'config.render_size' were
+  /// rendered at 512×256.
+  int render_width = 512, render_height = 256;
 
   int num_classes() const { return static_cast<int>(classes.size()); }
   int feature_dim() const { return channels.empty() ? 0 : channels.back(); }  //!< F

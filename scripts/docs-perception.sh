@@ -18,7 +18,7 @@ case "${1:-}" in
   *) echo "docs-perception.sh: unknown argument '$1' (--no-study | --sections-only)" >&2; exit 2 ;;
 esac
 TEST_SEED=7 TEST_COUNT=12   # test split, a seed never used in training (training: train split, seed 0)
-SHIP_ARGS=(--size 128x64 --stem-stride 2 --width 32,64,128,256 --loss focal --epochs 20 --seed 0)
+SHIP_ARGS=(--size 128x64 --render-size 128x64 --stem-stride 2 --width 32,64,128,256 --loss focal --epochs 20 --seed 0)
 STUDY_EPOCHS=20  # the shipped schedule; the shipped run is the study's size128s2_focal_w32 row
 mkdir -p "$W/study"
 [ -d "$W/train" ] || $T gen --split train --seed 0 --quiet --out "$W/train"
@@ -30,18 +30,18 @@ if [ $TRAIN = 1 ]; then
 mkdir -p resources/models
 load_before=$(cut -d' ' -f1 /proc/loadavg)
 start=$(date +%s)
-rm -rf "$W/ship_train" "$W/ship_cache"
-$T gen --split train --seed 0 --quiet --out "$W/ship_train"
-$T train perception --buildings "$W/ship_train" --out resources/models/room_classifier.tnw --cache "$W/ship_cache" \
+S=$(mktemp -d "$W/ship.XXXXXX")  # a fresh folder each run (an empty cache; nothing earlier is deleted)
+$T gen --split train --seed 0 --quiet --out "$S/train"
+$T train perception --buildings "$S/train" --out resources/models/room_classifier.tnw --cache "$S/cache" \
   --curve docs/images/perception_loss.png --report "$W/ship.json" "${SHIP_ARGS[@]}"
 perception_done=$(date +%s)
-$T train localizer --buildings "$W/ship_train" --out resources/models/same_room.tnw --cache "$W/ship_cache" \
+$T train localizer --buildings "$S/train" --out resources/models/same_room.tnw --cache "$S/cache" \
   --classifier resources/models/room_classifier.tnw --seed 0 --variants
 localizer_done=$(date +%s)
 # The view model on the feature maps of train buildings the classifier never saw (train split,
 # seed 1), so its inputs look like the ones it meets on new buildings (docs/perception.md).
-$T gen --split train --count 120 --seed 1 --quiet --out "$W/ship_view_train"  # gen replaces only its own earlier output
-$T train view --buildings "$W/ship_view_train" --out resources/models/view.tnw --cache "$W/ship_cache" \
+$T gen --split train --count 120 --seed 1 --quiet --out "$S/view_train"
+$T train view --buildings "$S/view_train" --out resources/models/view.tnw --cache "$S/cache" \
   --classifier resources/models/room_classifier.tnw --seed 0 --quiet
 view_s=$(( $(date +%s) - localizer_done ))
 total=$(( $(date +%s) - start ))
@@ -55,14 +55,14 @@ jq -s '.[0] + {eval: .[1]}' "$W/ship.json" "$W/metrics.json" > "$W/study/size128
 
 # The check figures of tests/app/test_perception_cli.cpp and test_localizer_cli.cpp: the first two
 # test buildings of the same seed.
-rm -rf "$W/check"
-$T gen --split test --count 2 --seed $TEST_SEED --quiet --out "$W/check"
-$T eval-perception --buildings "$W/check" --out "$W/check.json" --quiet
+C=$(mktemp -d "$W/check.XXXXXX")/buildings
+$T gen --split test --count 2 --seed $TEST_SEED --quiet --out "$C"
+$T eval-perception --buildings "$C" --out "$W/check.json" --quiet
 jq --argjson seed $TEST_SEED '{split: "test", seed: $seed, count: 2, panoramas, top1, class_avg_top1, same_room_accuracy,
   view_top1, view_candidates, tolerance: 3.0, class_avg_tolerance: 6.0,
   note: "written by scripts/docs-perception.sh; tolerances in percentage points (top-1: ~3 of 112 panoramas; class average: one or two panoramas of a small class; same-room: ~7 of 232 pairs; views: ~9 of 294 candidates), for another compiler or Embree ISA"}' \
   "$W/check.json" > resources/models/room_classifier.check.json
-$T eval-localizer --buildings "$W/check" --out "$W/check_localizer.json"
+$T eval-localizer --buildings "$C" --out "$W/check_localizer.json"
 jq --argjson seed $TEST_SEED '{split: "test", seed: $seed, count: 2, pairs, same_room_accuracy, tolerance: 3.0,
   note: "written by scripts/docs-perception.sh: eval-localizer with the shipped same_room.tnw and room_classifier.tnw on gen --split test --count 2 --seed 7 (Debian furniture catalogue); tolerance in percentage points (7 of 232 pairs), for another compiler or Embree ISA"}' \
   "$W/check_localizer.json" > resources/models/same_room.check.json

@@ -364,6 +364,7 @@ struct FixedScores final : Perception {
   ClassDistribution view(const sim::Observation&, const sim::Candidate&) const override { return {}; }
   std::vector<double> same_room(const CameraMemory&, const std::vector<CameraMemory>&) const override { return {}; }
   std::string name() const override { return "fixed"; }
+  std::pair<int, int> panorama_size() const override { return {64, 32}; }
 };
 ClassDistribution dist(std::initializer_list<std::pair<char, double>> p) {
   ClassDistribution d(sim::kNumRegionCodes, 0.0);

@@ -62,6 +62,7 @@ class SpyPerception final : public Perception {
   ClassDistribution view(const sim::Observation& o, const sim::Candidate& c) const override {
     ++views;
     EXPECT_TRUE(o.world_panorama);
+
     return ClassDistribution(sim::kNumRegionCodes, 1.0 / sim::kNumRegionCodes);
   }
   std::vector<double> same_room(const CameraMemory& here, const std::vector<CameraMemory>& earlier) const override {
@@ -71,6 +72,7 @@ class SpyPerception final : public Perception {
     return std::vector<double>(earlier.size(), 0.0);  // never the same room: a room per camera
   }
   std::string name() const override { return "spy"; }
+  std::pair<int, int> panorama_size() const override { return {64, 32}; }
 };
 
 /// A predictor that records the observed room graph it is given.
@@ -126,7 +128,8 @@ TEST(ObservationBoundary, LearnedSlotsAreHandedObservationsAndTheObservedRoomGra
     EXPECT_EQ(o.viewpoint, r.viewpoint);
     EXPECT_EQ(o.building_id, b->id);
     ASSERT_TRUE(o.world_panorama);
-    EXPECT_EQ(o.world_panorama->get().width, 512);
+    EXPECT_EQ(o.world_panorama->get().width, 64);  // the size the perception asked for
+    EXPECT_EQ(o.world_panorama->get().height, 32);
     EXPECT_TRUE(o.world_panorama->get().region.empty());  // no label channels reach a learned slot
     EXPECT_TRUE(o.world_panorama->get().object.empty());
   }

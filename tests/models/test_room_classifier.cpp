@@ -11,6 +11,7 @@
 #include "models/error.h"
 #include "models/init.h"
 #include "models/room_classifier_training.h"
+#include "models/weights_io.h"
 
 using namespace toponav;
 using models::ImageSet;
@@ -117,6 +118,27 @@ TEST(RoomClassifier, WeightFileRoundTripsConfigAndOutputs) {
   EXPECT_EQ(o1.logits.data, o2.logits.data);
   EXPECT_EQ(o1.features.shape, (models::Shape{5, 12}));
   EXPECT_EQ(o1.features.data, o2.features.data);
+}
+
+TEST(RoomClassifier, RenderSizeIsStoredAndOldFilesReadAs512x256) {
+  RoomClassifierConfig c = toy_config();
+  c.render_width = 64, c.render_height = 32;
+  const fs::path f = out_dir() / "render_size.tnw";
+  RoomClassifier(c, 1).save(f);
+  EXPECT_EQ(RoomClassifier::load(f).config().render_width, 64);
+  EXPECT_EQ(RoomClassifier::load(f).config().render_height, 32);
+  // a file written before config.render_size existed: the same tensors without it
+  models::NamedParams old;
+  for (const auto& [name, t] : models::read_weights(f))
+    if (name != "config.render_size") old.emplace_back(name, models::constant(t));
+  const fs::path g = out_dir() / "no_render_size.tnw";
+  models::save_weights(g, old);
+  const RoomClassifier r = RoomClassifier::load(g);
+  EXPECT_EQ(r.config().render_width, 512);
+  EXPECT_EQ(r.config().render_height, 256);
+  // a render size that is no multiple of the input cannot be built
+  c.render_width = 48;
+  EXPECT_THROW(RoomClassifier(c, 1), models::Error);
 }
 
 TEST(RoomClassifier, CorruptWeightFileIsOneLineNamingTheFile) {
