@@ -61,10 +61,12 @@ int train_viewpoint(const TrainArgs& a, const engine::AgentSpec& spec, int epoch
   engine::ViewpointTraining opt;
   opt.seed = a.seed;
   opt.epochs = epochs;
+  opt.residual = n.residual;
   const bool graph = spec.subgoal;
   if (!a.perception.quiet)
-    std::fprintf(stderr, "train navigator: viewpoint level, %s (%s; perception %s), %zu episodes, %d epochs\n", spec.str().c_str(),
-                 graph ? "graph + imagined rooms" : "Baseline: no graph", modules.perception_name().c_str(), episodes.size(), epochs);
+    std::fprintf(stderr, "train navigator: viewpoint level, %s (%s%s; perception %s), %zu episodes, %d epochs\n", spec.str().c_str(),
+                 graph ? "graph + imagined rooms" : "Baseline: no graph", n.residual ? ", residual on the heuristic" : "",
+                 modules.perception_name().c_str(), episodes.size(), epochs);
   return train_and_save(a, spec.str() + ", viewpoint level", epochs, out, curve, [&](std::vector<float>* losses, const auto& progress) {
     return engine::train_viewpoint_navigator(a.buildings, episodes, cfg, modules, graph, opt, furniture_textures(), losses, progress);
   });
@@ -74,6 +76,7 @@ int train_viewpoint(const TrainArgs& a, const engine::AgentSpec& spec, int epoch
 int train_room(const TrainArgs& a, const engine::AgentSpec& spec, int epochs, const fs::path& out, const fs::path& curve) {
   const TrainNavigatorArgs& n = a.navigator;
   if (spec.subgoal_oracle) throw sim::Error("--agent", "G* is not built at room level (use G: the CGGN)");
+  if (n.residual) throw sim::Error("--residual", "viewpoint level only (the room level has no heuristic to correct)");
   const std::vector<engine::PredictorGraph> graphs = engine::load_predictor_graphs(a.buildings);
   std::shared_ptr<const engine::Predictor> predictor;
   if (spec.subgoal) predictor = predictor_for(spec, n.predictor);

@@ -190,6 +190,7 @@ struct TrainNavigatorArgs {
   std::string predictor;          //!< G's weights ("" = the shipped CGGN)
   int max_steps = 15;
   int count = 1000;               //!< viewpoint level: training episodes generated on the buildings
+  bool residual = false;          //!< viewpoint level: the net corrects the heuristic's scores
 };
 
 struct TrainArgs {

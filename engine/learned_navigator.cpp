@@ -17,7 +17,8 @@ LearnedNavigator load_learned_navigator(const std::filesystem::path& file) {
     throw toponav::Error(file.string(), "a navigator whose input rows are not this build's (engine/navigator_features.h)");
   char crc[16];
   std::snprintf(crc, sizeof crc, "%08x", models::weights_checksum(file));
-  return {net, std::string("learned navigator (") + (c.graph ? "graph" : "no graph: Baseline") + ", " +
+  return {net, std::string("learned navigator (") + (c.graph ? "graph" : "no graph: Baseline") +
+                   (c.residual ? ", residual on the heuristic" : "") + ", " +
                    file.filename().string() + " " + crc + ")"};
 }
 
@@ -44,7 +45,12 @@ void score_learned(StepRecord& rec, const NavigatorInput& in, const models::Navi
   }
   const auto here = in.map->visits.find(in.viewpoint);
   rows.add_candidate(room, here == in.map->visits.end() ? 1 : here->second, true);
-  state.logits = net.step(rows.finish(room, rec.step, max_steps, state.previous), state.lstm);
+  models::NavigatorStep step = rows.finish(room, rec.step, max_steps, state.previous);
+  if (net.config().residual) {  // the scores on the record so far (the heuristic's) are what it corrects
+    for (const CandidateRecord& c : rec.candidates) step.prior.push_back(static_cast<float>(c.logit));
+    step.prior.push_back(static_cast<float>(rec.stop_logit));
+  }
+  state.logits = net.step(step, state.lstm);
   const std::vector<float>& l = state.logits->value.data;
   for (size_t i = 0; i < rec.candidates.size(); ++i) rec.candidates[i].logit = static_cast<double>(l[i]);
   rec.stop_logit = static_cast<double>(l.back());

@@ -39,7 +39,8 @@ struct LearnedNavigatorState {
 
 /// @brief Sets every candidate's logit and the STOP logit of `rec` (perception, graph, room,
 /// prediction and candidates' views set; `visited` and `progress` from score_heuristic, whose
-/// logits this replaces) and advances `state`.
+/// logits this replaces — a residual net adds its correction to them, times its gain) and
+/// advances `state`.
 void score_learned(StepRecord& rec, const NavigatorInput& in, const models::NavigatorNet& net,
                    LearnedNavigatorState& state, int max_steps);
 

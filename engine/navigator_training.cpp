@@ -71,7 +71,9 @@ models::NavigatorNet train_viewpoint_navigator(const fs::path& buildings, const 
   if (agent.spec.random) throw sim::Error("--agent", "the random agent has nothing to train");
   const std::map<std::string, EpisodeWorld> worlds = load_episode_worlds(buildings, episodes, agent.spec, modules, std::move(textures));
   models::Rng rng(opt.seed);
-  auto net = std::make_shared<models::NavigatorNet>(navigator_config(graph), rng);
+  models::NavigatorConfig nc = navigator_config(graph);
+  nc.residual = opt.residual;
+  auto net = std::make_shared<models::NavigatorNet>(nc, rng);
   AgentModules m = modules;
   m.navigator = {net, "learned navigator (in training)"};
   models::Adam adam(values_of(net->trainable()), {.lr = opt.lr});

@@ -25,6 +25,7 @@ struct ViewpointTraining {
   int batch = 8;          //!< episodes per Adam step
   float lr = 1e-3f;
   uint64_t seed = 0;      //!< initialisation and every draw
+  bool residual = false;  //!< the net corrects the heuristic's scores (models::NavigatorConfig::residual)
 };
 
 /// @brief Trains the navigator variant (`graph` = false: the Baseline) for the agent `agent`

@@ -11,13 +11,14 @@
 namespace toponav::models {
 namespace {
 
-constexpr float kMetaVersion = 1.0f;
+constexpr float kMetaVersion = 2.0f;  // 2 added `residual` (version 1 files: 10 entries, not residual)
 
 Tensor meta_tensor(const NavigatorConfig& c) {
-  return Tensor::from({10}, {kMetaVersion, static_cast<float>(c.classes), static_cast<float>(c.node_dim),
+  return Tensor::from({11}, {kMetaVersion, static_cast<float>(c.classes), static_cast<float>(c.node_dim),
                              static_cast<float>(c.candidate_dim), static_cast<float>(c.current_dim),
                              static_cast<float>(c.previous_dim), static_cast<float>(c.hidden),
-                             static_cast<float>(c.model_dim), static_cast<float>(c.heads), c.graph ? 1.0f : 0.0f});
+                             static_cast<float>(c.model_dim), static_cast<float>(c.heads), c.graph ? 1.0f : 0.0f,
+                             c.residual ? 1.0f : 0.0f});
 }
 
 void check_config(const NavigatorConfig& c, const std::string& where) {
@@ -47,7 +48,11 @@ NavigatorNet::NavigatorNet(NavigatorConfig config, Rng& rng)
       w3_(config.hidden, config.model_dim, rng, Init::kXavier),
       w4_(config.candidate_dim, config.model_dim, rng),
       w5_(config.model_dim, 1, rng, Init::kXavier),
-      meta_(constant(meta_tensor(config))) {}
+      prior_gain_(parameter(Tensor::from({1, 1}, {1.0f}))),
+      meta_(constant(meta_tensor(config))) {
+  if (config_.residual)
+    for (const auto& [name, v] : w5_.params()) std::fill(v->value.data.begin(), v->value.data.end(), 0.0f);
+}
 
 LSTMState NavigatorNet::initial(int destination) const {
   if (destination < 0 || destination >= config_.classes)
@@ -84,7 +89,13 @@ Var NavigatorNet::step(const NavigatorStep& in, LSTMState& state) const {
   state = lstm_(concat_cols({g, row_of(in.current), row_of(in.previous)}), state);
   const Var hq = gather_rows(w3_(state.h), std::vector<int>(static_cast<size_t>(C), 0));  // [C, D]
   const Var u = relu(w4_(constant(in.candidates)));                                       // [C, D]
-  return reshape(w5_(mul(hq, u)), {1, C});
+  const Var logits = reshape(w5_(mul(hq, u)), {1, C});
+  if (!c.residual) return logits;
+  if (static_cast<int>(in.prior.size()) != C)
+    throw Error("navigator", "a residual navigator needs one prior score per candidate (" + std::to_string(C) + "), got " +
+                                 std::to_string(in.prior.size()));
+  check_finite(in.prior, "the prior scores");
+  return add(logits, reshape(matmul(constant(Tensor::from({C, 1}, in.prior)), prior_gain_), {1, C}));
 }
 
 NamedParams NavigatorNet::trainable() const {
@@ -101,6 +112,7 @@ NamedParams NavigatorNet::trainable() const {
   append(p, "w3.", w3_.params());
   append(p, "w4.", w4_.params());
   append(p, "w5.", w5_.params());
+  if (config_.residual) p.emplace_back("prior_gain", prior_gain_);
   return p;
 }
 
@@ -120,14 +132,16 @@ NavigatorNet NavigatorNet::load(const std::filesystem::path& path) {
   if (!meta) throw Error(path.string(), "missing tensor 'meta' (not a navigator)");
   const std::vector<float>& m = meta->data;
   auto bad = [&] { return Error(path.string(), "tensor 'meta' does not describe a navigator this build reads"); };
-  if (m.size() != 10 || m[0] != kMetaVersion) throw bad();
+  if (!(m.size() == 10 && m[0] == 1.0f) && !(m.size() == 11 && m[0] == kMetaVersion)) throw bad();
   for (size_t i = 1; i < 9; ++i)
     if (!std::isfinite(m[i]) || m[i] < 1 || m[i] > 1e5 || m[i] != std::floor(m[i])) throw bad();
-  if (m[9] != 0.0f && m[9] != 1.0f) throw bad();
+  for (size_t i = 9; i < m.size(); ++i)
+    if (m[i] != 0.0f && m[i] != 1.0f) throw bad();
   NavigatorConfig c;
   c.classes = static_cast<int>(m[1]), c.node_dim = static_cast<int>(m[2]), c.candidate_dim = static_cast<int>(m[3]);
   c.current_dim = static_cast<int>(m[4]), c.previous_dim = static_cast<int>(m[5]), c.hidden = static_cast<int>(m[6]);
   c.model_dim = static_cast<int>(m[7]), c.heads = static_cast<int>(m[8]), c.graph = m[9] == 1.0f;
+  c.residual = m.size() > 10 && m[10] == 1.0f;
   try {
     check_config(c, path.string());
   } catch (const Error&) {
@@ -148,6 +162,7 @@ NavigatorNet NavigatorNet::load(const std::filesystem::path& path) {
   if (c.graph && shape_of("node.weight") != Shape{c.node_dim, c.model_dim}) throw bad();
   Rng rng(0);
   NavigatorNet net(c, rng);
+  net.meta_ = constant(*meta);  // a version 1 file keeps its own meta
   const NamedParams p = net.all_params();
   load_weights(path, p);
   for (const auto& [name, var] : p)

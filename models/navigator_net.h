@@ -3,7 +3,8 @@
 /// @brief The navigator of the paper's Area-Goal task (supplementary): an LSTM whose initial
 /// hidden and cell states come from the destination, which at every step attends over the
 /// encoded scene graph (observed and imagined nodes), reads the current view and the previous
-/// action, and scores every candidate as W5 (W3 h ⊙ W4 u_i). STOP is scored like a candidate:
+/// action, and scores every candidate as W5 (W3 h ⊙ W4 u_i) (the residual variant adds a rule's
+/// scores times a learned gain). STOP is scored like a candidate:
 /// the caller passes it as the last candidate row (its features say so).
 ///
 /// Per step: node states S = LN(E + MHA(E, E)), E = ReLU(W_n nodes) (the small self-attention
@@ -31,6 +32,10 @@ struct NavigatorConfig {
   int model_dim = 64;      //!< node states, attention and the candidate product
   int heads = 2;
   bool graph = true;       //!< false: the Baseline, which sees no graph
+  /// Residual: logits_i = a · prior_i + W5 (...), the net correcting a rule's scores
+  /// (NavigatorStep::prior, e.g. the heuristic's) with a learned gain a (starts at 1) and W5
+  /// starting at zero, so an untrained net scores exactly as the rule.
+  bool residual = false;
 };
 
 /// @brief What the navigator sees at one step.
@@ -40,6 +45,7 @@ struct NavigatorStep {
   Tensor candidates;              //!< [C, candidate_dim], C ≥ 1 (STOP is a row)
   std::vector<float> current;     //!< [current_dim]
   std::vector<float> previous;    //!< [previous_dim]
+  std::vector<float> prior;       //!< [C] the scores a residual net corrects (empty otherwise)
 };
 
 class NavigatorNet {
@@ -68,6 +74,7 @@ class NavigatorNet {
   Linear query_;
   LSTMCell lstm_;
   Linear w3_, w4_, w5_;
+  Var prior_gain_;  //!< [1, 1] a of the residual variant
   Var meta_;
 };
 

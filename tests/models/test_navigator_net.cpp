@@ -124,7 +124,56 @@ TEST(NavigatorNet, BadRowsAndBadFilesAreOneLineErrors) {
   p[1].second->value.data[0] = 0.0f;
   // a meta asking for a huge network is refused from the stored shapes, before building it
   NamedParams huge = net.all_params();
-  huge[0].second = constant(Tensor::from({10}, {1.0f, 3.0f, 4.0f, 5.0f, 2.0f, 3.0f, 100000.0f, 4.0f, 2.0f, 1.0f}));
+  huge[0].second = constant(Tensor::from({11}, {2.0f, 3.0f, 4.0f, 5.0f, 2.0f, 3.0f, 100000.0f, 4.0f, 2.0f, 1.0f, 0.0f}));
   save_weights(d / "huge.tnw", huge);
   EXPECT_THROW(NavigatorNet::load(d / "huge.tnw"), Error);
+}
+
+TEST(NavigatorNet, AnUntrainedResidualNetScoresAsItsPriorAndLearnsAGain) {
+  NavigatorConfig c = tiny();
+  c.residual = true;
+  Rng rng(9);
+  const NavigatorNet net(c, rng);
+  NavigatorStep s = step_of(2, 3, 70);
+  s.prior = {0.5f, -1.0f, 2.0f};
+  LSTMState st = net.initial(1);
+  EXPECT_EQ(net.step(s, st)->value.data, s.prior);  // W5 starts at zero, the gain at one
+  NavigatorStep missing = s;
+  missing.prior.pop_back();
+  EXPECT_THROW(net.step(missing, st), Error);
+  // gradients of the gain and of every other weight
+  const std::vector<NavigatorStep> steps = {s, [&] {
+                                               NavigatorStep t = step_of(1, 2, 80);
+                                               t.prior = {1.0f, 0.0f};
+                                               return t;
+                                             }()};
+  auto f = [&] {
+    LSTMState x = net.initial(1);
+    std::vector<Var> logits;
+    for (const NavigatorStep& in : steps) logits.push_back(net.step(in, x));
+    return episode_loss(logits, {1, 0});
+  };
+  toponav::models::testing::check_gradients(f, values_of(net.trainable()), "residual navigator");
+  const fs::path d = scratch("residual");
+  net.save(d / "r.tnw");
+  EXPECT_TRUE(NavigatorNet::load(d / "r.tnw").config().residual);
+}
+
+TEST(NavigatorNet, VersionOneFilesStillLoad) {
+  const fs::path d = scratch("v1");
+  Rng rng(2);
+  const NavigatorNet net(tiny(), rng);
+  NamedParams p = net.all_params();
+  ASSERT_EQ(p[0].first, "meta");
+  std::vector<float> m = p[0].second->value.data;
+  ASSERT_EQ(m.size(), 11u);
+  m.pop_back();
+  m[0] = 1.0f;  // the layout before `residual`
+  p[0].second = constant(Tensor::from({10}, m));
+  save_weights(d / "v1.tnw", p);
+  const NavigatorNet back = NavigatorNet::load(d / "v1.tnw");
+  EXPECT_FALSE(back.config().residual);
+  LSTMState a = net.initial(2), b = back.initial(2);
+  const NavigatorStep s = step_of(2, 3, 90);
+  EXPECT_EQ(net.step(s, a)->value.data, back.step(s, b)->value.data);
 }
