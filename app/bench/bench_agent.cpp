@@ -10,6 +10,7 @@
 
 #include "app/bench/bench_common.h"
 #include "app/learned_models.h"
+#include "app/resources.h"
 #include "engine/agent.h"
 #include "engine/evaluation.h"
 #include "engine/geodesic.h"
@@ -102,7 +103,10 @@ void bm_agent_step_learned(benchmark::State& state, Furniture furniture, std::st
   state.counters["rooms"] = static_cast<double>(b->regions.size());
 }
 
-void bm_eval_oracle(benchmark::State& state, Furniture furniture) {
+/// `eval` of 400 area episodes on 4 generated test buildings (files and traces included). With a
+/// learned spec every iteration gets a fresh perception (its memo empty), so each viewpoint's
+/// world panorama is rendered and classified again, as in one `toponav eval` run.
+void bm_eval(benchmark::State& state, std::string spec, Furniture furniture) {
   namespace fs = std::filesystem;
   const fs::path root = fs::temp_directory_path() / ("toponav_bench_eval_" + std::to_string(::getpid()));
   fs::remove_all(root);
@@ -117,10 +121,19 @@ void bm_eval_oracle(benchmark::State& state, Furniture furniture) {
   engine::EvalConfig cfg;
   cfg.buildings = root / "buildings";
   cfg.episodes = root / "episodes.json";
-  cfg.agent.spec = engine::AgentSpec::parse("G*,P*,M");
+  cfg.agent.spec = engine::AgentSpec::parse(spec);
+  cfg.predictor = predictor_for(cfg.agent.spec, "");
+  cfg.navigator = navigator_for(cfg.agent.spec, kHeuristicNavigator);
+  cfg.textures = furniture_textures();
   cfg.threads = static_cast<int>(state.range(0));
   cfg.out = root / "results";
-  for (auto _ : state) benchmark::DoNotOptimize(engine::run_eval(cfg).entries);
+  cfg.force = true;
+  for (auto _ : state) {
+    state.PauseTiming();
+    cfg.learned = learned_perception_for(cfg.agent.spec);
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(engine::run_eval(cfg).entries);
+  }
   state.counters["episodes/s"] = benchmark::Counter(static_cast<double>(state.iterations() * all.size()),
                                                     benchmark::Counter::kIsRate);
   fs::remove_all(root);
@@ -137,7 +150,9 @@ void register_agent_benchmarks(Furniture furniture) {
   benchmark::RegisterBenchmark("agent/step/G,P,M_learned_prerendered_learned_navigator_1thread", bm_agent_step_learned,
                                furniture, std::string())
       ->UseRealTime()->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("eval/oracle_G*,P*,M/threads", bm_eval_oracle, furniture)
+  benchmark::RegisterBenchmark("eval/oracle_G*,P*,M/threads", bm_eval, std::string("G*,P*,M"), furniture)
+      ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("eval/learned_G,P,M/threads", bm_eval, std::string("G,P,M"), furniture)
       ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 }
 
