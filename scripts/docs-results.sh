@@ -3,6 +3,7 @@
 # (and, when MP3D_DIR is given, on the real MP3D layouts, graph-only, with perfect perception),
 # plus the instruction parser on real REVERIE instructions (when REVERIE_FILE is given).
 # Usage: scripts/docs-results.sh [MP3D_DIR [REVERIE_FILE]]   (run ./scripts/run.sh first)
+#   KEEP_ROOMS=1: keep the area-goal-rooms table of the current docs/results.md (26 min to redo)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=${TOPONAV:-build/app/toponav}
@@ -58,13 +59,17 @@ keep_mapping=$(sed -n '/<!-- mapping:begin/,/<!-- mapping:end -->/p' docs/result
     echo
     echo "## Area-Goal on room graphs, MP3D train -> MP3D val (\`experiment area-goal-rooms\`, 15 room steps, seed 0; docs/navigation.md)"
     echo
-    $B import-mp3d --connectivity "$1/connectivity" --labels "$1/vp2room_label.trainval.json" --scans "$1/scenes_train.txt" \
-      --out "$tmp/mp3d_train" >/dev/null 2>&1
-    $B import-mp3d --connectivity "$1/connectivity" --labels "$1/vp2room_label.trainval.json" --scans "$1/scenes_val.txt" \
-      --out "$tmp/mp3d_val" >/dev/null 2>&1
-    $B experiment area-goal-rooms --train "$tmp/mp3d_train" --eval "$tmp/mp3d_val" --map-rule --seed 0 --quiet \
-      --out "$tmp/area_goal_rooms" >/dev/null
-    sed -n '/^| row/,/^$/p' "$tmp/area_goal_rooms/table.md"
+    if [ -n "${KEEP_ROOMS:-}" ]; then  # the last run's table (it reads no pixels: the learned perception cannot change it)
+      sed -n '/^## Area-Goal on room graphs/,/^## /p' docs/results.md | sed -n '/^| row/,/^$/p' | sed '/^$/d'
+    else
+      $B import-mp3d --connectivity "$1/connectivity" --labels "$1/vp2room_label.trainval.json" --scans "$1/scenes_train.txt" \
+        --out "$tmp/mp3d_train" >/dev/null 2>&1
+      $B import-mp3d --connectivity "$1/connectivity" --labels "$1/vp2room_label.trainval.json" --scans "$1/scenes_val.txt" \
+        --out "$tmp/mp3d_val" >/dev/null 2>&1
+      $B experiment area-goal-rooms --train "$tmp/mp3d_train" --eval "$tmp/mp3d_val" --map-rule --seed 0 --quiet \
+        --out "$tmp/area_goal_rooms" >/dev/null
+      sed -n '/^| row/,/^$/p' "$tmp/area_goal_rooms/table.md"
+    fi
   fi
   if [ $# -ge 2 ]; then
     echo
