@@ -46,6 +46,12 @@ keep_mapping=$(sed -n '/<!-- mapping:begin/,/<!-- mapping:end -->/p' docs/result
   $B episodes --buildings out/buildings/test --task object --count 100 --seed 0 --out "$tmp/object.json" 2>/dev/null
   echo "$header"
   for s in random G,P,M G,P~,M G*,P*,M; do row "$s" out/buildings/test "$tmp/object.json"; done
+  echo
+  echo "## Ablation, object goals (the same 100 object episodes; \`toponav experiment ablation\`, heuristic navigator)"
+  echo
+  $B experiment ablation --buildings out/buildings/test --episodes "$tmp/object.json" --seed 0 --quiet \
+    --out "$tmp/ablation_object" >/dev/null
+  sed -n '/^| row/,/^$/p' "$tmp/ablation_object/table.md" | sed '/^$/d'
   if [ $# -ge 1 ]; then
     echo
     echo "## Area-Goal on the 72 real MP3D layouts (graph-only, perfect perception; 500 episodes, seed 0)"
