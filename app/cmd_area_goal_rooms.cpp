@@ -123,12 +123,13 @@ int experiment_area_goal_rooms(const ExperimentArgs& a) {
       engine::RoomTraining opt;
       opt.seed = a.seed;
       opt.epochs = a.epochs;
+      if (a.residual) opt.residual_on = prior;
       const auto t0 = std::chrono::steady_clock::now();
       r.net.emplace(engine::train_room_navigator(train, spec.graph, rc, opt, &r.curve, [&](int epoch, float loss) {
         if (!a.quiet) std::fprintf(stderr, "area-goal-rooms: %s epoch %d/%d loss %.3f (%.0f s)\n", row.c_str(), epoch + 1, opt.epochs, loss, seconds_since(t0));
       }));
       r.train_s = seconds_since(t0);
-      policy = std::make_unique<engine::LearnedRoomPolicy>(*r.net, false);
+      policy = std::make_unique<engine::LearnedRoomPolicy>(*r.net, false, prior);
     }
     std::vector<engine::RoomRun> runs;
     for (const engine::RoomEpisode& e : episodes) runs.push_back(engine::run_room_episode(eval[static_cast<size_t>(e.graph)], e, *policy, rc));
@@ -150,7 +151,8 @@ int experiment_area_goal_rooms(const ExperimentArgs& a) {
     }
     const engine::RoomScores& s = r.scores;
     rows[row] = {{"episodes", s.episodes}, {"sr", s.sr}, {"spl", s.spl}};
-    notes[row] = spec.what + (spec.map_rule ? ", M" : "") + (spec.predictor ? ", G = CGGN" : "");
+    notes[row] = spec.what + (spec.kind == RowSpec::kLearned && a.residual ? ", residual on rule_dfs_prior" : "") +
+                 (spec.map_rule ? ", M" : "") + (spec.predictor ? ", G = CGGN" : "");
     char line[384];
     std::snprintf(line, sizeof line, "| `%s` | %s | %d | %.1f | %.1f | %.0f |\n", row.c_str(), notes[row].get<std::string>().c_str(), s.episodes, s.sr, s.spl, r.train_s);
     md << line;
@@ -158,7 +160,7 @@ int experiment_area_goal_rooms(const ExperimentArgs& a) {
   nlohmann::json j = {{"experiment", "area-goal-rooms"}, {"train", fs::absolute(a.train).string()},
                       {"eval", fs::absolute(a.eval).string()}, {"seed", a.seed}, {"max_steps", a.max_steps},
                       {"rows", rows}, {"order", area_goal_room_rows()}, {"rows_what", notes},
-                      {"predictor", predictor_source}, {"map_rule", a.map_rule},
+                      {"predictor", predictor_source}, {"map_rule", a.map_rule}, {"residual", a.residual},
                       {"note", "unstarred learned rows perceive room types through the noisy oracle (graph-only buildings); starred rows and rule_dfs_prior see true types; SR and SPL in percent, SPL on room hops"},
                       {"seconds", seconds_since(t_all)}};
   sim::write_json_atomically(staging.path() / "table.json", j);

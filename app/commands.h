@@ -130,6 +130,7 @@ struct ExperimentArgs {
   int epochs = 4;              //!< area-goal-rooms: navigator epochs (student forcing)
   int predictor_iterations = 2000;  //!< area-goal-rooms: CGGN training steps when --predictor is not given
   bool map_rule = false;       //!< area-goal-rooms: the learned rows also apply M
+  bool residual = false;       //!< area-goal-rooms: the learned rows correct rule_dfs_prior's scores
   std::string navigator = "heuristic";  //!< ablation: as eval's --navigator
   std::string predictor;       //!< as eval's --predictor
   uint64_t seed = 0;

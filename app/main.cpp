@@ -156,6 +156,8 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
   ex->add_option("--epochs", xa.epochs, "area-goal-rooms: navigator epochs (default 4)")->check(CLI::Range(1, 1000));
   ex->add_option("--predictor-iterations", xa.predictor_iterations, "area-goal-rooms: CGGN steps when --predictor is not given (default 2000)")->check(CLI::Range(1, 1000000));
   ex->add_flag("--map-rule", xa.map_rule, "area-goal-rooms: the learned rows also apply M");
+  ex->add_flag("--residual", xa.residual,
+               "area-goal-rooms: each learned row's net corrects rule_dfs_prior's scores (logits = a * rule + net)");
   ex->add_option("--navigator", xa.navigator, "ablation: navigator weights for every row, '' for the shipped pair, or 'heuristic' (default)");
   ex->add_option("--predictor", xa.predictor, "G's weights for every row (as eval); area-goal-rooms: instead of training one");
   ex->add_option("--seed", xa.seed, "seed");

@@ -52,13 +52,7 @@ class RandomRoomPolicy final : public RoomPolicy {
 class PriorRoomPolicy final : public RoomPolicy {
  public:
   explicit PriorRoomPolicy(std::shared_ptr<const TypePrior> prior) : prior_(std::move(prior)) {}
-  std::vector<double> scores(const RoomView& v) override {
-    std::vector<double> s;
-    for (const ClassDistribution& c : v.candidates)
-      s.push_back((*prior_)[static_cast<size_t>(argmax_index(c))][static_cast<size_t>(v.goal)]);
-    s.push_back(argmax_index(v.current) == v.goal ? 10.0 : -10.0);
-    return s;
-  }
+  std::vector<double> scores(const RoomView& v) override { return prior_room_scores(*prior_, v); }
 
  private:
   std::shared_ptr<const TypePrior> prior_;
@@ -147,6 +141,14 @@ TypePrior count_type_prior(const std::vector<PredictorGraph>& graphs) {
   return sum;
 }
 
+std::vector<double> prior_room_scores(const TypePrior& prior, const RoomView& v) {
+  std::vector<double> s;
+  for (const ClassDistribution& c : v.candidates)
+    s.push_back(prior[static_cast<size_t>(argmax_index(c))][static_cast<size_t>(v.goal)]);  // in [0, 1]
+  s.push_back(argmax_index(v.current) == v.goal ? 2.0 : -2.0);
+  return s;
+}
+
 std::unique_ptr<RoomPolicy> make_random_room_policy(uint64_t seed) { return std::make_unique<RandomRoomPolicy>(seed); }
 std::unique_ptr<RoomPolicy> make_prior_room_policy(std::shared_ptr<const TypePrior> prior) {
   return std::make_unique<PriorRoomPolicy>(std::move(prior));
@@ -169,7 +171,12 @@ std::vector<double> LearnedRoomPolicy::scores(const RoomView& v) {
   }
   for (size_t i = 0; i < v.candidates.size(); ++i) rows.add_candidate(v.candidates[i], v.candidate_visits[i], false);
   rows.add_candidate(v.current, v.current_visits, true);
-  const models::Var l = net_.step(rows.finish(v.current, v.step, v.max_steps, v.previous), state_);
+  models::NavigatorStep step = rows.finish(v.current, v.step, v.max_steps, v.previous);
+  if (net_.config().residual) {
+    if (!prior_) throw toponav::Error("room navigator", "a residual navigator needs the type prior it corrects");
+    for (double x : prior_room_scores(*prior_, v)) step.prior.push_back(static_cast<float>(x));
+  }
+  const models::Var l = net_.step(step, state_);
   if (keep_) logits_.push_back(l);
   std::vector<double> s;
   for (float x : l->value.data) s.push_back(static_cast<double>(x));
@@ -313,7 +320,9 @@ models::NavigatorNet train_room_navigator(const std::vector<PredictorGraph>& gra
   if (episodes.empty()) throw toponav::Error("train navigator", "the training graphs give no room episode");
   if (opt.epochs < 1 || opt.batch < 1) throw toponav::Error("train navigator", "epochs and batch must be at least 1");
   models::Rng rng(opt.seed);
-  models::NavigatorNet net(navigator_config(graph_variant), rng);
+  models::NavigatorConfig nc = navigator_config(graph_variant);
+  nc.residual = opt.residual_on != nullptr;
+  models::NavigatorNet net(nc, rng);
   models::Adam adam(values_of(net.trainable()), {.lr = opt.lr});
   std::vector<size_t> order(episodes.size());
   std::iota(order.begin(), order.end(), size_t{0});
@@ -329,7 +338,7 @@ models::NavigatorNet train_room_navigator(const std::vector<PredictorGraph>& gra
       adam.zero_grad();
       for (size_t k = start; k < end; ++k) {
         const RoomEpisode& e = episodes[order[k]];
-        LearnedRoomPolicy policy(net, true);
+        LearnedRoomPolicy policy(net, true, opt.residual_on);
         const RoomRun r = run_room_episode(graphs[static_cast<size_t>(e.graph)], e, policy, rc);
         std::vector<models::Var> logits = policy.logits();
         for (size_t t = 0; t < logits.size(); ++t) {  // closed actions leave the softmax

@@ -74,16 +74,21 @@ class RoomPolicy {
   virtual std::vector<double> scores(const RoomView& v) = 0;
 };
 
+/// @brief The depth-first rule's scores: each adjacent room prior[its most likely type][goal]
+/// (in [0, 1]), then STOP: 2 when the current room's most likely type is the goal, else −2.
+std::vector<double> prior_room_scores(const TypePrior& prior, const RoomView& v);
 /// @brief Uniform among the adjacent rooms and STOP (the random agent; it perceives nothing).
 std::unique_ptr<RoomPolicy> make_random_room_policy(uint64_t seed);
 /// @brief The depth-first rule agent: STOP when the current room's most likely type is the
 /// goal, else adjacent rooms by prior[most likely type][goal] (with M this is depth first).
 std::unique_ptr<RoomPolicy> make_prior_room_policy(std::shared_ptr<const TypePrior> prior);
 /// @brief The learned navigator's logits (the rows of engine/navigator_features.h). With
-/// `keep_tape` the logits keep their tape (training); `last_logits()` holds them.
+/// `keep_tape` the logits keep their tape (training); `last_logits()` holds them. A residual net
+/// corrects prior_room_scores() of `prior` (required then).
 class LearnedRoomPolicy final : public RoomPolicy {
  public:
-  LearnedRoomPolicy(const models::NavigatorNet& net, bool keep_tape) : net_(net), keep_(keep_tape) {}
+  LearnedRoomPolicy(const models::NavigatorNet& net, bool keep_tape, std::shared_ptr<const TypePrior> prior = nullptr)
+      : net_(net), keep_(keep_tape), prior_(std::move(prior)) {}
   void begin(int goal) override;
   std::vector<double> scores(const RoomView& v) override;
   const std::vector<models::Var>& logits() const { return logits_; }
@@ -91,6 +96,7 @@ class LearnedRoomPolicy final : public RoomPolicy {
  private:
   const models::NavigatorNet& net_;
   bool keep_;
+  std::shared_ptr<const TypePrior> prior_;
   models::LSTMState state_;
   std::vector<models::Var> logits_;
 };
@@ -139,6 +145,8 @@ struct RoomTraining {
   float lr = 1e-3f;
   int episodes_per_epoch = 0; //!< 0 = all; else a random subset each epoch
   uint64_t seed = 0;
+  /// set: a residual net (models::NavigatorConfig::residual) correcting prior_room_scores() of this prior
+  std::shared_ptr<const TypePrior> residual_on;
 };
 
 /// @brief Student-forcing imitation on the training graphs' episodes: each episode is rolled

@@ -267,3 +267,31 @@ TEST(Navigator, RuleLayersOnAnyScoresAndStudentForcingNeverPicksAMaskedAction) {
   apply_rules(r, in);
   EXPECT_EQ(apply_rules(r, in, r.candidates[1].prob * 0.5), 1);
 }
+
+TEST(RoomNavigation, AnUntrainedResidualNetRunsAsTheRuleItCorrects) {
+  // the same house episodes, run by rule_dfs_prior and by an untrained residual net on its scores
+  const std::vector<PredictorGraph> gs = {house(), graph_of({T('h'), T('b'), T('h'), T('k'), T('a')},
+                                                            {{0, 1}, {0, 2}, {2, 3}, {2, 4}}, "second")};
+  const auto prior = std::make_shared<const TypePrior>(count_type_prior(gs));
+  models::Rng rng(3);
+  models::NavigatorConfig nc = navigator_config(true);
+  nc.residual = true;
+  const models::NavigatorNet net(nc, rng);
+  RoomRunConfig run;
+  run.max_steps = 8;
+  run.map_rule = true;
+  const auto rule = make_prior_room_policy(prior);
+  LearnedRoomPolicy residual(net, false, prior);
+  int episodes = 0;
+  for (const RoomEpisode& e : room_episodes(gs)) {
+    const PredictorGraph& g = gs[static_cast<size_t>(e.graph)];
+    const RoomRun a = run_room_episode(g, e, *rule, run), b = run_room_episode(g, e, residual, run);
+    EXPECT_EQ(a.rooms, b.rooms);
+    EXPECT_EQ(a.success, b.success);
+    ++episodes;
+  }
+  EXPECT_GT(episodes, 5);
+  // without the prior a residual net refuses to score
+  LearnedRoomPolicy bare(net, false);
+  EXPECT_THROW(run_room_episode(gs[0], room_episodes(gs)[0], bare, run), toponav::Error);
+}
