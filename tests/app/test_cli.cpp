@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -288,6 +289,23 @@ TEST(CliOutputs, GenWritesBuildingFoldersOnly) {
   EXPECT_NE(r.err.find("notes.txt"), std::string::npos) << r.err;
   EXPECT_EQ(run("gen --split val --count 1 --quiet --force --out " + dir.string()).code, 0);
   EXPECT_EQ(leftovers(dir.parent_path()), 0);
+}
+
+TEST(CliOutputs, TrainReplacesOnlyItsOwnFiles) {
+  const OutWorld w("train_outputs");
+  const fs::path notes = w.root / "notes.tnw";
+  std::ofstream(notes) << "my notes, not weights";
+  const CliRun r = run("train markov --buildings " + w.buildings.string() + " --out " + notes.string());
+  expect_refused(r, "train markov onto a user's file");
+  EXPECT_NE(r.err.find(notes.string()), std::string::npos) << r.err;
+  const CliRun v = run("train view --buildings " + w.buildings.string() + " --out " + notes.string());
+  expect_refused(v, "train view onto a user's file");
+  std::ifstream in(notes);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "my notes, not weights");
+  // its own table is replaced
+  const fs::path table = w.root / "markov.json";
+  ASSERT_EQ(run("train markov --buildings " + w.buildings.string() + " --out " + table.string()).code, 0);
+  EXPECT_EQ(run("train markov --buildings " + w.buildings.string() + " --out " + table.string()).code, 0);
 }
 
 TEST(CliOutputs, FileOutputsRefuseAFolder) {
