@@ -82,6 +82,15 @@ int cmd_train_view(const TrainArgs& a) {
     if (!tp.quiet) std::fprintf(stderr, "train view: epoch %d/%d  CE %.4f (%.0f s)\n", epoch + 1, opt.epochs, loss, seconds());
   });
   net.set_feature_source(models::weights_checksum(cnn_file));
+  if (!a.calibrate.empty()) {  // temperature scaling on held-out views (the top class does not change)
+    const std::vector<fs::path> held = sim::list_building_folders(a.calibrate);
+    const engine::PanoramaSet hps = panorama_set_for(cnn, held, tp.cache, tp.threads, tp.quiet, "train view (calibration)");
+    const engine::ViewSamples hv = engine::view_samples(cnn, hps, held, cnn.classes());
+    const double before = models::view_nll(net, hv.set);
+    net.set_temperature(models::fit_temperature(net, hv.set));
+    std::fprintf(stderr, "train view: temperature %.3f fit on %d held-out views of %d buildings (NLL %.3f -> %.3f nats)\n",
+                 net.temperature(), hv.set.size(), hv.buildings, before, models::view_nll(net, hv.set));
+  }
   net.save(a.out);
   ui::write_png_atomically(ui::draw_loss_curve({}, curve, "view model: cross-entropy per epoch (seed " + std::to_string(a.seed) + ")"),
                            png);

@@ -202,6 +202,7 @@ struct TrainArgs {
   TrainPerceptionArgs perception;
   std::string pose = "fourier";  //!< localizer: none | raw | fourier
   std::string classifier;        //!< localizer, view: room classifier weights ("" = the shipped one)
+  std::string calibrate;         //!< view: held-out buildings the softmax temperature is fit on ("" = none)
   bool variants = false;         //!< localizer: also train the other two pose variants (<out stem>.<pose>.tnw)
   TrainPredictorArgs predictor;
   TrainNavigatorArgs navigator;

@@ -206,6 +206,8 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
   t->add_option("--pose", tr.pose, "localizer: pose input none | raw | fourier (default fourier, L = 5)")
       ->check(CLI::IsMember({"none", "raw", "fourier"}));
   t->add_option("--classifier", tr.classifier, "localizer, view: room classifier weights (default: resources/models/room_classifier.tnw)");
+  t->add_option("--calibrate", tr.calibrate,
+                "view: buildings held out from --buildings; the softmax temperature is fit on their views (lowest NLL) and stored");
   t->add_flag("--variants", tr.variants, "localizer: also train the other two pose variants next to --out (<stem>.<pose>.tnw)");
 
   {  // navigator; docs/navigation.md

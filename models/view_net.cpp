@@ -63,7 +63,15 @@ Var ViewNet::logits(const Tensor& rows) const {
   return mlp_(constant(std::move(x)));
 }
 
-Tensor ViewNet::probabilities(const Tensor& rows) const { return softmax_rows(logits(rows))->value; }
+Tensor ViewNet::probabilities(const Tensor& rows) const {
+  const Var l = logits(rows);
+  return softmax_rows(temperature_ ? scale(l, 1.0f / *temperature_) : l)->value;
+}
+
+void ViewNet::set_temperature(float t) {
+  if (!std::isfinite(t) || t <= 0.0f || t >= 1e3f) throw Error("view model", "temperature must be in (0, 1000), got " + std::to_string(t));
+  temperature_ = t;
+}
 
 void ViewNet::set_normalisation(const Tensor& rows) {
   if (rows.rank() != 2 || rows.dim(1) != config_.input_dim)
@@ -80,6 +88,7 @@ NamedParams ViewNet::all_params() const {
 void ViewNet::save(const std::filesystem::path& path) const {
   NamedParams p = all_params();
   if (feature_source_) p.emplace_back("features_of", constant(checksum_tensor(*feature_source_)));
+  if (temperature_) p.emplace_back("calibration.temperature", constant(Tensor::from({1}, {*temperature_})));
   save_weights(path, p);
 }
 
@@ -87,9 +96,11 @@ ViewNet ViewNet::load(const std::filesystem::path& path) {
   const NamedTensors file = read_weights(path);
   const Tensor* meta = nullptr;
   const Tensor* source = nullptr;
+  const Tensor* temperature = nullptr;
   for (const auto& [name, t] : file) {
     if (name == "meta") meta = &t;
     if (name == "features_of") source = &t;
+    if (name == "calibration.temperature") temperature = &t;
   }
   if (!meta) throw Error(path.string(), "missing tensor 'meta' (not a view model)");
   const std::vector<float>& m = meta->data;
@@ -117,8 +128,17 @@ ViewNet ViewNet::load(const std::filesystem::path& path) {
   NamedParams p = net.all_params();
   Var source_var = constant(Tensor({2}));
   if (source) p.emplace_back("features_of", source_var);
+  Var temperature_var = constant(Tensor({1}));
+  if (temperature) p.emplace_back("calibration.temperature", temperature_var);
   load_weights(path, p);
   if (source) net.set_feature_source(checksum_from_tensor(source_var->value, path));
+  if (temperature) {
+    try {
+      net.set_temperature(temperature_var->value[0]);
+    } catch (const Error& e) {
+      throw Error(path.string(), e.what());
+    }
+  }
   for (const auto& [name, var] : p)
     for (float v : var->value.data)
       if (!std::isfinite(v)) throw Error(path.string(), "tensor '" + name + "' holds a non-finite value");
@@ -163,6 +183,46 @@ ViewNet train_view_net(const ViewSet& data, ViewNetConfig config, const ViewTrai
     if (progress) progress(epoch, mean_loss);
   }
   return net;
+}
+
+namespace {
+
+/// Mean NLL of the labels under softmax(L / t), L the logits [N, C].
+double nll_at(const Tensor& L, const std::vector<int>& labels, double t) {
+  const int n = L.dim(0), c = L.dim(1);
+  double total = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const float* row = L.data.data() + static_cast<size_t>(i) * c;
+    double mx = -1e300;
+    for (int k = 0; k < c; ++k) mx = std::max(mx, static_cast<double>(row[k]) / t);
+    double z = 0.0;
+    for (int k = 0; k < c; ++k) z += std::exp(static_cast<double>(row[k]) / t - mx);
+    total += mx + std::log(z) - static_cast<double>(row[labels[static_cast<size_t>(i)]]) / t;
+  }
+  return total / n;
+}
+
+}  // namespace
+
+float fit_temperature(const ViewNet& net, const ViewSet& held_out) {
+  if (held_out.size() == 0) throw Error("view model", "no held-out views to fit the temperature on");
+  const Tensor L = net.logits(held_out.rows)->value;
+  // golden-section search on log T (NLL is convex in 1/T)
+  double a = std::log(0.05), b = std::log(50.0);
+  const double g = (std::sqrt(5.0) - 1.0) / 2.0;
+  double c = b - g * (b - a), d = a + g * (b - a);
+  double fc = nll_at(L, held_out.labels, std::exp(c)), fd = nll_at(L, held_out.labels, std::exp(d));
+  for (int it = 0; it < 60; ++it) {
+    if (fc < fd) b = d, d = c, fd = fc, c = b - g * (b - a), fc = nll_at(L, held_out.labels, std::exp(c));
+    else a = c, c = d, fc = fd, d = a + g * (b - a), fd = nll_at(L, held_out.labels, std::exp(d));
+  }
+  return static_cast<float>(std::exp((a + b) / 2.0));
+}
+
+double view_nll(const ViewNet& net, const ViewSet& data) {
+  if (data.size() == 0) return 0.0;
+  const Tensor L = net.logits(data.rows)->value;
+  return nll_at(L, data.labels, net.temperature());
 }
 
 double view_top1(const ViewNet& net, const ViewSet& data) {

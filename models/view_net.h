@@ -44,8 +44,14 @@ class ViewNet {
   const std::string& classes() const { return config_.classes; }
   /// Logits [N, C] of raw rows [N, input_dim] (standardised inside).
   Var logits(const Tensor& rows) const;
-  /// Softmax probabilities [N, C]. @throws Error on a wrong width or a non-finite value.
+  /// Softmax probabilities [N, C] of logits / temperature(). @throws Error on a wrong width or a
+  /// non-finite value.
   Tensor probabilities(const Tensor& rows) const;
+  /// Temperature scaling (calibration): probabilities are softmax(logits / T); 1 unless set
+  /// (fit_temperature on held-out views). Stored as 'calibration.temperature' when set.
+  float temperature() const { return temperature_.value_or(1.0f); }
+  /// @throws Error unless 0 < t < 1e3 and finite
+  void set_temperature(float t);
 
   /// The room classifier whose feature maps the rows came from (its weight file's checksum).
   std::optional<uint32_t> feature_source() const { return feature_source_; }
@@ -60,6 +66,7 @@ class ViewNet {
   MLP mlp_;
   Var mean_, inv_std_, meta_;
   std::optional<uint32_t> feature_source_;
+  std::optional<float> temperature_;
 };
 
 struct ViewTraining {
@@ -74,6 +81,13 @@ struct ViewTraining {
 /// Deterministic given the seed. @throws Error on an empty set or mismatched shapes.
 ViewNet train_view_net(const ViewSet& data, ViewNetConfig config, const ViewTraining& opt,
                        std::vector<float>* loss_curve = nullptr, const std::function<void(int, float)>& progress = {});
+
+/// The temperature T minimising the mean negative log-likelihood of `held_out`'s labels under
+/// softmax(logits / T) (golden-section search on log T over [0.05, 50]); the top class of every
+/// row is unchanged by it. @throws Error on an empty set.
+float fit_temperature(const ViewNet& net, const ViewSet& held_out);
+/// Mean negative log-likelihood of the labels under net.probabilities (nats).
+double view_nll(const ViewNet& net, const ViewSet& data);
 
 /// Share of rows whose top class is their label (0 for an empty set).
 double view_top1(const ViewNet& net, const ViewSet& data);

@@ -135,3 +135,37 @@ TEST(ViewNet, BadInputAndBadFilesAreOneLineErrors) {
   EXPECT_THROW(ViewNet::load(d / "text.tnw"), Error);
   EXPECT_THROW(ViewNet::load(d / "missing.tnw"), Error);
 }
+
+TEST(ViewNet, TemperatureFitOnHeldOutViewsLowersTheirNllAndKeepsTheTopClass) {
+  // an overconfident net: few rows, a fifth of the labels wrong, many epochs
+  auto noisy = [](uint64_t seed, int n) {
+    ViewSet s = toy_views(seed, n);
+    Rng rng(seed + 100);
+    for (int& l : s.labels)
+      if (rng.uniform() < 0.2) l = (l + 1) % 3;
+    return s;
+  };
+  const ViewSet train = noisy(5, 90), held = noisy(6, 400);
+  ViewTraining opt;
+  opt.epochs = 150;
+  opt.batch = 16;
+  ViewNet net = train_view_net(train, toy_config(), opt);
+  const double top1 = view_top1(net, held), before = view_nll(net, held);
+  const float t = fit_temperature(net, held);
+  EXPECT_GT(t, 1.0f);  // softer than trained
+  net.set_temperature(t);
+  const double after = view_nll(net, held);
+  EXPECT_LT(after, before);
+  EXPECT_DOUBLE_EQ(view_top1(net, held), top1);
+  for (float f : {0.8f, 1.25f}) {  // a minimum
+    ViewNet other = net;
+    other.set_temperature(t * f);
+    EXPECT_GE(view_nll(other, held), after - 1e-6);
+  }
+  const fs::path d = scratch("temperature");
+  net.save(d / "t.tnw");
+  EXPECT_FLOAT_EQ(ViewNet::load(d / "t.tnw").temperature(), t);
+  EXPECT_FLOAT_EQ(ViewNet(toy_config(), *std::make_unique<Rng>(1)).temperature(), 1.0f);
+  EXPECT_THROW(net.set_temperature(0.0f), Error);
+  EXPECT_THROW(net.set_temperature(std::numeric_limits<float>::quiet_NaN()), Error);
+}
