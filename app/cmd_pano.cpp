@@ -1,5 +1,6 @@
 // toponav pano: render one panorama of a building viewpoint to a PNG.
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -39,6 +40,15 @@ int cmd_pano(const PanoArgs& a) {
   toponav::check_output_file(a.out);
   int width = 0, height = 0;
   parse_size(a.size, width, height);
+  auto shown = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return std::string(buf);
+  };
+  if (!std::isfinite(a.heading_deg) || std::abs(a.heading_deg) > 1e6)
+    throw sim::Error("--heading", "not a finite angle in degrees (|value| <= 1e6): " + shown(a.heading_deg));
+  if (!std::isfinite(a.elevation_deg) || std::abs(a.elevation_deg) > 90.0)
+    throw sim::Error("--elevation", "not an angle in [-90, 90] degrees: " + shown(a.elevation_deg));
   if (a.kind != "rgb" && a.kind != "depth" && a.kind != "region" && a.kind != "object")
     throw sim::Error("--kind", "expected rgb, depth, region or object, got '" + a.kind + "'");
 

@@ -265,6 +265,19 @@ PanoramaRenderer::PanoramaRenderer(const Building& building, RenderConfig config
 
 PanoramaRenderer::~PanoramaRenderer() = default;
 
+namespace {
+
+/// Rays from a non-finite or float-overflowing pose abort inside Embree: refuse them here, where
+/// every render starts.
+void check_pose(const Eigen::Vector3f& position, double heading, double elevation) {
+  if (!position.allFinite() || position.cwiseAbs().maxCoeff() > 1e6f)
+    throw Error("camera", "position is not finite or beyond 1e6 m");
+  if (!std::isfinite(heading) || std::abs(heading) > 1e6 || !std::isfinite(elevation) || std::abs(elevation) > 1e6)
+    throw Error("camera", "heading or elevation is not a finite angle");
+}
+
+}  // namespace
+
 RenderOutput PanoramaRenderer::render_panorama(const Eigen::Vector3f& position, double heading,
                                                int width, int height, double elevation) const {
   RenderOutput out;
@@ -276,6 +289,7 @@ void PanoramaRenderer::render_panorama_into(RenderOutput& out, const Eigen::Vect
                                             double heading, int width, int height,
                                             double elevation) const {
   check_size(width, height);
+  check_pose(position, heading, elevation);
   Camera cam;
   cam.frame = camera_frame(heading, elevation);
   cam.width = width;
@@ -298,6 +312,7 @@ void PanoramaRenderer::render_panorama_into(RenderOutput& out, const Eigen::Vect
 RenderOutput PanoramaRenderer::render_perspective(const Eigen::Vector3f& position, double heading,
                                                   double elevation, double vfov, int width,
                                                   int height) const {
+  check_pose(position, heading, elevation);
   check_size(width, height);
   if (!(vfov > 0 && vfov < kPi)) throw Error("render", "vfov must be in (0, pi) radians");
   Camera cam;

@@ -101,6 +101,14 @@ TEST(Cli, GenInfoMapPanoEndToEnd) {
   EXPECT_NE(bad.code, 0);
   EXPECT_EQ(lines(bad.err), 1) << bad.err;
   EXPECT_FALSE(fs::exists(png.string() + ".2.png"));
+  for (const char* h : {"nan", "inf", "-inf"}) {  // used to abort inside Embree
+    const CliRun r = run("pano " + b.string() + " --viewpoint " + vp + " --heading " + h + " --out " + png.string() + ".3.png");
+    EXPECT_NE(r.code, 0) << h;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("--heading"), std::string::npos) << r.err;
+  }
+  EXPECT_NE(run("pano " + b.string() + " --viewpoint " + vp + " --elevation nan --out " + png.string() + ".3.png").code, 0);
+  EXPECT_FALSE(fs::exists(png.string() + ".3.png"));
 }
 
 TEST(Cli, CorruptBuildingIsAOneLineErrorNamingTheFile) {

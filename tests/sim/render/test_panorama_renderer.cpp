@@ -253,6 +253,14 @@ TEST(PanoramaRenderer, RejectsGraphOnlyBuildingsAndBadInput) {
   const PanoramaRenderer r(room_building());
   EXPECT_THROW(r.render_panorama(kCamera, 0, 0, 16), Error);
   EXPECT_THROW(r.render_perspective(kCamera, 0, 0, 0.0, 16, 16), Error);
+  // a non-finite or overflowing pose is refused before any ray reaches Embree
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(r.render_panorama(kCamera, nan, 16, 8), Error);
+  EXPECT_THROW(r.render_panorama(kCamera, inf, 16, 8), Error);
+  EXPECT_THROW(r.render_panorama(kCamera, 0.0, 16, 8, nan), Error);
+  EXPECT_THROW(r.render_perspective(kCamera, nan, 0.0, 1.0, 16, 16), Error);
+  EXPECT_THROW(r.render_panorama(Eigen::Vector3f(std::numeric_limits<float>::infinity(), 0.f, 1.5f), 0.0, 16, 8), Error);
+  EXPECT_THROW(r.render_panorama(Eigen::Vector3f(1e30f, 0.f, 1.5f), 0.0, 16, 8), Error);
 
   Building broken = room_building();
   broken.mesh->tri_material[3] = 99;
