@@ -1,6 +1,7 @@
 #include "sim/import/mp3d_format.h"
 
 #include <charconv>
+#include <cmath>
 #include <set>
 
 #include "sim/error.h"
@@ -19,6 +20,29 @@ bool parse_decimal(const std::string& s, int& out) {
   const char* end = s.data() + s.size();
   auto [ptr, ec] = std::from_chars(s.data(), end, out);
   return ec == std::errc() && ptr == end;
+}
+
+/// Why a row-major 4×4 connectivity pose is not a rigid transform with a float-safe translation,
+/// or null: real MP3D rotations are orthonormal to 6e-6 (8,786 poses), so 1e-3 is generous.
+const char* not_rigid(const json& p) {
+  double m[16];
+  for (int k = 0; k < 16; ++k) {
+    m[k] = p[static_cast<size_t>(k)].get<double>();
+    if (!std::isfinite(m[k])) return "a non-finite entry";
+  }
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(m[4 * k + 3]) > 1e6) return "translation beyond 1e6 m";
+  if (std::abs(m[12]) > 1e-6 || std::abs(m[13]) > 1e-6 || std::abs(m[14]) > 1e-6 || std::abs(m[15] - 1.0) > 1e-6)
+    return "last row is not 0 0 0 1";
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) {
+      double d = 0.0;
+      for (int k = 0; k < 3; ++k) d += m[4 * k + a] * m[4 * k + b];
+      if (std::abs(d - (a == b ? 1.0 : 0.0)) > 1e-3) return "rotation is not orthonormal";
+    }
+  const double det = m[0] * (m[5] * m[10] - m[6] * m[9]) - m[1] * (m[4] * m[10] - m[6] * m[8]) + m[2] * (m[4] * m[9] - m[5] * m[8]);
+  if (det < 0) return "rotation is a reflection";
+  return nullptr;
 }
 
 std::vector<uint8_t> bool_array(const json& j, size_t n, const fs::path& file,
@@ -56,6 +80,7 @@ NavGraph parse_connectivity(const json& conn, const fs::path& file) {
     for (const json& x : e["pose"])
       if (!x.is_number()) throw Error(file.string(), where + ": pose holds a non-number");
     const json& pose = e["pose"];
+    if (const char* why = not_rigid(pose)) throw Error(file.string(), where + ": pose is not a rigid transform (" + why + ")");
     vp.position = {pose[3].get<double>(), pose[7].get<double>(), pose[11].get<double>()};
     if (!e.contains("included") || !e["included"].is_boolean())
       throw Error(file.string(), where + ": lacks a boolean included");

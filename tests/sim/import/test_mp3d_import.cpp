@@ -209,6 +209,13 @@ TEST_F(Mp3dImport, BadInputIsAOneLineErrorAndLeavesOutUntouched) {
       {"no label_info", [&] { labels_.erase("label_info"); }, labels},
       {"pose of 15 numbers", [&] { conn_b_[1]["pose"].erase(0); }, conn_b},
       {"pose with a string", [&] { conn_b_[1]["pose"][4] = "x"; }, conn_b},
+      {"pose of sixteen 1e308s", [&] { conn_b_[1]["pose"] = std::vector<double>(16, 1e308); }, conn_b},
+      {"pose translation overflowing float", [&] { conn_b_[1]["pose"][3] = 1e39; }, conn_b},
+      {"pose with a scaled rotation", [&] { conn_b_[1]["pose"][0] = 2.0; }, conn_b},
+      {"pose with a bad last row", [&] { conn_b_[1]["pose"][12] = 1.0; }, conn_b},
+      {"pose that mirrors", [&] {
+         for (int k : {0, 4, 8}) conn_b_[1]["pose"][static_cast<size_t>(k)] = -conn_b_[1]["pose"][static_cast<size_t>(k)].get<double>();
+       }, conn_b},
       {"unobstructed too long", [&] { conn_b_[2]["unobstructed"].push_back(false); }, conn_b},
       {"no unobstructed", [&] { conn_b_[0].erase("unobstructed"); }, conn_b},
       {"no image_id", [&] { conn_b_[0].erase("image_id"); }, conn_b},
