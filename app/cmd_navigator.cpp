@@ -76,7 +76,6 @@ int train_viewpoint(const TrainArgs& a, const engine::AgentSpec& spec, int epoch
 int train_room(const TrainArgs& a, const engine::AgentSpec& spec, int epochs, const fs::path& out, const fs::path& curve) {
   const TrainNavigatorArgs& n = a.navigator;
   if (spec.subgoal_oracle) throw sim::Error("--agent", "G* is not built at room level (use G: the CGGN)");
-  if (n.residual) throw sim::Error("--residual", "viewpoint level only (the room level has no heuristic to correct)");
   const std::vector<engine::PredictorGraph> graphs = engine::load_predictor_graphs(a.buildings);
   std::shared_ptr<const engine::Predictor> predictor;
   if (spec.subgoal) predictor = predictor_for(spec, n.predictor);
@@ -90,6 +89,8 @@ int train_room(const TrainArgs& a, const engine::AgentSpec& spec, int epochs, co
   engine::RoomTraining opt;
   opt.seed = a.seed;
   opt.epochs = epochs;
+  if (n.residual)  // the rule it corrects: rule_dfs_prior's type prior, counted on the same graphs
+    opt.residual_on = std::make_shared<const engine::TypePrior>(engine::count_type_prior(graphs));
   if (!a.perception.quiet)
     std::fprintf(stderr, "train navigator: room level, %s (%s, %s perception), %zu graphs, %zu episodes, %d epochs\n",
                  spec.str().c_str(), spec.subgoal ? "graph + CGGN" : "Baseline: no graph",

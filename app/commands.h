@@ -191,7 +191,7 @@ struct TrainNavigatorArgs {
   std::string predictor;          //!< G's weights ("" = the shipped CGGN)
   int max_steps = 15;
   int count = 1000;               //!< viewpoint level: training episodes generated on the buildings
-  bool residual = false;          //!< viewpoint level: the net corrects the heuristic's scores
+  bool residual = false;          //!< the net corrects a rule: the heuristic (viewpoint level), rule_dfs_prior (room level)
 };
 
 struct TrainArgs {

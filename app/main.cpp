@@ -214,8 +214,8 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
     auto& tn = tr.navigator;
     t->add_option("--agent", tn.agent, "navigator: the variant's SPEC (G: graph + CGGN; no G: the Baseline; P*: perfect types; P, M: rule layers)");
     t->add_flag("--residual", tn.residual,
-                "navigator, viewpoint level: the net learns a correction to the heuristic's scores (logits = a * heuristic + net; "
-                "untrained, it scores as the heuristic)");
+                "navigator: the net learns a correction to a rule's scores (logits = a * rule + net; untrained, it scores as the "
+                "rule): the heuristic at viewpoint level, rule_dfs_prior's type prior (counted on --buildings) at room level");
     t->add_option("--level", tn.level, "navigator: viewpoint (default) | room")->check(CLI::IsMember({"viewpoint", "room"}));
     t->add_option("--count", tn.count, "navigator, viewpoint level: area episodes generated on --buildings (default 1000)")->check(CLI::Range(1, 1000000));
     t->add_option("--max-steps", tn.max_steps, "navigator: steps per training episode (default 15)")->check(CLI::Range(1, 1000));

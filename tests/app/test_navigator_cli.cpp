@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
+#include "models/navigator_net.h"
 #include "tests/app/cli_run.h"
 
 namespace fs = std::filesystem;
@@ -66,4 +67,10 @@ TEST(NavigatorCli, StudentForcingLowersTheLossAndTheNavigatorBeatsRandom) {
   ASSERT_EQ(room.code, 0) << room.err;
   EXPECT_EQ(epoch_losses(room.err).size(), 2u);
   EXPECT_TRUE(fs::exists(dir / "room.tnw"));
+  // ... and residual on rule_dfs_prior's type prior, which the file says
+  const toponav::test::CliRun residual = run("train navigator --level room --residual --buildings " + (dir / "train").string() +
+                                             " --agent P*,M --epochs 1 --out " + (dir / "room_residual.tnw").string());
+  ASSERT_EQ(residual.code, 0) << residual.err;
+  EXPECT_TRUE(toponav::models::NavigatorNet::load(dir / "room_residual.tnw").config().residual);
+  EXPECT_FALSE(toponav::models::NavigatorNet::load(dir / "room.tnw").config().residual);
 }
