@@ -12,16 +12,36 @@ namespace {
 int rows_of(const Tensor& t) { return static_cast<int>(t.mat().rows()); }
 int cols_of(const Tensor& t) { return static_cast<int>(t.mat().cols()); }
 
+/// Calls body(i) for every i in [0, n): in chunks over the threads when n is large (message
+/// passing makes tensors of a million entries), in one loop when small. Each i is written by one
+/// thread only, so the result is the same for any thread count.
+template <class F>
+void elementwise(size_t n, F body) {
+  constexpr size_t kChunk = 1 << 15;
+  if (n < 2 * kChunk) {
+    for (size_t i = 0; i < n; ++i) body(i);
+    return;
+  }
+  const int chunks = static_cast<int>((n + kChunk - 1) / kChunk);
+  parallel_for(chunks, [&](int c) {
+    const size_t end = std::min(n, (static_cast<size_t>(c) + 1) * kChunk);
+    for (size_t i = static_cast<size_t>(c) * kChunk; i < end; ++i) body(i);
+  });
+}
+
 /// Elementwise unary op whose derivative is a function of the input x and output y.
 template <class F, class D>
 Var unary(const Var& a, F f, D dfdx) {
   Tensor y(a->value.shape);
-  for (size_t i = 0; i < y.size(); ++i) y[i] = f(a->value[i]);
+  float* out = y.data.data();
+  const float* in = a->value.data.data();
+  elementwise(y.size(), [&](size_t i) { out[i] = f(in[i]); });
   return make_node(std::move(y), {a}, [dfdx](Node& self) {
     Node& x = *self.parents[0];
     if (!x.requires_grad) return;
-    Tensor& g = x.grad_buffer();
-    for (size_t i = 0; i < g.size(); ++i) g[i] += self.grad[i] * dfdx(x.value[i], self.value[i]);
+    float* g = x.grad_buffer().data.data();
+    const float *gy = self.grad.data.data(), *xv = x.value.data.data(), *yv = self.value.data.data();
+    elementwise(self.value.size(), [&](size_t i) { g[i] += gy[i] * dfdx(xv[i], yv[i]); });
   });
 }
 
@@ -52,12 +72,17 @@ Var transpose(const Var& a) {
 Var add(const Var& a, const Var& b) {
   assert(a->value.size() == b->value.size());
   Tensor y = a->value;
-  for (size_t i = 0; i < y.size(); ++i) y[i] += b->value[i];
+  {
+    float* out = y.data.data();
+    const float* bv = b->value.data.data();
+    elementwise(y.size(), [&](size_t i) { out[i] += bv[i]; });
+  }
   return make_node(std::move(y), {a, b}, [](Node& self) {
     for (auto& p : self.parents)
       if (p->requires_grad) {
-        Tensor& g = p->grad_buffer();
-        for (size_t i = 0; i < g.size(); ++i) g[i] += self.grad[i];
+        float* g = p->grad_buffer().data.data();
+        const float* gy = self.grad.data.data();
+        elementwise(self.grad.size(), [&](size_t i) { g[i] += gy[i]; });
       }
   });
 }
@@ -67,17 +92,24 @@ Var sub(const Var& a, const Var& b) { return add(a, scale(b, -1.0f)); }
 Var mul(const Var& a, const Var& b) {
   assert(a->value.size() == b->value.size());
   Tensor y = a->value;
-  for (size_t i = 0; i < y.size(); ++i) y[i] *= b->value[i];
+  {
+    float* out = y.data.data();
+    const float* bv = b->value.data.data();
+    elementwise(y.size(), [&](size_t i) { out[i] *= bv[i]; });
+  }
   return make_node(std::move(y), {a, b}, [](Node& self) {
     Node& A = *self.parents[0];
     Node& B = *self.parents[1];
+    const float* gy = self.grad.data.data();
     if (A.requires_grad) {
-      Tensor& g = A.grad_buffer();
-      for (size_t i = 0; i < g.size(); ++i) g[i] += self.grad[i] * B.value[i];
+      float* g = A.grad_buffer().data.data();
+      const float* bv = B.value.data.data();
+      elementwise(self.grad.size(), [&](size_t i) { g[i] += gy[i] * bv[i]; });
     }
     if (B.requires_grad) {
-      Tensor& g = B.grad_buffer();
-      for (size_t i = 0; i < g.size(); ++i) g[i] += self.grad[i] * A.value[i];
+      float* g = B.grad_buffer().data.data();
+      const float* av = A.value.data.data();
+      elementwise(self.grad.size(), [&](size_t i) { g[i] += gy[i] * av[i]; });
     }
   });
 }

@@ -51,6 +51,7 @@ add_executable(toponav_tests
   models/test_same_room.cpp
   models/test_room_classifier.cpp
   models/test_allocator.cpp
+  models/test_parallel.cpp
   models/test_cggn.cpp
   models/test_view_net.cpp
   engine/test_predictor.cpp
