@@ -8,6 +8,8 @@
 #include "sim/building_io.h"
 #include "sim/error.h"
 #include "ui/top_down_map.h"
+#include "ui/trace_map.h"
+#include "engine/trace.h"
 
 namespace toponav::app {
 
@@ -27,7 +29,20 @@ int cmd_map(const MapArgs& a) {
       throw sim::Error(a.building, problem);
     }
   }
-  ui::write_png_atomically(ui::draw_top_down_map(b, cfg).image, a.out);
+  if (a.trace.empty()) {
+    ui::write_png_atomically(ui::draw_top_down_map(b, cfg).image, a.out);
+    return 0;
+  }
+  const engine::Trace t = engine::load_trace(a.trace);
+  if (t.building != b.id)
+    throw sim::Error(a.trace, "a trace of building " + t.building + ", not of " + b.id + " (" + a.building + ")");
+  cv::Mat img;
+  try {
+    img = ui::draw_trace_map(b, t, cfg);
+  } catch (const std::invalid_argument& e) {
+    throw sim::Error(a.trace, e.what());
+  }
+  ui::write_png_atomically(img, a.out);
   return 0;
 }
 

@@ -63,6 +63,7 @@ struct MapArgs {
   std::string building;
   std::string out;
   int floor = -1;  //!< -1 = all floors side by side
+  std::string trace;  //!< draw this trace's path, shortest path and goal rooms
 };
 int cmd_map(const MapArgs& a);
 
@@ -261,6 +262,14 @@ struct EvalPerceptionArgs {
   bool quiet = false;
 };
 int cmd_eval_perception(const EvalPerceptionArgs& a);
+
+struct ExportArgs {
+  std::string trace;
+  int step = 0;
+  std::string format = "json";  //!< json | dot
+  std::string out;              //!< "" = stdout
+};
+int cmd_export(const ExportArgs& a);
 
 struct RenderArgs {
   std::string trace;        //!< one trace file

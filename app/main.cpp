@@ -91,6 +91,7 @@ void add_world_commands(CLI::App& app, SubcommandTable& table) {
   ma->add_option("building", map.building, "BUILDING_DIR")->required();
   ma->add_option("--out", map.out, "output PNG")->required();
   ma->add_option("--floor", map.floor, "one floor only (default: all floors side by side)");
+  ma->add_option("--trace", map.trace, "draw this trace's path, the shortest path and the goal rooms (a trace of this building)");
 
   auto* ec = app.add_subcommand("eval-colour",
                                 "nearest-mean-colour room classifier: how much a panorama's mean colour gives its room type away");
@@ -295,6 +296,15 @@ void add_debugger_commands(CLI::App& app, SubcommandTable& table) {
   rd->add_option("--tween", rend.tween,
                  "videos: N frames per step, the N-1 in-between ones seen along the hop (played N times faster)");
   add_force_flag(rd, rend.force);
+
+  auto* ex = app.add_subcommand("export", "one step's scene graph, imagined rooms included, as JSON or Graphviz DOT");
+  ExportArgs& exp = command<ExportArgs>(table, ex, cmd_export);
+  ex->add_option("--trace", exp.trace, "a trace file (eval's RESULTS_DIR/traces/ID.json)")->required();
+  ex->add_option("--step", exp.step, "the step, 0-based")->required()->check(CLI::NonNegativeNumber);
+  ex->add_option("--format", exp.format, "json | dot (render DOT with Graphviz: dot -Tpng)")
+      ->check(CLI::IsMember({"json", "dot"}))
+      ->capture_default_str();
+  ex->add_option("--out", exp.out, "output file (default: standard output)");
 
   auto* gu = app.add_subcommand("gui", "the debugger in a window");
   GuiArgs& gui = command<GuiArgs>(table, gu, cmd_gui);

@@ -5,8 +5,10 @@ add_library(toponav_engine
   episode_generator.cpp
   metrics.cpp
   results_io.cpp
+  results_csv.cpp
   agent_spec.cpp
   scene_graph.cpp
+  scene_graph_export.cpp
   ground_truth.cpp
   perception.cpp
   type_markov.cpp

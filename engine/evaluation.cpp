@@ -10,6 +10,7 @@
 #include "core/atomic_file.h"
 #include "engine/hindsight.h"
 #include "engine/results_io.h"
+#include "engine/results_csv.h"
 #include "engine/trace.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
@@ -130,6 +131,8 @@ void write_results_dir(const EvalConfig& cfg, const EvalSummary& summary, const 
   save_results(results, tmp / "results.json");
   save_outcomes(outcomes, tmp / "outcomes.json");
   save_metrics(summary.metrics, summary.slots, tmp / "metrics.json");
+  save_outcomes_csv(outcomes, tmp / "outcomes.csv");
+  save_metrics_csv(summary.metrics, summary.slots, tmp / "metrics.csv");
   fs::create_directory(tmp / "traces");
   if (cfg.write_traces)
     for (const JobResult& r : out) {
@@ -166,7 +169,8 @@ std::map<std::string, EpisodeWorld> load_episode_worlds(const fs::path& building
 
 const toponav::OutputLayout& results_dir_layout() {
   static const toponav::OutputLayout layout{
-      {"results.json"}, {"outcomes.json"}, {"metrics.json"}, {"traces", /*folder=*/true}};
+      {"results.json"}, {"outcomes.json"}, {"metrics.json"}, {"outcomes.csv"}, {"metrics.csv"},
+      {"traces", /*folder=*/true}};
   return layout;
 }
 

@@ -149,11 +149,34 @@ StepRecord step_from(const json& j, SceneGraph& graph) {
   }
   graph.room_edges = g.at("room_edges").get<std::vector<std::pair<int, int>>>();
   graph.camera_edges = g.at("camera_edges").get<std::vector<std::pair<int, int>>>();
+  // every index a panel or an export follows must name a node of this graph
+  const int rooms = static_cast<int>(graph.rooms.size()), cameras = static_cast<int>(graph.cameras.size());
+  for (int i = 0; i < rooms; ++i)
+    if (graph.rooms[static_cast<size_t>(i)].id != i) throw std::runtime_error("room ids out of order");
+  for (const CameraNode& c : graph.cameras)
+    if (c.room < 0 || c.room >= rooms) throw std::runtime_error("camera " + std::to_string(c.id) + " names an unknown room");
+  auto check_edges = [](const std::vector<std::pair<int, int>>& edges, int n, const char* what) {
+    for (const auto& [a, b] : edges)
+      if (a < 0 || b < 0 || a >= n || b >= n || a == b)
+        throw std::runtime_error(std::string(what) + " (" + std::to_string(a) + ", " + std::to_string(b) +
+                                 ") names an unknown node");
+  };
+  check_edges(graph.room_edges, rooms, "room edge");
+  check_edges(graph.camera_edges, cameras, "camera edge");
+  if (r.camera < -1 || r.camera >= cameras || r.room < -1 || r.room >= rooms)
+    throw std::runtime_error("the step's camera or room names an unknown node");
   r.graph = graph;
   const json& p = j.at("prediction");
   r.prediction.source = p.at("source").get<std::string>();
   for (const auto& n : p.at("nodes")) r.prediction.nodes.push_back({dist_from(n.at("probs")), n.at("true_region").get<int>()});
   r.prediction.edge_probs = p.at("edge_probs").get<std::vector<std::vector<double>>>();
+  if (r.prediction.edge_probs.size() > r.prediction.nodes.size() + 1)
+    throw std::runtime_error("more imagined edge rows than imagined nodes");
+  for (size_t i = 0; i < r.prediction.edge_probs.size(); ++i)
+    if (r.prediction.edge_probs[i].size() > i) throw std::runtime_error("imagined edge row " + std::to_string(i) + " is too long");
+  for (size_t i = 0; i < r.prediction.edge_probs.size(); ++i)
+    for (double v : r.prediction.edge_probs[i])
+      if (!(v >= 0.0 && v <= 1.0)) throw std::runtime_error("an imagined edge probability is not in [0, 1]");
   for (const auto& c : j.at("candidates")) {
     CandidateRecord cr;
     cr.viewpoint = c.at("viewpoint").get<std::string>();

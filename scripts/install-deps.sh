@@ -6,7 +6,7 @@ PKGS=(
   libeigen3-dev libopencv-dev libassimp-dev libembree-dev libosmesa6-dev libimgui-dev libglfw3-dev
   nlohmann-json3-dev libgtest-dev libgmock-dev libcli11-dev libbenchmark-dev
   xvfb ffmpeg libgl1-mesa-dri mesa-utils
-  sweethome3d-furniture libmeshoptimizer-dev libzip-dev fonts-dejavu-core jq
+  sweethome3d-furniture libmeshoptimizer-dev libzip-dev fonts-dejavu-core jq graphviz
 )
 missing=()
 for p in "${PKGS[@]}"; do

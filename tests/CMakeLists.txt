@@ -29,6 +29,7 @@ add_executable(toponav_tests
   engine/test_agent.cpp
   engine/test_trace.cpp
   engine/test_eval.cpp
+  engine/test_results_csv.cpp
   engine/test_outcome_diff.cpp
   engine/test_learned_perception.cpp
   engine/test_mapping_metrics.cpp
@@ -38,6 +39,7 @@ add_executable(toponav_tests
   ui/test_top_down_map.cpp
   ui/test_panels.cpp
   app/debugger/test_render_cli.cpp
+  app/debugger/test_export_cli.cpp
   app/test_cli.cpp
   app/test_perception_cli.cpp
   app/test_predictor_cli.cpp

@@ -7,6 +7,7 @@ pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 add_library(toponav_ui
   palette.cpp
   top_down_map.cpp
+  trace_map.cpp
   frame_layout.cpp
   draw_util.cpp
   header_panel.cpp

@@ -13,6 +13,7 @@
 #include "engine/evaluation.h"
 #include "engine/geodesic.h"
 #include "engine/results_io.h"
+#include "engine/results_csv.h"
 #include "engine/trace.h"
 #include "sim/building_io.h"
 #include "sim/procgen/generator.h"
@@ -94,7 +95,24 @@ TEST(Eval, WritesTheResultsDirectory) {
   const fs::path out = fixture().parent_path() / "results_gpm";
   const EvalSummary s = run_eval(config("G,P~,M", 2, out));
   EXPECT_GT(s.entries, 20);
-  for (const char* f : {"results.json", "outcomes.json", "metrics.json"}) EXPECT_TRUE(fs::exists(out / f)) << f;
+  for (const char* f : {"results.json", "outcomes.json", "metrics.json", "outcomes.csv", "metrics.csv"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  {  // the CSV twins hold what the JSON files hold
+    const auto json_rows = load_outcomes(out / "outcomes.json"), csv_rows = load_outcomes_csv(out / "outcomes.csv");
+    ASSERT_EQ(csv_rows.size(), json_rows.size());
+    for (size_t i = 0; i < csv_rows.size(); ++i) {
+      EXPECT_EQ(csv_rows[i].instr_id, json_rows[i].instr_id);
+      EXPECT_EQ(csv_rows[i].success, json_rows[i].success);
+      EXPECT_EQ(csv_rows[i].path_length, json_rows[i].path_length);
+      EXPECT_EQ(csv_rows[i].nav_error, json_rows[i].nav_error);
+      EXPECT_EQ(csv_rows[i].tags, json_rows[i].tags);
+    }
+    const auto mj = load_metrics(out / "metrics.json"), mc = load_metrics_csv(out / "metrics.csv");
+    EXPECT_EQ(mc.metrics.sr, mj.metrics.sr);
+    EXPECT_EQ(mc.metrics.spl, mj.metrics.spl);
+    EXPECT_EQ(mc.metrics.stop_confusion, mj.metrics.stop_confusion);
+    EXPECT_EQ(mc.slots, mj.slots);
+  }
   int traces = 0;
   for (const auto& e : fs::directory_iterator(out / "traces")) {
     EXPECT_EQ(e.path().extension(), ".json");

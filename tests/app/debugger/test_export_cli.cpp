@@ -1,0 +1,194 @@
+// `toponav export` (a step's scene graph as JSON and DOT), `toponav map --trace` and eval's CSV
+// files, end to end through the executable on a generated building.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <regex>
+#include <set>
+
+#include "engine/trace.h"
+#include "tests/app/cli_run.h"
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using toponav::test::CliRun;
+
+namespace {
+
+CliRun run(const std::string& args) { return toponav::test::run_toponav("export_cli", args); }
+
+std::string text_of(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+/// One generated building, a few episodes, and a G,P*,M run (the shipped CGGN imagines rooms).
+struct World {
+  // per process: ctest runs this file's tests as parallel processes
+  fs::path root = fs::path(TOPONAV_TEST_OUTPUT) / "export_cli" / ("world_" + std::to_string(::getpid()));
+  fs::path buildings = root / "buildings", results = root / "results";
+  fs::path trace;  // the longest trace
+  World() {
+    fs::remove_all(root);
+    fs::create_directories(root);
+    EXPECT_EQ(run("gen --split test --count 1 --seed 5 --quiet --out " + buildings.string()).code, 0);
+    EXPECT_EQ(run("episodes --buildings " + buildings.string() + " --count 4 --seed 0 --out " + (root / "e.json").string()).code, 0);
+    const CliRun r = run("eval --buildings " + buildings.string() + " --episodes " + (root / "e.json").string() +
+                         " --agent G,P*,M --quiet --out " + results.string());
+    EXPECT_EQ(r.code, 0) << r.err;
+    size_t best = 0;
+    for (const auto& e : fs::directory_iterator(results / "traces")) {
+      const size_t steps = toponav::engine::load_trace(e.path()).steps.size();
+      if (steps > best) best = steps, trace = e.path();
+    }
+  }
+};
+
+const World& world() {
+  static const World w;
+  return w;
+}
+
+}  // namespace
+
+TEST(ExportCli, JsonHoldsTheStepsGraphImaginedRoomsAndTrueRegions) {
+  const World& w = world();
+  ASSERT_FALSE(w.trace.empty());
+  const toponav::engine::Trace t = toponav::engine::load_trace(w.trace);
+  const int k = static_cast<int>(t.steps.size()) - 1;
+  const fs::path out = w.root / "step.json";
+  const CliRun r = run("export --trace " + w.trace.string() + " --step " + std::to_string(k) + " --format json --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(text_of(out));
+  const auto& rec = t.steps[static_cast<size_t>(k)];
+  EXPECT_EQ(j.at("step"), k);
+  EXPECT_EQ(j.at("viewpoint"), rec.viewpoint);
+  EXPECT_EQ(j.at("rooms").size(), rec.graph.rooms.size());
+  EXPECT_EQ(j.at("cameras").size(), rec.graph.cameras.size());
+  EXPECT_EQ(j.at("room_edges").size(), rec.graph.room_edges.size());
+  EXPECT_EQ(j.at("current_room"), rec.room);
+  ASSERT_EQ(j.at("imagined").size(), rec.prediction.nodes.size());
+  EXPECT_GT(rec.prediction.nodes.size(), 0u) << "G should imagine rooms at the last step";
+  // every camera's true region is the region of the step that added it
+  for (const json& c : j.at("cameras")) {
+    const int step = c.at("step");
+    EXPECT_EQ(c.at("true_region"), t.steps[static_cast<size_t>(step)].truth.region);
+  }
+  // a room's class distribution sums to about one (entries under 0.001 are left out)
+  for (const json& room : j.at("rooms")) {
+    double s = 0;
+    for (const auto& [code, p] : room.at("probs").items()) s += p.get<double>();
+    EXPECT_NEAR(s, 1.0, 0.03);
+  }
+  // standard output when no --out is given: same text
+  const fs::path via_stdout = w.root / "stdout.json";
+  ASSERT_EQ(std::system((std::string(TOPONAV_BINARY) + " export --trace " + w.trace.string() + " --step " + std::to_string(k) +
+                         " > " + via_stdout.string()).c_str()), 0);
+  EXPECT_EQ(text_of(via_stdout), text_of(out));
+}
+
+TEST(ExportCli, DotHasANodePerRoomCameraAndImaginedRoomAndGraphvizRendersIt) {
+  const World& w = world();
+  ASSERT_FALSE(w.trace.empty());
+  const toponav::engine::Trace t = toponav::engine::load_trace(w.trace);
+  const int k = static_cast<int>(t.steps.size()) - 1;
+  const fs::path out = w.root / "step.dot";
+  ASSERT_EQ(run("export --trace " + w.trace.string() + " --step " + std::to_string(k) + " --format dot --out " + out.string()).code, 0);
+  const std::string dot = text_of(out);
+  const auto& rec = t.steps[static_cast<size_t>(k)];
+  // read the node declarations back
+  std::set<std::string> rooms, cameras, imagined;
+  const std::regex decl(R"(^  ([rci])(\d+) \[)");
+  std::stringstream lines(dot);
+  for (std::string line; std::getline(lines, line);) {
+    std::smatch m;
+    if (!std::regex_search(line, m, decl)) continue;
+    (m[1] == "r" ? rooms : m[1] == "c" ? cameras : imagined).insert(m[2]);
+  }
+  EXPECT_EQ(rooms.size(), rec.graph.rooms.size());
+  EXPECT_EQ(cameras.size(), rec.graph.cameras.size());
+  EXPECT_EQ(imagined.size(), rec.prediction.nodes.size());
+  EXPECT_EQ(dot.rfind("graph scene {", 0), 0u);
+  if (std::system("command -v dot > /dev/null") != 0) GTEST_SKIP() << "Graphviz not installed (scripts/install-deps.sh installs it)";
+  const fs::path png = w.root / "step.png";
+  ASSERT_EQ(std::system(("dot -Tpng " + out.string() + " -o " + png.string() + " 2> /dev/null").c_str()), 0);
+  const cv::Mat img = cv::imread(png.string());
+  ASSERT_FALSE(img.empty());
+  EXPECT_GT(img.cols * img.rows, 100 * 100);
+}
+
+TEST(ExportCli, BadStepOrTraceIsAOneLineErrorAndWritesNothing) {
+  const World& w = world();
+  ASSERT_FALSE(w.trace.empty());
+  const fs::path out = w.root / "never.json";
+  CliRun r = run("export --trace " + w.trace.string() + " --step 999 --out " + out.string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find(w.trace.string() + ": --step 999: the trace has steps 0 to"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  // a trace whose room edge names a room that does not exist (was a use-after-free in the panel)
+  std::string text = text_of(w.trace);
+  const size_t at = text.find("\"room_edges\":[");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + 14, text[at + 14] == ']' ? "[-3,0]" : "[-3,0],");
+  const fs::path bad = w.root / "bad_trace.json";
+  std::ofstream(bad) << text;
+  r = run("export --trace " + bad.string() + " --step 0 --out " + out.string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("bad_trace.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("room edge (-3, 0) names an unknown node"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_NE(run("export --trace " + w.trace.string() + " --step 0 --format svg").code, 0);
+}
+
+TEST(MapCli, TraceMapDrawsThePathAndALegendOnEveryFloor) {
+  const World& w = world();
+  ASSERT_FALSE(w.trace.empty());
+  const toponav::engine::Trace t = toponav::engine::load_trace(w.trace);
+  const fs::path building = w.buildings / t.building;
+  ASSERT_EQ(run("map " + building.string() + " --out " + (w.root / "plain.png").string()).code, 0);
+  const CliRun r = run("map " + building.string() + " --trace " + w.trace.string() + " --out " + (w.root / "path.png").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const cv::Mat plain = cv::imread((w.root / "plain.png").string()), path = cv::imread((w.root / "path.png").string());
+  ASSERT_FALSE(plain.empty());
+  ASSERT_FALSE(path.empty());
+  EXPECT_EQ(path.cols, plain.cols);
+  EXPECT_EQ(path.rows, plain.rows + 28);  // the legend line
+  // the agent's path is drawn in its red (BGR 40, 40, 230) where the plain map has none
+  int red_plain = 0, red_path = 0;
+  for (int y = 0; y < plain.rows; ++y)
+    for (int x = 0; x < plain.cols; ++x) {
+      auto is_red = [](const cv::Vec3b& p) { return p[2] > 200 && p[1] < 70 && p[0] < 70; };
+      red_plain += is_red(plain.at<cv::Vec3b>(y, x));
+      red_path += is_red(path.at<cv::Vec3b>(y, x));
+    }
+  ASSERT_GT(t.trajectory.size(), 1u);
+  EXPECT_GT(red_path, red_plain + 50);
+  // a trace of another building is refused
+  const fs::path other = w.root / "other_building";
+  ASSERT_EQ(run("gen --split val --count 1 --seed 3 --quiet --out " + other.string()).code, 0);
+  fs::path b2;
+  for (const auto& e : fs::directory_iterator(other)) b2 = e.path();
+  const CliRun bad = run("map " + b2.string() + " --trace " + w.trace.string() + " --out " + (w.root / "never.png").string());
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("a trace of building " + t.building), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(w.root / "never.png"));
+}
+
+TEST(EvalCli, WritesOutcomesAndMetricsCsvBesideTheJson) {
+  const World& w = world();
+  const std::string csv = text_of(w.results / "outcomes.csv");
+  ASSERT_FALSE(csv.empty());
+  EXPECT_EQ(csv.rfind("instr_id,success,oracle_success,stopped,", 0), 0u);
+  const json outcomes = json::parse(text_of(w.results / "outcomes.json"));
+  EXPECT_EQ(static_cast<size_t>(std::count(csv.begin(), csv.end(), '\n')), outcomes.size() + 1);
+  const std::string metrics = text_of(w.results / "metrics.csv");
+  EXPECT_NE(metrics.find("\nsr,"), std::string::npos);
+  EXPECT_NE(metrics.find("\nslots.agent,\"G,P*,M\"\n"), std::string::npos) << metrics;
+}
