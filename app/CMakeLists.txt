@@ -40,6 +40,7 @@ add_library(toponav_app_commands STATIC
   cmd_eval_perception.cpp
   cmd_render.cpp
   cmd_export.cpp
+  progress.cpp
   cmd_gui.cpp
 )
 target_include_directories(toponav_app_commands PUBLIC ${PROJECT_SOURCE_DIR})

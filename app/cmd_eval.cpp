@@ -6,6 +6,7 @@
 
 #include "app/commands.h"
 #include "app/learned_models.h"
+#include "app/progress.h"
 #include "app/resources.h"
 #include "core/output_path.h"
 #include "engine/evaluation.h"
@@ -29,22 +30,21 @@ int cmd_eval(const EvalArgs& a) {
   cfg.predictor = predictor_for(cfg.agent.spec, a.predictor);
   cfg.learned = learned_perception_for(cfg.agent.spec);
   cfg.navigator = navigator_for(cfg.agent.spec, a.navigator);
-  const bool tty = ::isatty(2);
-  if (!a.quiet && tty)
-    cfg.progress = [](int done, int total) {
-      const int width = 30, filled = total ? done * width / total : width;
-      std::fprintf(stderr, "\reval [%.*s%*s] %d/%d", filled, "##############################",
-                   width - filled, "", done, total);
-    };
+  Progress progress("eval", "entries", ::isatty(2));
+  if (!a.quiet) cfg.progress = [&progress](int done, int total) { progress.update(done, total); };
   const engine::EvalSummary s = engine::run_eval(cfg);
   if (!a.quiet) {
-    if (tty) std::fprintf(stderr, "\n");
+    progress.finish();
     std::fprintf(stderr, "eval: %d entries in %.2f s (%.0f/s), agent %s -> %s\n", s.entries, s.seconds,
                  s.seconds > 0 ? s.entries / s.seconds : 0.0, cfg.agent.spec.str().c_str(), out.c_str());
   }
   const engine::Metrics& m = s.metrics;
-  std::printf("episodes %d  SR %.1f  OSR %.1f  SPL %.1f  SPL-nearest %.1f  nav-error %.2f m  wrong-room %.1f%%  wrong-room-stop %.1f%%\n",
-              m.episodes, m.sr, m.osr, m.spl, m.spl_nearest, m.nav_error, m.wrong_room_rate, m.wrong_room_stop_rate);
+  std::printf("episodes %d  SR %.1f  OSR %.1f  SPL %.1f  SPL-nearest %.1f  nav-error %.2f m", m.episodes, m.sr, m.osr, m.spl,
+              m.spl_nearest, m.nav_error);
+  // With room goals every failure ends in a room of another type, so wrong-room is 100 % by
+  // construction there; it says something only when object goals are among the entries.
+  if (s.object_goal_entries > 0) std::printf("  RGS %.1f  RGSPL %.1f  wrong-room %.1f%%", m.rgs, m.rgspl, m.wrong_room_rate);
+  std::printf("  wrong-room-stop %.1f%%\n", m.wrong_room_stop_rate);
   return 0;
 }
 

@@ -48,6 +48,11 @@ int cmd_info(const InfoArgs& a) {
   std::map<char, int> per_code;
   for (const auto& [idx, code] : regions) per_code[code]++;
 
+  auto floor_of = [&](const sim::Viewpoint& v) {
+    for (const sim::Region& r : b.regions)
+      if (r.index == v.region_index) return r.floor;
+    return -1;
+  };
   if (a.json) {
     nlohmann::json j = {{"id", b.id},
                         {"viewpoints", g.size()},
@@ -63,6 +68,17 @@ int cmd_info(const InfoArgs& a) {
     nlohmann::json codes = nlohmann::json::object();
     for (const auto& [c, n] : per_code) codes[std::string(1, c)] = n;
     j["regions_per_code"] = codes;
+    if (a.viewpoints) {
+      nlohmann::json list = nlohmann::json::array();
+      for (const auto& v : g.viewpoints)
+        list.push_back({{"id", v.id},
+                        {"region", v.region_index},
+                        {"code", v.region_code ? std::string(1, v.region_code) : std::string("-")},
+                        {"floor", floor_of(v)},
+                        {"included", v.included},
+                        {"position", {v.position.x(), v.position.y(), v.position.z()}}});
+      j["viewpoint_list"] = std::move(list);
+    }
     std::printf("%s\n", j.dump(1).c_str());
     return 0;
   }
@@ -76,6 +92,18 @@ int cmd_info(const InfoArgs& a) {
   if (b.has_geometry())
     std::printf("geometry      %zu floors, %zu objects, %zu triangles\n", b.floors.size(),
                 b.objects.size(), b.mesh->num_triangles());
+  if (!a.viewpoints) {
+    if (g.size() > 0)
+      std::printf("viewpoint ids e.g. %s (%s); all of them: toponav info %s --viewpoints\n", g.viewpoints[0].id.c_str(),
+                  std::string(sim::region_code_name(g.viewpoints[0].region_code)).c_str(), a.building.c_str());
+    return 0;
+  }
+  std::printf("\n%-34s %6s  %-16s %5s %8s  %s\n", "viewpoint", "region", "type", "floor", "included", "position (m)");
+  for (const auto& v : g.viewpoints)
+    std::printf("%-34s %6d  %-16s %5d %8s  %.2f %.2f %.2f\n", v.id.c_str(), v.region_index,
+                (v.region_code ? std::string(1, v.region_code) + " " + std::string(sim::region_code_name(v.region_code))
+                               : std::string("-")).c_str(),
+                floor_of(v), v.included ? "yes" : "no", v.position.x(), v.position.y(), v.position.z());
   return 0;
 }
 

@@ -10,7 +10,11 @@ namespace toponav::app {
 
 namespace {
 
-void progress(const std::string& msg) { std::fprintf(stderr, "stats: %s\n", msg.c_str()); }
+/// Per-building lines with --verbose; otherwise silent (the summary is the output).
+sim::ProgressFn progress_for(bool verbose) {
+  if (!verbose) return {};
+  return [](const std::string& msg) { std::fprintf(stderr, "stats: %s\n", msg.c_str()); };
+}
 
 /// The shipped summary of the real MP3D train scans (aggregate counts only).
 std::filesystem::path shipped_reference() { return resources_dir() / "mp3d_train_room_stats.json"; }
@@ -20,10 +24,10 @@ std::filesystem::path shipped_reference() { return resources_dir() / "mp3d_train
 int cmd_stats(const StatsArgs& a) {
   if (!a.save_reference.empty()) toponav::check_output_file(a.save_reference);
   if (!a.json_out.empty()) toponav::check_output_file(a.json_out);
-  const sim::LayoutStats generated = sim::stats_of_buildings(a.buildings, progress);
+  const sim::LayoutStats generated = sim::stats_of_buildings(a.buildings, progress_for(a.verbose));
   const sim::LayoutStats reference = a.reference.empty()
                                          ? sim::load_layout_stats(shipped_reference())
-                                         : sim::mp3d_reference_stats(a.reference, progress);
+                                         : sim::mp3d_reference_stats(a.reference, progress_for(a.verbose));
   if (!a.save_reference.empty()) {
     sim::save_layout_stats(reference, a.save_reference);
     std::fprintf(stderr, "stats: reference statistics written to %s\n", a.save_reference.c_str());

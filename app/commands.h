@@ -45,6 +45,7 @@ int cmd_furniture_cache(const FurnitureCacheArgs& a);
 struct InfoArgs {
   std::string building;
   bool json = false;
+  bool viewpoints = false;  //!< also list every viewpoint (id, region, type, floor, position)
 };
 int cmd_info(const InfoArgs& a);
 
@@ -72,6 +73,7 @@ struct StatsArgs {
   std::string reference;       //!< MP3D dir (connectivity/ + vp2room_label.trainval.json + scenes_train.txt)
   std::string save_reference;  //!< write the reference statistics to this JSON file
   std::string json_out;        //!< optional machine-readable output
+  bool verbose = false;        //!< a line per building read (stderr)
 };
 int cmd_stats(const StatsArgs& a);
 

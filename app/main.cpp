@@ -74,6 +74,7 @@ void add_world_commands(CLI::App& app, SubcommandTable& table) {
   InfoArgs& info = command<InfoArgs>(table, in, cmd_info);
   in->add_option("building", info.building, "BUILDING_DIR")->required();
   in->add_flag("--json", info.json, "machine-readable output");
+  in->add_flag("--viewpoints", info.viewpoints, "also list every viewpoint: id (for pano --viewpoint), region, type, floor, position");
 
   auto* pa = app.add_subcommand("pano", "render an equirectangular panorama");
   PanoArgs& pano = command<PanoArgs>(table, pa, cmd_pano);
@@ -110,6 +111,7 @@ void add_world_commands(CLI::App& app, SubcommandTable& table) {
                  "default: the shipped summary resources/mp3d_train_room_stats.json");
   st->add_option("--save-reference", stats.save_reference, "write the reference statistics as JSON");
   st->add_option("--json", stats.json_out, "also write the comparison as JSON");
+  st->add_flag("--verbose", stats.verbose, "a line per building (and per MP3D scan) as it is read");
 
 }
 
@@ -130,7 +132,9 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
   EvalArgs& ev = command<EvalArgs>(table, e, cmd_eval);
   e->add_option("--buildings", ev.buildings, "folder of building folders")->required();
   e->add_option("--episodes", ev.episodes, "episodes.json (ours, R2R- or REVERIE-style)")->required();
-  e->add_option("--agent", ev.agent, "random | baseline | G | G,P | G,M | G,P,M; a star = ground truth (G*, G,P*, ...)");
+  e->add_option("--agent", ev.agent, "random | baseline | G | G,P | G,M | G,P,M (slots: G subgoals, P perception rule, M map rule); "
+                "a star = that slot from ground truth (G*, P*: oracles), P~ = the noisy-oracle perception (G,P~,M); "
+                "the experiments' @50 rows are --max-steps 50");
   e->add_option("--max-steps", ev.max_steps, "steps per episode (15 or 50 in the paper)")->check(CLI::PositiveNumber);
   e->add_option("--top-k", ev.top_k, "k of the P rule")->check(CLI::PositiveNumber);
   e->add_option("--seed", ev.seed, "seed of the random agent and the noisy oracles");
@@ -340,6 +344,8 @@ int main(int argc, char** argv) {
 
   CLI::App app{"toponav: a visual debugger for topological-map navigation agents"};
   app.require_subcommand(1);
+  // every subcommand's --help shows each option's default ("[15]"), and REQUIRED where there is none
+  app.option_defaults()->always_capture_default();
   std::string command_line = "toponav";  // recorded by the evaluations that write markdown
   for (int i = 1; i < argc; ++i) command_line += " " + std::string(argv[i]);
   SubcommandTable table;

@@ -198,6 +198,7 @@ EvalSummary run_eval(const EvalConfig& cfg) {
   for (const JobResult& r : out) hindsight.emplace_back(r.result.instr_id, r.next_room_accuracy);
   summary.metrics.set_prediction_accuracy(hindsight);
   summary.entries = static_cast<int>(jobs.size());
+  for (const Outcome& o : outcomes) summary.object_goal_entries += o.goal_object.has_value();
   write_results_dir(cfg, summary, out);
   return summary;
 }

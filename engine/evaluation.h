@@ -41,6 +41,7 @@ struct EvalSummary {
   Metrics metrics;
   std::map<std::string, std::string> slots;
   int entries = 0;
+  int object_goal_entries = 0;       //!< entries whose goal is an object (REVERIE-style)
   double seconds = 0.0;              //!< wall time of the episode runs (not the file writes)
 };
 

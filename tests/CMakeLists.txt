@@ -41,6 +41,7 @@ add_executable(toponav_tests
   app/debugger/test_render_cli.cpp
   app/debugger/test_export_cli.cpp
   app/test_cli.cpp
+  app/test_progress.cpp
   app/test_perception_cli.cpp
   app/test_predictor_cli.cpp
   app/test_experiment_cli.cpp

@@ -192,3 +192,40 @@ TEST(EvalCli, WritesOutcomesAndMetricsCsvBesideTheJson) {
   EXPECT_NE(metrics.find("\nsr,"), std::string::npos);
   EXPECT_NE(metrics.find("\nslots.agent,\"G,P*,M\"\n"), std::string::npos) << metrics;
 }
+
+TEST(CliHabits, EvalReportsProgressInPlainLinesWhenStderrIsAFileAndLeavesOutWrongRoomForRoomGoals) {
+  const World& w = world();
+  const fs::path err = w.root / "eval_progress.stderr", out = w.root / "eval_progress.stdout";
+  const std::string cmd = std::string(TOPONAV_BINARY) + " eval --buildings " + w.buildings.string() + " --episodes " +
+                          (w.root / "e.json").string() + " --agent random --out " + (w.root / "r2").string() + " > " +
+                          out.string() + " 2> " + err.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string e = text_of(err), o = text_of(out);
+  EXPECT_EQ(e.find('\r'), std::string::npos) << "no bar redrawn in place in a log file";
+  EXPECT_TRUE(std::regex_search(e, std::regex(R"(eval: (\d+)/\1 entries \(100 %\), \d+ s\n)"))) << e;
+  EXPECT_NE(o.find("SR "), std::string::npos) << o;
+  EXPECT_EQ(o.find("wrong-room "), std::string::npos) << "100 % by construction for room goals: " << o;
+  EXPECT_NE(o.find("wrong-room-stop"), std::string::npos) << o;
+}
+
+TEST(CliHabits, HelpShowsDefaultsAndInfoListsViewpoints) {
+  const World& w = world();
+  const fs::path help = w.root / "help.txt";
+  ASSERT_EQ(std::system((std::string(TOPONAV_BINARY) + " eval --help > " + help.string()).c_str()), 0);
+  const std::string h = text_of(help);
+  for (const char* s : {"--agent TEXT=G,P,M", "--max-steps INT:POSITIVE=15", "--top-k INT:POSITIVE=3", "--seed UINT=0", "P~",
+                        "--out TEXT REQUIRED"})
+    EXPECT_NE(h.find(s), std::string::npos) << s << "\n" << h;
+  ASSERT_EQ(std::system((std::string(TOPONAV_BINARY) + " pano --help > " + help.string()).c_str()), 0);
+  EXPECT_NE(text_of(help).find("--size TEXT=512x256"), std::string::npos) << text_of(help);
+  EXPECT_NE(text_of(help).find("--heading FLOAT=0"), std::string::npos) << text_of(help);
+  fs::path building;
+  for (const auto& e : fs::directory_iterator(w.buildings)) building = e.path();
+  const fs::path list = w.root / "info.txt";
+  ASSERT_EQ(std::system((std::string(TOPONAV_BINARY) + " info " + building.string() + " --viewpoints > " + list.string()).c_str()), 0);
+  // every listed id renders a panorama: the list is what pano --viewpoint takes
+  std::smatch m;
+  const std::string text = text_of(list);
+  ASSERT_TRUE(std::regex_search(text, m, std::regex(R"(\n([0-9a-f]{32}) +\d+ )"))) << text;
+  EXPECT_EQ(run("pano " + building.string() + " --viewpoint " + m[1].str() + " --size 64x32 --out " + (w.root / "p.png").string()).code, 0);
+}
