@@ -48,7 +48,7 @@ int render_one_trace(const RenderArgs& a, const fs::path& out, Clock::time_point
   const engine::Trace trace = engine::load_trace(a.trace);
   if (trace.steps.empty()) throw sim::Error(a.trace, "trace has no steps");
   const int n = static_cast<int>(trace.steps.size());
-  if (a.step >= n) throw sim::Error("render", "--step " + std::to_string(a.step) + " is past the trace's last step " + std::to_string(n - 1));
+  if (a.step >= n) throw sim::Error(a.trace, "--step " + std::to_string(a.step) + " is past the trace's last step " + std::to_string(n - 1));
   const int first = a.step >= 0 ? a.step : 0, last = a.step >= 0 ? a.step : n - 1;
   toponav::StagingDir staging(out);
   HeadlessRenderer r;

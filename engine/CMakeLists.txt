@@ -27,6 +27,7 @@ add_library(toponav_engine
   learned_perception.cpp
   same_room_data.cpp
   mapping_metrics.cpp
+  mapping_check.cpp
   room_classifier_data.cpp
   same_room_eval.cpp
   view_features.cpp

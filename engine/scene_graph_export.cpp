@@ -7,6 +7,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "engine/mapping_check.h"
 #include "sim/region_codes.h"
 
 namespace toponav::engine {
@@ -43,12 +44,10 @@ json dist_json(const ClassDistribution& p) {
 }
 
 /// True region of each camera: the region the agent stood in at the step that added it.
-std::map<int, int> camera_regions(const Trace& t, int step) {
+std::map<int, int> camera_regions(const MappingCheck& m) {
   std::map<int, int> out;
-  const SceneGraph& g = t.steps[static_cast<size_t>(step)].graph;
-  for (const CameraNode& c : g.cameras)
-    if (c.step >= 0 && c.step <= step && c.step < static_cast<int>(t.steps.size()))
-      out[c.id] = t.steps[static_cast<size_t>(c.step)].truth.region;
+  for (size_t c = 0; c < m.camera_region.size(); ++c)
+    if (m.camera_region[c] >= 0) out[static_cast<int>(c)] = m.camera_region[c];
   return out;
 }
 
@@ -78,7 +77,8 @@ std::string top_label(const ClassDistribution& p, size_t k) {
 std::string scene_graph_json(const Trace& t, int step) {
   const StepRecord& r = step_of(t, step);
   const SceneGraph& g = r.graph;
-  const std::map<int, int> truth = camera_regions(t, step);
+  const MappingCheck check = check_mapping(t.steps, static_cast<size_t>(step));
+  const std::map<int, int> truth = camera_regions(check);
   json rooms = json::array();
   for (const RoomNode& room : g.rooms) {
     std::vector<int> regions;
@@ -91,7 +91,9 @@ std::string scene_graph_json(const Trace& t, int step) {
                      {"probs", dist_json(room.probs)},
                      {"top", top.empty() ? "" : code_of(top[0])},
                      {"current", room.id == r.room},
-                     {"true_regions", regions}});
+                     {"true_regions", regions},
+                     {"wrong_merge", static_cast<bool>(check.room_merged[static_cast<size_t>(room.id)])},
+                     {"split", static_cast<bool>(check.room_split[static_cast<size_t>(room.id)])}});
   }
   json cameras = json::array();
   for (const CameraNode& c : g.cameras) {
@@ -103,7 +105,8 @@ std::string scene_graph_json(const Trace& t, int step) {
                        {"position", {c.position.x(), c.position.y(), c.position.z()}},
                        {"probs", dist_json(c.probs)},
                        {"top", top.empty() ? "" : code_of(top[0])},
-                       {"true_region", truth.count(c.id) ? json(truth.at(c.id)) : json(nullptr)}});
+                       {"true_region", truth.count(c.id) ? json(truth.at(c.id)) : json(nullptr)},
+                       {"misjoined", static_cast<bool>(check.camera_misjoined[static_cast<size_t>(c.id)])}});
   }
   json imagined = json::array();
   for (size_t i = 0; i < r.prediction.nodes.size(); ++i) {
@@ -145,7 +148,8 @@ std::string scene_graph_json(const Trace& t, int step) {
 std::string scene_graph_dot(const Trace& t, int step) {
   const StepRecord& r = step_of(t, step);
   const SceneGraph& g = r.graph;
-  const std::map<int, int> truth = camera_regions(t, step);
+  const MappingCheck check = check_mapping(t.steps, static_cast<size_t>(step));
+  const std::map<int, int> truth = camera_regions(check);
   const char goal = t.episode.goal_region_label;
   std::string d = "graph scene {\n";
   d += "  label=" + dot_quote(t.instr_id + " step " + std::to_string(step) + " (" + t.agent + "), goal: " +
@@ -154,15 +158,20 @@ std::string scene_graph_dot(const Trace& t, int step) {
   d += "  building [shape=house, label=" + dot_quote("building " + t.building) + "];\n";
   for (const RoomNode& room : g.rooms) {
     std::string label = "room " + std::to_string(room.id) + top_label(room.probs, 2);
-    const bool current = room.id == r.room;
+    const bool current = room.id == r.room, merged = check.room_merged[static_cast<size_t>(room.id)],
+               split = check.room_split[static_cast<size_t>(room.id)];
+    if (merged) label += "\nWRONG MERGE";
+    if (split) label += "\nSPLIT";
     d += "  r" + std::to_string(room.id) + " [shape=box" + std::string(current ? ", penwidth=3" : "") +
+         std::string(merged || split ? ", color=red, fontcolor=red" : "") +
          ", label=" + dot_quote(label) + "];\n";
     d += "  building -- r" + std::to_string(room.id) + " [style=dotted];\n";
   }
   for (const CameraNode& c : g.cameras) {
     std::string label = "c" + std::to_string(c.id) + " " + c.viewpoint_id.substr(0, 8);  // full id in the tooltip
     if (auto it = truth.find(c.id); it != truth.end()) label += "\ntrue region " + std::to_string(it->second);
-    d += "  c" + std::to_string(c.id) + " [shape=ellipse, fontsize=8, label=" + dot_quote(label) +
+    d += "  c" + std::to_string(c.id) + " [shape=ellipse, fontsize=8" +
+         std::string(check.camera_misjoined[static_cast<size_t>(c.id)] ? ", color=red" : "") + ", label=" + dot_quote(label) +
          ", tooltip=" + dot_quote(c.viewpoint_id) + "];\n";
     d += "  r" + std::to_string(c.room) + " -- c" + std::to_string(c.id) + " [style=dotted];\n";
   }

@@ -22,6 +22,7 @@ FrameLayout frame_layout(const FrameInput& in, float width, float height) {
 
 void draw_frame(const FrameInput& in, UiState& ui, float width, float height) {
   const FrameLayout l = frame_layout(in, width, height);
+  reset_labels();
   if (l.sidebar) {
     set_panel_view(0);
     if (in.list) {

@@ -51,6 +51,29 @@ ImDrawList* begin_panel(const char* id, const std::string& title, const PanelRec
   return dl;
 }
 
+namespace {
+std::vector<LabelBox> g_labels;
+}  // namespace
+
+bool place_label(ImDrawList* dl, const std::vector<ImVec2>& spots, ImU32 col, const std::string& text, ImU32 backdrop) {
+  const ImVec2 size = ImGui::CalcTextSize(text.c_str());
+  for (const ImVec2& p : spots) {
+    const LabelBox box{p.x - 1, p.y, p.x + size.x + 1, p.y + size.y, text};
+    if (std::any_of(g_labels.begin(), g_labels.end(), [&](const LabelBox& b) { return b.meets(box); })) continue;
+    if ((backdrop >> IM_COL32_A_SHIFT) & 0xFF) dl->AddRectFilled({p.x - 2, p.y - 1}, {p.x + size.x + 2, p.y + size.y + 1}, backdrop);
+    dl->AddText(p, col, text.c_str());
+    g_labels.push_back(box);
+    return true;
+  }
+  return false;
+}
+
+void reserve_label_box(ImVec2 min, ImVec2 max, const std::string& what) { g_labels.push_back({min.x, min.y, max.x, max.y, what, true}); }
+
+void reset_labels() { g_labels.clear(); }
+
+const std::vector<LabelBox>& placed_labels() { return g_labels; }
+
 void end_panel() {
   ImGui::End();
   ImGui::PopStyleColor();

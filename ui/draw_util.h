@@ -23,7 +23,8 @@ inline constexpr Rgb kTeacher{80, 220, 120};    //!< the teacher's action
 inline constexpr Rgb kMasked{95, 95, 100};      //!< masked actions
 inline constexpr Rgb kPathSoFar{230, 40, 40};
 inline constexpr Rgb kRight{70, 200, 90};      //!< hindsight: the imagination was right
-inline constexpr Rgb kWrong{235, 70, 60};      //!< hindsight: it was wrong
+inline constexpr Rgb kWrong{235, 70, 60};      //!< hindsight: it was wrong; a wrong merge
+inline constexpr Rgb kSplit{255, 150, 40};     //!< a true room split over several room nodes
 inline constexpr Rgb kShortestPath{255, 255, 255};
 
 /// @brief `c` as an ImGui colour with alpha `a` in [0, 255].
@@ -54,6 +55,26 @@ std::vector<std::pair<int, double>> top_k(const engine::ClassDistribution& p, in
 std::string code_name(char code);
 /// @brief Short "a1b2c3d4" form of a viewpoint id.
 std::string short_id(const std::string& id);
+
+/// @brief A label's box on screen, px.
+struct LabelBox {
+  float x0, y0, x1, y1;
+  std::string text;
+  bool reserved = false;  //!< a marker or node kept free of labels, not a label itself
+  bool meets(const LabelBox& o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
+};
+
+/// @brief Places a label where it covers no label placed earlier in the frame: the first of
+/// `spots` (top-left corners, best first) whose box is free, drawn there (on `backdrop` when its
+/// alpha is non-zero). When every spot is taken the label is left out — hover tooltips still
+/// carry what it says — and false is returned. `text` may hold line breaks.
+bool place_label(ImDrawList* dl, const std::vector<ImVec2>& spots, ImU32 col, const std::string& text, ImU32 backdrop = 0);
+/// @brief Reserves a box no later label may cover (a marker, a legend) without drawing anything.
+void reserve_label_box(ImVec2 min, ImVec2 max, const std::string& what);
+/// @brief Forgets every placed label: called at the start of each frame by draw_frame.
+void reset_labels();
+/// @brief The labels placed since the last reset (tests check that none meet).
+const std::vector<LabelBox>& placed_labels();
 
 /// @brief Text with its top-left at `p`, clipped to the window.
 inline void text_at(ImDrawList* dl, ImVec2 p, ImU32 col, const std::string& s) { dl->AddText(p, col, s.c_str()); }

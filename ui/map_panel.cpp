@@ -32,7 +32,18 @@ void draw_map_panel(const EpisodeView& view, const UiState& ui, const PanelRect&
   }
   std::string title = "Top-down map";
   if (view.map && !view.map->panels.empty()) title += "   floor " + std::to_string(view.map->panels.front().floor);
-  title += "   subgoal: " + subgoal + "   true next region: " + std::to_string(r.truth.next_region);
+  // the true next room on the shortest path, by name (the index alone says nothing to a person)
+  std::string next = "-";
+  if (r.truth.next_region >= 0) {
+    char type = 0;
+    if (view.building)
+      for (const sim::Region& reg : view.building->regions)
+        if (reg.index == r.truth.next_region) type = reg.code;
+    next = (type ? code_name(type) + " " : std::string()) + "(region " + std::to_string(r.truth.next_region) + ")";
+  } else if (r.truth.distance_to_goal == 0.0) {
+    next = "here";
+  }
+  title += "   subgoal: " + subgoal + "   true next room: " + next;
   ImDrawList* dl = begin_panel("##map", title, panel);
   const PanelRect im = map_image_rect(view, panel);
   if (!view.building || !view.map || view.map->panels.empty() || !view.map_texture.valid()) {

@@ -58,10 +58,14 @@ void draw_panorama_panel(const EpisodeView& view, UiState& ui, const PanelRect& 
   // the agent's heading: the centre column
   const float cx = panorama_column(im, 0.0);
   dashed_line(dl, {cx, im.y}, {cx, im.y + im.h}, IM_COL32(255, 255, 255, 160), 1.0f, 4.0f);
-  text_at(dl, {cx + 3, im.y + 2}, IM_COL32(255, 255, 255, 220), "heading");
+  place_label(dl, {{cx + 3, im.y + 2}, {cx - 3 - ImGui::CalcTextSize("heading").x, im.y + 2}}, IM_COL32(255, 255, 255, 220), "heading");
 
   const ImVec2 mouse = ImGui::GetIO().MousePos;
   const bool clicked = ImGui::IsWindowHovered() && ImGui::IsMouseClicked(ImGuiMouseButton_Left);
+  for (const engine::CandidateRecord& c : r.candidates) {  // markers first: no label may hide one
+    const float x = panorama_column(im, c.rel_heading), y = panorama_row(im, c.elevation);
+    reserve_label_box({x - kMarkerRadius - 1, y - kMarkerRadius - 1}, {x + kMarkerRadius + 1, y + kMarkerRadius + 1}, "marker");
+  }
   for (size_t i = 0; i < r.candidates.size(); ++i) {
     const engine::CandidateRecord& c = r.candidates[i];
     const float x = panorama_column(im, c.rel_heading);
@@ -76,11 +80,14 @@ void draw_panorama_panel(const EpisodeView& view, UiState& ui, const PanelRect& 
     std::snprintf(label, sizeof label, c.masked ? "%s masked" : "%s %.2f", short_id(c.viewpoint).substr(0, 4).c_str(),
                   c.prob);
     const ImVec2 ts = ImGui::CalcTextSize(label);
-    const ImVec2 lp{x - ts.x / 2, y - kMarkerRadius - 18};
-    dl->AddRectFilled({lp.x - 2, lp.y - 1}, {lp.x + ts.x + 2, lp.y + ts.y + 1}, IM_COL32(0, 0, 0, 170));
-    text_at(dl, lp, chosen ? u32(kHighlight) : IM_COL32(255, 255, 255, 255), label);
+    // above the marker, else below it, else higher up its line: close candidates must not cover each other
+    place_label(dl, {{x - ts.x / 2, y - kMarkerRadius - 18}, {x - ts.x / 2, y + kMarkerRadius + 18},
+                     {x - ts.x / 2, y - kMarkerRadius - 36}, {x - ts.x / 2, y + kMarkerRadius + 36},
+                     {x + kMarkerRadius + 6, y - ts.y / 2}, {x - kMarkerRadius - 6 - ts.x, y - ts.y / 2}},
+                chosen ? u32(kHighlight) : IM_COL32(255, 255, 255, 255), label, IM_COL32(0, 0, 0, 170));
     if (!r.teacher.empty() && c.viewpoint == r.teacher)
-      text_at(dl, {x - 3, y + kMarkerRadius + 4}, u32(kTeacher), "T");
+      place_label(dl, {{x - 3, y + kMarkerRadius + 4}, {x + kMarkerRadius + 3, y + 2}, {x - kMarkerRadius - 11, y + 2}},
+                  u32(kTeacher), "T", IM_COL32(0, 0, 0, 170));
     const float dx = mouse.x - x, dy = mouse.y - y;
     if (dx * dx + dy * dy <= (kMarkerRadius + 4) * (kMarkerRadius + 4)) {
       ImGui::SetTooltip("%s\nheading %.0f deg, %.1f m\nlogit %.3f  prob %.3f%s%s", c.viewpoint.c_str(),
@@ -97,8 +104,12 @@ void draw_panorama_panel(const EpisodeView& view, UiState& ui, const PanelRect& 
     lx += 14;
   }
   const char* legend = "score 0..1   grey = masked   yellow ring = chosen   T = teacher";
-  text_at(dl, {lx + 4, ly}, u32(kDimText), legend);
-  if (r.stopped()) text_at(dl, {im.x + im.w - 90, ly}, u32(kHighlight), "action: STOP");
+  place_label(dl, {{lx + 4, ly}}, u32(kDimText), legend);
+  if (r.stopped()) {  // at the image's right end of the legend line, else on the image's top-right corner
+    const ImVec2 ts = ImGui::CalcTextSize("action: STOP");
+    place_label(dl, {{im.x + im.w - ts.x, ly}, {im.x + im.w - ts.x - 4, im.y + 4}}, u32(kHighlight), "action: STOP",
+                IM_COL32(0, 0, 0, 170));
+  }
   end_panel();
 }
 

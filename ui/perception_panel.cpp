@@ -42,7 +42,7 @@ void draw_perception_panel(const EpisodeView& view, const UiState& ui, const Pan
   if (r.room >= 0 && r.room < static_cast<int>(r.graph.rooms.size())) {
     const engine::RoomNode& room = r.graph.rooms[static_cast<size_t>(r.room)];
     y = heading(dl, c.x, y,
-                "room " + std::to_string(r.room) + " fused over " + std::to_string(room.cameras.size()) + " camera(s)");
+                "room " + std::to_string(r.room) + " fused over " + std::to_string(room.cameras.size()) + (room.cameras.size() == 1 ? " camera" : " cameras"));
     for (const auto& [i, p] : top_k(room.probs, k))
       y = bar(dl, c.x, y, c.w, std::string(sim::kRegionCodes[i].name), p, region_code_color(sim::kRegionCodes[i].code));
   }

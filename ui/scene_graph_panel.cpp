@@ -1,6 +1,7 @@
 #include "ui/scene_graph_panel.h"
 
 #include "engine/hindsight.h"
+#include "engine/mapping_check.h"
 
 #include <algorithm>
 #include <cmath>
@@ -91,6 +92,15 @@ struct GraphCanvas {
   const engine::StepRecord& r;
   const SceneGraphLayout& l;
   ImDrawList* dl;
+  const engine::MappingCheck& truth;        //!< the room level against the trace's ground truth
+  const std::vector<engine::StepRecord>& steps;
+  /// "region 7 (bedroom)" for camera `c`, from the truth of the step that added it.
+  std::string camera_truth(size_t c) const {
+    if (c >= truth.camera_region.size() || truth.camera_region[c] < 0) return "true region unknown";
+    const int s = r.graph.cameras[c].step;
+    const char type = s >= 0 && static_cast<size_t>(s) < steps.size() ? steps[static_cast<size_t>(s)].truth.type : 0;
+    return "true region " + std::to_string(truth.camera_region[c]) + " (" + code_name(type) + ")";
+  }
   /// Whether the mouse is within `rad` of `p` over this panel.
   bool hovered(ImVec2 p, float rad) const {
     const ImVec2 mouse = ImGui::GetIO().MousePos;
@@ -159,7 +169,11 @@ void draw_prediction_edges(const GraphCanvas& g) {
         dashed_line(dl, {a.x + dx / len * rr, a.y + dy / len * rr}, {b.x - dx / len * rr, b.y - dy / len * rr}, col, 1.5f, 4.0f);
         char t[16];
         std::snprintf(t, sizeof t, "%.2f", p);
-        text_at(dl, {mid.x - 12, mid.y - 16}, u32(kHighlight), t);
+        const ImVec2 ts = ImGui::CalcTextSize(t);
+        // beside the edge's middle, else further along it
+        place_label(dl, {{mid.x - ts.x / 2, mid.y - 16}, {mid.x + 4, mid.y - 7}, {mid.x - ts.x - 4, mid.y - 7},
+                         {mid.x - ts.x / 2, mid.y + 2}, {(mid.x + b.x) / 2 + 4, (mid.y + b.y) / 2 - 7}},
+                    u32(kHighlight), t);
       } else {
         const float lift = std::min(30.0f, 6.0f + std::fabs(b.x - a.x) * 0.15f);
         dl->AddBezierCubic({a.x, a.y + l.room_radius}, {a.x, a.y + l.room_radius + lift}, {b.x, b.y + l.room_radius + lift},
@@ -181,14 +195,22 @@ void draw_rooms(const GraphCanvas& g) {
     const ImVec2 c = l.rooms[i];
     dl->AddCircleFilled(c, l.room_radius, u32(col), 28);
     if (static_cast<int>(i) == r.room) dl->AddCircle(c, l.room_radius + 3, u32(kHighlight), 28, 3.0f);
+    const bool merged = i < g.truth.room_merged.size() && g.truth.room_merged[i];
+    const bool split = i < g.truth.room_split.size() && g.truth.room_split[i];
+    if (merged) dl->AddCircle(c, l.room_radius + 6, u32(kWrong), 28, 2.5f);
+    else if (split) dashed_circle(dl, c, l.room_radius + 6, u32(kSplit), 2.5f, 10);
     text_at(dl, {c.x - 3, c.y - 7}, u32(text_color_on(col)), std::string(1, code ? code : '?'));
     char t[16];
     std::snprintf(t, sizeof t, "%.2f", p);
     const ImVec2 ts = ImGui::CalcTextSize(t);
-    if (l.room_radius >= 9) text_at(dl, {c.x - ts.x / 2, c.y + l.room_radius + 3}, u32(kDimText), t);
+    if (l.room_radius >= 9)
+      place_label(dl, {{c.x - ts.x / 2, c.y + l.room_radius + 3}, {c.x + l.room_radius + 2, c.y + 2}, {c.x - l.room_radius - ts.x - 2, c.y + 2}},
+                  u32(kDimText), t);
     if (g.hovered(c, l.room_radius)) {
-      const std::string tip = "room " + std::to_string(i) + ", " + std::to_string(room.cameras.size()) + " camera(s)" +
-                              top3_lines(room.probs);
+      std::string tip = "room " + std::to_string(i) + ", " + std::to_string(room.cameras.size()) +
+                        (room.cameras.size() == 1 ? " camera" : " cameras") + top3_lines(room.probs);
+      if (merged) tip += "\nWRONG MERGE: its cameras are in different true rooms";
+      if (split) tip += "\nSPLIT: another room node holds the same true room";
       ImGui::SetTooltip("%s", tip.c_str());
     }
   }
@@ -202,10 +224,20 @@ void draw_cameras(const GraphCanvas& g) {
     const auto [ci, p] = best(r.graph.cameras[i].probs);
     const ImVec2 c = l.cameras[i];
     dl->AddCircleFilled(c, l.camera_radius, u32(region_code_color(ci >= 0 ? code_of(ci) : 0)), 12);
-    if (static_cast<int>(i) == r.camera) dl->AddCircle(c, l.camera_radius + 2.5f, u32(kHighlight), 12, 2.0f);
+    // its true region (ground truth of the trace): a ring in that region's id colour
+    if (i < g.truth.camera_region.size() && g.truth.camera_region[i] >= 0)
+      dl->AddCircle(c, l.camera_radius + 1.0f, u32(id_color(g.truth.camera_region[i])), 12, 1.5f);
+    const bool misjoined = i < g.truth.camera_misjoined.size() && g.truth.camera_misjoined[i];
+    if (misjoined) {
+      const float k = l.camera_radius + 2.0f;
+      dl->AddLine({c.x - k, c.y - k}, {c.x + k, c.y + k}, u32(kWrong), 2.0f);
+      dl->AddLine({c.x - k, c.y + k}, {c.x + k, c.y - k}, u32(kWrong), 2.0f);
+    }
+    if (static_cast<int>(i) == r.camera) dl->AddCircle(c, l.camera_radius + 3.5f, u32(kHighlight), 12, 2.0f);
     if (g.hovered(c, l.camera_radius + 2))
-      ImGui::SetTooltip("camera %zu at %s (step %d)\nroom %d, sees %s %.2f", i, r.graph.cameras[i].viewpoint_id.c_str(),
-                        r.graph.cameras[i].step, r.graph.cameras[i].room, code_name(ci >= 0 ? code_of(ci) : 0).c_str(), p);
+      ImGui::SetTooltip("camera %zu at %s (step %d)\nroom %d, sees %s %.2f\n%s%s", i, r.graph.cameras[i].viewpoint_id.c_str(),
+                        r.graph.cameras[i].step, r.graph.cameras[i].room, code_name(ci >= 0 ? code_of(ci) : 0).c_str(), p,
+                        g.camera_truth(i).c_str(), misjoined ? "\nWRONG MERGE: joined a room of another true region" : "");
   }
 }
 
@@ -222,14 +254,16 @@ void draw_imagined(const GraphCanvas& g) {
     dl->AddCircleFilled(c, l.room_radius, u32(col, 60), 28);
     dashed_circle(dl, c, l.room_radius, u32(col), 2.0f);
     text_at(dl, {c.x - 3, c.y - 7}, u32(kTitleText), std::string(1, ci >= 0 ? code_of(ci) : '?'));
-    float ty = c.y + l.room_radius + 3;
+    std::string lines;
     for (const auto& [k, q] : top_k(node.probs, 3)) {
       char t[32];
       std::snprintf(t, sizeof t, "%c %.2f", code_of(k), q);
-      const ImVec2 ts = ImGui::CalcTextSize(t);
-      text_at(dl, {c.x - ts.x / 2, ty}, u32(kDimText), t);
-      ty += 13;
+      lines += (lines.empty() ? "" : "\n") + std::string(t);
     }
+    const ImVec2 ts = ImGui::CalcTextSize(lines.c_str());
+    place_label(dl, {{c.x - ts.x / 2, c.y + l.room_radius + 3}, {c.x + l.room_radius + 3, c.y - ts.y / 2},
+                     {c.x - l.room_radius - ts.x - 3, c.y - ts.y / 2}},
+                u32(kDimText), lines);
     if (g.hovered(c, l.room_radius)) {
       std::string tip = "imagined room " + std::to_string(i) + (i == 0 ? " (subgoal)" : "") + top3_lines(node.probs);
       if (node.true_region >= 0) tip += "\n  stands for region " + std::to_string(node.true_region);
@@ -273,20 +307,35 @@ void draw_scene_graph_panel(const EpisodeView& view, const UiState& ui, const Pa
   const engine::StepRecord& r = view.record();
   // the implementation's name up to its explanation in brackets
   const std::string source = r.prediction.source.empty() ? "no predictor" : r.prediction.source.substr(0, r.prediction.source.find(" ("));
-  char title[160];
-  std::snprintf(title, sizeof title, "Scene graph   %zu rooms, %zu cameras, %zu imagined (%s)", r.graph.rooms.size(),
-                r.graph.cameras.size(), r.prediction.nodes.size(), source.c_str());
+  const engine::MappingCheck truth = engine::check_mapping(view.trace->steps, static_cast<size_t>(view.step));
+  const size_t nr = r.graph.rooms.size(), nc = r.graph.cameras.size();
+  std::string title = "Scene graph   " + std::to_string(nr) + (nr == 1 ? " room, " : " rooms, ") + std::to_string(nc) +
+                      (nc == 1 ? " camera, " : " cameras, ") + std::to_string(r.prediction.nodes.size()) + " imagined (" +
+                      source + ")";
+  if (truth.merges() > 0) title += "   " + std::to_string(truth.merges()) + (truth.merges() == 1 ? " wrong merge" : " wrong merges");
+  if (truth.splits() > 0) title += "   " + std::to_string(truth.splits()) + " split";
   ImDrawList* dl = begin_panel("##graph", title, panel);
   const SceneGraphLayout l = scene_graph_layout(r, panel);
-  const GraphCanvas g{r, l, dl};
+  const GraphCanvas g{r, l, dl, truth, view.trace->steps};
+  for (const ImVec2& p : l.rooms)
+    reserve_label_box({p.x - l.room_radius, p.y - l.room_radius}, {p.x + l.room_radius, p.y + l.room_radius}, "room");
+  for (const ImVec2& p : l.imagined)
+    reserve_label_box({p.x - l.room_radius, p.y - l.room_radius}, {p.x + l.room_radius, p.y + l.room_radius}, "imagined");
   draw_structure(g, r.graph.building.empty() ? view.trace->building : r.graph.building);
+  draw_rooms(g);             // first: a room's own probability label has the first pick of spots
   draw_prediction_edges(g);
-  draw_rooms(g);
   draw_cameras(g);
   draw_imagined(g);
   draw_hindsight(g, view, panel);
   const PanelRect c = content_rect(panel);
-  text_at(dl, {c.x, c.y + c.h - 12}, u32(kDimText), "solid: mapped rooms   dashed: imagined   yellow ring: current");
+  // the longest legend that fits the panel's width
+  for (const char* legend : {"dashed: imagined  yellow: current  camera ring: true room  red: wrong merge  orange: split",
+                             "dashed: imagined  yellow: current  ring: true room  red: merge  orange: split",
+                             "ring: true room  red: wrong merge  orange: split"})
+    if (ImGui::CalcTextSize(legend).x <= c.w) {
+      text_at(dl, {c.x, c.y + c.h - 12}, u32(kDimText), legend);
+      break;
+    }
   (void)ui;
   end_panel();
 }

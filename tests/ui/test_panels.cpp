@@ -10,6 +10,7 @@
 
 #include "tests/ui/ui_fixture.h"
 #include "ui/action_scores_panel.h"
+#include "engine/mapping_check.h"
 #include "ui/draw_util.h"
 #include "ui/episode_browser_panel.h"
 #include "ui/panorama_panel.h"
@@ -234,4 +235,115 @@ TEST(LossCurve, DrawsTheEpochCurveWithOrWithoutPerBatchValues) {
   const int both = drawn(ui::draw_loss_curve({1.0f, 0.8f, 0.6f, 0.5f, 0.4f, 0.35f, 0.3f, 0.2f}, {0.9f, 0.5f, 0.3f, 0.2f}, "t"));
   EXPECT_GT(epochs_only, 1000);  // axes, grid labels and the curve: not an empty frame
   EXPECT_GT(both, epochs_only);  // the per-batch line adds pixels
+}
+
+namespace {
+
+/// The densest step the panels meet: many rooms, five imagined rooms with every edge likely,
+/// candidates a few degrees apart (their labels would stack), a teacher mark and STOP chosen —
+/// in one view and in the side-by-side compare view.
+engine::Trace dense_trace(const UiFixture& fx) {
+  engine::Trace t = fx.trace;
+  engine::StepRecord r = fx.trace.steps[2];
+  const char codes[] = {'k', 'h', 'l', 'b', 'a', 'h', 'o', 'b', 'a', 'c', 'h', 'd'};
+  for (int i = 0; i < 12; ++i) {
+    const int id = r.graph.add_camera(i % 6, "vp" + std::to_string(i % 6), fx.building->nav.viewpoints[static_cast<size_t>(i % 6)].position,
+                                      test::mix(codes[i], 0.55, 'h'), -1, 2);
+    r.graph.connect(id - 1, id);
+  }
+  r.prediction.nodes.clear();
+  r.prediction.edge_probs = {{}};
+  for (int i = 0; i < 5; ++i) {
+    r.prediction.nodes.push_back({test::mix(codes[i + 3], 0.4, 'h'), -1});
+    r.prediction.edge_probs.push_back(std::vector<double>(static_cast<size_t>(i + 1), 0.9));
+  }
+  r.candidates.clear();
+  for (int i = 0; i < 8; ++i) {
+    engine::CandidateRecord c;
+    c.viewpoint = "vp" + std::to_string(i) + "abcdef";
+    c.rel_heading = -0.2 + 0.06 * i;  // 3.4 degrees apart
+    c.prob = 0.1 + 0.05 * i;
+    c.masked = i % 3 == 0;
+    c.mask_rule = "M: visited";
+    r.candidates.push_back(c);
+  }
+  r.teacher = r.candidates[3].viewpoint;
+  r.chosen = -1;  // STOP: its "action: STOP" label and the legend share the line under the panorama
+  r.stop_masked = false;
+  t.steps.push_back(r);
+  return t;
+}
+
+void expect_no_label_meets_another(const char* what) {
+  const auto& labels = ui::placed_labels();
+  int texts = 0;
+  for (size_t i = 0; i < labels.size(); ++i) {
+    texts += !labels[i].reserved;
+    for (size_t j = i + 1; j < labels.size(); ++j)
+      if (!labels[i].reserved || !labels[j].reserved)  // markers may touch markers; a label may touch neither
+        EXPECT_FALSE(labels[i].meets(labels[j])) << what << ": \"" << labels[i].text << "\" meets \"" << labels[j].text << "\"";
+  }
+  EXPECT_GT(texts, 25) << what << ": too few labels placed to mean anything";
+}
+
+}  // namespace
+
+TEST(UiLabels, NoTwoLabelsOfTheDensestStepMeetInOneViewOrSideBySide) {
+  Scene& s = scene();
+  const engine::Trace t = dense_trace(s.fx);
+  ui::EpisodeView v = s.view(3);
+  v.trace = &t;
+  ui::UiState ui;
+  ui.step = 3;
+  ui::FrameInput in;
+  in.views[0] = &v;
+  const cv::Mat one = s.renderer.render(in, ui).clone();
+  expect_no_label_meets_another("one view");
+  in.views[1] = &v;
+  in.view_count = 2;
+  s.renderer.render(in, ui);
+  expect_no_label_meets_another("side by side");
+  cv::imwrite((test::test_output_dir() / "dense.png").string(), one);
+}
+
+TEST(UiSceneGraph, RingsEachCameraByItsTrueRoomAndMarksAWrongMerge) {
+  Scene& s = scene();
+  // step 1 of the fixture, with camera 2 (true region 1, hallway) joined into room 0 (the kitchen's)
+  engine::Trace t = s.fx.trace;
+  engine::StepRecord& r = t.steps[1];
+  ASSERT_GE(r.graph.cameras.size(), 3u);
+  const int moved = 2, from = r.graph.cameras[moved].room;
+  ASSERT_NE(from, 0);
+  auto& cams = r.graph.rooms[static_cast<size_t>(from)].cameras;
+  cams.erase(std::remove(cams.begin(), cams.end(), moved), cams.end());
+  r.graph.rooms[0].cameras.push_back(moved);
+  r.graph.cameras[moved].room = 0;
+  // the truth the trace records: camera 1 (vp1) stood in region 0 at step 0, camera 2 (vp2) in region 1 at step 1
+  ASSERT_EQ(t.steps[0].viewpoint, "vp1");
+  ASSERT_EQ(t.steps[1].viewpoint, "vp2");
+  ASSERT_NE(t.steps[0].truth.region, t.steps[1].truth.region);
+  const engine::MappingCheck check = engine::check_mapping(t.steps, 1);
+  EXPECT_TRUE(check.room_merged[0]);
+  EXPECT_TRUE(check.camera_misjoined[moved]);
+  EXPECT_FALSE(check.camera_misjoined[1]);
+  EXPECT_EQ(check.camera_region[0], -1) << "vp0: no step stood there";
+  ui::EpisodeView v = s.view(1);
+  v.trace = &t;
+  ui::FrameLayout layout;
+  ui::UiState ui;
+  ui.step = 1;
+  ui::FrameInput in;
+  in.views[0] = &v;
+  layout = ui::frame_layout(in, 1280, 720);
+  const cv::Mat img = s.renderer.render(in, ui).clone();
+  const ui::SceneGraphLayout l = ui::scene_graph_layout(r, layout.views[0].graph);
+  // the merged room: a red ring just outside the disc
+  const ImVec2 room0 = l.rooms[0];
+  int red = 0;
+  for (int a = 0; a < 360; a += 10) {
+    const float rad = l.room_radius + 6, x = room0.x + rad * std::cos(a * 0.01745f), y = room0.y + rad * std::sin(a * 0.01745f);
+    red += near(at(img, x, y), bgr(ui::kWrong), 40);
+  }
+  EXPECT_GT(red, 10) << "no red ring round the wrongly merged room";
+  cv::imwrite((test::test_output_dir() / "merge.png").string(), img);
 }
