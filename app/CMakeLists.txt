@@ -40,6 +40,7 @@ add_library(toponav_app_commands STATIC
   cmd_eval_perception.cpp
   cmd_render.cpp
   cmd_export.cpp
+  cmd_plot.cpp
   progress.cpp
   cmd_gui.cpp
 )

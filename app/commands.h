@@ -265,6 +265,14 @@ struct EvalPerceptionArgs {
 };
 int cmd_eval_perception(const EvalPerceptionArgs& a);
 
+struct PlotArgs {
+  std::vector<std::string> results;  //!< one or two results directories
+  std::string buildings;             //!< replaces the traces' buildings root (for the floors charts)
+  std::string out;
+  bool force = false;
+};
+int cmd_plot(const PlotArgs& a);
+
 struct ExportArgs {
   std::string trace;
   int step = 0;

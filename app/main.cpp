@@ -310,6 +310,13 @@ void add_debugger_commands(CLI::App& app, SubcommandTable& table) {
       ->capture_default_str();
   ex->add_option("--out", exp.out, "output file (default: standard output)");
 
+  auto* pl = app.add_subcommand("plot", "charts of one or two eval runs: SR and SPL by goal type, path length, floors; failure tags");
+  PlotArgs& plot = command<PlotArgs>(table, pl, cmd_plot);
+  pl->add_option("--results", plot.results, "a results directory; twice to compare run A with run B")->required();
+  pl->add_option("--buildings", plot.buildings, "replaces the traces' buildings root (charts by floors)");
+  pl->add_option("--out", plot.out, "folder of PNG charts")->required();
+  add_force_flag(pl, plot.force);
+
   auto* gu = app.add_subcommand("gui", "the debugger in a window");
   GuiArgs& gui = command<GuiArgs>(table, gu, cmd_gui);
   gu->add_option("--buildings", gui.buildings, "folder of building folders (live mode, with --episodes)");

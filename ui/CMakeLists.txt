@@ -8,6 +8,7 @@ add_library(toponav_ui
   palette.cpp
   top_down_map.cpp
   trace_map.cpp
+  result_plots.cpp
   frame_layout.cpp
   draw_util.cpp
   header_panel.cpp

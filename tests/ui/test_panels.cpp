@@ -12,6 +12,7 @@
 #include "ui/action_scores_panel.h"
 #include "engine/mapping_check.h"
 #include "ui/draw_util.h"
+#include "ui/result_plots.h"
 #include "ui/episode_browser_panel.h"
 #include "ui/panorama_panel.h"
 #include "ui/perception_plots.h"
@@ -346,4 +347,25 @@ TEST(UiSceneGraph, RingsEachCameraByItsTrueRoomAndMarksAWrongMerge) {
   }
   EXPECT_GT(red, 10) << "no red ring round the wrongly merged room";
   cv::imwrite((test::test_output_dir() / "merge.png").string(), img);
+}
+
+TEST(ResultPlots, BarHeightsAreProportionalToValuesAndEveryCategoryIsLabelled) {
+  const std::vector<std::string> cats = {"kitchen", "bedroom", "hallway"};
+  const ui::BarChart c = ui::draw_bar_chart("t", cats, {{"A", {50.0, 100.0, NAN}, {4, 2, 0}}, {"B", {25.0, 0.0, 75.0}, {4, 2, 1}}},
+                                            "SR (%)", 100.0);
+  ASSERT_EQ(c.bars.size(), 2u);
+  const int full = c.baseline_y - c.top_y;
+  EXPECT_NEAR(c.bars[0][0].height, full / 2, 1);
+  EXPECT_NEAR(c.bars[0][1].height, full, 1);
+  EXPECT_EQ(c.bars[0][2].area(), 0) << "no bar where the run has no entry";
+  EXPECT_NEAR(c.bars[1][0].height, full / 4, 1);
+  EXPECT_NEAR(c.bars[1][2].height, full * 3 / 4, 1);
+  ASSERT_EQ(c.category_labels.size(), 3u);
+  for (size_t i = 0; i + 1 < c.category_labels.size(); ++i)
+    EXPECT_LT(c.category_labels[i].br().x, c.category_labels[i + 1].x) << "category labels overlap";
+  // a label's box holds dark text pixels
+  const cv::Mat label = c.image(c.category_labels[0]);
+  cv::Mat grey;
+  cv::cvtColor(label, grey, cv::COLOR_BGR2GRAY);
+  EXPECT_GT(cv::countNonZero(grey < 120), 10);
 }

@@ -229,3 +229,38 @@ TEST(CliHabits, HelpShowsDefaultsAndInfoListsViewpoints) {
   ASSERT_TRUE(std::regex_search(text, m, std::regex(R"(\n([0-9a-f]{32}) +\d+ )"))) << text;
   EXPECT_EQ(run("pano " + building.string() + " --viewpoint " + m[1].str() + " --size 64x32 --out " + (w.root / "p.png").string()).code, 0);
 }
+
+TEST(PlotCli, WritesEveryChartForTwoRunsNonBlankAndRefusesAThirdRun) {
+  const World& w = world();
+  const fs::path base = w.root / "plot_base";
+  ASSERT_EQ(run("eval --buildings " + w.buildings.string() + " --episodes " + (w.root / "e.json").string() +
+                " --agent baseline --quiet --out " + base.string()).code, 0);
+  const fs::path out = w.root / "plots";
+  const CliRun r = run("plot --results " + base.string() + " --results " + w.results.string() + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"sr_by_goal.png", "spl_by_goal.png", "sr_by_length.png", "spl_by_length.png", "sr_by_floors.png",
+                        "spl_by_floors.png", "tags.png"}) {
+    const cv::Mat img = cv::imread((out / f).string());
+    ASSERT_FALSE(img.empty()) << f;
+    cv::Scalar mean, sd;
+    cv::meanStdDev(img, mean, sd);
+    EXPECT_GT(sd[0], 20.0) << f << " looks blank";
+    // both runs' colours (blue and orange bars) appear: a chart of two runs
+    int blue = 0, orange = 0;
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x) {
+        const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+        blue += p == cv::Vec3b(180, 119, 31);
+        orange += p == cv::Vec3b(14, 127, 255);
+      }
+    EXPECT_GT(blue, 50) << f;
+    EXPECT_GT(orange, 50) << f;
+  }
+  // its own charts are replaced; a third run is an error, and nothing is written
+  ASSERT_EQ(run("plot --results " + base.string() + " --out " + out.string()).code, 0);
+  const CliRun three = run("plot --results " + base.string() + " --results " + base.string() + " --results " +
+                           base.string() + " --out " + (w.root / "never").string());
+  EXPECT_EQ(three.code, 1);
+  EXPECT_NE(three.err.find("once or twice"), std::string::npos) << three.err;
+  EXPECT_FALSE(fs::exists(w.root / "never"));
+}
