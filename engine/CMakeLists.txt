@@ -28,6 +28,7 @@ add_library(toponav_engine
   same_room_data.cpp
   mapping_metrics.cpp
   mapping_check.cpp
+  step_marks.cpp
   room_classifier_data.cpp
   same_room_eval.cpp
   view_features.cpp

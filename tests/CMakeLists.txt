@@ -30,6 +30,7 @@ add_executable(toponav_tests
   engine/test_trace.cpp
   engine/test_eval.cpp
   engine/test_results_csv.cpp
+  engine/test_step_marks.cpp
   engine/test_outcome_diff.cpp
   engine/test_learned_perception.cpp
   engine/test_mapping_metrics.cpp

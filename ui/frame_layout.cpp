@@ -7,7 +7,7 @@ namespace {
 // over scores and perception on the left, map over scene graph on the right.
 EpisodeLayout split_view(const PanelRect& r, bool compact) {
   EpisodeLayout l;
-  const float header_h = 44.0f, timeline_h = 40.0f;
+  const float header_h = 44.0f, timeline_h = 76.0f;  // the strip chart over the buttons
   l.header = {r.x, r.y, r.w, header_h};
   l.timeline = {r.x, r.y + r.h - timeline_h, r.w, timeline_h};
   const float body_y = r.y + header_h, body_h = r.h - header_h - timeline_h;

@@ -369,3 +369,35 @@ TEST(ResultPlots, BarHeightsAreProportionalToValuesAndEveryCategoryIsLabelled) {
   cv::cvtColor(label, grey, cv::COLOR_BGR2GRAY);
   EXPECT_GT(cv::countNonZero(grey < 120), 10);
 }
+
+TEST(UiTimeline, StripChartDrawsTheCurvesAndMarksTheStepThatPartedFromTheTeacher) {
+  Scene& s = scene();
+  engine::Trace t = s.fx.trace;
+  t.steps[1].teacher = "vpX";  // step 2 of 3 parts from the teacher
+  for (auto& r : t.steps) r.stop_prob = 0.9;
+  ui::EpisodeView v = s.view(0);
+  v.trace = &t;
+  ui::UiState ui;
+  ui::FrameInput in;
+  in.views[0] = &v;
+  const ui::FrameLayout layout = ui::frame_layout(in, 1280, 720);
+  const cv::Mat img = s.renderer.render(in, ui).clone();
+  cv::imwrite((test::test_output_dir() / "timeline.png").string(), img);
+  const ui::PanelRect p = layout.views[0].timeline;
+  // the upper half of the timeline holds the strip; find the parted mark and the p(STOP) curve
+  int red_x_min = 100000, red_x_max = -1, yellow = 0;
+  for (int y = static_cast<int>(p.y); y < static_cast<int>(p.y + 36); ++y)
+    for (int x = static_cast<int>(p.x + 160); x < static_cast<int>(p.x + p.w - 170); ++x) {
+      const cv::Vec3b c = at(img, static_cast<float>(x), static_cast<float>(y));
+      if (near(c, bgr(ui::kWrong), 30)) red_x_min = std::min(red_x_min, x), red_x_max = std::max(red_x_max, x);
+      yellow += near(c, bgr(ui::kHighlight), 30);
+    }
+  ASSERT_GE(red_x_max, 0) << "no parted-from-teacher mark";
+  EXPECT_LT(red_x_max - red_x_min, 12) << "one mark only: steps 1 and 3 follow the teacher";
+  EXPECT_GT(yellow, 30) << "no p(STOP) curve";
+  // the mark sits over the middle third of the strip (step 2 of 3)
+  const float strip_x0 = p.x + 160, strip_x1 = p.x + p.w - 170;
+  const float mid = (red_x_min + red_x_max) / 2.0f;
+  EXPECT_GT(mid, strip_x0 + (strip_x1 - strip_x0) * 0.2f);
+  EXPECT_LT(mid, strip_x0 + (strip_x1 - strip_x0) * 0.8f);
+}
