@@ -52,8 +52,19 @@ void score_learned(StepRecord& rec, const NavigatorInput& in, const models::Navi
   }
   state.logits = net.step(step, state.lstm);
   const std::vector<float>& l = state.logits->value.data;
-  for (size_t i = 0; i < rec.candidates.size(); ++i) rec.candidates[i].logit = static_cast<double>(l[i]);
+  // the terms: the network's logit, or for the residual net the heuristic's score it corrects and the correction
+  auto split = [&](double logit, double prior, std::vector<std::pair<std::string, double>>& terms) {
+    if (net.config().residual) terms = {{"heuristic", prior}, {"correction", logit - prior}};
+    else terms = {{"network", logit}};
+  };
+  for (size_t i = 0; i < rec.candidates.size(); ++i) {
+    const double prior = rec.candidates[i].logit;
+    rec.candidates[i].logit = static_cast<double>(l[i]);
+    split(rec.candidates[i].logit, prior, rec.candidates[i].terms);
+  }
+  const double stop_prior = rec.stop_logit;
   rec.stop_logit = static_cast<double>(l.back());
+  split(rec.stop_logit, stop_prior, rec.stop_terms);
 }
 
 void remember_action(LearnedNavigatorState& state, const StepRecord& rec) {

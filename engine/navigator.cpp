@@ -112,18 +112,35 @@ void score_heuristic(StepRecord& rec, const NavigatorInput& in) {
     c.progress = 0.0;
     if (std::isfinite(d_here) && std::isfinite(dist_to_target(c.index)) && c.distance > 0)
       c.progress = std::clamp((d_here - dist_to_target(c.index)) / c.distance, -1.0, 1.0);
+    c.terms.clear();
     if (spec.random) {  // the random agent perceives nothing: all actions score alike
       c.logit = 0.0;
       continue;
     }
-    double s = w.goal_view * c.view[goal] * (1.0 - room[goal]);
-    if (!subgoal.empty())
-      for (size_t k = 0; k < subgoal.size(); ++k) s += w.subgoal_view * subgoal[k] * c.view[k];
-    if (!c.visited) s += w.unvisited;
+    const double goal_term = w.goal_view * c.view[goal] * (1.0 - room[goal]);
+    double s = goal_term;
+    c.terms.push_back({"goal in view", goal_term});
+    if (!subgoal.empty()) {
+      double sub = 0.0;
+      for (size_t k = 0; k < subgoal.size(); ++k) sub += w.subgoal_view * subgoal[k] * c.view[k];
+      s += sub;
+      c.terms.push_back({"subgoal in view", sub});
+    }
+    const double frontier = c.visited ? 0.0 : w.unvisited;
+    s += frontier;
+    c.terms.push_back({"frontier", frontier});
     s += w.progress * c.progress;
+    c.terms.push_back({"progress", w.progress * c.progress});
     c.logit = s;
   }
-  rec.stop_logit = spec.random ? 0.0 : w.stop_gain * room[goal] * (in.object_goal && !in.goal_object_visible ? 0.0 : 1.0) + w.stop_bias;
+  rec.stop_terms.clear();
+  if (spec.random) {
+    rec.stop_logit = 0.0;
+  } else {
+    const double in_goal = w.stop_gain * room[goal] * (in.object_goal && !in.goal_object_visible ? 0.0 : 1.0);
+    rec.stop_logit = in_goal + w.stop_bias;
+    rec.stop_terms = {{"room is the goal type", in_goal}, {"bias", w.stop_bias}};
+  }
 }
 
 int apply_rules(StepRecord& rec, const NavigatorInput& in, double sample) {

@@ -26,6 +26,9 @@ struct CandidateRecord {
   double prob = 0.0;              //!< softmax over unmasked actions
   bool masked = false;
   std::string mask_rule;          //!< which rule masked it ("M: visited", "M: backtrack", ...)
+  /// The logit's terms, in order, summing to it ("goal in view", "subgoal in view", "frontier",
+  /// "progress" for the heuristic; "network", or "heuristic" + "correction" for the residual net).
+  std::vector<std::pair<std::string, double>> terms;
 };
 
 /// @brief What the agent saw of an object (a grounding candidate).
@@ -65,6 +68,7 @@ struct StepRecord {
   // navigation
   std::vector<CandidateRecord> candidates;
   double stop_logit = 0.0, stop_prob = 0.0;
+  std::vector<std::pair<std::string, double>> stop_terms;  //!< STOP's logit split as the candidates' are
   bool stop_masked = false;
   std::string stop_mask_rule;
   int chosen = -1;                //!< index into candidates; -1 = STOP

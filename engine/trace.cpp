@@ -59,9 +59,14 @@ json step_json(const StepRecord& r, size_t cameras_before) {
     for (double e : row) jr.push_back(trace_round(e));
     edges.push_back(jr);
   }
+  auto terms_json = [](const std::vector<std::pair<std::string, double>>& terms) {
+    json t = json::array();
+    for (const auto& [name, v] : terms) t.push_back({name, trace_round(v)});
+    return t;
+  };
   json cands = json::array();
   for (const CandidateRecord& c : r.candidates)
-    cands.push_back({{"viewpoint", c.viewpoint}, {"index", c.index}, {"heading", trace_round(c.heading)},
+    cands.push_back({{"terms", terms_json(c.terms)}, {"viewpoint", c.viewpoint}, {"index", c.index}, {"heading", trace_round(c.heading)},
                      {"rel_heading", trace_round(c.rel_heading)}, {"elevation", trace_round(c.elevation)},
                      {"distance", trace_round(c.distance)}, {"view", c.view.empty() ? json() : dist_json(c.view)},
                      {"visited", c.visited}, {"progress", trace_round(c.progress)},
@@ -93,7 +98,7 @@ json step_json(const StepRecord& r, size_t cameras_before) {
       {"prediction", {{"source", r.prediction.source}, {"nodes", nodes}, {"edge_probs", edges}}},
       {"candidates", cands},
       {"stop", {{"logit", trace_round(r.stop_logit)}, {"prob", trace_round(r.stop_prob)},
-                {"masked", r.stop_masked}, {"mask_rule", r.stop_mask_rule}}},
+                {"masked", r.stop_masked}, {"mask_rule", r.stop_mask_rule}, {"terms", terms_json(r.stop_terms)}}},
       {"chosen", r.chosen},
       {"forced", r.forced},
       {"teacher", r.teacher},
@@ -104,6 +109,16 @@ json step_json(const StepRecord& r, size_t cameras_before) {
                  {"distance_to_goal", std::isfinite(r.truth.distance_to_goal) ? json(trace_round(r.truth.distance_to_goal)) : json()},
                  {"next_region", r.truth.next_region}}},
   };
+}
+
+std::vector<std::pair<std::string, double>> terms_from(const json& t) {
+  std::vector<std::pair<std::string, double>> out;
+  for (const auto& e : t) {
+    const double v = e.at(1).get<double>();
+    if (!std::isfinite(v)) throw std::runtime_error("a non-finite score term");
+    out.push_back({e.at(0).get<std::string>(), v});
+  }
+  return out;
 }
 
 StepRecord step_from(const json& j, SceneGraph& graph) {
@@ -192,6 +207,7 @@ StepRecord step_from(const json& j, SceneGraph& graph) {
     cr.prob = c.at("prob").get<double>();
     cr.masked = c.at("masked").get<bool>();
     cr.mask_rule = c.at("mask_rule").get<std::string>();
+    if (c.contains("terms")) cr.terms = terms_from(c.at("terms"));  // traces before the split lack them
     r.candidates.push_back(cr);
   }
   const json& s = j.at("stop");
@@ -199,6 +215,7 @@ StepRecord step_from(const json& j, SceneGraph& graph) {
   r.stop_prob = s.at("prob").get<double>();
   r.stop_masked = s.at("masked").get<bool>();
   r.stop_mask_rule = s.at("mask_rule").get<std::string>();
+  if (s.contains("terms")) r.stop_terms = terms_from(s.at("terms"));
   r.chosen = j.at("chosen").get<int>();
   if (r.chosen >= static_cast<int>(r.candidates.size())) throw std::runtime_error("chosen names no candidate");
   r.forced = j.at("forced").get<bool>();

@@ -127,6 +127,21 @@ TEST(Agent, OracleAgentWalksToTheGoalAndStops) {
   const SceneGraph& g = recs.back().graph;
   EXPECT_EQ(g.rooms.size(), 2u);
   EXPECT_EQ(g.room_edges.size(), 1u);
+  // every logit is the sum of the terms the record shows for it (the action-score panel's split)
+  for (const StepRecord& r : recs) {
+    for (const CandidateRecord& c : r.candidates) {
+      // goal in view, subgoal in view (when G imagines a room), frontier, progress
+      ASSERT_EQ(c.terms.size(), r.prediction.empty() ? 3u : 4u);
+      double sum = 0;
+      for (const auto& [name, v] : c.terms) sum += v;
+      EXPECT_NEAR(sum, c.logit, 1e-12);
+      EXPECT_EQ(c.terms[c.terms.size() - 2].first, "frontier");
+      EXPECT_EQ(c.terms[c.terms.size() - 2].second, c.visited ? 0.0 : 0.5) << "the frontier bonus";
+    }
+    double stop = 0;
+    for (const auto& [name, v] : r.stop_terms) stop += v;
+    EXPECT_NEAR(stop, r.stop_logit, 1e-12);
+  }
 }
 
 TEST(Agent, ObjectGoalOutOfStepsStillGroundsAnObjectFromWhereItEnded) {
