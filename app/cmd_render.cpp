@@ -9,6 +9,7 @@
 #include "app/commands.h"
 #include "app/resources.h"
 #include "app/debugger/episode_video.h"
+#include "app/debugger/live_session.h"
 #include "ui/image_output.h"
 #include "app/debugger/results_session.h"
 #include "app/debugger/trace_frames.h"
@@ -63,8 +64,101 @@ int render_one_trace(const RenderArgs& a, const fs::path& out, Clock::time_point
   return 0;
 }
 
+/// "K:VIEWPOINT" / "K:STOP" against the trace: step K and the forced candidate's id ("" = STOP).
+std::pair<int, std::string> parse_override(const std::string& spec, const engine::Trace& t, const std::string& file) {
+  const size_t colon = spec.find(':');
+  int k = -1;
+  try {
+    size_t used = 0;
+    k = colon == std::string::npos ? -1 : std::stoi(spec.substr(0, colon), &used);
+    if (used != colon) k = -1;
+  } catch (const std::exception&) {
+    k = -1;
+  }
+  if (k < 0) throw sim::Error("render", "--override '" + spec + "': expected K:VIEWPOINT or K:STOP (K a step, 0-based)");
+  if (k >= static_cast<int>(t.steps.size()))
+    throw sim::Error(file, "--override step " + std::to_string(k) + " is past the trace's last step " +
+                               std::to_string(static_cast<int>(t.steps.size()) - 1));
+  const std::string what = spec.substr(colon + 1);
+  if (what == "STOP") return {k, ""};
+  std::vector<std::string> matches;
+  std::string all;
+  for (const auto& c : t.steps[static_cast<size_t>(k)].candidates) {
+    if (!what.empty() && c.viewpoint.rfind(what, 0) == 0) matches.push_back(c.viewpoint);
+    all += (all.empty() ? "" : ", ") + c.viewpoint.substr(0, 8);
+  }
+  if (matches.size() != 1)
+    throw sim::Error(file, "--override '" + spec + "': " + (matches.empty() ? "no" : "more than one") + " candidate of step " +
+                               std::to_string(k) + " starts with '" + what + "' (candidates: " + all + "; or STOP)");
+  return {k, matches.front()};
+}
+
+int render_override(const RenderArgs& a, const fs::path& out, Clock::time_point t0) {
+  const engine::Trace trace = engine::load_trace(a.trace);
+  if (trace.steps.empty()) throw sim::Error(a.trace, "trace has no steps");
+  const auto [k, forced] = parse_override(a.override_at, trace, a.trace);
+  const auto building = load_trace_building(trace, a.buildings, furniture_textures());
+  LiveSession session = LiveSession::from_trace(agent_for_trace(trace, building), trace);
+  const int b = session.override_step(0, k, forced);
+  const engine::Trace& branch = session.branch(b).trace;
+  toponav::StagingDir staging(out);
+  HeadlessRenderer r;
+  RenderTimings t = render_side_by_side(r, {&trace, building, nullptr, "recorded"},
+                                        {&branch, building, nullptr, session.branch(b).name}, staging.path(), a.video,
+                                        kVideoFps, t0);
+  staging.commit();
+  t.total = seconds_since(t0);
+  print_timings("render", t);
+  std::printf("branch     %s: %zu steps, %s (recorded: %zu steps, %s)\n", session.branch(b).name.c_str(), branch.steps.size(),
+              branch.stopped ? "stopped" : "out of steps", trace.steps.size(), trace.stopped ? "stopped" : "out of steps");
+  std::printf("frames     %s (frame_0000.png ..., recorded left, branch right)\n", out.c_str());
+  if (!a.video.empty()) std::printf("video      %s (%d frames at %.0f fps)\n", a.video.c_str(), t.video_frames, kVideoFps);
+  return 0;
+}
+
+/// One episode of one or two results directories: its frames, or both runs side by side.
+int render_episode(const RenderArgs& a, const fs::path& out, Clock::time_point t0) {
+  struct Side {
+    engine::Trace trace;
+    engine::Outcome outcome;
+    std::shared_ptr<const sim::Building> building;
+    std::string label;
+  };
+  std::vector<Side> sides;
+  for (size_t i = 0; i < a.results.size(); ++i) {
+    const fs::path dir = a.results[i];
+    const std::vector<engine::Outcome> outcomes = engine::load_outcomes(dir / "outcomes.json");
+    auto it = std::find_if(outcomes.begin(), outcomes.end(), [&](const engine::Outcome& o) { return o.instr_id == a.episode; });
+    if (it == outcomes.end()) throw sim::Error((dir / "outcomes.json").string(), "no episode '" + a.episode + "'");
+    Side s;
+    s.trace = engine::load_trace(dir / "traces" / trace_file_name(a.episode));
+    if (s.trace.steps.empty()) throw sim::Error(dir.string(), "the trace of " + a.episode + " has no steps");
+    s.outcome = *it;
+    s.building = load_trace_building(s.trace, a.buildings, furniture_textures());
+    s.label = std::string(i == 0 ? "A: " : "B: ") + s.trace.agent + " (" + fs::absolute(dir).lexically_normal().filename().string() + ")";
+    sides.push_back(std::move(s));
+  }
+  toponav::StagingDir staging(out);
+  HeadlessRenderer r;
+  RenderTimings t;
+  if (sides.size() == 1) {
+    t = render_trace(r, sides[0].trace, sides[0].building, &sides[0].outcome, 0, static_cast<int>(sides[0].trace.steps.size()) - 1,
+                     staging.path(), a.video, kVideoFps, t0, nullptr, a.tween);
+  } else {
+    t = render_side_by_side(r, {&sides[0].trace, sides[0].building, &sides[0].outcome, sides[0].label},
+                            {&sides[1].trace, sides[1].building, &sides[1].outcome, sides[1].label}, staging.path(), a.video,
+                            kVideoFps, t0);
+  }
+  staging.commit();
+  t.total = seconds_since(t0);
+  print_timings("render", t);
+  std::printf("frames     %s (frame_0000.png ...%s)\n", out.c_str(), sides.size() == 2 ? ", run A left, run B right" : "");
+  if (!a.video.empty()) std::printf("video      %s (%d frames)\n", a.video.c_str(), t.video_frames);
+  return 0;
+}
+
 int render_results(const RenderArgs& a, const fs::path& out, Clock::time_point t0) {
-  const fs::path dir = a.results;
+  const fs::path dir = a.results.front();
   const std::vector<engine::Outcome> outcomes = engine::load_outcomes(dir / "outcomes.json");
   if (!a.filter.empty() && std::find(engine::kFailureTags.begin(), engine::kFailureTags.end(), a.filter) == engine::kFailureTags.end()) {
     std::string known;
@@ -111,16 +205,27 @@ int cmd_render(const RenderArgs& a) {
   if (a.tween < 1 || a.tween > 30) throw sim::Error("render", "--tween " + std::to_string(a.tween) + " is not in 1..30");
   if (a.tween > 1 && a.video.empty() && a.results.empty()) throw sim::Error("render", "--tween needs --video or --results");
   if (a.trace.empty() == a.results.empty()) throw sim::Error("render", "give exactly one of --trace FILE or --results DIR");
+  if (a.results.size() > 2) throw sim::Error("render", "--results at most twice (run A, run B)");
+  if (a.results.size() == 2 && a.episode.empty()) throw sim::Error("render", "two --results need --episode ID (the episode to show side by side)");
+  if (!a.episode.empty() && a.results.empty()) throw sim::Error("render", "--episode goes with --results");
+  if (!a.episode.empty() && !a.filter.empty()) throw sim::Error("render", "--episode and --filter exclude each other");
+  if (!a.override_at.empty() && a.trace.empty()) throw sim::Error("render", "--override goes with --trace");
+  if (!a.override_at.empty() && (a.step >= 0 || a.tween > 1)) throw sim::Error("render", "--override renders every step, one frame each (no --step, --tween)");
+  if (a.results.size() == 2 && a.tween > 1) throw sim::Error("render", "--tween is for one run (not side by side)");
   if (!a.filter.empty() && a.results.empty()) throw sim::Error("render", "--filter needs --results");
-  if (!a.results.empty() && (a.step >= 0 || !a.video.empty()))
-    throw sim::Error("render", "--step and --video go with --trace (--results writes one video per episode)");
+  const bool frames = !a.trace.empty() || !a.episode.empty();  // a folder of frames, else of videos
+  if (!a.results.empty() && a.episode.empty() && (a.step >= 0 || !a.video.empty()))
+    throw sim::Error("render", "--step and --video go with --trace or --episode (--results alone writes one video per episode)");
+  if (!a.episode.empty() && a.step >= 0) throw sim::Error("render", "--step goes with --trace");
   // Outputs are the user's: checked before any frame is drawn.
-  const fs::path out = toponav::check_output_folder(a.out, a.trace.empty() ? kVideosLayout : kFramesLayout, a.force);
+  const fs::path out = toponav::check_output_folder(a.out, frames ? kFramesLayout : kVideosLayout, a.force);
   if (!a.video.empty()) {
     toponav::check_output_file(a.video);
     if (is_inside(a.video, out))
       throw sim::Error(a.video, "is inside --out " + out.string() + ", which is replaced as a whole; put the video beside it");
   }
+  if (!a.override_at.empty()) return render_override(a, out, t0);
+  if (!a.episode.empty()) return render_episode(a, out, t0);
   return a.trace.empty() ? render_results(a, out, t0) : render_one_trace(a, out, t0);
 }
 

@@ -283,7 +283,9 @@ int cmd_export(const ExportArgs& a);
 
 struct RenderArgs {
   std::string trace;        //!< one trace file
-  std::string results;      //!< or an eval results directory (one video per matching episode)
+  std::vector<std::string> results;  //!< or an eval results directory (one video per matching episode); two with --episode: side by side
+  std::string episode;      //!< with --results: this episode's frames (instr_id); with two runs, both side by side
+  std::string override_at;  //!< with --trace: "K:VIEWPOINT" or "K:STOP" — the counterfactual branch beside the recording
   std::string filter;       //!< with --results: a failure tag (wrong_room_stop, loop, timeout, ...)
   std::string buildings;    //!< replaces the trace's buildings root
   int step = -1;            //!< render only this step (a bug report's frame)

@@ -291,7 +291,12 @@ void add_debugger_commands(CLI::App& app, SubcommandTable& table) {
   auto* rd = app.add_subcommand("render", "render the debugger's frames headlessly (PNG per step, MP4)");
   RenderArgs& rend = command<RenderArgs>(table, rd, cmd_render);
   rd->add_option("--trace", rend.trace, "a trace file");
-  rd->add_option("--results", rend.results, "an eval results directory: one video per matching episode");
+  rd->add_option("--results", rend.results,
+                 "an eval results directory: one video per matching episode; twice (A, B) with --episode: both runs side by side");
+  rd->add_option("--episode", rend.episode, "with --results: only this episode (instr_id, e.g. 34_0), as frames (--out) and --video");
+  rd->add_option("--override", rend.override_at,
+                 "with --trace: K:VIEWPOINT or K:STOP (K 0-based; a candidate id or its first characters) — the recorded run to "
+                 "step K, the forced action, the agent onward, beside the recording");
   rd->add_option("--filter", rend.filter, "with --results: only episodes with this tag");
   rd->add_option("--buildings", rend.buildings, "replaces the trace's buildings root");
   rd->add_option("--step", rend.step, "render only step K")->check(CLI::NonNegativeNumber);

@@ -164,4 +164,42 @@ RenderTimings render_trace(HeadlessRenderer& r, const engine::Trace& trace, std:
   return t;
 }
 
+RenderTimings render_side_by_side(HeadlessRenderer& r, const SideBySide& a, const SideBySide& b, const fs::path& frames_dir,
+                                  const fs::path& video, double fps, Clock::time_point t0) {
+  RenderTimings t;
+  TraceFrames fa(r, *a.trace, a.building, a.outcome), fb(r, *b.trace, b.building, b.outcome);
+  std::unique_ptr<VideoFile> v;
+  if (!video.empty()) v = std::make_unique<VideoFile>(video, r.width(), r.height(), fps);
+  const int n = std::max(fa.steps(), fb.steps());
+  for (int k = 0; k < n; ++k) {
+    const auto d0 = Clock::now();
+    // each view at step k, held at its last step when it is the shorter one (as the window does)
+    ui::EpisodeView va = fa.view(std::min(k, fa.steps() - 1)), vb = fb.view(std::min(k, fb.steps() - 1));
+    va.label = a.label;
+    vb.label = b.label;
+    ui::UiState ui;
+    ui.step = k;
+    ui::FrameInput in;
+    in.views[0] = &va;
+    in.views[1] = &vb;
+    in.view_count = 2;
+    const cv::Mat img = r.render(in, ui);
+    t.draw += std::chrono::duration<double>(Clock::now() - d0).count();
+    if (k == 0) t.first_frame = std::chrono::duration<double>(Clock::now() - t0).count();
+    const auto e0 = Clock::now();
+    if (!frames_dir.empty()) {
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%04d.png", k);
+      ui::write_png_atomically(img, frames_dir / name);
+    }
+    if (v) v->write(img), ++t.video_frames;
+    t.encode += std::chrono::duration<double>(Clock::now() - e0).count();
+    ++t.frames;
+  }
+  const auto f0 = Clock::now();
+  if (v) v->close();
+  t.finish = std::chrono::duration<double>(Clock::now() - f0).count();
+  return t;
+}
+
 }  // namespace toponav::app

@@ -10,6 +10,7 @@
 #include <mutex>
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -78,5 +79,21 @@ RenderTimings render_trace(HeadlessRenderer& r, const engine::Trace& trace, std:
                            const engine::Outcome* outcome, int first, int last, const std::filesystem::path& frames_dir,
                            const std::filesystem::path& video, double fps, std::chrono::steady_clock::time_point t0,
                            PendingVideo* pending = nullptr, int tween = 1);
+
+/// @brief One side of a side-by-side render: a trace, its building (may be null), its outcome (may
+/// be null) and the label its header shows ("recorded", "override @3 -> a1b2c3d4", "A: G,P,M").
+struct SideBySide {
+  const engine::Trace* trace = nullptr;
+  std::shared_ptr<const sim::Building> building;
+  const engine::Outcome* outcome = nullptr;
+  std::string label;
+};
+
+/// @brief Two traces side by side, synchronised by step (the shorter one held at its last step),
+/// exactly as `gui` draws two views: frame_%04d.png per step into `frames_dir` (none when empty)
+/// and/or an MP4 at `fps`.
+RenderTimings render_side_by_side(HeadlessRenderer& r, const SideBySide& a, const SideBySide& b,
+                                  const std::filesystem::path& frames_dir, const std::filesystem::path& video, double fps,
+                                  std::chrono::steady_clock::time_point t0);
 
 }  // namespace toponav::app

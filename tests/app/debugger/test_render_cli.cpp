@@ -453,3 +453,100 @@ TEST(RenderCli, TweenWritesTheStatedMultipleOfFramesAndKeepsOnePngPerStep) {
   EXPECT_NE(run("render --trace " + trace.string() + " --out " + (out / "x").string() + " --tween 0"), 0);
   EXPECT_NE(stderr_text().find("--tween"), std::string::npos);
 }
+
+TEST(RenderCli, OverrideRendersTheCounterfactualBranchBesideTheRecordingAsTheWindowDrawsThem) {
+  const World& w = world();
+  // the first G*,P*,M trace with a step offering a candidate it did not take
+  fs::path trace_file;
+  int k = -1;
+  std::string pick;
+  for (const auto& o : engine::load_outcomes(w.results_b / "outcomes.json")) {
+    const engine::Trace t = engine::load_trace(w.results_b / "traces" / app::trace_file_name(o.instr_id));
+    for (size_t s = 0; s < t.steps.size() && k < 0; ++s)
+      for (size_t c = 0; c < t.steps[s].candidates.size() && k < 0; ++c)
+        if (static_cast<int>(c) != t.steps[s].chosen) k = static_cast<int>(s), pick = t.steps[s].candidates[c].viewpoint;
+    if (k >= 0) {
+      trace_file = w.results_b / "traces" / app::trace_file_name(o.instr_id);
+      break;
+    }
+  }
+  ASSERT_GE(k, 0);
+  const fs::path out = test::test_output_dir() / "override";
+  ASSERT_EQ(run("render --trace " + trace_file.string() + " --override " + std::to_string(k) + ":" + pick.substr(0, 6) +
+                " --out " + out.string()), 0) << stderr_text();
+  // the same branch the window makes, drawn as the window draws two views
+  const engine::Trace t = engine::load_trace(trace_file);
+  const auto building = app::load_trace_building(t, "", toponav::test::fixture_furniture().textures());
+  app::LiveSession s = app::LiveSession::from_trace(app::agent_for_trace(t, building), t);
+  const int b = s.override_step(0, k, pick);
+  const engine::Trace& branch = s.branch(b).trace;
+  EXPECT_EQ(branch.steps[static_cast<size_t>(k)].chosen_viewpoint(), pick);
+  const int n = static_cast<int>(std::max(t.steps.size(), branch.steps.size()));
+  EXPECT_EQ(static_cast<int>(files_in(out).size()), n);
+  app::HeadlessRenderer r;
+  app::TraceFrames fa(r, t, building), fb(r, branch, building);
+  for (int step : {k, n - 1}) {
+    ui::EpisodeView va = fa.view(std::min(step, fa.steps() - 1)), vb = fb.view(std::min(step, fb.steps() - 1));
+    va.label = "recorded";
+    vb.label = s.branch(b).name;
+    ui::UiState ui;
+    ui.step = step;
+    ui::FrameInput in;
+    in.views[0] = &va;
+    in.views[1] = &vb;
+    in.view_count = 2;
+    const cv::Mat expected = r.render(in, ui).clone();
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%04d.png", step);
+    const cv::Mat got = cv::imread((out / name).string());
+    ASSERT_FALSE(got.empty()) << name;
+    const auto [mean, max] = test::image_diff(got, expected);
+    EXPECT_LE(mean, 0.5) << name << " max " << max;
+  }
+  // bad overrides: one line naming the problem, nothing written
+  const fs::path never = test::test_output_dir() / "never";
+  EXPECT_EQ(run("render --trace " + trace_file.string() + " --override 99:STOP --out " + never.string()), 1);
+  EXPECT_NE(stderr_text().find("past the trace's last step"), std::string::npos) << stderr_text();
+  EXPECT_EQ(run("render --trace " + trace_file.string() + " --override " + std::to_string(k) + ":zzzz --out " + never.string()), 1);
+  EXPECT_NE(stderr_text().find("no candidate of step " + std::to_string(k) + " starts with 'zzzz'"), std::string::npos) << stderr_text();
+  EXPECT_EQ(run("render --trace " + trace_file.string() + " --override x --out " + never.string()), 1);
+  EXPECT_FALSE(fs::exists(never));
+}
+
+TEST(RenderCli, TwoResultsOfOneEpisodeSideBySideMatchTheHeadlessCompareFrame) {
+  const World& w = world();
+  const std::string id = engine::load_outcomes(w.results / "outcomes.json").front().instr_id;
+  const fs::path out = test::test_output_dir() / "pair", video = test::test_output_dir() / "pair.mp4";
+  ASSERT_EQ(run("render --results " + w.results.string() + " --results " + w.results_b.string() + " --episode " + id +
+                " --out " + out.string() + " --video " + video.string()), 0) << stderr_text();
+  const engine::Trace ta = engine::load_trace(w.results / "traces" / app::trace_file_name(id));
+  const engine::Trace tb = engine::load_trace(w.results_b / "traces" / app::trace_file_name(id));
+  const int n = static_cast<int>(std::max(ta.steps.size(), tb.steps.size()));
+  EXPECT_EQ(static_cast<int>(files_in(out).size()), n);
+  EXPECT_EQ(decoded_frames(video), n);
+  // frame 0 against the two views composed headlessly (as gui --results A --results B draws them)
+  app::HeadlessRenderer r;
+  const auto building = app::load_trace_building(ta, "", toponav::test::fixture_furniture().textures());
+  const auto oa = engine::load_outcomes(w.results / "outcomes.json"), ob = engine::load_outcomes(w.results_b / "outcomes.json");
+  auto find = [&](const std::vector<engine::Outcome>& v) { return &*std::find_if(v.begin(), v.end(), [&](const auto& o) { return o.instr_id == id; }); };
+  app::TraceFrames fa(r, ta, building, find(oa)), fb(r, tb, building, find(ob));
+  ui::EpisodeView va = fa.view(0), vb = fb.view(0);
+  va.label = "A: " + ta.agent + " (" + w.results.filename().string() + ")";
+  vb.label = "B: " + tb.agent + " (" + w.results_b.filename().string() + ")";
+  ui::UiState ui;
+  ui::FrameInput in;
+  in.views[0] = &va;
+  in.views[1] = &vb;
+  in.view_count = 2;
+  const cv::Mat expected = r.render(in, ui).clone();
+  const cv::Mat got = cv::imread((out / "frame_0000.png").string());
+  ASSERT_FALSE(got.empty());
+  const auto [mean, max] = test::image_diff(got, expected);
+  EXPECT_LE(mean, 0.5) << "max " << max;
+  // two runs without --episode, or an unknown episode: one-line errors
+  EXPECT_EQ(run("render --results " + w.results.string() + " --results " + w.results_b.string() + " --out " +
+                (test::test_output_dir() / "never").string()), 1);
+  EXPECT_NE(stderr_text().find("need --episode"), std::string::npos) << stderr_text();
+  EXPECT_EQ(run("render --results " + w.results.string() + " --episode nope_0 --out " + (test::test_output_dir() / "never").string()), 1);
+  EXPECT_NE(stderr_text().find("no episode 'nope_0'"), std::string::npos) << stderr_text();
+}
