@@ -36,6 +36,12 @@ void draw_frame(const FrameInput& in, UiState& ui, float width, float height) {
     }
     draw_config_panel(ui, l.config);
   }
+  if (in.list && ui.confusion_large && l.view_count > 0) {  // the matrix in place of the episode views
+    const PanelRect& a = l.views[0].header;
+    const PanelRect& b = l.views[l.view_count - 1].timeline;
+    draw_confusion_panel(*in.list, ui, {a.x, a.y, b.x + b.w - a.x, b.y + b.h - a.y});
+    return;
+  }
   for (int i = 0; i < l.view_count; ++i) {
     if (!in.views[i] || !in.views[i]->trace || in.views[i]->trace->steps.empty()) continue;
     EpisodeView v = *in.views[i];
@@ -53,6 +59,7 @@ void draw_frame(const FrameInput& in, UiState& ui, float width, float height) {
     if (!had_click && ui.clicked_candidate) ui.clicked_view = i;
   }
   set_panel_view(0);
+
 }
 
 std::array<float, 3> frame_background() { return {kPanelBg.r / 255.0f, kPanelBg.g / 255.0f, kPanelBg.b / 255.0f}; }

@@ -55,6 +55,7 @@ struct EpisodeList {
   /// @brief Run B's outcome per instr_id when two runs are compared (empty: one run); the list
   /// then shows both outcomes and marks flips.
   std::map<std::string, engine::Outcome> compare;
+  std::optional<engine::Metrics> metrics_b;  //!< run B's metrics when two runs are compared
 };
 
 /// @brief Small UI state shared by the panels, plus the intents of the last frame.
@@ -69,6 +70,10 @@ struct UiState {
   float overlay_alpha = 0.5f;
   // browser
   std::string tag_filter;          //!< "" = all episodes
+  /// A stop-confusion cell clicked in the browser: only episodes with this (goal code, stop code;
+  /// '-' = no region); (0, 0) = no such filter.
+  std::pair<char, char> cell_filter{0, 0};
+  bool confusion_large = false;    //!< the stop-location matrix shown large over the episode views
   int selected_episode = -1;       //!< index into EpisodeList::outcomes
   // config (live mode)
   bool cfg_g = true, cfg_g_oracle = false, cfg_p = true, cfg_p_oracle = false, cfg_m = true;

@@ -20,6 +20,7 @@ ResultsSession::ResultsSession(const std::filesystem::path& dir, std::string bui
   list_.metrics = engine::load_metrics(dir / "metrics.json").metrics;
   if (compare_dir_.empty()) return;
   const std::vector<engine::Outcome> b = engine::load_outcomes(compare_dir_ / "outcomes.json");
+  list_.metrics_b = engine::load_metrics(compare_dir_ / "metrics.json").metrics;
   for (const engine::OutcomeDiffEntry& e : engine::diff_outcomes(list_.outcomes, b)) {
     if (e.change == engine::OutcomeChange::kFlip) list_.first.push_back(e.instr_id);
     if (e.a && e.b) list_.compare[e.instr_id] = *e.b;

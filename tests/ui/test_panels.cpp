@@ -401,3 +401,43 @@ TEST(UiTimeline, StripChartDrawsTheCurvesAndMarksTheStepThatPartedFromTheTeacher
   EXPECT_GT(mid, strip_x0 + (strip_x1 - strip_x0) * 0.2f);
   EXPECT_LT(mid, strip_x0 + (strip_x1 - strip_x0) * 0.8f);
 }
+
+TEST(UiBrowser, TheStopMatrixEnlargesOverTheViewsWithNamesAndCountsAndACellFiltersTheList) {
+  Scene& s = scene();
+  // a run with many goal and stop types: 20 x 20 cells
+  ui::EpisodeList list;
+  const std::string codes = "abcdefghijklmnoprstu";
+  for (size_t g = 0; g < codes.size(); ++g)
+    for (size_t k = 0; k < 3; ++k) {
+      engine::Outcome o;
+      o.instr_id = "e" + std::to_string(g) + "_" + std::to_string(k);
+      o.goal = codes[g];
+      o.stop_type = codes[(g + k) % codes.size()];
+      o.success = k == 0;
+      list.outcomes.push_back(o);
+    }
+  list.metrics = engine::aggregate(list.outcomes);
+  EXPECT_EQ(ui::filter_episodes(list, "", {'c', 'd'}), std::vector<int>({7}));  // goal c, stopped in d: e2_1
+  EXPECT_EQ(ui::filter_episodes(list, "", {'c', 'c'}).size(), 1u);
+  EXPECT_TRUE(ui::filter_episodes(list, "", {'c', 'z'}).empty());
+  ui::EpisodeView v = s.view(1);
+  ui::UiState ui;
+  ui.step = 1;
+  ui.confusion_large = true;
+  ui::FrameInput in;
+  in.views[0] = &v;
+  in.list = &list;
+  const ui::FrameLayout l = ui::frame_layout(in, 1280, 720);
+  const cv::Mat img = s.renderer.render(in, ui).clone();
+  cv::imwrite((test::test_output_dir() / "matrix.png").string(), img);
+  // large: cells a person can read a count in, over the episode view's area
+  const ui::PanelRect area{l.views[0].header.x, l.views[0].header.y, l.views[0].header.w, l.views[0].timeline.y + l.views[0].timeline.h - l.views[0].header.y};
+  const ui::ConfusionLayout c = ui::confusion_layout(list.metrics, ui::content_rect(area), 120.0f);
+  ASSERT_EQ(c.goals.size(), 20u);
+  EXPECT_GE(c.cells[0][0].w, 25.0f);
+  EXPECT_GE(c.cells[0][0].h, 20.0f);
+  // the diagonal cell of goal 'a' is shaded green where the plain view has the panorama
+  const ui::PanelRect& diag = c.cells[0][0];
+  const cv::Vec3b p = at(img, diag.x + 3, diag.y + 3);
+  EXPECT_GT(p[1], p[2]) << "green (right type) on the diagonal";
+}
