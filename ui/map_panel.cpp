@@ -31,7 +31,11 @@ void draw_map_panel(const EpisodeView& view, const UiState& ui, const PanelRect&
     }
   }
   std::string title = "Top-down map";
-  if (view.map && !view.map->panels.empty()) title += "   floor " + std::to_string(view.map->panels.front().floor);
+  if (view.map && !view.map->panels.empty()) {
+    std::string floors;
+    for (const MapPanel& p : view.map->panels) floors += (floors.empty() ? "" : ", ") + std::to_string(p.floor);
+    title += (view.map->panels.size() == 1 ? "   floor " : "   floors ") + floors;
+  }
   // the true next room on the shortest path, by name (the index alone says nothing to a person)
   std::string next = "-";
   if (r.truth.next_region >= 0) {
@@ -54,53 +58,62 @@ void draw_map_panel(const EpisodeView& view, const UiState& ui, const PanelRect&
     return;
   }
   dl->AddImage(view.map_texture.id, im.min(), im.max());
-  const MapPanel& mp = view.map->panels.front();
   const float s = im.w / static_cast<float>(view.map->image.cols);
-  auto px = [&](const Eigen::Vector3d& p) {
-    const cv::Point2f q = mp.to_pixel(p);
-    return ImVec2{im.x + q.x * s, im.y + q.y * s};
-  };
   const auto& vps = view.building->nav.viewpoints;
   std::unordered_map<std::string, int> index;
   for (size_t i = 0; i < vps.size(); ++i) index[vps[i].id] = static_cast<int>(i);
-  std::vector<uint8_t> on_floor(vps.size(), 0);
-  for (int v : mp.viewpoints) on_floor[static_cast<size_t>(v)] = 1;
+  // each viewpoint's floor panel (-1: on no floor shown)
+  std::vector<int> panel_of(vps.size(), -1);
+  for (size_t p = 0; p < view.map->panels.size(); ++p)
+    for (int v : view.map->panels[p].viewpoints) panel_of[static_cast<size_t>(v)] = static_cast<int>(p);
+  auto px = [&](int v) {
+    const cv::Point2f q = view.map->panels[static_cast<size_t>(panel_of[static_cast<size_t>(v)])].to_pixel(vps[static_cast<size_t>(v)].position);
+    return ImVec2{im.x + q.x * s, im.y + q.y * s};
+  };
   auto here = [&](const std::string& id) {
     auto it = index.find(id);
-    return it != index.end() && on_floor[static_cast<size_t>(it->second)] ? it->second : -1;
+    return it != index.end() && panel_of[static_cast<size_t>(it->second)] >= 0 ? it->second : -1;
   };
+  // a segment on one floor, or a hop between floors: a ring at each end
+  auto segment = [&](int a, int b, ImU32 col, float thick, bool dashed) {
+    if (a < 0 || b < 0 || a == b) return;
+    if (panel_of[static_cast<size_t>(a)] != panel_of[static_cast<size_t>(b)]) {
+      dl->AddCircle(px(a), 9, col, 16, 2.0f);
+      dl->AddCircle(px(b), 9, col, 16, 2.0f);
+      return;
+    }
+    if (dashed) dashed_line(dl, px(a), px(b), col, thick, 5.0f);
+    else dl->AddLine(px(a), px(b), col, thick);
+  };
+  // the floor the agent is on: its panel framed
+  const int cur = here(r.viewpoint);
+  if (cur >= 0 && view.map->panels.size() > 1) {
+    const cv::Rect& pr = view.map->panels[static_cast<size_t>(panel_of[static_cast<size_t>(cur)])].rect;
+    dl->AddRect({im.x + pr.x * s - 2, im.y + pr.y * s - 2}, {im.x + (pr.x + pr.width) * s + 2, im.y + (pr.y + pr.height) * s + 2},
+                u32(kHighlight), 0, 0, 2.0f);
+  }
   const char goal = t.episode.goal_region_label;
   // goal rooms: rings around every viewpoint of the goal type
-  for (int v : mp.viewpoints)
-    if (goal && vps[static_cast<size_t>(v)].region_code == goal)
-      dl->AddCircle(px(vps[static_cast<size_t>(v)].position), 7, u32(kTeacher), 16, 2.0f);
+  for (size_t v = 0; v < vps.size(); ++v)
+    if (goal && panel_of[v] >= 0 && vps[v].region_code == goal) dl->AddCircle(px(static_cast<int>(v)), 7, u32(kTeacher), 16, 2.0f);
   // the predicted subgoal: G* names its true region, so ring that region's viewpoints
   if (!r.prediction.empty() && r.prediction.nodes.front().true_region >= 0)
-    for (int v : mp.viewpoints)
-      if (vps[static_cast<size_t>(v)].region_index == r.prediction.nodes.front().true_region)
-        dashed_circle(dl, px(vps[static_cast<size_t>(v)].position), 10, u32(kHighlight), 1.5f, 6);
+    for (size_t v = 0; v < vps.size(); ++v)
+      if (panel_of[v] >= 0 && vps[v].region_index == r.prediction.nodes.front().true_region)
+        dashed_circle(dl, px(static_cast<int>(v)), 10, u32(kHighlight), 1.5f, 6);
   // the episode's shortest path (start → nearest goal viewpoint)
-  for (size_t i = 1; i < t.episode.path.size(); ++i) {
-    const int a = here(t.episode.path[i - 1]), b = here(t.episode.path[i]);
-    if (a >= 0 && b >= 0) dashed_line(dl, px(vps[a].position), px(vps[b].position), u32(kShortestPath, 220), 2.0f, 5.0f);
-  }
+  for (size_t i = 1; i < t.episode.path.size(); ++i)
+    segment(here(t.episode.path[i - 1]), here(t.episode.path[i]), u32(kShortestPath, 220), 2.0f, true);
   // the path so far: the decision viewpoints up to this step, plus the hop this step takes
-  for (int k = 1; k <= view.step; ++k) {
-    const int a = here(t.steps[k - 1].viewpoint), b = here(t.steps[k].viewpoint);
-    if (a >= 0 && b >= 0) dl->AddLine(px(vps[a].position), px(vps[b].position), u32(kPathSoFar), 3.0f);
-  }
-  if (!r.stopped()) {
-    const int a = here(r.viewpoint), b = here(r.chosen_viewpoint());
-    if (a >= 0 && b >= 0) dashed_line(dl, px(vps[a].position), px(vps[b].position), u32(kHighlight), 2.5f, 4.0f);
-  }
+  for (int k = 1; k <= view.step; ++k) segment(here(t.steps[k - 1].viewpoint), here(t.steps[k].viewpoint), u32(kPathSoFar), 3.0f, false);
+  if (!r.stopped()) segment(here(r.viewpoint), here(r.chosen_viewpoint()), u32(kHighlight), 2.5f, true);
   const int start = here(t.steps.front().viewpoint);
   if (start >= 0) {
-    const ImVec2 p = px(vps[start].position);
+    const ImVec2 p = px(start);
     dl->AddRectFilled({p.x - 5, p.y - 5}, {p.x + 5, p.y + 5}, IM_COL32(255, 255, 255, 255));
   }
-  const int cur = here(r.viewpoint);
   if (cur >= 0) {
-    const ImVec2 p = px(vps[cur].position);
+    const ImVec2 p = px(cur);
     // heading 0 is +y (up in the image), clockwise
     const float hx = static_cast<float>(std::sin(r.heading)), hy = static_cast<float>(-std::cos(r.heading));
     dl->AddCircleFilled(p, 7, u32(kPathSoFar), 16);

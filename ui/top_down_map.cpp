@@ -266,6 +266,13 @@ TopDownMap draw_top_down_map(const sim::Building& b, const TopDownMapConfig& cfg
     }
     levels = {static_cast<int>(it - lv.ids.begin())};
   }
+  if (!cfg.floors.empty()) {
+    levels.clear();
+    for (size_t l = 0; l < lv.ids.size(); ++l)
+      if (std::find(cfg.floors.begin(), cfg.floors.end(), lv.ids[l]) != cfg.floors.end()) levels.push_back(static_cast<int>(l));
+    if (levels.size() != cfg.floors.size())
+      throw toponav::Error("map", "building " + b.id + " lacks a floor of the ones asked for");
+  }
 
   // World bounds per panel.
   TopDownMap map;

@@ -29,6 +29,7 @@ FloorLevels floor_levels(const sim::Building& building);
 /// @brief Drawing options.
 struct TopDownMapConfig {
   int floor = -1;                 //!< floor index (FloorLevels::ids) to draw; -1 = all, side by side
+  std::vector<int> floors;        //!< these floors only, side by side, bottom first (overrides `floor` when set)
   double pixels_per_metre = 0.0;  //!< px/m; 0 = fit the largest floor into max_panel_px
   int max_panel_px = 640;         //!< px, longer side of the largest floor when auto-scaling
   bool labels = true;             //!< write region code and name inside each region

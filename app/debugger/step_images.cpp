@@ -1,5 +1,7 @@
 #include "app/debugger/step_images.h"
 
+#include <set>
+
 #include <cstdio>
 #include <filesystem>
 
@@ -50,7 +52,10 @@ std::shared_ptr<const sim::PanoramaRenderer> renderer_for(const std::shared_ptr<
 StepImages::StepImages(GlRenderer& gl, std::shared_ptr<const sim::Building> building, int pano_width, int pano_height)
     : gl_(gl), building_(std::move(building)), pano_w_(pano_width), pano_h_(pano_height) {
   if (building_ && building_->has_geometry()) renderer_ = renderer_for(building_);
-  if (building_) levels_ = ui::floor_levels(*building_);
+  if (building_) {
+    levels_ = ui::floor_levels(*building_);
+    for (size_t i = 0; i < building_->nav.viewpoints.size(); ++i) index_[building_->nav.viewpoints[i].id] = static_cast<int>(i);
+  }
 }
 
 StepImages::~StepImages() {
@@ -120,17 +125,26 @@ void StepImages::fill(ui::EpisodeView& view, ui::PanoOverlay overlay) {
     }
   }
   if (building_ && r.viewpoint_index >= 0 && r.viewpoint_index < static_cast<int>(levels_.viewpoint_level.size())) {
-    const int floor = levels_.ids[static_cast<size_t>(levels_.viewpoint_level[static_cast<size_t>(r.viewpoint_index)])];
-    auto it = maps_.find(floor);
+    // every floor the agent's path or the episode's shortest path touches, side by side
+    std::set<int> levels;
+    auto add = [&](int vp) {
+      if (vp >= 0 && static_cast<size_t>(vp) < levels_.viewpoint_level.size()) levels.insert(levels_.viewpoint_level[static_cast<size_t>(vp)]);
+    };
+    for (const engine::StepRecord& s : view.trace->steps) add(s.viewpoint_index);
+    for (const std::string& id : view.trace->episode.path)
+      if (auto it = index_.find(id); it != index_.end()) add(it->second);
+    std::vector<int> floors;
+    for (int l : levels) floors.push_back(levels_.ids[static_cast<size_t>(l)]);
+    auto it = maps_.find(floors);
     if (it == maps_.end()) {
       ui::TopDownMapConfig mc;
-      mc.floor = floor;
+      mc.floors = floors;
       mc.legend = false;
-      mc.max_panel_px = 600;
+      mc.max_panel_px = floors.size() > 1 ? 420 : 600;
       FloorMap fm;
       fm.map = ui::draw_top_down_map(*building_, mc);
       gl_.upload(fm.map.image, fm.texture);
-      it = maps_.emplace(floor, std::move(fm)).first;
+      it = maps_.emplace(floors, std::move(fm)).first;
     }
     view.map = &it->second.map;
     view.map_texture = it->second.texture;

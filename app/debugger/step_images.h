@@ -5,6 +5,7 @@
 /// map — uploaded as textures and cached, so scrubbing re-renders only what changed.
 #include <future>
 #include <map>
+#include <unordered_map>
 #include <memory>
 #include <string>
 
@@ -61,7 +62,8 @@ class StepImages {
   std::string overlay_key_;
   ui::Texture pano_tex_, overlay_tex_;
   ui::FloorLevels levels_;
-  std::map<int, FloorMap> maps_;  //!< by floor id
+  std::map<std::vector<int>, FloorMap> maps_;  //!< by the floors drawn (the ones a trace's paths touch)
+  std::unordered_map<std::string, int> index_;  //!< viewpoint id → index in the building's graph
 };
 
 }  // namespace toponav::app

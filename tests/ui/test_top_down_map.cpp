@@ -89,6 +89,21 @@ TEST(TopDownMap, OneFloorOnRequest) {
   EXPECT_THROW(draw_top_down_map(b, cfg), toponav::Error);
 }
 
+TEST(TopDownMap, TheFloorsAskedForSideBySide) {
+  const sim::Building b = graph_only();
+  TopDownMapConfig cfg;
+  cfg.floors = {0, 1};
+  const TopDownMap both = draw_top_down_map(b, cfg);
+  ASSERT_EQ(both.panels.size(), 2u);
+  EXPECT_EQ(both.panels[0].floor, 0);
+  EXPECT_EQ(both.panels[1].floor, 1);
+  EXPECT_LT(both.panels[0].rect.x + both.panels[0].rect.width, both.panels[1].rect.x) << "side by side";
+  cfg.floors = {1};
+  EXPECT_EQ(draw_top_down_map(b, cfg).panels.size(), 1u);
+  cfg.floors = {1, 5};
+  EXPECT_THROW(draw_top_down_map(b, cfg), toponav::Error);
+}
+
 TEST(TopDownMap, EmptyBuildingStillDraws) {
   sim::Building b;
   b.id = "empty";
