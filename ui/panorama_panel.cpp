@@ -1,5 +1,6 @@
 #include "ui/panorama_panel.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -80,9 +81,11 @@ void draw_panorama_panel(const EpisodeView& view, UiState& ui, const PanelRect& 
     std::snprintf(label, sizeof label, c.masked ? "%s masked" : "%s %.2f", short_id(c.viewpoint).substr(0, 4).c_str(),
                   c.prob);
     const ImVec2 ts = ImGui::CalcTextSize(label);
-    // above the marker, else below it, else higher up its line: close candidates must not cover each other
-    place_label(dl, {{x - ts.x / 2, y - kMarkerRadius - 18}, {x - ts.x / 2, y + kMarkerRadius + 18},
-                     {x - ts.x / 2, y - kMarkerRadius - 36}, {x - ts.x / 2, y + kMarkerRadius + 36},
+    // above the marker, else below it, else higher up its line: close candidates must not cover
+    // each other; kept inside the image so a candidate behind the agent is not cut at the edge
+    const float lx = std::clamp(x - ts.x / 2, im.x + 2, std::max(im.x + 2, im.x + im.w - ts.x - 2));
+    place_label(dl, {{lx, y - kMarkerRadius - 18}, {lx, y + kMarkerRadius + 18},
+                     {lx, y - kMarkerRadius - 36}, {lx, y + kMarkerRadius + 36},
                      {x + kMarkerRadius + 6, y - ts.y / 2}, {x - kMarkerRadius - 6 - ts.x, y - ts.y / 2}},
                 chosen ? u32(kHighlight) : IM_COL32(255, 255, 255, 255), label, IM_COL32(0, 0, 0, 170));
     if (!r.teacher.empty() && c.viewpoint == r.teacher)
