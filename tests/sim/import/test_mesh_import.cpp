@@ -610,6 +610,24 @@ TEST(MeshImportCli, ImportThenInfoMapPano) {
   EXPECT_TRUE(fs::exists(out.parent_path() / "pano.png"));
 }
 
+TEST(MeshImportCli, TheShippedSampleImports) {
+  // resources/samples/ holds this fixture so the README's example runs on a fresh clone: the same
+  // bytes as the test writes, and it imports
+  const Fixture f = write_house("sample", "glb", 'y', true);
+  const fs::path samples = fs::path(TOPONAV_SOURCE_DIR) / "resources" / "samples";
+  auto bytes = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_EQ(bytes(samples / "house.glb"), bytes(f.mesh)) << "the sample mesh is the fixture's (rewrite it from the test's output)";
+  EXPECT_EQ(json::parse(bytes(samples / "house_regions.json")), json::parse(bytes(f.regions)));
+  const fs::path out = f.mesh.parent_path() / "buildings" / "house";
+  const CliRun r = run("import-mesh " + (samples / "house.glb").string() + " --regions " + (samples / "house_regions.json").string() +
+                       " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out / "building.json"));
+}
+
 TEST(MeshImportCli, BadRegionsOneLineNonZeroNothingWritten) {
   const Fixture f = write_house("cli_bad", "glb", 'y', true);
   json j = house_regions('y', true);
