@@ -1,7 +1,9 @@
 // toponav: one executable, subcommands wired to app/commands.h. CLI11 is included only here.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <functional>
 #include <memory>
@@ -18,6 +20,20 @@ namespace {
 /// --force of the subcommands whose --out is a folder ("Outputs are the user's", DESIGN.md).
 void add_force_flag(CLI::App* sub, bool& force) {
   sub->add_flag("--force", force, "write --out even when it holds files toponav did not write (they may be replaced or deleted)");
+}
+
+/// A finite number in [lo, hi]: CLI11's Range lets a NaN through (every comparison with it is
+/// false), and a NaN learning rate trains weights that are all NaN.
+CLI::Validator finite_in(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& s) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (end == s.c_str() || *end != '\0' || !std::isfinite(v) || v < lo || v > hi)
+          return "'" + s + "' is not a finite number in [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]";
+        return {};
+      },
+      "FINITE in [" + CLI::detail::to_string(lo) + " - " + CLI::detail::to_string(hi) + "]");
 }
 
 /// A subcommand: the CLI11 node its flags hang on and what runs it.
@@ -42,7 +58,7 @@ void add_world_commands(CLI::App& app, SubcommandTable& table) {
   GenArgs& gen = command<GenArgs>(table, g, cmd_gen);
   g->add_option("--split", gen.split, "train | val | test")->check(CLI::IsMember({"train", "val", "test"}));
   g->add_option("--count", gen.count, "number of buildings (default: 61 train / 11 val / 18 test)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 100000));
   g->add_option("--seed", gen.seed, "generation seed");
   g->add_option("--out", gen.out, "output folder (holds building folders only)")->required();
   g->add_flag("--quiet", gen.quiet, "no progress output");
@@ -121,7 +137,7 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
   EpisodesArgs& eps = command<EpisodesArgs>(table, ep, cmd_episodes);
   ep->add_option("--buildings", eps.buildings, "folder of building folders");
   ep->add_option("--task", eps.task, "area | object")->check(CLI::IsMember({"area", "object"}));
-  ep->add_option("--count", eps.count, "number of episodes")->check(CLI::PositiveNumber);
+  ep->add_option("--count", eps.count, "number of episodes")->check(CLI::Range(1, 10000000));
   ep->add_option("--seed", eps.seed, "seed");
   ep->add_option("--out", eps.out, "episodes.json");
   ep->add_option("--evaluate-parser", eps.evaluate_parser,
@@ -138,7 +154,7 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
   e->add_option("--max-steps", ev.max_steps, "steps per episode (15 or 50 in the paper)")->check(CLI::PositiveNumber);
   e->add_option("--top-k", ev.top_k, "k of the P rule")->check(CLI::PositiveNumber);
   e->add_option("--seed", ev.seed, "seed of the random agent and the noisy oracles");
-  e->add_option("--threads", ev.threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  e->add_option("--threads", ev.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 256));
   e->add_option("--predictor", ev.predictor, "G: CGGN weights (default resources/models/predictor.tnw), or 'markov' for the type-Markov stand-in");
   e->add_option("--navigator", ev.navigator, "navigator weights (train navigator), or 'heuristic' (default)");
   e->add_option("--out", ev.out, "results directory")->required();
@@ -193,12 +209,13 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
                   "perception: panoramas rendered at WIDTHxHEIGHT, then box-filtered to --size; every user of the weights renders so "
                   "(default 512x256)");
     t->add_option("--loss", tp.loss, "perception: focal (gamma 0.5) | ce")->check(CLI::IsMember({"focal", "ce"}));
-    t->add_option("--gamma", tp.gamma, "perception: focal loss gamma");
+    t->add_option("--gamma", tp.gamma, "perception: focal loss gamma")->check(finite_in(0.0, 10.0));
     t->add_option("--width", tp.width, "perception: channels per conv stage (default 16,32,64,128)");
     t->add_option("--stem-stride", tp.stem_stride, "perception: stride of the first conv (default 1)")->check(CLI::Range(1, 4));
     t->add_option("--batch", tp.batch, "perception: batch size")->check(CLI::Range(2, 1024));
-    t->add_option("--lr", tp.lr, "perception: Adam step size (cosine decay)");
-    t->add_option("--class-weight-power", tp.class_weight_power, "perception: class weight = (mean/count)^power");
+    t->add_option("--lr", tp.lr, "perception: Adam step size (cosine decay)")->check(finite_in(1e-8, 1.0));
+    t->add_option("--class-weight-power", tp.class_weight_power, "perception: class weight = (mean/count)^power")
+        ->check(finite_in(0.0, 4.0));
     t->add_option("--classes", tp.classes, "perception: region codes kept (default: the shipped list)");
     t->add_option("--curve", tp.curve, "perception: loss-curve PNG (default: WEIGHTS with .loss.png)");
     t->add_option("--eval-buildings", tp.eval_buildings, "perception: score on these buildings after training");

@@ -60,6 +60,10 @@ void save_weights(const std::filesystem::path& path, const NamedParams& params) 
   std::set<std::string> names;
   for (const auto& [name, v] : params) {
     if (!names.insert(name).second) throw Error(path.string(), "duplicate tensor name '" + name + "'");
+    // a diverged training (a NaN or huge learning rate) must not leave a file that loads
+    for (float x : v->value.data)
+      if (!std::isfinite(x))
+        throw Error(path.string(), "not written: tensor '" + name + "' holds non-finite values (training diverged?)");
     put(body, static_cast<uint32_t>(name.size()));
     body += name;
     put(body, static_cast<uint32_t>(v->value.rank()));
@@ -78,6 +82,7 @@ void save_weights(const std::filesystem::path& path, const NamedParams& params) 
 
 NamedTensors read_weights(const std::filesystem::path& path) {
   const std::string where = path.string();
+  if (std::filesystem::is_directory(path)) throw Error(where, "is a folder, not a weight file");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw Error(where, "cannot open weight file");
   const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
@@ -108,12 +113,24 @@ NamedTensors read_weights(const std::filesystem::path& path) {
     r.need(len);
     std::string name = bytes.substr(r.at, len);
     r.at += len;
-    Shape shape(r.get<uint32_t>());
-    for (auto& d : shape) d = r.get<int32_t>();
+    const auto rank = r.get<uint32_t>();
+    if (rank > 8) throw Error(where, "malformed: tensor '" + name + "' declares rank " + std::to_string(rank));
+    r.need(static_cast<size_t>(rank) * 4);
+    Shape shape(rank);
+    uint64_t numel = 1;
+    for (auto& d : shape) {
+      d = r.get<int32_t>();
+      if (d < 0) throw Error(where, "malformed: tensor '" + name + "' has a negative dimension");
+      numel *= static_cast<uint64_t>(d);
+      if (numel > (r.end - r.at) / sizeof(float) + 1)  // checked before anything is allocated
+        throw Error(where, "malformed: tensor '" + name + "' declares more values than the file holds");
+    }
+    r.need(static_cast<size_t>(numel) * sizeof(float));
     Tensor t(shape);
-    r.need(t.size() * sizeof(float));
     std::memcpy(t.data.data(), bytes.data() + r.at, t.size() * sizeof(float));
     r.at += t.size() * sizeof(float);
+    for (float x : t.data)
+      if (!std::isfinite(x)) throw Error(where, "tensor '" + name + "' holds non-finite values");
     out.emplace_back(std::move(name), std::move(t));
   }
   if (r.at != r.end) throw Error(where, "malformed: " + std::to_string(r.end - r.at) + " bytes after the last tensor");

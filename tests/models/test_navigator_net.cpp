@@ -119,8 +119,8 @@ TEST(NavigatorNet, BadRowsAndBadFilesAreOneLineErrors) {
   // a NaN weight
   NamedParams p = net.all_params();
   p[1].second->value.data[0] = std::numeric_limits<float>::quiet_NaN();
-  save_weights(d / "nan.tnw", p);
-  EXPECT_THROW(NavigatorNet::load(d / "nan.tnw"), Error);
+  EXPECT_THROW(save_weights(d / "nan.tnw", p), Error);  // never written (weights_io refuses non-finite values)
+  EXPECT_FALSE(std::filesystem::exists(d / "nan.tnw"));
   p[1].second->value.data[0] = 0.0f;
   // a meta asking for a huge network is refused from the stored shapes, before building it
   NamedParams huge = net.all_params();

@@ -124,10 +124,9 @@ TEST(ViewNet, BadInputAndBadFilesAreOneLineErrors) {
       var->value.data[0] = std::numeric_limits<float>::quiet_NaN();
       break;
     }
-  save_weights(d / "nan.tnw", np);
-  try {
-    ViewNet::load(d / "nan.tnw");
-    FAIL() << "loaded a NaN weight";
+  try {  // never written: weights_io refuses non-finite values (and loading refuses them too: test_weights_io)
+    save_weights(d / "nan.tnw", np);
+    FAIL() << "wrote a NaN weight";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("non-finite"), std::string::npos) << e.what();
   }

@@ -4,7 +4,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <cstring>
 #include <iterator>
+#include <limits>
 
 #include "models/error.h"
 #include "models/layers.h"
@@ -147,4 +149,74 @@ TEST(ModelsWeightsIo, MismatchedModelsNameTheTensor) {
   NamedParams renamed = model(2);
   renamed[1].first = "fc0.b";
   EXPECT_EQ(load_error(p, renamed), where + "missing tensor 'fc0.b'");
+}
+
+namespace {
+
+/// CRC-32 (IEEE), as the file's last four bytes hold it over everything before them.
+uint32_t crc32_of(const std::string& b, size_t n) {
+  uint32_t c = 0xFFFFFFFFu;
+  for (size_t i = 0; i < n; ++i) {
+    c ^= static_cast<uint8_t>(b[i]);
+    for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+  }
+  return ~c;
+}
+
+void reseal(std::string& b) {
+  const uint32_t c = crc32_of(b, b.size() - 4);
+  std::memcpy(b.data() + b.size() - 4, &c, 4);
+}
+
+}  // namespace
+
+TEST(ModelsWeightsIo, NonFiniteWeightsAreNeitherWrittenNorLoaded) {
+  const fs::path p = out_dir() / "nan.tpw";
+  const std::string good = saved(p);
+  {  // the test's CRC is the file's
+    std::string b = good;
+    reseal(b);
+    ASSERT_EQ(b, good);
+  }
+  // a NaN in a tensor: refused when saving, and nothing is written
+  NamedParams m = model(1);
+  m.front().second->value.data[0] = std::numeric_limits<float>::quiet_NaN();
+  const fs::path never = out_dir() / "never.tpw";
+  fs::remove(never);
+  try {
+    save_weights(never, m);
+    ADD_FAILURE() << "saved NaN weights";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("holds non-finite values"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(never));
+  // a file whose last value is NaN (with a valid checksum, as a buggy writer would leave it): refused
+  std::string b = good;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(b.data() + b.size() - 8, &nan, 4);
+  reseal(b);
+  write_bytes(p, b);
+  EXPECT_NE(load_error(p, model(2)).find("holds non-finite values"), std::string::npos);
+}
+
+TEST(ModelsWeightsIo, AShapeLargerThanTheFileIsRefusedBeforeAnythingIsAllocated) {
+  const fs::path p = out_dir() / "huge.tpw";
+  std::string b = saved(p);
+  // the first tensor: header (24 bytes), name length, name, rank, dims
+  uint32_t len = 0, rank = 0;
+  std::memcpy(&len, b.data() + 24, 4);
+  std::memcpy(&rank, b.data() + 28 + len, 4);
+  ASSERT_EQ(rank, 2u);
+  const int32_t dims[2] = {65536, 16384};  // 4.3 GB of floats declared in a file of a few hundred bytes
+  std::memcpy(b.data() + 32 + len, dims, 8);
+  reseal(b);
+  write_bytes(p, b);
+  EXPECT_NE(load_error(p, model(2)).find("declares more values than the file holds"), std::string::npos) << load_error(p, model(2));
+  rank = 1u << 30;  // an absurd rank
+  b = saved(p);
+  std::memcpy(b.data() + 28 + len, &rank, 4);
+  reseal(b);
+  write_bytes(p, b);
+  EXPECT_NE(load_error(p, model(2)).find("declares rank"), std::string::npos);
+  EXPECT_NE(load_error(out_dir(), model(2)).find("is a folder"), std::string::npos);
 }
