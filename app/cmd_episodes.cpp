@@ -32,7 +32,7 @@ RoomLabels load_room_labels(const fs::path& file) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error&) {
+  } catch (const nlohmann::json::exception&) {
     throw sim::Error(file.string(), "malformed JSON");
   }
   if (!j.is_object() || !j.contains("pano_info") || !j["pano_info"].is_object())

@@ -109,6 +109,7 @@ Episode read_episode(const fs::path& file, size_t index, const json& j) {
 }
 
 std::string read_text(const fs::path& file) {
+  if (fs::is_directory(file)) throw sim::Error(file.string(), "is a folder, not an episodes file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw sim::Error(file.string(), "cannot be read");
   std::ostringstream ss;
@@ -130,7 +131,7 @@ std::vector<Episode> load_episodes(const fs::path& file) {
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& ex) {
+  } catch (const json::exception& ex) {  // parse errors and out-of-range numbers
     throw sim::Error(file.string(), "malformed JSON: " + json_problem(ex));
   }
   if (!j.is_array()) throw sim::Error(file.string(), "is not a JSON array of episodes");

@@ -82,6 +82,7 @@ void save_type_markov(const TypeMarkovTable& t, const std::filesystem::path& fil
 }
 
 TypeMarkovTable load_type_markov(const std::filesystem::path& file) {
+  if (std::filesystem::is_directory(file)) throw sim::Error(file.string(), "is a folder, not a type-Markov table");
   std::ifstream in(file);
   if (!in) throw sim::Error(file.string(), "cannot open");
   TypeMarkovTable t;

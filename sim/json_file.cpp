@@ -9,15 +9,19 @@ namespace toponav::sim {
 namespace fs = std::filesystem;
 
 nlohmann::json read_json_file(const fs::path& file) {
+  // a folder opens as a stream on Linux and fails inside the first read ("basic_filebuf::underflow")
+  if (fs::is_directory(file)) throw Error(file.string(), "is a folder, not a JSON file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw Error(file.string(), "cannot open");
   try {
     return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse errors, and numbers out of range (1e400)
     std::string what = e.what();
     // nlohmann's messages start with "[json.exception.parse_error.101] "; keep the useful part.
     if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
     throw Error(file.string(), "malformed JSON: " + what);
+  } catch (const std::ios_base::failure& e) {
+    throw Error(file.string(), std::string("cannot read: ") + e.what());
   }
 }
 

@@ -38,7 +38,7 @@ std::string read_text(const fs::path& file) {
 json parse_json(const std::string& text, const fs::path& file) {
   try {
     return json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse errors and out-of-range numbers
     std::string what = e.what();
     if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
     throw Error(file.string(), "malformed JSON: " + one_line(what));

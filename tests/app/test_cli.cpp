@@ -362,3 +362,27 @@ TEST(Cli, ParsePrintsTheGoalAsJson) {
   EXPECT_NE(missing.code, 0);
   EXPECT_NE(missing.err.find("instruction"), std::string::npos) << missing.err;
 }
+
+TEST(CliHostile, OutOfRangeNumbersAndFoldersGivenAsFilesAreOneLineErrorsNamingTheFile) {
+  const fs::path dir = scratch("hostile");
+  fs::create_directories(dir / "buildings");
+  std::ofstream(dir / "big.json") << R"([{"scan": "x", "path_id": "p", "heading": 1e400}])";
+  CliRun r = run("eval --buildings " + (dir / "buildings").string() + " --episodes " + (dir / "big.json").string() +
+                 " --agent random --out " + (dir / "res").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find((dir / "big.json").string() + ": malformed JSON: number overflow"), std::string::npos) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  r = run("eval --buildings " + (dir / "buildings").string() + " --episodes " + dir.string() + " --agent random --out " +
+          (dir / "res").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find(dir.string() + ": is a folder"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "res"));
+  // a NaN learning rate is refused before any work
+  r = run("train perception --buildings " + (dir / "buildings").string() + " --out " + (dir / "w.tnw").string() + " --lr nan");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("--lr: 'nan' is not a finite number"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "w.tnw"));
+  r = run("episodes --buildings " + (dir / "buildings").string() + " --count 2147483647 --out " + (dir / "e.json").string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("--count"), std::string::npos) << r.err;
+}
