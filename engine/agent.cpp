@@ -3,6 +3,7 @@
 #include "engine/episode_generator.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "sim/error.h"
 #include "sim/region_codes.h"
@@ -55,6 +56,23 @@ std::vector<int> success_viewpoints(const sim::Building& b, const Episode& e,
                                     const std::vector<std::vector<int>>& visible) {
   if (!e.obj_id) return viewpoints_of_type(b.nav, e.goal_region_label);
   return object_success_viewpoints(b.nav, sim::viewpoints_seeing(visible, *e.obj_id));
+}
+
+void check_episode(const sim::Building& b, const Episode& e, const std::vector<std::vector<int>>& visible) {
+  const std::string where = "episode " + e.path_id;
+  if (e.path.empty()) throw sim::Error(where, "has an empty path (no start viewpoint)");
+  for (const std::string& v : e.path)
+    if (!b.nav.find(v)) throw sim::Error(where, "viewpoint " + v + " is not in building " + b.id);
+  if (!std::isfinite(e.heading)) throw sim::Error(where, "heading is not a finite number");
+  char goal = e.goal_region_label;
+  if (e.obj_id) {
+    const auto it = std::find_if(b.objects.begin(), b.objects.end(), [&](const sim::Object& o) { return o.id == *e.obj_id; });
+    if (it == b.objects.end()) throw sim::Error(where, "target object " + std::to_string(*e.obj_id) + " is not in building " + b.id);
+    if (!goal) goal = b.region_code(it->region);
+  }
+  if (!sim::region_code_index(goal)) throw sim::Error(where, "has no known goal room type");
+  if (success_viewpoints(b, e, visible).empty())
+    throw sim::Error(where, std::string("goal '") + goal + "' has no viewpoint in building " + b.id);
 }
 
 sim::SimulatorConfig agent_simulator_config(const AgentSpec& spec, const AgentModules& modules) {

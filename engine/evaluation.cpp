@@ -181,6 +181,15 @@ EvalSummary run_eval(const EvalConfig& cfg) {
   EvalSummary summary;
   summary.slots = modules.slot_names(cfg.agent.spec);
   const std::map<std::string, World> worlds = load_worlds(cfg, episodes, modules);
+  // every entry checked before any runs: a bad one fails now, not after the rest has run
+  for (const Episode& e : episodes) {
+    const World& w = worlds.at(e.scan);
+    try {
+      check_episode(w.sim->building(), e, w.sim->visibility());
+    } catch (const sim::Error& err) {
+      throw sim::Error(cfg.episodes.string(), err.what());
+    }
+  }
   std::vector<Job> jobs;
   for (size_t i = 0; i < episodes.size(); ++i)
     for (size_t k = 0; k < episodes[i].instructions.size(); ++k) jobs.push_back({i, k});

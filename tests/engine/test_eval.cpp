@@ -192,6 +192,31 @@ TEST(Eval, BadEpisodesFileIsAOneLineErrorAndWritesNothing) {
   EXPECT_NE(std::system(cmd2.c_str()), 0);
 }
 
+TEST(Eval, ABadEntryAnywhereFailsBeforeAnyEpisodeRuns) {
+  // the last entry names a viewpoint the building lacks: the run fails before the first episode
+  std::vector<Episode> eps = load_episodes(episodes_file());
+  ASSERT_GT(eps.size(), 5u);
+  eps.back().path.back() = "no_such_viewpoint";
+  const fs::path bad = fixture().parent_path() / "late_bad.json";
+  save_episodes(eps, bad);
+  const fs::path out = fixture().parent_path() / "never_late";
+  fs::remove_all(out);
+  EvalConfig c = config("G*,P*,M", 1, out);
+  c.episodes = bad;
+  int ran = 0;
+  c.progress = [&](int, int) { ++ran; };
+  try {
+    run_eval(c);
+    ADD_FAILURE() << "a bad entry passed";
+  } catch (const sim::Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(bad.string()), std::string::npos) << m;
+    EXPECT_NE(m.find("episode " + eps.back().path_id + ": viewpoint no_such_viewpoint is not in building"), std::string::npos) << m;
+  }
+  EXPECT_EQ(ran, 0) << "episodes ran before the bad entry was found";
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(Eval, FilesAUserPutIntoTheResultsFolderDuringARunAreNeverReplaced) {
   // cmd_eval checks --out before the run; run_eval checks again right before its one rename,
   // so a file that appeared meanwhile (here: before run_eval, after that first check) survives.
