@@ -44,7 +44,7 @@ struct Run {
 
 Run load_run(const fs::path& dir, const std::string& buildings_override) {
   Run run;
-  run.name = fs::absolute(dir).lexically_normal().filename().string();
+  run.name = toponav::without_trailing_slash(fs::absolute(dir).lexically_normal()).filename().string();
   run.outcomes = engine::load_outcomes(dir / "outcomes.json");
   std::map<fs::path, std::pair<std::unordered_map<std::string, int>, std::vector<int>>> levels;  // per building
   for (const engine::Outcome& o : run.outcomes) {

@@ -135,7 +135,7 @@ int render_episode(const RenderArgs& a, const fs::path& out, Clock::time_point t
     if (s.trace.steps.empty()) throw sim::Error(dir.string(), "the trace of " + a.episode + " has no steps");
     s.outcome = *it;
     s.building = load_trace_building(s.trace, a.buildings, furniture_textures());
-    s.label = std::string(i == 0 ? "A: " : "B: ") + s.trace.agent + " (" + fs::absolute(dir).lexically_normal().filename().string() + ")";
+    s.label = std::string(i == 0 ? "A: " : "B: ") + s.trace.agent + " (" + toponav::without_trailing_slash(fs::absolute(dir).lexically_normal()).filename().string() + ")";
     sides.push_back(std::move(s));
   }
   toponav::StagingDir staging(out);

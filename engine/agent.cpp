@@ -61,8 +61,8 @@ std::vector<int> success_viewpoints(const sim::Building& b, const Episode& e,
 void check_episode(const sim::Building& b, const Episode& e, const std::vector<std::vector<int>>& visible) {
   const std::string where = "episode " + e.path_id;
   if (e.path.empty()) throw sim::Error(where, "has an empty path (no start viewpoint)");
-  for (const std::string& v : e.path)
-    if (!b.nav.find(v)) throw sim::Error(where, "viewpoint " + v + " is not in building " + b.id);
+  // the start is what an agent needs (the rest of the path is the reference's, drawn where it is known)
+  if (!b.nav.find(e.start())) throw sim::Error(where, "start viewpoint " + e.start() + " is not in building " + b.id);
   if (!std::isfinite(e.heading)) throw sim::Error(where, "heading is not a finite number");
   char goal = e.goal_region_label;
   if (e.obj_id) {

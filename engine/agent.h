@@ -65,7 +65,7 @@ std::vector<int> success_viewpoints(const sim::Building& b, const Episode& e,
 
 /// @brief Checks what an agent will need of episode `e` on building `b` before any agent runs (an
 /// eval validates every episode first, so a bad entry fails in a second, not after the run):
-/// a known start viewpoint and path, a finite heading, a goal room type or a target object the
+/// a known start viewpoint, a finite heading, a goal room type or a target object the
 /// building has, and at least one success viewpoint.
 /// @throws sim::Error("episode <path_id>", problem)
 void check_episode(const sim::Building& b, const Episode& e, const std::vector<std::vector<int>>& visible_objects);

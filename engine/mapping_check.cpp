@@ -60,7 +60,7 @@ MappingCheck check_mapping(const std::vector<StepRecord>& steps, size_t step) {
 }
 
 bool wrong_merge_at(const std::vector<StepRecord>& steps, size_t step) {
-  if (step >= steps.size() || !steps[step].new_camera) return false;
+  if (step >= steps.size() || !steps[step].new_camera || steps[step].truth.region < 0) return false;  // no truth: no verdict
   const StepRecord& r = steps[step];
   const SceneGraph& g = r.graph;
   if (r.room < 0 || static_cast<size_t>(r.room) >= g.rooms.size() || g.rooms[static_cast<size_t>(r.room)].cameras.size() < 2)
@@ -76,7 +76,7 @@ bool wrong_merge_at(const std::vector<StepRecord>& steps, size_t step) {
 }
 
 bool split_at(const std::vector<StepRecord>& steps, size_t step) {
-  if (step >= steps.size() || !steps[step].new_camera) return false;
+  if (step >= steps.size() || !steps[step].new_camera || steps[step].truth.region < 0) return false;  // no truth: no verdict
   const StepRecord& r = steps[step];
   const SceneGraph& g = r.graph;
   if (r.room < 0 || static_cast<size_t>(r.room) >= g.rooms.size() || g.rooms[static_cast<size_t>(r.room)].cameras.size() != 1)

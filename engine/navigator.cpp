@@ -122,8 +122,10 @@ void score_heuristic(StepRecord& rec, const NavigatorInput& in) {
     c.terms.push_back({"goal in view", goal_term});
     if (!subgoal.empty()) {
       double sub = 0.0;
-      for (size_t k = 0; k < subgoal.size(); ++k) sub += w.subgoal_view * subgoal[k] * c.view[k];
-      s += sub;
+      for (size_t k = 0; k < subgoal.size(); ++k) {
+        s += w.subgoal_view * subgoal[k] * c.view[k];  // into s term by term, as before: the same logits to the bit
+        sub += w.subgoal_view * subgoal[k] * c.view[k];
+      }
       c.terms.push_back({"subgoal in view", sub});
     }
     const double frontier = c.visited ? 0.0 : w.unvisited;

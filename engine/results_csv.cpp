@@ -37,7 +37,10 @@ std::string code(char c) { return std::string(1, c ? c : '-'); }
 
 std::string row(const std::vector<std::string>& fields) {
   std::string line;
-  for (size_t i = 0; i < fields.size(); ++i) line += (i ? "," : "") + quoted(fields[i]);
+  for (size_t i = 0; i < fields.size(); ++i) {
+    if (i) line += ',';
+    line += quoted(fields[i]);  // appended, not "," + field: GCC 12 warns falsely (-Wrestrict) on the temporary
+  }
   return line + "\n";
 }
 
@@ -46,13 +49,14 @@ struct Row {
   const std::string& file;
   int line;
   const std::vector<std::string>& f;
+  const std::vector<std::string>* names = &kOutcomeColumns;  //!< what each field is called in messages
   [[noreturn]] void fail(const std::string& what) const {
     throw sim::Error(file, "line " + std::to_string(line) + ": " + what);
   }
   double num(size_t i, bool empty_is_unreachable = false) const {
     if (f[i].empty()) {
       if (empty_is_unreachable) return kUnreachable;
-      fail("\"" + kOutcomeColumns[i] + "\" is empty");
+      fail("\"" + (i < names->size() ? (*names)[i] : std::string("value")) + "\" is empty");
     }
     double v = 0;
     const auto r = std::from_chars(f[i].data(), f[i].data() + f[i].size(), v);
@@ -207,8 +211,8 @@ MetricsFile load_metrics_csv(const fs::path& file) {
     const Row f{where, static_cast<int>(r + 1), rows[r]};
     if (rows[r].size() != 2) f.fail("not a metric,value row");
     const std::string& key = rows[r][0];
-    const std::vector<std::string> one{rows[r][1]};
-    const Row v{where, static_cast<int>(r + 1), one};
+    const std::vector<std::string> one{rows[r][1]}, name{key};
+    const Row v{where, static_cast<int>(r + 1), one, &name};
     auto integer = [&] {
       int n = 0;
       const std::string& s = rows[r][1];

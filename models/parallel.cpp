@@ -7,6 +7,7 @@
 #include <exception>
 #include <immintrin.h>
 #include <mutex>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -27,7 +28,9 @@ thread_local bool t_inside = false;
 class Pool {
  public:
   static Pool& get() {
-    static Pool pool;
+    // never destroyed: a parallel_for during static destruction at exit (or a worker seeing the
+    // stop flag before its last job) must not meet a dead pool; the OS reclaims the threads
+    static Pool& pool = *new Pool;
     return pool;
   }
 
@@ -38,13 +41,16 @@ class Pool {
     if (!job.owns_lock()) return false;
     {
       std::lock_guard<std::mutex> lock(mu_);
-      while (static_cast<int>(workers_.size()) < threads - 1) {
-        const int index = static_cast<int>(workers_.size());
-        workers_.emplace_back([this, index] { work(index); });
+      try {
+        while (static_cast<int>(workers_.size()) < threads - 1) {
+          const int index = static_cast<int>(workers_.size());
+          workers_.emplace_back([this, index] { work(index); });
+        }
+      } catch (const std::system_error&) {  // no more threads: go on with the workers there are
       }
       body_ = &body;
       n_ = n;
-      helpers_ = threads - 1;
+      helpers_ = std::min(threads - 1, static_cast<int>(workers_.size()));
       pending_ = helpers_;
       next_ = 0;
       failed_at_ = n;
@@ -59,15 +65,6 @@ class Pool {
     body_ = nullptr;
     if (failure_) std::rethrow_exception(failure_);
     return true;
-  }
-
-  ~Pool() {
-    {
-      std::lock_guard<std::mutex> lock(mu_);
-      stop_ = true;
-    }
-    wake_.notify_all();
-    for (auto& t : workers_) t.join();
   }
 
  private:

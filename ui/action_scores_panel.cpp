@@ -92,7 +92,7 @@ std::vector<PanelRect> action_bar_rects(const PanelRect& panel, int rows) {
 
 void draw_action_scores_panel(const EpisodeView& view, UiState& ui, const PanelRect& panel) {
   const engine::StepRecord& r = view.record();
-  ImDrawList* dl = begin_panel("##scores", "Action scores (softmax over unmasked actions)", panel);
+  ImDrawList* dl = begin_panel("##scores", "Action scores   (softmax over unmasked actions)", panel);
   std::vector<Row> rows;
   for (size_t i = 0; i < r.candidates.size(); ++i) {
     const auto& c = r.candidates[i];

@@ -25,6 +25,25 @@ void set_panel_view(int view) { g_panel_view = view; }
 
 // Panels tile the display and the front end clears to kPanelBg (ui::frame_background), so they
 // draw no background of their own: one full-screen layer less for llvmpipe to blend per frame.
+std::string fit_title(const std::string& title, float width) {
+  std::string t = title;
+  // whole fields first ("Top-down map   floor 0   subgoal: …   true next room: …"): a number is
+  // never cut in half
+  while (ImGui::CalcTextSize(t.c_str()).x > width) {
+    const size_t cut = t.rfind("   ");
+    if (cut == std::string::npos || cut == 0) break;
+    t.erase(cut);
+  }
+  // a single field that is still too long ends in "..." (and at a word boundary where it can)
+  if (ImGui::CalcTextSize(t.c_str()).x > width) {
+    while (t.size() > 1 && ImGui::CalcTextSize((t + "...").c_str()).x > width) t.pop_back();
+    const size_t space = t.rfind(' ');
+    if (space != std::string::npos && space > t.size() / 2) t.erase(space);
+    t += "...";
+  }
+  return t;
+}
+
 ImDrawList* begin_panel(const char* id, const std::string& title, const PanelRect& r) {
   ImGui::SetNextWindowPos(r.min());
   ImGui::SetNextWindowSize({r.w, r.h});
@@ -43,7 +62,7 @@ ImDrawList* begin_panel(const char* id, const std::string& title, const PanelRec
   dl->AddRect(r.min(), r.max(), ImGui::GetColorU32(ImGuiCol_Border), 0.0f, 0, ImGui::GetStyle().WindowBorderSize);
   dl->PopClipRect();
   if (!title.empty()) {
-    dl->AddText({r.x + kPanelPad, r.y + 4}, u32(kTitleText), title.c_str());
+    dl->AddText({r.x + kPanelPad, r.y + 4}, u32(kTitleText), fit_title(title, r.w - 2 * kPanelPad).c_str());
     dl->AddLine({r.x + kPanelPad, r.y + kTitleHeight}, {r.x + r.w - kPanelPad, r.y + kTitleHeight},
                 u32(kDimText, 120));
   }

@@ -56,6 +56,10 @@ std::string code_name(char code);
 /// @brief Short "a1b2c3d4" form of a viewpoint id.
 std::string short_id(const std::string& id);
 
+/// @brief `title` shortened to `width` px: its trailing fields (separated by three spaces) left
+/// out first, so a figure is shown whole or not at all; then "..." (the panel titles use this).
+std::string fit_title(const std::string& title, float width);
+
 /// @brief A label's box on screen, px.
 struct LabelBox {
   float x0, y0, x1, y1;

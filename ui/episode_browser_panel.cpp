@@ -42,7 +42,7 @@ std::string name_of(char code) { return code == '-' ? std::string("no room") : c
 /// hover for the full reading, click to list those episodes.
 void confusion_matrix(const engine::Metrics& m, ImDrawList* dl, const PanelRect& area, UiState& ui, float label_w = kRowLabelW) {
   const ConfusionLayout l = confusion_layout(m, area, label_w);
-  if (l.goals.empty()) {
+  if (l.goals.empty() || l.stops.empty()) {
     text_at(dl, {area.x, area.y}, u32(kDimText), "no stops to tabulate");
     return;
   }
@@ -100,7 +100,7 @@ ConfusionLayout confusion_layout(const engine::Metrics& m, const PanelRect& area
   }
   l.goals.assign(goals.begin(), goals.end());
   l.stops.assign(stops.begin(), stops.end());
-  if (l.goals.empty()) return l;
+  if (l.goals.empty() || l.stops.empty()) return l;
   const float cw = std::floor(std::min(30.0f, (area.w - label_w) / static_cast<float>(l.stops.size())));
   const float ch = std::floor(std::min(22.0f, (area.h - kHeaderH) / static_cast<float>(l.goals.size())));
   for (size_t i = 0; i < l.goals.size(); ++i) {

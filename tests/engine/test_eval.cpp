@@ -196,7 +196,7 @@ TEST(Eval, ABadEntryAnywhereFailsBeforeAnyEpisodeRuns) {
   // the last entry names a viewpoint the building lacks: the run fails before the first episode
   std::vector<Episode> eps = load_episodes(episodes_file());
   ASSERT_GT(eps.size(), 5u);
-  eps.back().path.back() = "no_such_viewpoint";
+  eps.back().path.front() = "no_such_viewpoint";
   const fs::path bad = fixture().parent_path() / "late_bad.json";
   save_episodes(eps, bad);
   const fs::path out = fixture().parent_path() / "never_late";
@@ -211,7 +211,7 @@ TEST(Eval, ABadEntryAnywhereFailsBeforeAnyEpisodeRuns) {
   } catch (const sim::Error& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find(bad.string()), std::string::npos) << m;
-    EXPECT_NE(m.find("episode " + eps.back().path_id + ": viewpoint no_such_viewpoint is not in building"), std::string::npos) << m;
+    EXPECT_NE(m.find("episode " + eps.back().path_id + ": start viewpoint no_such_viewpoint is not in building"), std::string::npos) << m;
   }
   EXPECT_EQ(ran, 0) << "episodes ran before the bad entry was found";
   EXPECT_FALSE(fs::exists(out));

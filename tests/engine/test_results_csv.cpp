@@ -136,6 +136,9 @@ TEST(ResultsCsv, MalformedFilesAreOneLineErrorsNamingFileAndLine) {
   EXPECT_NE(error_of([&] { load_metrics_csv(f); }).find("line 2: unterminated quote"), std::string::npos);
   write(f, "metric,value\nsr,nan\n");
   EXPECT_NE(error_of([&] { load_metrics_csv(f); }).find("line 2: \"nan\" is not a finite number"), std::string::npos);
+  write(f, "metric,value\nepisodes,2\nsr,\n");
+  EXPECT_NE(error_of([&] { load_metrics_csv(f); }).find("line 3: \"sr\" is empty"), std::string::npos)
+      << error_of([&] { load_metrics_csv(f); });
   write(f, "metric,value\nbogus,1\n");
   EXPECT_NE(error_of([&] { load_metrics_csv(f); }).find("unknown metric \"bogus\""), std::string::npos);
   EXPECT_NE(error_of([&] { load_metrics_csv(dir()); }).find("is a folder"), std::string::npos);

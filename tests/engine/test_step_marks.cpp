@@ -93,3 +93,14 @@ TEST(StepMarks, ASecondRoomForTheSameTrueRoomIsASplit) {
   EXPECT_EQ(c.splits(), 2) << "both room nodes hold the same true room";
   EXPECT_EQ(c.merges(), 0);
 }
+
+TEST(StepMarks, NoVerdictWhereTheTraceKnowsNoRegion) {
+  // viewpoints in no region (truth.region -1): neither a merge nor a split is claimed
+  auto s = steps(/*merge_v2=*/true);
+  for (auto& r : s) r.truth.region = -1;
+  for (const auto& m : step_marks(s, 'k')) {
+    EXPECT_FALSE(m.wrong_merge);
+    EXPECT_FALSE(m.split);
+  }
+  EXPECT_EQ(check_mapping(s, 2).merges(), 0);
+}
