@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "core/interrupt.h"
 #include "models/allocator.h"
 
 using namespace toponav::app;
@@ -362,6 +363,7 @@ void add_debugger_commands(CLI::App& app, SubcommandTable& table) {
 
 int main(int argc, char** argv) {
   toponav::models::keep_freed_memory();  // before any thread: training is 4-5x faster (models/allocator.h)
+  toponav::install_interrupt_handlers();  // Ctrl-C: long commands stop between episodes/frames, writing nothing
   if (argc >= 2 && std::string(argv[1]) == "bench") {
 #ifdef TOPONAV_HAVE_BENCH
     return cmd_bench(argc - 1, argv + 1);
@@ -392,6 +394,9 @@ int main(int argc, char** argv) {
   try {
     for (const Subcommand& c : table)
       if (*c.cli) return c.run();
+  } catch (const toponav::Interrupted& e) {
+    std::fprintf(stderr, "toponav: %s\n", e.what());
+    return 130;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "toponav: %s\n", e.what());
     return 1;

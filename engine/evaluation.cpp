@@ -9,6 +9,7 @@
 
 #include "core/atomic_file.h"
 #include "engine/hindsight.h"
+#include "core/interrupt.h"
 #include "engine/results_io.h"
 #include "engine/results_csv.h"
 #include "engine/trace.h"
@@ -96,6 +97,7 @@ std::vector<JobResult> run_jobs(const EvalConfig& cfg, const std::vector<Episode
   std::mutex mu;
   auto worker = [&] {
     for (size_t j = next++; j < jobs.size(); j = next++) {
+      if (toponav::interrupted()) break;  // Ctrl-C: no new episode starts; run_eval writes nothing
       try {
         const Episode& e = episodes[jobs[j].episode];
         out[j] = run_job(cfg, e, jobs[j].instruction, worlds.at(e.scan), modules, slots, root);
@@ -136,12 +138,14 @@ void write_results_dir(const EvalConfig& cfg, const EvalSummary& summary, const 
   fs::create_directory(tmp / "traces");
   if (cfg.write_traces)
     for (const JobResult& r : out) {
+      toponav::throw_if_interrupted(cfg.out.string());  // the staging folder goes with the unwinding
       std::ofstream f(tmp / "traces" / file_name(r.result.instr_id), std::ios::binary);
       f << r.trace;
       if (!f) throw sim::Error((tmp / "traces").string(), "write failed");
     }
   // Checked again at the end: a run takes minutes, and the user may have put files there meanwhile.
   toponav::check_output_folder(cfg.out, results_dir_layout(), cfg.force);
+  toponav::throw_if_interrupted(cfg.out.string());
   staging.commit();
 }
 
@@ -197,6 +201,7 @@ EvalSummary run_eval(const EvalConfig& cfg) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<JobResult> out = run_jobs(cfg, episodes, jobs, worlds, modules, summary.slots);
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  toponav::throw_if_interrupted(cfg.out.string());
   for (const JobResult& r : out)
     if (!r.error.empty()) throw sim::Error(cfg.episodes.string(), r.error);
 

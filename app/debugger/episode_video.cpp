@@ -1,5 +1,7 @@
 #include "app/debugger/episode_video.h"
 
+#include "core/interrupt.h"
+
 #include <malloc.h>
 
 #include <cstdio>
@@ -132,6 +134,7 @@ RenderTimings render_trace(HeadlessRenderer& r, const engine::Trace& trace, std:
       seq.emplace_back(k, moves ? static_cast<double>(j) / tween : 0.0);  // the last step is held
     }
   for (size_t i = 0; i < seq.size(); ++i) {
+    toponav::throw_if_interrupted(frames_dir.empty() ? video.string() : frames_dir.string());
     const auto [k, hop] = seq[i];
     const bool own = i == 0 || seq[i - 1].first != k;  // the step's own frame (PNG too)
     const auto d0 = Clock::now();
@@ -172,6 +175,7 @@ RenderTimings render_side_by_side(HeadlessRenderer& r, const SideBySide& a, cons
   if (!video.empty()) v = std::make_unique<VideoFile>(video, r.width(), r.height(), fps);
   const int n = std::max(fa.steps(), fb.steps());
   for (int k = 0; k < n; ++k) {
+    toponav::throw_if_interrupted(frames_dir.empty() ? video.string() : frames_dir.string());
     const auto d0 = Clock::now();
     // each view at step k, held at its last step when it is the shorter one (as the window does)
     ui::EpisodeView va = fa.view(std::min(k, fa.steps() - 1)), vb = fb.view(std::min(k, fb.steps() - 1));

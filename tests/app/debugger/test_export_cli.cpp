@@ -2,7 +2,10 @@
 // files, end to end through the executable on a generated building.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include <cstdlib>
 #include <filesystem>
@@ -263,4 +266,56 @@ TEST(PlotCli, WritesEveryChartForTwoRunsNonBlankAndRefusesAThirdRun) {
   EXPECT_EQ(three.code, 1);
   EXPECT_NE(three.err.find("once or twice"), std::string::npos) << three.err;
   EXPECT_FALSE(fs::exists(w.root / "never"));
+}
+
+namespace {
+
+/// Runs toponav with `args` (stderr to `err`), sends SIGINT after `after_ms`, and returns the exit
+/// status (-1 when it did not exit by itself within 60 s).
+int run_and_interrupt(const std::string& args, const fs::path& err, int after_ms) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string cmd = "exec " + std::string(TOPONAV_BINARY) + " " + args + " > /dev/null 2> " + err.string();
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), nullptr);
+    _exit(127);
+  }
+  usleep(static_cast<useconds_t>(after_ms) * 1000);
+  kill(pid, SIGINT);
+  int status = 0;
+  for (int i = 0; i < 600; ++i) {
+    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -2;
+    usleep(100000);
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  return -1;
+}
+
+int staging_leftovers(const fs::path& dir) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    n += name[0] == '.' && name.find(".tmp") != std::string::npos;
+  }
+  return n;
+}
+
+}  // namespace
+
+TEST(Interrupt, SigintDuringEvalLeavesNoResultsAndNoStagingFolder) {
+  const World& w = world();
+  const fs::path dir = w.root / "interrupt";
+  fs::create_directories(dir);
+  // enough work to be interrupted in the middle: the learned agent renders every panorama
+  ASSERT_EQ(run("episodes --buildings " + w.buildings.string() + " --count 150 --seed 1 --out " + (dir / "e.json").string()).code, 0);
+  const fs::path err = dir / "eval.stderr";
+  const int code = run_and_interrupt("eval --buildings " + w.buildings.string() + " --episodes " + (dir / "e.json").string() +
+                                         " --agent G,P,M --threads 1 --out " + (dir / "res").string(),
+                                     err, 1500);
+  const std::string e = text_of(err);
+  if (code == 0) GTEST_SKIP() << "the run finished before the signal: nothing to check on this machine";
+  EXPECT_EQ(code, 130) << e;
+  EXPECT_NE(e.find("interrupted (SIGINT or SIGTERM): nothing written"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(dir / "res"));
+  EXPECT_EQ(staging_leftovers(dir), 0);
 }
