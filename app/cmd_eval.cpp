@@ -8,6 +8,7 @@
 #include "app/learned_models.h"
 #include "app/progress.h"
 #include "app/resources.h"
+#include "core/interrupt.h"
 #include "core/output_path.h"
 #include "engine/evaluation.h"
 #include "sim/error.h"
@@ -15,6 +16,7 @@
 namespace toponav::app {
 
 int cmd_eval(const EvalArgs& a) {
+  toponav::stop_gracefully_on_signal();  // Ctrl-C: stop between episodes, write nothing
   const std::filesystem::path out = toponav::check_output_folder(a.out, engine::results_dir_layout(), a.force);
   engine::EvalConfig cfg;
   cfg.textures = furniture_textures();

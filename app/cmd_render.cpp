@@ -14,6 +14,7 @@
 #include "app/debugger/results_session.h"
 #include "app/debugger/trace_frames.h"
 #include "core/atomic_file.h"
+#include "core/interrupt.h"
 #include "core/output_path.h"
 #include "engine/results_io.h"
 #include "sim/error.h"
@@ -200,6 +201,7 @@ int render_results(const RenderArgs& a, const fs::path& out, Clock::time_point t
 }  // namespace
 
 int cmd_render(const RenderArgs& a) {
+  toponav::stop_gracefully_on_signal();  // Ctrl-C: stop between frames, write nothing
   const auto t0 = Clock::now();
   keep_frame_buffers_in_heap();
   if (a.tween < 1 || a.tween > 30) throw sim::Error("render", "--tween " + std::to_string(a.tween) + " is not in 1..30");

@@ -8,11 +8,13 @@
 namespace toponav {
 namespace {
 
-std::atomic<int> g_signals{0};  // lock-free: safe to touch in a signal handler
-static_assert(std::atomic<int>::is_always_lock_free);
+std::atomic<int> g_signals{0};     // lock-free: safe to touch in a signal handler
+std::atomic<bool> g_graceful{false};
+static_assert(std::atomic<int>::is_always_lock_free && std::atomic<bool>::is_always_lock_free);
 
 extern "C" void on_signal(int) {
-  if (g_signals.fetch_add(1) > 0) _exit(130);  // the second one: at once
+  // a command that never looks at the flag ends at once; the second signal always does
+  if (!g_graceful.load() || g_signals.fetch_add(1) > 0) _exit(130);
 }
 
 }  // namespace
@@ -25,6 +27,8 @@ void install_interrupt_handlers() {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 }
+
+void stop_gracefully_on_signal() { g_graceful = true; }
 
 bool interrupted() { return g_signals.load() > 0; }
 

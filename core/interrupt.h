@@ -16,8 +16,12 @@ class Interrupted : public Error {
   explicit Interrupted(const std::string& what) : Error(what, "interrupted (SIGINT or SIGTERM): nothing written") {}
 };
 
-/// @brief Installs the handlers for SIGINT and SIGTERM (once, at program start).
+/// @brief Installs the handlers for SIGINT and SIGTERM (once, at program start). Until a command
+/// declares itself stoppable, a signal ends the process at once, as without the handlers.
 void install_interrupt_handlers();
+/// @brief Declares that the running command checks interrupted() at safe points (eval, render):
+/// from now on the first signal only sets the flag.
+void stop_gracefully_on_signal();
 /// @brief Whether a signal came since the handlers were installed.
 bool interrupted();
 /// @throws Interrupted naming `what` when a signal came
