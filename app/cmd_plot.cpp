@@ -73,7 +73,7 @@ Run load_run(const fs::path& dir, const std::string& buildings_override) {
   return run;
 }
 
-/// SR or SPL (percent) per category; `key` gives an outcome's category ("" = none).
+/// SR or SPL (percent) per category; `key(run, outcome)` gives an outcome's category ("" = none).
 template <class Key>
 ui::BarSeries series_of(const Run& run, const std::vector<std::string>& categories, Key key, bool spl) {
   ui::BarSeries s;
@@ -82,7 +82,7 @@ ui::BarSeries series_of(const Run& run, const std::vector<std::string>& categori
     double sum = 0;
     int n = 0;
     for (const engine::Outcome& o : run.outcomes) {
-      if (key(o) != c) continue;
+      if (key(run, o) != c) continue;
       sum += spl ? engine::spl_term(o.success, o.shortest_to_stop_region, o.path_length) : (o.success ? 1.0 : 0.0);
       ++n;
     }
@@ -127,11 +127,11 @@ int cmd_plot(const PlotArgs& a) {
   std::sort(goals.begin(), goals.end());
   std::vector<std::string> goal_names;
   for (const auto& [n, g] : goals) goal_names.push_back(g ? std::string(sim::region_code_name(g)) : "none");
-  auto goal_key = [](const engine::Outcome& o) { return o.goal ? std::string(sim::region_code_name(o.goal)) : std::string("none"); };
+  auto goal_key = [](const Run&, const engine::Outcome& o) { return o.goal ? std::string(sim::region_code_name(o.goal)) : std::string("none"); };
   chart("sr_by_goal.png", "Success rate by goal room type", goal_names, goal_key, false);
   chart("spl_by_goal.png", "SPL by goal room type", goal_names, goal_key, true);
   const std::vector<std::string> bins(std::begin(kLengthBins), std::end(kLengthBins));
-  auto length_key = [](const engine::Outcome& o) { return length_bin(o.shortest_to_goal); };
+  auto length_key = [](const Run&, const engine::Outcome& o) { return length_bin(o.shortest_to_goal); };
   chart("sr_by_length.png", "Success rate by shortest-path length (start to nearest goal viewpoint)", bins, length_key, false);
   chart("spl_by_length.png", "SPL by shortest-path length (start to nearest goal viewpoint)", bins, length_key, true);
   int max_floors = 0;
@@ -140,25 +140,12 @@ int cmd_plot(const PlotArgs& a) {
   if (max_floors > 0) {
     std::vector<std::string> floor_names;
     for (int f = 1; f <= max_floors; ++f) floor_names.push_back(std::to_string(f) + (f == 1 ? " floor" : " floors"));
-    // the key differs per run (each run's own traces), so the series are built here
-    for (bool spl : {false, true}) {
-      std::vector<ui::BarSeries> series;
-      for (const Run& r : runs)
-        series.push_back(series_of(
-            r, floor_names,
-            [&r](const engine::Outcome& o) {
-              auto it = r.floors.find(o.instr_id);
-              return it == r.floors.end() ? std::string() : std::to_string(it->second) + (it->second == 1 ? " floor" : " floors");
-            },
-            spl));
-      const std::string file = spl ? "spl_by_floors.png" : "sr_by_floors.png";
-      ui::write_png_atomically(
-          ui::draw_bar_chart(std::string(spl ? "SPL" : "Success rate") + " by floors the shortest path spans", floor_names,
-                             series, spl ? "SPL (%)" : "SR (%)", 100.0)
-              .image,
-          staging.path() / file);
-      written.push_back(file);
-    }
+    auto floor_key = [](const Run& r, const engine::Outcome& o) {  // each run's own traces
+      auto it = r.floors.find(o.instr_id);
+      return it == r.floors.end() ? std::string() : std::to_string(it->second) + (it->second == 1 ? " floor" : " floors");
+    };
+    chart("sr_by_floors.png", "Success rate by floors the shortest path spans", floor_names, floor_key, false);
+    chart("spl_by_floors.png", "SPL by floors the shortest path spans", floor_names, floor_key, true);
   } else {
     std::fprintf(stderr, "plot: no building of the traces found (pass --buildings DIR): no charts by floors\n");
   }

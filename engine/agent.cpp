@@ -58,18 +58,26 @@ std::vector<int> success_viewpoints(const sim::Building& b, const Episode& e,
   return object_success_viewpoints(b.nav, sim::viewpoints_seeing(visible, *e.obj_id));
 }
 
+namespace {
+
+/// The episode's target object in `b` (object goals), or null.
+const sim::Object* target_object(const sim::Building& b, const Episode& e) {
+  if (!e.obj_id) return nullptr;
+  const auto it = std::find_if(b.objects.begin(), b.objects.end(), [&](const sim::Object& o) { return o.id == *e.obj_id; });
+  return it == b.objects.end() ? nullptr : &*it;
+}
+
+}  // namespace
+
 void check_episode(const sim::Building& b, const Episode& e, const std::vector<std::vector<int>>& visible) {
   const std::string where = "episode " + e.path_id;
   if (e.path.empty()) throw sim::Error(where, "has an empty path (no start viewpoint)");
   // the start is what an agent needs (the rest of the path is the reference's, drawn where it is known)
   if (!b.nav.find(e.start())) throw sim::Error(where, "start viewpoint " + e.start() + " is not in building " + b.id);
   if (!std::isfinite(e.heading)) throw sim::Error(where, "heading is not a finite number");
-  char goal = e.goal_region_label;
-  if (e.obj_id) {
-    const auto it = std::find_if(b.objects.begin(), b.objects.end(), [&](const sim::Object& o) { return o.id == *e.obj_id; });
-    if (it == b.objects.end()) throw sim::Error(where, "target object " + std::to_string(*e.obj_id) + " is not in building " + b.id);
-    if (!goal) goal = b.region_code(it->region);
-  }
+  if (e.obj_id && !target_object(b, e))
+    throw sim::Error(where, "target object " + std::to_string(*e.obj_id) + " is not in building " + b.id);
+  const char goal = goal_type(b, e);
   if (!sim::region_code_index(goal)) throw sim::Error(where, "has no known goal room type");
   if (success_viewpoints(b, e, visible).empty())
     throw sim::Error(where, std::string("goal '") + goal + "' has no viewpoint in building " + b.id);
@@ -100,16 +108,10 @@ Agent::Agent(const sim::Simulator& world, std::shared_ptr<const GroundTruth> tru
   instr_id_ = episode.instr_id(instruction);
   episode_seed_ = sim::hash64(std::to_string(config_.seed) + "/" + instr_id_);
   random_state_ = episode_seed_;
-  goal_ = episode.goal_region_label;
+  goal_ = goal_type(b, episode);  // engine/metrics.h: its label, or the target's region type
   goal_object_ = episode.obj_id;
   goal_object_class_ = episode.goal_object_class;
-  if (goal_object_) {  // the episode's definition: the target's class and region type
-    for (const auto& o : b.objects)
-      if (o.id == *goal_object_) {
-        if (goal_object_class_.empty()) goal_object_class_ = o.cls;
-        if (!goal_) goal_ = b.region_code(o.region);
-      }
-  }
+  if (const sim::Object* o = target_object(b, episode); o && goal_object_class_.empty()) goal_object_class_ = o->cls;
   if (!sim::region_code_index(goal_)) throw sim::Error(instr_id_, "episode has no known goal room type");
   const std::vector<int> targets = success_viewpoints(b, episode, truth_->visible_objects());
   if (targets.empty())

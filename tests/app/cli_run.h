@@ -27,6 +27,16 @@ inline CliRun run_toponav(const std::string& folder, const std::string& args, co
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, std::string((std::istreambuf_iterator<char>(in)), {})};
 }
 
+/// Staging folders a command left in `dir` (".<name>.tmp…" entries): 0 after any run, failed or not.
+inline int leftovers(const std::filesystem::path& dir) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    n += name[0] == '.' && name.find(".tmp") != std::string::npos;
+  }
+  return n;
+}
+
 /// Debian's real furniture catalogue (what the shipped weights were trained on), or "" when it is
 /// not installed.
 inline std::filesystem::path real_furniture_catalogue() {

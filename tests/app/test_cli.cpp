@@ -156,14 +156,7 @@ TEST(Cli, DemoRunsAndWarnsWhenItsSetsComeFromAnotherGenerator) {
 namespace {
 
 /// Toponav temp or staging names directly in `dir`: a failed or refused run leaves none.
-int leftovers(const fs::path& dir) {
-  int n = 0;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string name = e.path().filename().string();
-    n += name[0] == '.' && name.find(".tmp") != std::string::npos;
-  }
-  return n;
-}
+using toponav::test::leftovers;
 
 std::string text_of(const fs::path& f) {
   std::ifstream in(f, std::ios::binary);

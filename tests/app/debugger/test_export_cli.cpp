@@ -291,14 +291,6 @@ int run_and_interrupt(const std::string& args, const fs::path& err, int after_ms
   return -1;
 }
 
-int staging_leftovers(const fs::path& dir) {
-  int n = 0;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string name = e.path().filename().string();
-    n += name[0] == '.' && name.find(".tmp") != std::string::npos;
-  }
-  return n;
-}
 
 }  // namespace
 
@@ -317,5 +309,5 @@ TEST(Interrupt, SigintDuringEvalLeavesNoResultsAndNoStagingFolder) {
   EXPECT_EQ(code, 130) << e;
   EXPECT_NE(e.find("interrupted (SIGINT or SIGTERM): nothing written"), std::string::npos) << e;
   EXPECT_FALSE(fs::exists(dir / "res"));
-  EXPECT_EQ(staging_leftovers(dir), 0);
+  EXPECT_EQ(toponav::test::leftovers(dir), 0);
 }
