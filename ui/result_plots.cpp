@@ -33,7 +33,11 @@ BarChart draw_bar_chart(const std::string& title, const std::vector<std::string>
   for (const auto& c : categories) label_w = std::max(label_w, text_size(c, 0.45).width);
   const int group = std::max(group_w, label_w + 10);
   const int left = 70, right = 24, top = 70, plot_h = 300, bottom = 64;
-  const int width = std::max(520, left + n * group + right), height = top + plot_h + bottom;
+  int legend_w = 12;
+  for (const BarSeries& bs : series) legend_w += 39 + text_size(bs.name, 0.45).width;
+  // wide enough for the bars, the title and the legend: nothing is cut at the edge
+  const int width = std::max({520, left + n * group + right, text_size(title, 0.62).width + 24, legend_w}),
+            height = top + plot_h + bottom;
   cv::Mat img(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
   chart.baseline_y = top + plot_h, chart.top_y = top;
   text(img, title, {12, 28}, 0.62, kText, 1);

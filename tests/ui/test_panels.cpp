@@ -363,6 +363,11 @@ TEST(ResultPlots, BarHeightsAreProportionalToValuesAndEveryCategoryIsLabelled) {
   ASSERT_EQ(c.category_labels.size(), 3u);
   for (size_t i = 0; i + 1 < c.category_labels.size(); ++i)
     EXPECT_LT(c.category_labels[i].br().x, c.category_labels[i + 1].x) << "category labels overlap";
+  // a long title widens the chart rather than running off its edge
+  const std::string long_title(90, 'W');
+  const ui::BarChart wide = ui::draw_bar_chart(long_title, cats, {{"A", {50.0, 100.0, NAN}, {4, 2, 0}}}, "SR (%)", 100.0);
+  int base = 0;
+  EXPECT_GE(wide.image.cols, cv::getTextSize(long_title, cv::FONT_HERSHEY_SIMPLEX, 0.62, 1, &base).width + 12);
   // a label's box holds dark text pixels
   const cv::Mat label = c.image(c.category_labels[0]);
   cv::Mat grey;
