@@ -115,8 +115,18 @@ struct EvalArgs {
   std::string out;
   bool force = false;  //!< write --out even when it holds files toponav did not write (they may be lost)
   bool quiet = false;
+  std::string shard;   //!< "I/N": only the I-th of N blocks of the entries ("" = all)
+  bool resume = false; //!< --out holds this run, stopped: run the entries it lacks
 };
 int cmd_eval(const EvalArgs& a);
+
+/// @brief `merge`: the shards of one eval run → exactly the folder the whole run writes.
+struct MergeArgs {
+  std::vector<std::string> shards;
+  std::string out;
+  bool force = false;
+};
+int cmd_merge(const MergeArgs& a);
 
 struct DiffArgs {
   std::string a, b;

@@ -160,7 +160,17 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
   e->add_option("--navigator", ev.navigator, "navigator weights (train navigator), or 'heuristic' (default)");
   e->add_option("--out", ev.out, "results directory")->required();
   e->add_flag("--quiet", ev.quiet, "no progress bar");
+  e->add_option("--shard", ev.shard,
+                "I/N: run only the I-th (from 0) of N contiguous blocks of the entries; `toponav merge` joins the N folders");
+  e->add_flag("--resume", ev.resume,
+              "--out holds this very run, stopped by Ctrl-C: keep its finished entries and run the rest");
   add_force_flag(e, ev.force);
+
+  auto* mg = app.add_subcommand("merge", "join the shards of one eval run (--shard I/N) into exactly the folder the whole run writes");
+  MergeArgs& mga = command<MergeArgs>(table, mg, cmd_merge);
+  mg->add_option("shards", mga.shards, "the N results folders, in any order")->required();
+  mg->add_option("--out", mga.out, "results directory")->required();
+  add_force_flag(mg, mga.force);
 
   auto* di = app.add_subcommand("diff", "episodes whose outcome differs between two results directories");
   DiffArgs& df = command<DiffArgs>(table, di, cmd_diff);

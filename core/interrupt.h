@@ -14,6 +14,9 @@ namespace toponav {
 class Interrupted : public Error {
  public:
   explicit Interrupted(const std::string& what) : Error(what, "interrupted (SIGINT or SIGTERM): nothing written") {}
+  /// @brief A stop that kept something: `kept` says what (eval keeps its finished entries).
+  Interrupted(const std::string& what, const std::string& kept)
+      : Error(what, "interrupted (SIGINT or SIGTERM): " + kept) {}
 };
 
 /// @brief Installs the handlers for SIGINT and SIGTERM (once, at program start). Until a command

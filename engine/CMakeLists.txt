@@ -22,6 +22,7 @@ add_library(toponav_engine
   agent.cpp
   trace.cpp
   evaluation.cpp
+  eval_run.cpp
   outcome_diff.cpp
   room_classifier_input.cpp
   learned_perception.cpp

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "core/atomic_file.h"
+#include "engine/eval_run.h"
 #include "engine/hindsight.h"
 #include "core/interrupt.h"
 #include "engine/results_io.h"
@@ -31,19 +32,10 @@ struct Job {
 };
 
 struct JobResult {
-  ResultEntry result;
-  Outcome outcome;
-  std::string trace;  //!< JSON text
-  std::optional<double> next_room_accuracy;  //!< hindsight on G (engine/hindsight.h)
+  FinishedEntry entry;
+  bool done = false;   //!< ran to the end (its trace is written)
   std::string error;
 };
-
-std::string file_name(const std::string& instr_id) {
-  std::string s = instr_id;
-  for (char& c : s)
-    if (c == '/' || c == '\\') c = '_';
-  return s + ".json";
-}
 
 /// One simulator, ground truth and scoring context per building, shared read-only by all workers.
 std::map<std::string, World> load_worlds(const EvalConfig& cfg, const std::vector<Episode>& episodes,
@@ -58,10 +50,12 @@ std::map<std::string, World> load_worlds(const EvalConfig& cfg, const std::vecto
   return worlds;
 }
 
-/// Runs one entry (an instruction of an episode) to the end: its result, outcome and trace.
-JobResult run_job(const EvalConfig& cfg, const Episode& e, size_t instruction, const World& w,
-                  const AgentModules& modules, const std::map<std::string, std::string>& slots, const fs::path& root) {
-  JobResult r;
+/// Runs one entry (an instruction of an episode) to the end: its result and outcome; its trace
+/// is written to `traces` at once, so a run holds no trace in memory.
+FinishedEntry run_job(const EvalConfig& cfg, const Episode& e, size_t instruction, const World& w,
+                      const AgentModules& modules, const std::map<std::string, std::string>& slots, const fs::path& root,
+                      const fs::path& traces) {
+  FinishedEntry r;
   Agent agent(*w.sim, w.truth, e, instruction, cfg.agent, modules);
   Trace t = cfg.write_traces ? trace_header(root, e, instruction, cfg.agent, slots) : Trace{};
   while (!agent.done()) t.steps.push_back(agent.step());
@@ -80,72 +74,80 @@ JobResult run_job(const EvalConfig& cfg, const Episode& e, size_t instruction, c
     r.result.trajectory.push_back({g.viewpoints[run.trajectory[s]].id, agent.headings()[s], 0.0});
   if (cfg.write_traces) {
     record_result(t, agent);
-    r.trace = trace_json(t);
+    const fs::path file = traces / trace_file_name(r.result.instr_id);
+    std::ofstream f(file, std::ios::binary);
+    f << trace_json(t);
+    f.close();
+    if (!f) throw sim::Error(file.string(), "write failed");
   }
   return r;
 }
 
-/// Runs `jobs` on a pool of threads; each result lands in its job's slot, so the order (and every
-/// byte written) is the same whatever the number of threads.
-std::vector<JobResult> run_jobs(const EvalConfig& cfg, const std::vector<Episode>& episodes, const std::vector<Job>& jobs,
-                                const std::map<std::string, World>& worlds, const AgentModules& modules,
-                                const std::map<std::string, std::string>& slots) {
-  std::vector<JobResult> out(jobs.size());
+/// Runs the jobs of `pending` (indices into `jobs`) on a pool of threads; each result lands in
+/// its job's slot of `out`, so the order (and every byte written) is the same whatever the
+/// number of threads. A stop request (Ctrl-C) starts no new job; the running ones finish.
+void run_jobs(const EvalConfig& cfg, const std::vector<Episode>& episodes, const std::vector<Job>& jobs,
+              const std::vector<size_t>& pending, const std::map<std::string, World>& worlds,
+              const AgentModules& modules, const std::map<std::string, std::string>& slots, const fs::path& traces,
+              std::vector<JobResult>& out) {
   const fs::path root = fs::absolute(cfg.buildings).lexically_normal();
   std::atomic<size_t> next{0};
-  std::atomic<int> done{0};
+  std::atomic<int> done{static_cast<int>(out.size() - pending.size())};
+  std::atomic<bool> failed{false};
   std::mutex mu;
+  const auto stop = cfg.stop ? cfg.stop : std::function<bool()>(toponav::interrupted);
   auto worker = [&] {
-    for (size_t j = next++; j < jobs.size(); j = next++) {
-      if (toponav::interrupted()) break;  // Ctrl-C: no new episode starts; run_eval writes nothing
+    for (size_t p = next++; p < pending.size(); p = next++) {
+      if (failed || stop()) break;  // Ctrl-C: no new episode starts
+      const size_t j = pending[p];
       try {
         const Episode& e = episodes[jobs[j].episode];
-        out[j] = run_job(cfg, e, jobs[j].instruction, worlds.at(e.scan), modules, slots, root);
+        out[j].entry = run_job(cfg, e, jobs[j].instruction, worlds.at(e.scan), modules, slots, root, traces);
+        out[j].done = true;
       } catch (const std::exception& ex) {
         out[j].error = ex.what();
+        failed = true;
       }
       const int d = ++done;
       if (cfg.progress) {
         std::lock_guard<std::mutex> lock(mu);
-        cfg.progress(d, static_cast<int>(jobs.size()));
+        cfg.progress(d, static_cast<int>(out.size()));
       }
     }
   };
   int threads = cfg.threads > 0 ? cfg.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::max(1, std::min<int>(threads, static_cast<int>(std::max<size_t>(1, jobs.size()))));
+  threads = std::max(1, std::min<int>(threads, static_cast<int>(std::max<size_t>(1, pending.size()))));
   std::vector<std::thread> pool;
   for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
-  return out;
 }
 
-/// Writes the results folder (DESIGN.md): everything lands in a staging folder next to OUT, then
-/// one rename replaces toponav's own earlier output.
-void write_results_dir(const EvalConfig& cfg, const EvalSummary& summary, const std::vector<JobResult>& out) {
-  std::vector<ResultEntry> results;
-  std::vector<Outcome> outcomes;
-  for (const JobResult& r : out) {
-    results.push_back(r.result);
-    outcomes.push_back(r.outcome);
+/// The entries an interrupted run at `out` finished, by instr_id; its run.json must be `run`'s
+/// and unfinished.
+std::map<std::string, FinishedEntry> finished_at(const fs::path& out, const EvalRun& run) {
+  if (!fs::is_directory(out)) throw sim::Error(out.string(), "nothing to resume: no such folder");
+  const EvalRun earlier = load_eval_run(out / "run.json");
+  if (earlier.complete)
+    throw sim::Error(out.string(), "nothing to resume: the run there finished (drop --resume to run it again)");
+  const std::string d = run_difference(earlier, run);
+  if (!d.empty()) throw sim::Error(out.string(), "cannot resume: the run there is another one (" + d + ")");
+  if (earlier.shard != run.shard || earlier.shards != run.shards)
+    throw sim::Error(out.string(), "cannot resume: the run there is shard " + std::to_string(earlier.shard) + "/" +
+                                       std::to_string(earlier.shards) + ", not " + std::to_string(run.shard) + "/" +
+                                       std::to_string(run.shards));
+  std::map<std::string, FinishedEntry> done;
+  for (FinishedEntry& e : load_entry_files(out / "partial")) {
+    const fs::path trace = out / "traces" / trace_file_name(e.result.instr_id);
+    if (!fs::is_regular_file(trace)) throw sim::Error(trace.string(), "missing (the trace of a finished entry)");
+    done.emplace(e.result.instr_id, std::move(e));
   }
-  toponav::StagingDir staging(cfg.out);
-  const fs::path& tmp = staging.path();
-  save_results(results, tmp / "results.json");
-  save_outcomes(outcomes, tmp / "outcomes.json");
-  save_metrics(summary.metrics, summary.slots, tmp / "metrics.json");
-  save_outcomes_csv(outcomes, tmp / "outcomes.csv");
-  save_metrics_csv(summary.metrics, summary.slots, tmp / "metrics.csv");
-  fs::create_directory(tmp / "traces");
-  if (cfg.write_traces)
-    for (const JobResult& r : out) {
-      toponav::throw_if_interrupted(cfg.out.string());  // the staging folder goes with the unwinding
-      std::ofstream f(tmp / "traces" / file_name(r.result.instr_id), std::ios::binary);
-      f << r.trace;
-      if (!f) throw sim::Error((tmp / "traces").string(), "write failed");
-    }
-  // Checked again at the end: a run takes minutes, and the user may have put files there meanwhile.
+  return done;
+}
+
+/// Builds one folder in a staging folder beside OUT, then one rename replaces toponav's own
+/// earlier output (checked again: a run takes minutes, and the user may have put files there).
+void commit_results(const EvalConfig& cfg, toponav::StagingDir& staging) {
   toponav::check_output_folder(cfg.out, results_dir_layout(), cfg.force);
-  toponav::throw_if_interrupted(cfg.out.string());
   staging.commit();
 }
 
@@ -174,16 +176,42 @@ std::map<std::string, EpisodeWorld> load_episode_worlds(const fs::path& building
 const toponav::OutputLayout& results_dir_layout() {
   static const toponav::OutputLayout layout{
       {"results.json"}, {"outcomes.json"}, {"metrics.json"}, {"outcomes.csv"}, {"metrics.csv"},
-      {"traces", /*folder=*/true}};
+      {"run.json"},     {"traces", /*folder=*/true}, {"partial", /*folder=*/true}};
   return layout;
 }
 
 EvalSummary run_eval(const EvalConfig& cfg) {
-  const std::vector<Episode> episodes = load_episodes(cfg.episodes);
+  const std::vector<Episode> all_episodes = load_episodes(cfg.episodes);
   AgentModules modules = AgentModules::resolve(cfg.agent.spec, cfg.predictor, cfg.learned);
   modules.navigator = cfg.navigator;
   EvalSummary summary;
   summary.slots = modules.slot_names(cfg.agent.spec);
+
+  std::vector<Job> all_jobs;
+  for (size_t i = 0; i < all_episodes.size(); ++i)
+    for (size_t k = 0; k < all_episodes[i].instructions.size(); ++k) all_jobs.push_back({i, k});
+  EvalRun run;
+  run.slots = summary.slots;
+  run.seed = cfg.agent.seed;
+  run.max_steps = cfg.agent.max_steps;
+  run.top_k = cfg.agent.top_k;
+  run.episodes_digest = file_digest(cfg.episodes);
+  run.entries = static_cast<int>(all_jobs.size());
+  run.shard = cfg.shard;
+  run.shards = cfg.shards;
+  std::tie(run.first, run.end) = shard_range(run.entries, cfg.shard, cfg.shards);
+
+  // this folder's share: its jobs, and the episodes (and so the buildings) they need
+  std::vector<Episode> episodes;
+  std::vector<Job> jobs;
+  for (int j = run.first, last = -1; j < run.end; ++j) {
+    const Job& job = all_jobs[static_cast<size_t>(j)];
+    if (static_cast<int>(job.episode) != last) episodes.push_back(all_episodes[job.episode]);
+    last = static_cast<int>(job.episode);
+    jobs.push_back({episodes.size() - 1, job.instruction});
+  }
+  const std::map<std::string, FinishedEntry> earlier = cfg.resume ? finished_at(cfg.out, run) : std::map<std::string, FinishedEntry>{};
+
   const std::map<std::string, World> worlds = load_worlds(cfg, episodes, modules);
   // every entry checked before any runs: a bad one fails now, not after the rest has run
   for (const Episode& e : episodes) {
@@ -194,26 +222,49 @@ EvalSummary run_eval(const EvalConfig& cfg) {
       throw sim::Error(cfg.episodes.string(), err.what());
     }
   }
-  std::vector<Job> jobs;
-  for (size_t i = 0; i < episodes.size(); ++i)
-    for (size_t k = 0; k < episodes[i].instructions.size(); ++k) jobs.push_back({i, k});
+
+  toponav::StagingDir staging(cfg.out);
+  const fs::path& tmp = staging.path();
+  fs::create_directory(tmp / "traces");
+  std::vector<JobResult> out(jobs.size());
+  std::vector<size_t> pending;
+  for (size_t j = 0; j < jobs.size(); ++j) {
+    const std::string id = episodes[jobs[j].episode].instr_id(jobs[j].instruction);
+    const auto it = earlier.find(id);
+    if (it == earlier.end()) {
+      pending.push_back(j);
+      continue;
+    }
+    out[j].entry = it->second;
+    out[j].done = true;
+    if (cfg.write_traces) link_or_copy(cfg.out / "traces" / trace_file_name(id), tmp / "traces" / trace_file_name(id));
+  }
+  summary.resumed = static_cast<int>(jobs.size() - pending.size());
 
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<JobResult> out = run_jobs(cfg, episodes, jobs, worlds, modules, summary.slots);
+  run_jobs(cfg, episodes, jobs, pending, worlds, modules, summary.slots, tmp / "traces", out);
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  toponav::throw_if_interrupted(cfg.out.string());
   for (const JobResult& r : out)
     if (!r.error.empty()) throw sim::Error(cfg.episodes.string(), r.error);
 
-  std::vector<Outcome> outcomes;
-  for (const JobResult& r : out) outcomes.push_back(r.outcome);
-  summary.metrics = aggregate(outcomes);
-  std::vector<std::pair<std::string, std::optional<double>>> hindsight;
-  for (const JobResult& r : out) hindsight.emplace_back(r.result.instr_id, r.next_room_accuracy);
-  summary.metrics.set_prediction_accuracy(hindsight);
-  summary.entries = static_cast<int>(jobs.size());
-  for (const Outcome& o : outcomes) summary.object_goal_entries += o.goal_object.has_value();
-  write_results_dir(cfg, summary, out);
+  std::vector<FinishedEntry> finished;
+  for (const JobResult& r : out)
+    if (r.done) finished.push_back(r.entry);
+  summary.entries = static_cast<int>(finished.size());
+  for (const FinishedEntry& e : finished) summary.object_goal_entries += e.outcome.goal_object.has_value();
+  if (finished.size() < jobs.size()) {  // stopped (Ctrl-C): keep what finished, for --resume
+    if (finished.size() == static_cast<size_t>(summary.resumed))
+      throw toponav::Interrupted(cfg.out.string());  // nothing new: leave OUT as it was
+    summary.metrics = write_entry_files(tmp / "partial", finished, summary.slots);
+    run.complete = false;
+    save_eval_run(run, tmp / "run.json");
+    commit_results(cfg, staging);
+    throw toponav::Interrupted(cfg.out.string(), std::to_string(finished.size()) + " of " + std::to_string(jobs.size()) +
+                                                     " entries finished and kept; the same command with --resume runs the rest");
+  }
+  summary.metrics = write_entry_files(tmp, finished, summary.slots);
+  save_eval_run(run, tmp / "run.json");
+  commit_results(cfg, staging);
   return summary;
 }
 

@@ -2,8 +2,13 @@
 /// @file
 /// @brief `toponav eval`: runs an agent on every (episode, instruction), multi-threaded, and
 /// writes the results directory of DESIGN.md (results.json, outcomes.json, metrics.json,
-/// traces/). Each entry is seeded from the run's seed and its instr_id, and entries are written
-/// in file order, so the thread count never changes a byte.
+/// traces/, run.json). Each entry is seeded from the run's seed and its instr_id, and entries are
+/// written in file order, so the thread count never changes a byte. Each trace goes to disk when
+/// its entry ends (a run holds only the entries' results and outcomes in memory).
+///
+/// A run can be one shard of a larger one (--shard I/N: a contiguous block of the entries in
+/// file order; `merge` combines the shards into exactly the files of the whole run), and a
+/// stopped run (Ctrl-C) keeps the entries it finished, for --resume (engine/eval_run.h).
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -29,6 +34,10 @@ struct EvalConfig {
   std::filesystem::path out;         //!< results directory (written atomically)
   bool force = false;                //!< --force: replace `out` even when it holds others' files
   bool write_traces = true;
+  int shard = 0, shards = 1;         //!< --shard I/N: run only this block of the entries
+  bool resume = false;               //!< --resume: `out` holds this run, stopped; run the entries it lacks
+  /// Asked before each entry starts: true stops the run (it keeps what finished). Empty: Ctrl-C.
+  std::function<bool()> stop;
   /// Progress callback (done, total); may be empty.
   std::function<void(int, int)> progress;
 };
@@ -40,13 +49,15 @@ const toponav::OutputLayout& results_dir_layout();
 struct EvalSummary {
   Metrics metrics;
   std::map<std::string, std::string> slots;
-  int entries = 0;
+  int entries = 0;                   //!< finished (this run's and `resumed`)
+  int resumed = 0;                   //!< of them, taken from the stopped run (--resume)
   int object_goal_entries = 0;       //!< entries whose goal is an object (REVERIE-style)
   double seconds = 0.0;              //!< wall time of the episode runs (not the file writes)
 };
 
 /// @throws sim::Error on bad input (episodes file, a missing building, a spec that needs pixels
-/// on a graph-only building); nothing is written then.
+/// on a graph-only building, --resume of another run); nothing is written then.
+/// @throws toponav::Interrupted when stopped: the entries finished (if any new) are kept in `out`.
 EvalSummary run_eval(const EvalConfig& config);
 
 /// @brief A building as episodes run on it: one simulator (copied per agent) and its ground truth.

@@ -71,6 +71,14 @@ void check_unique(const fs::path& file, std::set<std::string>& seen, const std::
   if (!seen.insert(id).second) throw sim::Error(file.string(), "duplicate instr_id \"" + id + "\"");
 }
 
+/// read_json_file of a results folder's file, saying so when the folder is a stopped run's.
+json read_results_file(const fs::path& file) {
+  if (!fs::exists(file) && fs::is_directory(file.parent_path() / "partial") && fs::exists(file.parent_path() / "run.json"))
+    throw sim::Error(file.parent_path().string(),
+                     "a stopped eval run (its finished entries are under partial/): finish it with the same eval command and --resume");
+  return sim::read_json_file(file);
+}
+
 }  // namespace
 
 void save_results(const std::vector<ResultEntry>& results, const fs::path& file) {
@@ -90,7 +98,7 @@ void save_results(const std::vector<ResultEntry>& results, const fs::path& file)
 }
 
 std::vector<ResultEntry> load_results(const fs::path& file) {
-  const json j = sim::read_json_file(file);
+  const json j = read_results_file(file);
   std::vector<ResultEntry> out;
   std::set<std::string> seen;
   for (const json& e : array_of(file, j)) {
@@ -139,7 +147,7 @@ void save_outcomes(const std::vector<Outcome>& outcomes, const fs::path& file) {
 }
 
 std::vector<Outcome> load_outcomes(const fs::path& file) {
-  const json j = sim::read_json_file(file);
+  const json j = read_results_file(file);
   std::vector<Outcome> out;
   std::set<std::string> seen;
   for (const json& e : array_of(file, j)) {
@@ -200,7 +208,7 @@ void save_metrics(const Metrics& m, const std::map<std::string, std::string>& sl
 }
 
 MetricsFile load_metrics(const fs::path& file) {
-  const json j = sim::read_json_file(file);
+  const json j = read_results_file(file);
   const Fields f(file, j, "metrics");
   MetricsFile out;
   Metrics& m = out.metrics;

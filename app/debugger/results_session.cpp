@@ -6,13 +6,6 @@
 
 namespace toponav::app {
 
-std::string trace_file_name(const std::string& instr_id) {
-  std::string s = instr_id;
-  for (char& c : s)
-    if (c == '/' || c == '\\') c = '_';
-  return s + ".json";
-}
-
 ResultsSession::ResultsSession(const std::filesystem::path& dir, std::string buildings_override,
                                const std::filesystem::path& compare_dir, std::shared_ptr<sim::TextureStore> textures)
     : dir_(dir), buildings_(std::move(buildings_override)), textures_(std::move(textures)), compare_dir_(compare_dir) {

@@ -6,14 +6,14 @@
 #include <memory>
 #include <string>
 
+#include "engine/eval_run.h"
 #include "engine/trace.h"
 #include "sim/building.h"
 #include "ui/episode_view.h"
 
 namespace toponav::app {
 
-/// @brief eval's trace file name for an instr_id (path separators replaced, ".json").
-std::string trace_file_name(const std::string& instr_id);
+using engine::trace_file_name;  // eval's trace file name of an instr_id (engine/eval_run.h)
 
 class ResultsSession {
  public:

@@ -5,12 +5,18 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <atomic>
 #include <map>
+#include <memory>
 
 #include "app/commands.h"
 #include "sim/error.h"
 #include "engine/episode.h"
+#include "engine/eval_run.h"
 #include "engine/evaluation.h"
+#include "core/atomic_file.h"
+#include "core/interrupt.h"
+#include "tests/core/error_of.h"
 #include "engine/geodesic.h"
 #include "engine/results_io.h"
 #include "engine/results_csv.h"
@@ -240,4 +246,134 @@ TEST(Eval, FilesAUserPutIntoTheResultsFolderDuringARunAreNeverReplaced) {
   EvalConfig forced = config("G*,P*,M", 2, out);
   forced.force = true;
   EXPECT_NO_THROW(run_eval(forced));
+}
+
+namespace {
+
+size_t staging_leftovers(const fs::path& dir) {
+  size_t n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += toponav::is_temp_name(e.path().filename().string());
+  return n;
+}
+
+}  // namespace
+
+TEST(EvalShards, ShardsParseAndCoverTheEntriesOnce) {
+  EXPECT_EQ(parse_shard("0/1"), std::make_pair(0, 1));
+  EXPECT_EQ(parse_shard("3/4"), std::make_pair(3, 4));
+  for (const char* bad : {"4/4", "1", "-1/4", "a/b", "1/0", "1/4/2", "/4", "1/"})
+    EXPECT_NE(toponav::test::error_of([&] { parse_shard(bad); }).find(std::string("--shard ") + bad), std::string::npos) << bad;
+  for (int n : {1, 2, 3, 7, 10})
+    for (int entries : {0, 1, 5, 194, 1001}) {
+      int expect = 0;
+      for (int i = 0; i < n; ++i) {
+        const auto [a, b] = shard_range(entries, i, n);
+        EXPECT_EQ(a, expect);
+        EXPECT_LE(b - a, entries / n + 1);
+        EXPECT_GE(b - a, entries / n);
+        expect = b;
+      }
+      EXPECT_EQ(expect, entries);
+    }
+}
+
+TEST(EvalShards, ShardsMergeIntoExactlyTheFilesOfTheWholeRun) {
+  const fs::path root = fixture().parent_path() / "shards";
+  fs::remove_all(root);
+  const EvalSummary whole = run_eval(config("G,P~,M", 2, root / "whole"));
+  std::vector<fs::path> shards;
+  int entries = 0;
+  for (int i = 0; i < 3; ++i) {
+    EvalConfig c = config("G,P~,M", 1 + i % 2, root / ("s" + std::to_string(i)));
+    c.shard = i;
+    c.shards = 3;
+    entries += run_eval(c).entries;
+    shards.push_back(c.out);
+  }
+  EXPECT_EQ(entries, whole.entries);
+  EXPECT_EQ(load_eval_run(shards[1] / "run.json").first, shard_range(whole.entries, 1, 3).first);
+  const std::vector<fs::path> shuffled = {shards[2], shards[0], shards[1]};
+  const Metrics m = merge_results(shuffled, root / "merged", false);
+  EXPECT_EQ(m.sr, whole.metrics.sr);
+  const auto a = tree(root / "whole"), b = tree(root / "merged");
+  ASSERT_GT(a.size(), 6u);
+  EXPECT_TRUE(a == b) << "merged shards differ from the whole run";
+  EXPECT_TRUE(load_eval_run(root / "merged" / "run.json").complete);
+
+  using toponav::test::error_of;
+  // a shard missing, given twice, or of another run: refused, nothing written
+  EXPECT_NE(error_of([&] { merge_results({shards[0], shards[2]}, root / "m2", false); }).find("shard 1/3 missing"), std::string::npos);
+  EXPECT_NE(error_of([&] { merge_results({shards[0], shards[1], shards[1]}, root / "m2", false); }).find("shard 1/3 again"),
+            std::string::npos);
+  EvalConfig other = config("G,P~,M", 2, root / "other");
+  other.agent.seed = 4;
+  other.shard = 1;
+  other.shards = 3;
+  run_eval(other);
+  EXPECT_NE(error_of([&] { merge_results({shards[0], other.out, shards[2]}, root / "m2", false); }).find("--seed 4, not 3"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { merge_results({root / "whole", fixture()}, root / "m2", false); }).find("no run.json"), std::string::npos);
+  EXPECT_FALSE(fs::exists(root / "m2"));
+  EXPECT_EQ(staging_leftovers(root), 0u);
+}
+
+TEST(EvalResume, AStoppedRunKeepsItsFinishedEntriesAndResumesToTheWholeRunsBytes) {
+  const fs::path root = fixture().parent_path() / "resume";
+  fs::remove_all(root);
+  const EvalSummary whole = run_eval(config("G,P~,M", 2, root / "whole"));
+  const fs::path out = root / "stopped";
+  auto stopping_after = [&](int n) {
+    EvalConfig c = config("G,P~,M", 2, out);
+    auto started = std::make_shared<std::atomic<int>>(0);
+    c.stop = [started, n] { return (*started)++ >= n; };
+    return c;
+  };
+  // stopped after 7 entries started: they are kept, and nothing reads the folder as a finished run
+  try {
+    run_eval(stopping_after(7));
+    FAIL() << "not stopped";
+  } catch (const toponav::Interrupted& e) {
+    EXPECT_NE(std::string(e.what()).find("entries finished and kept"), std::string::npos) << e.what();
+  }
+  const EvalRun stopped = load_eval_run(out / "run.json");
+  EXPECT_FALSE(stopped.complete);
+  EXPECT_FALSE(fs::exists(out / "results.json"));
+  const size_t kept = load_results(out / "partial" / "results.json").size();
+  EXPECT_GE(kept, 7u);
+  EXPECT_LT(kept, static_cast<size_t>(whole.entries));
+  EXPECT_EQ(static_cast<size_t>(std::distance(fs::directory_iterator(out / "traces"), fs::directory_iterator())), kept);
+  EXPECT_NE(toponav::test::error_of([&] { load_outcomes(out / "outcomes.json"); }).find("--resume"), std::string::npos);
+  EXPECT_EQ(staging_leftovers(root), 0u);
+
+  // another run cannot resume it; a second stop keeps more; the last resume equals the whole run
+  EvalConfig wrong = config("G,P~", 2, out);
+  wrong.resume = true;
+  EXPECT_NE(toponav::test::error_of([&] { run_eval(wrong); }).find("cannot resume"), std::string::npos);
+  EvalConfig again = stopping_after(9);
+  again.resume = true;
+  EXPECT_THROW(run_eval(again), toponav::Interrupted);
+  EXPECT_GT(load_results(out / "partial" / "results.json").size(), kept);
+  EvalConfig rest = config("G,P~,M", 1, out);
+  rest.resume = true;
+  const EvalSummary resumed = run_eval(rest);
+  EXPECT_EQ(resumed.entries, whole.entries);
+  EXPECT_GT(resumed.resumed, static_cast<int>(kept));
+  EXPECT_TRUE(tree(out) == tree(root / "whole")) << "the resumed run differs from the uninterrupted one";
+  EXPECT_NE(toponav::test::error_of([&] { run_eval(rest); }).find("nothing to resume"), std::string::npos);
+  EXPECT_EQ(staging_leftovers(root), 0u);
+}
+
+TEST(EvalResume, AStopBeforeAnyEntryFinishesWritesNothing) {
+  const fs::path out = fixture().parent_path() / "stopped_at_once";
+  fs::remove_all(out);
+  EvalConfig c = config("G*,P*,M", 2, out);
+  c.stop = [] { return true; };
+  try {
+    run_eval(c);
+    FAIL() << "not stopped";
+  } catch (const toponav::Interrupted& e) {
+    EXPECT_NE(std::string(e.what()).find("nothing written"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(staging_leftovers(out.parent_path()), 0u);
 }

@@ -15,6 +15,7 @@
 #include <regex>
 #include <set>
 
+#include "engine/results_io.h"
 #include "engine/trace.h"
 #include "tests/app/cli_run.h"
 
@@ -294,20 +295,33 @@ int run_and_interrupt(const std::string& args, const fs::path& err, int after_ms
 
 }  // namespace
 
-TEST(Interrupt, SigintDuringEvalLeavesNoResultsAndNoStagingFolder) {
+TEST(Interrupt, SigintDuringEvalKeepsTheFinishedEntriesAndResumeRunsTheRest) {
   const World& w = world();
   const fs::path dir = w.root / "interrupt";
   fs::create_directories(dir);
   // enough work to be interrupted in the middle: the learned agent renders every panorama
   ASSERT_EQ(run("episodes --buildings " + w.buildings.string() + " --count 150 --seed 1 --out " + (dir / "e.json").string()).code, 0);
   const fs::path err = dir / "eval.stderr";
-  const int code = run_and_interrupt("eval --buildings " + w.buildings.string() + " --episodes " + (dir / "e.json").string() +
-                                         " --agent G,P,M --threads 1 --out " + (dir / "res").string(),
-                                     err, 1500);
+  const std::string eval = "eval --buildings " + w.buildings.string() + " --episodes " + (dir / "e.json").string() +
+                           " --agent G,P,M --threads 1 --out " + (dir / "res").string();
+  const int code = run_and_interrupt(eval, err, 1500);
   const std::string e = text_of(err);
   if (code == 0) GTEST_SKIP() << "the run finished before the signal: nothing to check on this machine";
   EXPECT_EQ(code, 130) << e;
-  EXPECT_NE(e.find("interrupted (SIGINT or SIGTERM): nothing written"), std::string::npos) << e;
-  EXPECT_FALSE(fs::exists(dir / "res"));
+  EXPECT_NE(e.find("interrupted (SIGINT or SIGTERM): "), std::string::npos) << e;
   EXPECT_EQ(toponav::test::leftovers(dir), 0);
+  EXPECT_FALSE(fs::exists(dir / "res" / "results.json"));  // never a finished run's files
+  if (e.find("nothing written") != std::string::npos) {
+    EXPECT_FALSE(fs::exists(dir / "res"));
+  } else {
+    EXPECT_NE(e.find("entries finished and kept"), std::string::npos) << e;
+    EXPECT_TRUE(fs::exists(dir / "res" / "partial" / "results.json"));
+    EXPECT_NE(run("diff " + (dir / "res").string() + " " + (dir / "res").string()).err.find("--resume"), std::string::npos);
+    const auto resumed = run(eval + " --resume --quiet");
+    EXPECT_EQ(resumed.code, 0) << resumed.err;
+    size_t entries = 0;  // one per instruction of each episode
+    for (const auto& ep : nlohmann::json::parse(text_of(dir / "e.json"))) entries += ep.at("instructions").size();
+    EXPECT_EQ(toponav::engine::load_results(dir / "res" / "results.json").size(), entries);
+    EXPECT_FALSE(fs::exists(dir / "res" / "partial"));
+  }
 }
