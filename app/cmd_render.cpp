@@ -16,6 +16,7 @@
 #include "core/atomic_file.h"
 #include "core/interrupt.h"
 #include "core/output_path.h"
+#include "engine/eval_run.h"
 #include "engine/results_io.h"
 #include "sim/error.h"
 
@@ -169,6 +170,14 @@ int render_results(const RenderArgs& a, const fs::path& out, Clock::time_point t
   std::vector<const engine::Outcome*> picked;
   for (const auto& o : outcomes)
     if (a.filter.empty() || std::find(o.tags.begin(), o.tags.end(), a.filter) != o.tags.end()) picked.push_back(&o);
+  const size_t matching = picked.size();
+  std::string shard_note;
+  if (!a.shard.empty()) {  // this machine's block of the episodes picked, in results order
+    const auto [i, n] = engine::parse_shard(a.shard);
+    const auto [first, end] = engine::shard_range(static_cast<int>(picked.size()), i, n);
+    picked = std::vector<const engine::Outcome*>(picked.begin() + first, picked.begin() + end);
+    shard_note = ", shard " + a.shard + ": " + std::to_string(picked.size()) + " of " + std::to_string(matching);
+  }
   toponav::StagingDir staging(out);
   const fs::path& tmp = staging.path();
   {
@@ -192,8 +201,8 @@ int render_results(const RenderArgs& a, const fs::path& out, Clock::time_point t
     staging.commit();
     all.total = seconds_since(t0);
     print_timings("render", all);
-    std::printf("videos     %s (%zu of %zu episodes%s)\n", out.c_str(), picked.size(), outcomes.size(),
-                a.filter.empty() ? "" : (" tagged " + a.filter).c_str());
+    std::printf("videos     %s (%zu of %zu episodes%s%s)\n", out.c_str(), picked.size(), outcomes.size(),
+                a.filter.empty() ? "" : (" tagged " + a.filter).c_str(), shard_note.c_str());
   }
   return 0;
 }
@@ -211,6 +220,9 @@ int cmd_render(const RenderArgs& a) {
   if (a.results.size() == 2 && a.episode.empty()) throw sim::Error("render", "two --results need --episode ID (the episode to show side by side)");
   if (!a.episode.empty() && a.results.empty()) throw sim::Error("render", "--episode goes with --results");
   if (!a.episode.empty() && !a.filter.empty()) throw sim::Error("render", "--episode and --filter exclude each other");
+  if (!a.shard.empty() && (a.results.empty() || !a.episode.empty()))
+    throw sim::Error("render", "--shard goes with --results (a whole run's videos), not --trace or --episode");
+  if (!a.shard.empty()) engine::parse_shard(a.shard);  // a bad I/N fails before any work
   if (!a.override_at.empty() && a.trace.empty()) throw sim::Error("render", "--override goes with --trace");
   if (!a.override_at.empty() && (a.step >= 0 || a.tween > 1)) throw sim::Error("render", "--override renders every step, one frame each (no --step, --tween)");
   if (a.results.size() == 2 && a.tween > 1) throw sim::Error("render", "--tween is for one run (not side by side)");

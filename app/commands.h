@@ -302,6 +302,7 @@ struct RenderArgs {
   std::string out;          //!< frames folder (--trace) or videos folder (--results)
   std::string video;        //!< --trace: also write this MP4
   int tween = 1;            //!< video frames per step: 1 + in-between frames along each hop
+  std::string shard;        //!< with --results: "I/N", only the I-th (from 0) of N blocks of the episodes picked
   bool force = false;  //!< write --out even when it holds files toponav did not write (they may be lost)
 };
 int cmd_render(const RenderArgs& a);

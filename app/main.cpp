@@ -326,6 +326,8 @@ void add_debugger_commands(CLI::App& app, SubcommandTable& table) {
                  "with --trace: K:VIEWPOINT or K:STOP (K 0-based; a candidate id or its first characters) — the recorded run to "
                  "step K, the forced action, the agent onward, beside the recording");
   rd->add_option("--filter", rend.filter, "with --results: only episodes with this tag");
+  rd->add_option("--shard", rend.shard,
+                 "with --results: I/N, only the I-th (from 0) of N contiguous blocks of the episodes picked (one --out per shard)");
   rd->add_option("--buildings", rend.buildings, "replaces the trace's buildings root");
   rd->add_option("--step", rend.step, "render only step K")->check(CLI::NonNegativeNumber);
   rd->add_option("--out", rend.out, "frames folder (--trace) or videos folder (--results)")->required();

@@ -201,6 +201,38 @@ TEST(RenderCli, ResultsFilterRendersOneVideoPerTaggedEpisode) {
   EXPECT_NE(stderr_text().find("unknown --filter tag"), std::string::npos);
 }
 
+TEST(RenderCli, ShardsOfAResultsFolderRenderEachTaggedEpisodeOnce) {
+  const World& w = world();
+  std::map<std::string, int> counts;
+  for (const auto& o : w.outcomes)
+    for (const auto& tag : o.tags) ++counts[tag];
+  ASSERT_FALSE(counts.empty());
+  const std::string tag = counts.begin()->first;
+  std::map<std::string, int> rendered;  // video name -> how many shards wrote it
+  for (int i = 0; i < 2; ++i) {
+    const fs::path out = test::test_output_dir() / ("videos_shard" + std::to_string(i));
+    fs::remove_all(out);
+    ASSERT_EQ(run("render --results " + w.results.string() + " --filter " + tag + " --shard " + std::to_string(i) + "/2 --out " +
+                  out.string()),
+              0)
+        << stderr_text();
+    for (const auto& f : files_in(out)) ++rendered[fs::path(f).filename().string()];
+  }
+  int tagged = 0;
+  for (const auto& o : w.outcomes)
+    if (std::find(o.tags.begin(), o.tags.end(), tag) != o.tags.end()) {
+      ++tagged;
+      EXPECT_EQ(rendered[o.instr_id + ".mp4"], 1) << o.instr_id;
+    }
+  EXPECT_EQ(static_cast<int>(rendered.size()), tagged);
+  const fs::path bad = test::test_output_dir() / "videos_bad_shard";
+  EXPECT_NE(run("render --results " + w.results.string() + " --shard 2/2 --out " + bad.string()), 0);
+  EXPECT_NE(stderr_text().find("--shard 2/2: I counts from 0"), std::string::npos) << stderr_text();
+  EXPECT_NE(run("render --trace " + w.trace_of(0).string() + " --shard 0/2 --out " + bad.string()), 0);
+  EXPECT_NE(stderr_text().find("--shard goes with --results"), std::string::npos) << stderr_text();
+  EXPECT_FALSE(fs::exists(bad));
+}
+
 TEST(GuiCli, WithoutADisplaySaysSoAndPointsToRender) {
   EXPECT_EQ(run("gui --trace " + world().trace_of(0).string(), "env -u DISPLAY -u WAYLAND_DISPLAY"), 1);
   const std::string err = stderr_text();
