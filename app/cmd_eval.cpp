@@ -34,7 +34,7 @@ int cmd_eval(const EvalArgs& a) {
   cfg.out = out;
   cfg.force = a.force;
   cfg.predictor = predictor_for(cfg.agent.spec, a.predictor);
-  cfg.learned = learned_perception_for(cfg.agent.spec);
+  cfg.learned = learned_perception_for(cfg.agent.spec, static_cast<size_t>(a.cache_mb) << 20);
   cfg.navigator = navigator_for(cfg.agent.spec, a.navigator);
   Progress progress("eval", "entries", ::isatty(2));
   if (!a.quiet) cfg.progress = [&progress](int done, int total) { progress.update(done, total); };

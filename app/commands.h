@@ -117,6 +117,7 @@ struct EvalArgs {
   bool quiet = false;
   std::string shard;   //!< "I/N": only the I-th of N blocks of the entries ("" = all)
   bool resume = false; //!< --out holds this run, stopped: run the entries it lacks
+  int cache_mb = 256;  //!< bound of the learned perception's memo of network outputs
 };
 int cmd_eval(const EvalArgs& a);
 

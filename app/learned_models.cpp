@@ -8,11 +8,11 @@
 
 namespace toponav::app {
 
-std::shared_ptr<const engine::Perception> learned_perception_for(const engine::AgentSpec& spec) {
+std::shared_ptr<const engine::Perception> learned_perception_for(const engine::AgentSpec& spec, size_t memo_bytes) {
   if (!spec.needs_pixels()) return nullptr;
   const auto dir = resources_dir() / "models";
   return engine::load_learned_perception(dir / engine::kRoomClassifierFile, dir / engine::kSameRoomFile,
-                                         dir / engine::kViewModelFile);
+                                         dir / engine::kViewModelFile, memo_bytes);
 }
 
 std::shared_ptr<const engine::Predictor> predictor_for(const engine::AgentSpec& spec, const std::string& predictor) {

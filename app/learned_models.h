@@ -7,6 +7,7 @@
 #include <string>
 
 #include "engine/agent.h"
+#include "engine/learned_perception.h"
 #include "engine/perception.h"
 #include "engine/prediction.h"
 
@@ -16,8 +17,10 @@ namespace toponav::app {
 inline constexpr char kMarkovPredictor[] = "markov";
 
 /// @brief The learned perception (room classifier + same-room MLP) when `spec` uses it, else null.
+/// `memo_bytes` bounds its memo of network outputs (eval's --cache-mb).
 /// @throws toponav::Error "<file>: <what>" when a shipped weight file is missing or corrupt
-std::shared_ptr<const engine::Perception> learned_perception_for(const engine::AgentSpec& spec);
+std::shared_ptr<const engine::Perception> learned_perception_for(
+    const engine::AgentSpec& spec, size_t memo_bytes = engine::LearnedPerception::kDefaultMemoBytes);
 /// @brief G when `spec` has an unstarred G, else null: the CGGN with `predictor` weights (""
 /// = resources/models/predictor.tnw), or the type-Markov stand-in of resources/type_markov.json
 /// when `predictor` is "markov".

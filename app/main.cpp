@@ -162,6 +162,9 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
   e->add_flag("--quiet", ev.quiet, "no progress bar");
   e->add_option("--shard", ev.shard,
                 "I/N: run only the I-th (from 0) of N contiguous blocks of the entries; `toponav merge` joins the N folders");
+  e->add_option("--cache-mb", ev.cache_mb,
+                "MB the learned perception may keep of its networks' outputs (emptied and refilled when full; results do not change)")
+      ->check(CLI::Range(1, 1 << 20));
   e->add_flag("--resume", ev.resume,
               "--out holds this very run, stopped by Ctrl-C: keep its finished entries and run the rest");
   add_force_flag(e, ev.force);

@@ -27,8 +27,9 @@ std::vector<ClassDistribution> classify_views(const models::ViewNet& net, const 
 
 LearnedPerception::LearnedPerception(std::shared_ptr<const models::RoomClassifier> classifier,
                                      std::shared_ptr<const models::SameRoomNet> same_room,
-                                     std::shared_ptr<const models::ViewNet> views, std::string label)
-    : classifier_(std::move(classifier)), same_room_(std::move(same_room)), views_net_(std::move(views)), label_(std::move(label)) {
+                                     std::shared_ptr<const models::ViewNet> views, std::string label, size_t memo_bytes)
+    : classifier_(std::move(classifier)), same_room_(std::move(same_room)), views_net_(std::move(views)), label_(std::move(label)),
+      memo_limit_(memo_bytes) {
   if (same_room_->config().feature_dim != classifier_->feature_dim())
     throw models::Error(label_, "the same-room classifier expects " + std::to_string(same_room_->config().feature_dim) +
                                     " features per camera, the room classifier gives " +
@@ -43,12 +44,8 @@ std::pair<int, int> LearnedPerception::panorama_size() const {
   return {classifier_->config().render_width, classifier_->config().render_height};
 }
 
-const RoomClassification& LearnedPerception::camera(const sim::Observation& o) const {
+LearnedPerception::Made LearnedPerception::make(const sim::Observation& o) const {
   const Key key{o.building_id, o.viewpoint};
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    if (auto it = cameras_.find(key); it != cameras_.end()) return *it->second;
-  }
   if (!o.world_panorama)
     throw sim::Error(o.building_id, "the learned perception needs panoramas; the observation at " + o.viewpoint + " has none");
   const sim::RenderOutput& pano = o.world_panorama->get();
@@ -57,28 +54,51 @@ const RoomClassification& LearnedPerception::camera(const sim::Observation& o) c
                                         std::to_string(panorama_size().second) + " panoramas (its classifier was trained on them); got " +
                                         std::to_string(pano.width) + "x" + std::to_string(pano.height));
   RoomClassification c = classify_panorama(*classifier_, pano);
-  const std::vector<ClassDistribution> views = classify_views(*views_net_, c.map, o.candidates);
+  Made made;
+  made.views = classify_views(*views_net_, c.map, o.candidates);
   c.map = {};  // the views are made; the map is not kept
-  auto out = std::make_shared<const RoomClassification>(std::move(c));
+  made.camera = std::make_shared<const RoomClassification>(std::move(c));
+
+  const auto entry_bytes = [&] { return key.first.size() + key.second.size() + 96; };  // a map node, roughly
+  size_t bytes = entry_bytes() + sizeof(RoomClassification) + made.camera->distribution.size() * sizeof(double) +
+                 made.camera->feature.size() * sizeof(float);
+  for (size_t i = 0; i < made.views.size(); ++i)
+    bytes += entry_bytes() + o.candidates[i].viewpoint.size() + sizeof(ClassDistribution) + made.views[i].size() * sizeof(double);
   std::lock_guard<std::mutex> lock(mu_);
-  for (size_t i = 0; i < views.size(); ++i) views_.emplace(std::make_pair(key, o.candidates[i].viewpoint), views[i]);
-  return *cameras_.emplace(key, out).first->second;
+  if (cameras_.count(key)) return made;  // another thread made it meanwhile (the same values)
+  if (memo_bytes_ + bytes > memo_limit_) {  // full: start again (holders keep their shared_ptr)
+    cameras_.clear();
+    views_.clear();
+    memo_bytes_ = 0;
+  }
+  memo_bytes_ += bytes;
+  for (size_t i = 0; i < made.views.size(); ++i) views_.emplace(std::make_pair(key, o.candidates[i].viewpoint), made.views[i]);
+  cameras_.emplace(key, made.camera);
+  return made;
+}
+
+std::shared_ptr<const RoomClassification> LearnedPerception::camera(const sim::Observation& o) const {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (auto it = cameras_.find(Key{o.building_id, o.viewpoint}); it != cameras_.end()) return it->second;
+  }
+  return make(o).camera;
 }
 
 CameraPercept LearnedPerception::perceive(const sim::Observation& o) const {
-  const RoomClassification& c = camera(o);
-  return {c.distribution, c.feature};
+  const std::shared_ptr<const RoomClassification> c = camera(o);
+  return {c->distribution, c->feature};
 }
 
 ClassDistribution LearnedPerception::view(const sim::Observation& o, const sim::Candidate& c) const {
-  const auto key = std::make_pair(Key{o.building_id, o.viewpoint}, c.viewpoint);
   {
     std::lock_guard<std::mutex> lock(mu_);
-    if (auto it = views_.find(key); it != views_.end()) return it->second;
+    if (auto it = views_.find(std::make_pair(Key{o.building_id, o.viewpoint}, c.viewpoint)); it != views_.end())
+      return it->second;
   }
-  camera(o);  // makes the views of all of o's candidates
-  std::lock_guard<std::mutex> lock(mu_);
-  if (auto it = views_.find(key); it != views_.end()) return it->second;
+  const Made made = make(o);  // the views of all of o's candidates (memoised again)
+  for (size_t i = 0; i < o.candidates.size(); ++i)
+    if (o.candidates[i].viewpoint == c.viewpoint) return made.views[i];
   throw sim::Error(o.building_id, "candidate " + c.viewpoint + " is not a candidate of the observation at " + o.viewpoint);
 }
 
@@ -95,7 +115,7 @@ std::vector<double> LearnedPerception::same_room(const CameraMemory& here, const
 
 std::shared_ptr<const Perception> load_learned_perception(const std::filesystem::path& classifier_file,
                                                           const std::filesystem::path& same_room_file,
-                                                          const std::filesystem::path& view_file) {
+                                                          const std::filesystem::path& view_file, size_t memo_bytes) {
   auto cnn = std::make_shared<const models::RoomClassifier>(models::RoomClassifier::load(classifier_file));
   auto mlp = std::make_shared<const models::SameRoomNet>(models::SameRoomNet::load(same_room_file));
   models::check_feature_source(*mlp, same_room_file, classifier_file);
@@ -104,7 +124,7 @@ std::shared_ptr<const Perception> load_learned_perception(const std::filesystem:
   const std::string label = "learned (room classifier " + classifier_file.filename().string() + ", same-room " +
                             same_room_file.filename().string() + " " + models::pose_input_name(mlp->config().pose) +
                             " pose, views " + view_file.filename().string() + ")";
-  return std::make_shared<const LearnedPerception>(std::move(cnn), std::move(mlp), std::move(views), label);
+  return std::make_shared<const LearnedPerception>(std::move(cnn), std::move(mlp), std::move(views), label, memo_bytes);
 }
 
 }  // namespace toponav::engine

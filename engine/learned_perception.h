@@ -37,9 +37,12 @@ inline constexpr const char* kViewModelFile = "view.tnw";
 class LearnedPerception final : public Perception {
  public:
   /// @throws models::Error when the networks' widths or classes do not fit together
+  /// @param memo_bytes bound of the memo of network outputs (below): when a new viewpoint would
+  /// take it past this, the memo is emptied and refills (outputs are recomputed, the same bytes).
   LearnedPerception(std::shared_ptr<const models::RoomClassifier> classifier,
                     std::shared_ptr<const models::SameRoomNet> same_room, std::shared_ptr<const models::ViewNet> views,
-                    std::string label);
+                    std::string label, size_t memo_bytes = kDefaultMemoBytes);
+  static constexpr size_t kDefaultMemoBytes = size_t{256} << 20;
   CameraPercept perceive(const sim::Observation& o) const override;
   ClassDistribution view(const sim::Observation& o, const sim::Candidate& c) const override;
   std::vector<double> same_room(const CameraMemory& here, const std::vector<CameraMemory>& earlier) const override;
@@ -51,10 +54,16 @@ class LearnedPerception final : public Perception {
  private:
   /// A viewpoint's world-aligned panorama is always the same image, so the networks' outputs are
   /// memoised by (building id, viewpoint id) — and views by (building, viewpoint, candidate) —
-  /// for the life of this object: an eval classifies each viewpoint once, as before. The views of
+  /// up to memo_bytes: an eval classifies each viewpoint once while the memo holds them all. The views of
   /// all the observation's candidates are made with the camera (the feature map is not kept).
   using Key = std::pair<std::string, std::string>;
-  const RoomClassification& camera(const sim::Observation& o) const;
+  struct Made {
+    std::shared_ptr<const RoomClassification> camera;
+    std::vector<ClassDistribution> views;  //!< one per candidate of the observation
+  };
+  /// Runs the networks on `o` and memoises the outputs (emptying the memo first when full).
+  Made make(const sim::Observation& o) const;
+  std::shared_ptr<const RoomClassification> camera(const sim::Observation& o) const;
 
   std::shared_ptr<const models::RoomClassifier> classifier_;
   std::shared_ptr<const models::SameRoomNet> same_room_;
@@ -63,6 +72,8 @@ class LearnedPerception final : public Perception {
   mutable std::mutex mu_;
   mutable std::map<Key, std::shared_ptr<const RoomClassification>> cameras_;
   mutable std::map<std::pair<Key, std::string>, ClassDistribution> views_;
+  size_t memo_limit_;
+  mutable size_t memo_bytes_ = 0;  //!< what cameras_ and views_ hold, approximately
 };
 
 /// @brief The views of `map`'s candidates as region-code distributions (one row per candidate).
@@ -74,6 +85,7 @@ std::vector<ClassDistribution> classify_views(const models::ViewNet& net, const 
 /// another room classifier's features
 std::shared_ptr<const Perception> load_learned_perception(const std::filesystem::path& classifier_file,
                                                           const std::filesystem::path& same_room_file,
-                                                          const std::filesystem::path& view_file);
+                                                          const std::filesystem::path& view_file,
+                                                          size_t memo_bytes = LearnedPerception::kDefaultMemoBytes);
 
 }  // namespace toponav::engine

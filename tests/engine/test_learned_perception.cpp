@@ -3,6 +3,9 @@
 // the views towards candidates; pair sampling; weight-file errors through the CLI.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <thread>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -48,14 +51,14 @@ std::shared_ptr<const models::ViewNet> tiny_view_net(const models::RoomClassifie
   return std::make_shared<const models::ViewNet>(vc, rng);
 }
 
-std::shared_ptr<const LearnedPerception> tiny_perception() {
+std::shared_ptr<const LearnedPerception> tiny_perception(size_t memo_bytes = LearnedPerception::kDefaultMemoBytes) {
   auto cnn = std::make_shared<const models::RoomClassifier>(tiny_cnn_config(), 7);
   models::SameRoomConfig sc;
   sc.feature_dim = cnn->feature_dim();
   sc.hidden = {16, 8, 4};
   models::Rng rng(3);
   auto mlp = std::make_shared<const models::SameRoomNet>(sc, rng);
-  return std::make_shared<const LearnedPerception>(cnn, mlp, tiny_view_net(*cnn, rng), "learned (test nets)");
+  return std::make_shared<const LearnedPerception>(cnn, mlp, tiny_view_net(*cnn, rng), "learned (test nets)", memo_bytes);
 }
 
 Episode episode_to(const sim::Building& b, char goal) {
@@ -175,6 +178,34 @@ TEST(ViewFeatures, NarrowPoolsReadTheColumnsTowardsTheCandidate) {
   FeatureMap empty;
   EXPECT_THROW(view_row(empty, 0.0, 0.0, 1.0), models::Error);
   EXPECT_THROW(view_row(m, std::nan(""), 0.0, 1.0), models::Error);
+}
+
+TEST(LearnedPerception, ABoundedMemoGivesTheSameOutputsOnAnyNumberOfThreads) {
+  // a memo of 1 byte is emptied before every viewpoint: every output is made again, from two
+  // threads at once, and must equal the unbounded memo's
+  const auto b = generated();
+  const auto full = tiny_perception(), tiny = tiny_perception(1);
+  sim::SimulatorConfig sc;
+  sc.render = false;
+  sc.world_panorama = true;
+  const sim::Simulator w(b, sc);
+  std::vector<sim::Observation> obs;
+  for (int v = 0; v < std::min(6, b->nav.size()); ++v) obs.push_back(sim::Simulator(w).reset({b->nav.viewpoints[v].id, 0.0}));
+  std::atomic<int> mismatches{0};
+  auto check = [&](int offset) {
+    for (int round = 0; round < 3; ++round)
+      for (size_t i = 0; i < obs.size(); ++i) {
+        const sim::Observation& o = obs[(i + offset) % obs.size()];
+        if (tiny->perceive(o).probs != full->perceive(o).probs) ++mismatches;
+        for (const sim::Candidate& c : o.candidates)
+          if (tiny->view(o, c) != full->view(o, c)) ++mismatches;
+      }
+  };
+  std::thread other(check, 3);
+  check(0);
+  other.join();
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_THROW(tiny->view(obs[0], sim::Candidate{}), sim::Error);  // not one of its candidates
 }
 
 TEST(LearnedPerception, ViewsAreTheViewModelOnTheCameraMap) {
