@@ -82,8 +82,8 @@ json read_results_file(const fs::path& file) {
 }  // namespace
 
 void save_results(const std::vector<ResultEntry>& results, const fs::path& file) {
-  json arr = json::array();
-  for (const ResultEntry& r : results) {
+  sim::write_json_array_atomically(file, results.size(), [&](size_t i) {
+    const ResultEntry& r = results[i];
     json traj = json::array();
     for (const TrajectoryPoint& p : r.trajectory) traj.push_back(json::array({p.viewpoint, p.heading, p.elevation}));
     json j = {{"instr_id", r.instr_id}, {"trajectory", std::move(traj)}};
@@ -92,9 +92,8 @@ void save_results(const std::vector<ResultEntry>& results, const fs::path& file)
     } else if (r.object_goal) {
       j["predObjId"] = nullptr;
     }
-    arr.push_back(std::move(j));
-  }
-  sim::write_json_atomically(file, arr);
+    return j;
+  });
 }
 
 std::vector<ResultEntry> load_results(const fs::path& file) {
@@ -121,8 +120,8 @@ std::vector<ResultEntry> load_results(const fs::path& file) {
 }
 
 void save_outcomes(const std::vector<Outcome>& outcomes, const fs::path& file) {
-  json arr = json::array();
-  for (const Outcome& o : outcomes) {
+  sim::write_json_array_atomically(file, outcomes.size(), [&](size_t i) {
+    const Outcome& o = outcomes[i];
     json j = {
         {"instr_id", o.instr_id},
         {"success", o.success},
@@ -141,9 +140,8 @@ void save_outcomes(const std::vector<Outcome>& outcomes, const fs::path& file) {
         {"tags", o.tags},
     };
     if (o.goal_object) j["goal_object"] = *o.goal_object;
-    arr.push_back(std::move(j));
-  }
-  sim::write_json_atomically(file, arr);
+    return j;
+  });
 }
 
 std::vector<Outcome> load_outcomes(const fs::path& file) {

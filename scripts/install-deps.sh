@@ -3,7 +3,7 @@
 set -euo pipefail
 PKGS=(
   build-essential cmake pkg-config xauth git
-  libeigen3-dev libopencv-dev libassimp-dev libembree-dev libosmesa6-dev libimgui-dev libglfw3-dev
+  libeigen3-dev libopencv-dev libassimp-dev libembree-dev libosmesa6-dev libimgui-dev libglfw3-dev libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
   nlohmann-json3-dev libgtest-dev libgmock-dev libcli11-dev libbenchmark-dev
   xvfb ffmpeg libgl1-mesa-dri mesa-utils
   sweethome3d-furniture libmeshoptimizer-dev libzip-dev fonts-dejavu-core jq graphviz

@@ -31,4 +31,23 @@ void write_json_atomically(const fs::path& file, const nlohmann::json& j, int in
   write_text_atomically(file, j.dump(indent) + "\n");
 }
 
+void write_json_array_atomically(const fs::path& file, size_t count, const std::function<nlohmann::json(size_t)>& element) {
+  if (count == 0) return write_text_atomically(file, "[]\n");
+  toponav::write_stream_atomically(file, [&](std::ostream& out) {
+      out << "[\n";
+      for (size_t i = 0; i < count; ++i) {
+        // one level deeper than on its own: every line of its dump one space further in (a
+        // newline inside a JSON string is written escaped, so each '\n' here ends a line)
+        std::string text = element(i).dump(1);
+        out << ' ';
+        for (char c : text) {
+          out << c;
+          if (c == '\n') out << ' ';
+        }
+        out << (i + 1 < count ? ",\n" : "\n");
+      }
+      out << "]\n";
+  });
+}
+
 }  // namespace toponav::sim

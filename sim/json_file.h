@@ -3,6 +3,7 @@
 /// @brief Reading and writing the project's JSON files: one-line errors naming the file, and
 /// writes that appear whole or not at all (a temp file beside the target, then a rename).
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -18,5 +19,10 @@ void write_text_atomically(const std::filesystem::path& file, const std::string&
 
 /// @brief write_text_atomically of j.dump(indent) and a newline.
 void write_json_atomically(const std::filesystem::path& file, const nlohmann::json& j, int indent = 1);
+
+/// @brief The bytes write_json_atomically(file, array, 1) writes for an array of `count`
+/// elements, element(i) made one at a time: a long array never exists as one JSON tree.
+void write_json_array_atomically(const std::filesystem::path& file, size_t count,
+                                 const std::function<nlohmann::json(size_t)>& element);
 
 }  // namespace toponav::sim

@@ -11,6 +11,7 @@ endif()
 find_package(glfw3 3.3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
 
 add_library(toponav_debugger STATIC
   gl_renderer.cpp
@@ -19,6 +20,7 @@ add_library(toponav_debugger STATIC
   step_images.cpp
   trace_frames.cpp
   episode_video.cpp
+  h264_encoder.cpp
   results_session.cpp
   live_session.cpp
   gui_session.cpp
@@ -32,5 +34,5 @@ set_source_files_properties(backends/imgui_opengl3.cpp PROPERTIES
   INCLUDE_DIRECTORIES ${TOPONAV_IMGUI_BACKEND_SRC} COMPILE_OPTIONS "-w")
 target_link_libraries(toponav_debugger
   PUBLIC toponav_resources toponav::ui toponav::engine toponav::sim ${OpenCV_LIBS}
-  PRIVATE PkgConfig::OSMESA glfw Threads::Threads)
+  PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG glfw Threads::Threads)
 toponav_warnings(toponav_debugger)

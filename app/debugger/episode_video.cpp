@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "core/atomic_file.h"
+#include "app/debugger/h264_encoder.h"
 #include "ui/image_output.h"
 #include "sim/error.h"
 
@@ -21,11 +22,12 @@ void keep_frame_buffers_in_heap() {
 
 VideoFile::VideoFile(const fs::path& out, int width, int height, double fps) : out_(out) {
   tmp_ = toponav::make_temp_file_beside(out, ".mp4");  // the writer picks the container by extension
-  writer_.open(tmp_.string(), cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps, cv::Size(width, height));
-  if (!writer_.isOpened()) {
+  try {
+    writer_ = std::make_unique<H264Encoder>(tmp_, width, height, fps, H264Settings{}, out);
+  } catch (...) {
     std::error_code ec;
     fs::remove(tmp_, ec);  // the destructor does not run for a constructor that throws
-    throw sim::Error(out.string(), "cannot open an H.264 video writer");
+    throw;
   }
   free_.resize(kQueue);
   encoder_ = std::thread([this] { encode_loop(); });
@@ -39,7 +41,7 @@ VideoFile::~VideoFile() {
   cv_.notify_all();
   if (encoder_.joinable()) encoder_.join();
   if (!closed_) {
-    writer_.release();
+    writer_.reset();
     std::error_code ec;
     fs::remove(tmp_, ec);
   }
@@ -55,7 +57,7 @@ void VideoFile::encode_loop() {
       frame = queued_.front();
     }
     try {
-      if (error_.empty()) writer_.write(frame);
+      if (error_.empty()) writer_->write(frame.data, frame.step);
     } catch (const std::exception& e) {
       std::lock_guard<std::mutex> lock(mu_);
       error_ = e.what();
@@ -68,7 +70,14 @@ void VideoFile::encode_loop() {
     cv_.notify_all();
   }
   if (!finish_) return;  // dropped: the destructor removes the temp file
-  writer_.release();
+  if (error_.empty()) {
+    try {
+      writer_->finish();
+    } catch (const std::exception& e) {
+      error_ = e.what();
+    }
+  }
+  writer_.reset();
   std::string error;  // the whole one-line message, path first
   if (error_.empty()) {
     try {
@@ -77,7 +86,7 @@ void VideoFile::encode_loop() {
       error = e.what();
     }
   } else {
-    error = out_.string() + ": video encoding failed: " + error_;
+    error = error_.rfind(out_.string() + ":", 0) == 0 ? error_ : out_.string() + ": video encoding failed: " + error_;
   }
   std::lock_guard<std::mutex> lock(mu_);
   error_ = error;

@@ -9,7 +9,6 @@
 #include <memory>
 #include <mutex>
 #include <opencv2/core.hpp>
-#include <opencv2/videoio.hpp>
 #include <string>
 #include <thread>
 #include <vector>
@@ -18,13 +17,15 @@
 
 namespace toponav::app {
 
+class H264Encoder;
+
 /// @brief Frames, panoramas and the encoder's pictures are megabyte buffers allocated per frame
 /// or per video (x264 allocates its own per encoder); above glibc's mmap threshold each comes
 /// back as fresh pages, and the page faults cost more than drawing the frame. Call once per
 /// process that renders videos: such blocks then stay in the heap for the run.
 void keep_frame_buffers_in_heap();
 
-/// @brief An H.264 MP4 written to a temp file next to `out` and renamed into place by close();
+/// @brief An H.264 MP4 (app/debugger/h264_encoder.h) written to a temp file next to `out` and renamed into place by close();
 /// dropped without close(), the temp file is removed.
 class VideoFile {
  public:
@@ -49,7 +50,7 @@ class VideoFile {
  private:
   void encode_loop();
   std::filesystem::path out_, tmp_;
-  cv::VideoWriter writer_;
+  std::unique_ptr<H264Encoder> writer_;
   std::mutex mu_;
   std::condition_variable cv_;
   std::vector<cv::Mat> free_, queued_;  //!< reused frame buffers; queued_ in order

@@ -9,6 +9,7 @@
 #include "core/atomic_file.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
+#include "sim/json_file.h"
 #include "sim/procgen/generator.h"
 #include "tests/sim/furniture_fixture.h"
 
@@ -212,4 +213,22 @@ TEST(BuildingIo, ListingErrorsAreOneLineNamingTheFolder) {
   };
   EXPECT_EQ(error_of(root / "missing"), (root / "missing").string() + ": not a folder of buildings");
   EXPECT_EQ(error_of(root / "empty"), (root / "empty").string() + ": holds no building folders");
+}
+
+TEST(JsonFile, AnArrayWrittenElementByElementHasTheBytesOfTheWholeTree) {
+  const fs::path dir = fs::path(TOPONAV_TEST_OUTPUT) / "json_array";
+  fs::create_directories(dir);
+  const std::vector<nlohmann::json> arrays = {
+      nlohmann::json::array(),
+      nlohmann::json::array({1}),
+      nlohmann::json::parse(R"([{"a": [1, [2.5, "x\ny"], {}], "b": {"c": null, "d": []}}, "two\n lines", 3e-310, [], {"é": true}])"),
+  };
+  for (size_t k = 0; k < arrays.size(); ++k) {
+    const nlohmann::json& arr = arrays[k];
+    write_json_atomically(dir / "tree.json", arr);
+    write_json_array_atomically(dir / "stream.json", arr.size(), [&](size_t i) { return arr[i]; });
+    std::ifstream a(dir / "tree.json", std::ios::binary), b(dir / "stream.json", std::ios::binary);
+    const std::string ta{std::istreambuf_iterator<char>(a), {}}, tb{std::istreambuf_iterator<char>(b), {}};
+    EXPECT_EQ(ta, tb) << "array " << k;
+  }
 }
