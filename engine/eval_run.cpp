@@ -131,17 +131,15 @@ std::string trace_file_name(const std::string& instr_id) {
 
 Metrics write_entry_files(const fs::path& dir, const std::vector<FinishedEntry>& entries,
                           const std::map<std::string, std::string>& slots) {
-  std::vector<ResultEntry> results;
-  std::vector<Outcome> outcomes;
+  std::vector<Outcome> outcomes;  // the trajectories (most of an entry's bytes) are not copied
   std::vector<std::pair<std::string, std::optional<double>>> hindsight;
   for (const FinishedEntry& e : entries) {
-    results.push_back(e.result);
     outcomes.push_back(e.outcome);
     hindsight.emplace_back(e.result.instr_id, e.next_room_accuracy);
   }
   Metrics m = aggregate(outcomes);
   m.set_prediction_accuracy(hindsight);
-  save_results(results, dir / "results.json");
+  save_results(entries.size(), [&](size_t i) -> const ResultEntry& { return entries[i].result; }, dir / "results.json");
   save_outcomes(outcomes, dir / "outcomes.json");
   save_metrics(m, slots, dir / "metrics.json");
   save_outcomes_csv(outcomes, dir / "outcomes.csv");

@@ -210,7 +210,7 @@ EvalSummary run_eval(const EvalConfig& cfg) {
     last = static_cast<int>(job.episode);
     jobs.push_back({episodes.size() - 1, job.instruction});
   }
-  const std::map<std::string, FinishedEntry> earlier = cfg.resume ? finished_at(cfg.out, run) : std::map<std::string, FinishedEntry>{};
+  std::map<std::string, FinishedEntry> earlier = cfg.resume ? finished_at(cfg.out, run) : std::map<std::string, FinishedEntry>{};
 
   const std::map<std::string, World> worlds = load_worlds(cfg, episodes, modules);
   // every entry checked before any runs: a bad one fails now, not after the rest has run
@@ -235,7 +235,7 @@ EvalSummary run_eval(const EvalConfig& cfg) {
       pending.push_back(j);
       continue;
     }
-    out[j].entry = it->second;
+    out[j].entry = std::move(it->second);
     out[j].done = true;
     if (cfg.write_traces) link_or_copy(cfg.out / "traces" / trace_file_name(id), tmp / "traces" / trace_file_name(id));
   }
@@ -248,8 +248,9 @@ EvalSummary run_eval(const EvalConfig& cfg) {
     if (!r.error.empty()) throw sim::Error(cfg.episodes.string(), r.error);
 
   std::vector<FinishedEntry> finished;
-  for (const JobResult& r : out)
-    if (r.done) finished.push_back(r.entry);
+  for (JobResult& r : out)
+    if (r.done) finished.push_back(std::move(r.entry));
+  out = {};
   summary.entries = static_cast<int>(finished.size());
   for (const FinishedEntry& e : finished) summary.object_goal_entries += e.outcome.goal_object.has_value();
   if (finished.size() < jobs.size()) {  // stopped (Ctrl-C): keep what finished, for --resume

@@ -82,8 +82,12 @@ json read_results_file(const fs::path& file) {
 }  // namespace
 
 void save_results(const std::vector<ResultEntry>& results, const fs::path& file) {
-  sim::write_json_array_atomically(file, results.size(), [&](size_t i) {
-    const ResultEntry& r = results[i];
+  save_results(results.size(), [&](size_t i) -> const ResultEntry& { return results[i]; }, file);
+}
+
+void save_results(size_t count, const std::function<const ResultEntry&(size_t)>& entry, const fs::path& file) {
+  sim::write_json_array_atomically(file, count, [&](size_t i) {
+    const ResultEntry& r = entry(i);
     json traj = json::array();
     for (const TrajectoryPoint& p : r.trajectory) traj.push_back(json::array({p.viewpoint, p.heading, p.elevation}));
     json j = {{"instr_id", r.instr_id}, {"trajectory", std::move(traj)}};

@@ -5,6 +5,7 @@
 /// deterministic (sorted keys, doubles that round-trip exactly) and atomic (temp file, then
 /// rename); readers throw sim::Error(file, problem) with a one-line problem.
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -38,6 +39,8 @@ struct MetricsFile {
 
 /// @brief Writes results.json (a JSON array in the given order).
 void save_results(const std::vector<ResultEntry>& results, const std::filesystem::path& file);
+/// @brief The same for `count` entries held elsewhere: entry(i) is the i-th (no copy is made).
+void save_results(size_t count, const std::function<const ResultEntry&(size_t)>& entry, const std::filesystem::path& file);
 /// @throws sim::Error on a missing file, malformed JSON, a missing or mistyped field, an empty
 /// trajectory or a duplicate instr_id.
 std::vector<ResultEntry> load_results(const std::filesystem::path& file);

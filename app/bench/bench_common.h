@@ -28,4 +28,9 @@ void register_agent_benchmarks(Furniture furniture);                            
 void register_debugger_benchmarks(std::shared_ptr<const sim::Building> b);                      //!< bench_debugger.cpp
 void register_model_benchmarks(std::shared_ptr<const sim::Building> b, Furniture furniture);     //!< bench_models.cpp
 
+/// `bench --targets` (bench_targets.cpp): the --benchmark_filter of the benchmarks behind the
+/// issues' targets, and the run that prints each target beside its measured value.
+std::string targets_filter();
+int run_targets();
+
 }  // namespace toponav::app

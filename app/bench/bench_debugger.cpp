@@ -8,6 +8,7 @@
 
 #include "app/bench/bench_common.h"
 #include "app/debugger/episode_video.h"
+#include "app/debugger/h264_encoder.h"
 #include "app/debugger/headless_renderer.h"
 #include "app/debugger/trace_frames.h"
 #include "app/learned_models.h"
@@ -132,6 +133,27 @@ void bm_debugger_first_frame(benchmark::State& state, std::shared_ptr<const sim:
   }
 }
 
+/// The encoder alone: 1280×720 debugger frames of the bench episode (each step's) through
+/// libx264 at one preset, one thread, as VideoFile's encoder thread runs it.
+void bm_h264_encode(benchmark::State& state, std::shared_ptr<const sim::Building> b, std::string preset) {
+  DebuggerBench& d = debugger_bench(b);
+  HeadlessRenderer r;
+  TraceFrames frames(r, d.trace, d.building);
+  std::vector<cv::Mat> images;
+  for (int k = 0; k < static_cast<int>(d.trace.steps.size()); ++k) images.push_back(frames.frame(k).clone());
+  const auto file = d.root / ("encode_" + preset + ".mp4");
+  H264Settings settings;
+  settings.preset = preset;
+  size_t n = 0;
+  for (auto _ : state) {
+    H264Encoder enc(file, images[0].cols, images[0].rows, 2.0, settings);
+    for (const cv::Mat& m : images) enc.write(m.data, m.step);
+    enc.finish();
+    n += images.size();
+  }
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
+}
+
 }  // namespace
 
 void register_debugger_benchmarks(std::shared_ptr<const sim::Building> b) {
@@ -139,6 +161,9 @@ void register_debugger_benchmarks(std::shared_ptr<const sim::Building> b) {
   benchmark::RegisterBenchmark("debugger/video_episode_h264_no_png", bm_debugger_video, b)->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("debugger/videos_of_12_episodes_h264_no_png", bm_debugger_videos, b)->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("debugger/time_to_first_frame", bm_debugger_first_frame, b)->UseRealTime()->Unit(benchmark::kMillisecond);
+  for (const char* preset : {"medium", "veryfast", "ultrafast"})
+    benchmark::RegisterBenchmark((std::string("debugger/h264_encode_1280x720/") + preset).c_str(), bm_h264_encode, b, std::string(preset))
+        ->UseRealTime()->Unit(benchmark::kMillisecond);
 }
 
 }  // namespace toponav::app

@@ -52,6 +52,7 @@ H264Encoder::H264Encoder(const std::filesystem::path& file, int width, int heigh
   s_->height = height & ~1;
   if (s_->width < 2 || s_->height < 2 || !(fps > 0.0) || fps > 1000.0)
     throw fail("cannot encode " + std::to_string(width) + "x" + std::to_string(height) + " frames at " + std::to_string(fps) + " fps");
+  av_log_set_level(AV_LOG_ERROR);  // not libx264's statistics on stderr after every video
   int rc = avformat_alloc_output_context2(&s_->format, nullptr, "mp4", file.c_str());
   if (rc < 0 || !s_->format) throw fail("cannot make an MP4: " + av_error(rc));
   const AVCodec* codec = avcodec_find_encoder_by_name("libx264");
