@@ -404,7 +404,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);  // --help
+    // a bad flag is one line, as every other error (CLI11's own adds a second: "Run with --help …")
+    std::fprintf(stderr, "toponav: %s (--help lists the options)\n", e.what());
+    return e.get_exit_code();
   }
   try {
     for (const Subcommand& c : table)

@@ -104,21 +104,23 @@ EvalRun load_eval_run(const fs::path& file) {
   return r;
 }
 
-std::string run_difference(const EvalRun& a, const EvalRun& b) {
+std::string run_difference(const EvalRun& a, const EvalRun& b, const std::string& a_name, const std::string& b_name) {
+  const auto differ = [&](const std::string& what, const std::string& x, const std::string& y) {
+    return what + " " + x + " in " + a_name + ", " + y + " in " + b_name;
+  };
   const auto agent = [](const EvalRun& r) { return r.slots.count("agent") ? r.slots.at("agent") : std::string("?"); };
-  if (agent(a) != agent(b)) return "agent " + agent(b) + ", not " + agent(a);
+  if (agent(a) != agent(b)) return differ("agent", agent(a), agent(b));
   if (a.slots != b.slots) {
     for (const auto& [k, v] : b.slots)
-      if (!a.slots.count(k) || a.slots.at(k) != v)
-        return "slot " + k + " is " + v + ", not " + (a.slots.count(k) ? a.slots.at(k) : std::string("absent"));
-    return "other slots";
+      if (!a.slots.count(k) || a.slots.at(k) != v) return differ("slot " + k, a.slots.count(k) ? a.slots.at(k) : "(none)", v);
+    return "the slots differ";
   }
-  if (a.seed != b.seed) return "--seed " + std::to_string(b.seed) + ", not " + std::to_string(a.seed);
-  if (a.max_steps != b.max_steps) return "--max-steps " + std::to_string(b.max_steps) + ", not " + std::to_string(a.max_steps);
-  if (a.top_k != b.top_k) return "--top-k " + std::to_string(b.top_k) + ", not " + std::to_string(a.top_k);
+  if (a.seed != b.seed) return differ("--seed", std::to_string(a.seed), std::to_string(b.seed));
+  if (a.max_steps != b.max_steps) return differ("--max-steps", std::to_string(a.max_steps), std::to_string(b.max_steps));
+  if (a.top_k != b.top_k) return differ("--top-k", std::to_string(a.top_k), std::to_string(b.top_k));
   if (a.episodes_digest != b.episodes_digest || a.entries != b.entries)
-    return "another episodes file (digest " + b.episodes_digest + ", " + std::to_string(b.entries) + " entries; not " +
-           a.episodes_digest + ", " + std::to_string(a.entries) + ")";
+    return differ("episodes", a.episodes_digest + " (" + std::to_string(a.entries) + " entries)",
+                  b.episodes_digest + " (" + std::to_string(b.entries) + " entries)");
   return "";
 }
 
@@ -196,8 +198,8 @@ Metrics merge_results(const std::vector<fs::path>& shards, const fs::path& out, 
       throw sim::Error(dir.string(), "an interrupted run: finish it first (the same eval command with --resume)");
     if (!by_index.empty()) {
       const EvalRun& a = by_index.front().run;
-      const std::string d = run_difference(a, s.run);
-      if (!d.empty()) throw sim::Error(dir.string(), "not a shard of the run " + by_index.front().dir.string() + " is of: " + d);
+      const std::string d = run_difference(a, s.run, by_index.front().dir.string(), "this one");
+      if (!d.empty()) throw sim::Error(dir.string(), "a shard of another run (" + d + ")");
       if (s.run.shards != a.shards)
         throw sim::Error(dir.string(), "one of " + std::to_string(s.run.shards) + " shards; " + by_index.front().dir.string() +
                                            " is one of " + std::to_string(a.shards));

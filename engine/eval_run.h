@@ -50,8 +50,8 @@ void save_eval_run(const EvalRun& run, const std::filesystem::path& file);
 EvalRun load_eval_run(const std::filesystem::path& file);
 
 /// @brief Whether `b` is the same run as `a` apart from the shard and progress fields; the first
-/// difference as "agent G,P,M, not G" (empty when the same).
-std::string run_difference(const EvalRun& a, const EvalRun& b);
+/// difference as "agent G,P,M in A_NAME, G in B_NAME" (empty when the same).
+std::string run_difference(const EvalRun& a, const EvalRun& b, const std::string& a_name, const std::string& b_name);
 
 /// @brief One finished entry: what results.json, outcomes.json and metrics.json hold of it.
 struct FinishedEntry {

@@ -129,8 +129,8 @@ std::map<std::string, FinishedEntry> finished_at(const fs::path& out, const Eval
   const EvalRun earlier = load_eval_run(out / "run.json");
   if (earlier.complete)
     throw sim::Error(out.string(), "nothing to resume: the run there finished (drop --resume to run it again)");
-  const std::string d = run_difference(earlier, run);
-  if (!d.empty()) throw sim::Error(out.string(), "cannot resume: the run there is another one (" + d + ")");
+  const std::string d = run_difference(earlier, run, "the stopped run", "this command");
+  if (!d.empty()) throw sim::Error(out.string(), "cannot resume: another run (" + d + ")");
   if (earlier.shard != run.shard || earlier.shards != run.shards)
     throw sim::Error(out.string(), "cannot resume: the run there is shard " + std::to_string(earlier.shard) + "/" +
                                        std::to_string(earlier.shards) + ", not " + std::to_string(run.shard) + "/" +

@@ -61,6 +61,7 @@ add_executable(toponav_tests
   engine/test_predictor.cpp
   engine/test_room_navigation.cpp
   models/test_navigator_net.cpp
+  app/test_reliability.cpp
 )
 target_include_directories(toponav_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(toponav_tests PRIVATE

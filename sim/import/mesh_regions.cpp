@@ -60,9 +60,12 @@ std::string polygon_problem(const std::vector<Vector2d>& poly) {
   return "";
 }
 
+/// A coordinate in metres: finite, and within ±1e6 m as every pose is (a box of ±1e308 would
+/// reach the ray tracer as infinities).
 double finite_number(const json& j, const std::string& what, const fs::path& file) {
   if (!j.is_number() || !std::isfinite(j.get<double>()))
     throw Error(file.string(), what + " must be a finite number");
+  if (std::abs(j.get<double>()) > 1e6) throw Error(file.string(), what + " lies beyond 1e6 m");
   return j.get<double>();
 }
 

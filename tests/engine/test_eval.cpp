@@ -310,7 +310,7 @@ TEST(EvalShards, ShardsMergeIntoExactlyTheFilesOfTheWholeRun) {
   other.shard = 1;
   other.shards = 3;
   run_eval(other);
-  EXPECT_NE(error_of([&] { merge_results({shards[0], other.out, shards[2]}, root / "m2", false); }).find("--seed 4, not 3"),
+  EXPECT_NE(error_of([&] { merge_results({shards[0], other.out, shards[2]}, root / "m2", false); }).find("--seed 3 in " + shards[0].string() + ", 4 in this one"),
             std::string::npos);
   EXPECT_NE(error_of([&] { merge_results({root / "whole", fixture()}, root / "m2", false); }).find("no run.json"), std::string::npos);
   EXPECT_FALSE(fs::exists(root / "m2"));
