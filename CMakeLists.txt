@@ -10,6 +10,7 @@ endif()
 
 option(TOPONAV_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TOPONAV_BUILD_BENCHMARKS "Build Google Benchmark programs" ON)
+option(TOPONAV_BUILD_FUZZERS "Build the libFuzzer harnesses of fuzz/ (clang)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
@@ -35,6 +36,9 @@ add_subdirectory(models)
 add_subdirectory(engine)
 add_subdirectory(ui)
 add_subdirectory(app)
+if(TOPONAV_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
 
 if(TOPONAV_BUILD_TESTS)
   include(CTest)
