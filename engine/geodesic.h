@@ -49,7 +49,8 @@ ShortestPaths dijkstra(int n, const std::vector<int>& sources, Edges&& for_each_
     q.push({0.0, s});
   }
   while (!q.empty()) {
-    const auto [d, u] = q.top();
+    const double d = q.top().first;  // not a structured binding: clang 14 cannot capture those
+    const int u = q.top().second;
     q.pop();
     if (d > r.distance[u]) continue;  // a stale entry
     if (stop(u)) {

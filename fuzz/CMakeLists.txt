@@ -1,8 +1,6 @@
-# fuzz/: libFuzzer harnesses (clang only), one executable per parser: fuzz_<name>. Configure a build
-# folder of its own with clang and the sanitizers (scripts/fuzz.sh does), e.g.
-#   CXX=clang++-14 cmake -B build-fuzz -DTOPONAV_BUILD_FUZZERS=ON -DTOPONAV_BUILD_TESTS=OFF \
-#     -DTOPONAV_BUILD_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-#     -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fsanitize=fuzzer-no-link -fno-sanitize-recover=undefined"
+# fuzz/: libFuzzer harnesses (clang only), one executable per parser: fuzz_<name>. Built in the
+# sanitizer build folder (clang, ASan + UBSan, -fsanitize=fuzzer-no-link everywhere) by
+# scripts/test-sanitizers.sh and scripts/fuzz.sh, which also run them (fuzz/README.md).
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "TOPONAV_BUILD_FUZZERS needs clang (libFuzzer): CXX=clang++-14")
 endif()

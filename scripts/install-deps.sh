@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Installs every Debian package toponav needs. Idempotent and non-interactive.
+# --sanitizers also installs clang and its runtimes (scripts/test-sanitizers.sh, scripts/fuzz.sh).
 set -euo pipefail
 PKGS=(
   build-essential cmake pkg-config xauth git
@@ -8,6 +9,7 @@ PKGS=(
   xvfb ffmpeg libgl1-mesa-dri mesa-utils
   sweethome3d-furniture libmeshoptimizer-dev libzip-dev fonts-dejavu-core jq graphviz
 )
+if [ "${1:-}" = "--sanitizers" ]; then PKGS+=(clang-14 libclang-rt-14-dev); fi
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

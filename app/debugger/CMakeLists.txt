@@ -31,7 +31,10 @@ add_library(toponav::debugger ALIAS toponav_debugger)
 target_include_directories(toponav_debugger PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(toponav_debugger PRIVATE /usr/include/imgui/backends)
 set_source_files_properties(backends/imgui_opengl3.cpp PROPERTIES
-  INCLUDE_DIRECTORIES ${TOPONAV_IMGUI_BACKEND_SRC} COMPILE_OPTIONS "-w")
+  INCLUDE_DIRECTORIES ${TOPONAV_IMGUI_BACKEND_SRC} COMPILE_OPTIONS "-w;-fno-sanitize=bounds")
+# -fno-sanitize=bounds (a no-op without sanitizers): Debian imgui 1.86's imgui_impl_opengl3_loader.h
+# lists 54 procedure names for its ptr[53] array; the write stays inside the union, but UBSan reports
+# the index on every GL context. Only this one Debian header is exempt; docs/reliability.md says so.
 target_link_libraries(toponav_debugger
   PUBLIC toponav_resources toponav::ui toponav::engine toponav::sim ${OpenCV_LIBS}
   PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG glfw Threads::Threads)

@@ -117,7 +117,9 @@ std::vector<CatalogueEntry> parse_catalogue_properties(const std::string& text, 
     by_index[std::stoi(idx)][key.substr(0, hash)] = value;
   }
   std::vector<CatalogueEntry> out;
-  for (const auto& [n, kv] : by_index) {
+  for (const auto& entry : by_index) {
+    const int n = entry.first;
+    const auto& kv = entry.second;  // not a structured binding: clang 14 cannot capture those
     auto get = [&](const char* k) {
       const auto it = kv.find(k);
       return it == kv.end() ? std::string() : it->second;

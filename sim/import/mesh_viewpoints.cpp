@@ -21,6 +21,11 @@ constexpr double kBelowRegion = 0.5;   // m a floor may lie below its region's b
 constexpr double kFoot = 0.15;         // m, half the side of the stance a floor point needs
 constexpr double kFootStep = 0.25;     // m the stance may rise or drop (a tread's rise)
 constexpr double kLevelGap = 1.0;      // m between two levels in one column (stacked flights)
+constexpr double kStairClearance = 0.15;  // m free round a stance on a stair: a spiral's walking line
+                                          // runs ~0.3 m from its newel and its handrail
+constexpr double kStairLattice = 0.2;  // m between probes over stairs: a winder's tread is ~0.2 m wide where one walks
+constexpr double kFlightStep = 0.6;    // m of rise between two viewpoints kept in one spot of a flight
+                                       // (treads that wind over each other): hops stay within max_rise
 constexpr size_t kPocketCandidates = 12;  // lattice points (~2 m² at 0.4 m) of floor a pocket has at most
 
 /// A candidate floor point and the lattice column it came from.
@@ -67,14 +72,6 @@ class FloorProbe {
       if (!hit) return;
       level = level && std::abs(o.z() - hit->t - h) < 0.03;
     }
-    // Clear of walls and furniture at body heights, so hops do not graze them.
-    for (double bh : {0.5, 1.0, cfg_.nav.camera_height})
-      for (int k = 0; k < 8; ++k) {
-        const double a = k * 3.14159265358979 / 4;
-        const Vector3f c(x, y, h + bh);
-        const Vector3f e = c + Vector3f(std::cos(a), std::sin(a), 0) * static_cast<float>(clearance);
-        if (scene_.occluded(c, e)) return;
-      }
     // Region at knee height, else just above kBelowRegion: a region drawn from a little above
     // its floor still owns it.
     int region = region_at(regions_, {x, y, h + 0.3});
@@ -82,6 +79,16 @@ class FloorProbe {
     // Treads: stair geometry, or uneven floor in a stairs region (its level floor is a room's).
     const bool stair = tri_stair_[tri] || (region >= 0 && regions_[region].code == 's' && !level);
     if (region < 0 && !stair) return;
+    // Clear of walls and furniture at body heights, so hops do not graze them; a stair is
+    // narrow by design (newel, balusters, handrail within a body's width), so less there.
+    const double clear = stair ? std::min(clearance, kStairClearance) : clearance;
+    for (double bh : {0.5, 1.0, cfg_.nav.camera_height})
+      for (int k = 0; k < 8; ++k) {
+        const double a = k * 3.14159265358979 / 4;
+        const Vector3f c(x, y, h + bh);
+        const Vector3f e = c + Vector3f(std::cos(a), std::sin(a), 0) * static_cast<float>(clear);
+        if (scene_.occluded(c, e)) return;
+      }
     out.push_back({{{x, y, h}, region, stair}, id});
   }
 
@@ -186,7 +193,11 @@ std::vector<int> thin(const std::vector<Sample>& s, const std::vector<RegionSpec
       const Vector2d n = grid.node(ij.first, ij.second);
       for (size_t k = 0; k < pts.size();) {
         size_t e = k + 1;
-        while (e < pts.size() && s[pts[e]].fp.p.z() - s[pts[e - 1]].fp.p.z() <= kLevelGap) ++e;
+        // a level: heights without a gap of kLevelGap; on a flight also at most kFlightStep of
+        // rise, so winding treads stacked in one cell keep one viewpoint every few treads
+        while (e < pts.size() && s[pts[e]].fp.p.z() - s[pts[e - 1]].fp.p.z() <= kLevelGap &&
+               (!stair || s[pts[e]].fp.p.z() - s[pts[k]].fp.p.z() <= kFlightStep))
+          ++e;
         int best = pts[k];
         for (size_t q = k; q < e; ++q)
           if ((s[pts[q]].fp.p.head<2>() - n).norm() < (s[best].fp.p.head<2>() - n).norm()) best = pts[q];
@@ -243,6 +254,19 @@ ViewpointPlacement place_viewpoints(const TriangleMesh& mesh, const std::vector<
   long column = 0;
   const FloorProbe probe(scene, tri_stair, regions, cfg);
   probe_box(probe, lo, hi, cfg.lattice, cfg.clearance, column, raw);
+  // Stairs probed finer: stairs regions, and the extent of triangles named as stairs.
+  {
+    Vector3d slo(1e300, 1e300, 1e300), shi(-1e300, -1e300, -1e300);
+    for (size_t t = 0; t < tri_stair.size(); ++t)
+      if (tri_stair[t])
+        for (int c = 0; c < 3; ++c) {
+          const Vector3d v = mesh.vertices[mesh.triangles[t][c]].cast<double>();
+          slo = slo.cwiseMin(v), shi = shi.cwiseMax(v);
+        }
+    if (slo.x() <= shi.x()) probe_box(probe, slo.head<2>(), shi.head<2>(), kStairLattice, cfg.clearance, column, raw);
+    for (const RegionSpec& r : regions)
+      if (r.code == 's') probe_box(probe, r.bounds().min.head<2>(), r.bounds().max.head<2>(), kStairLattice, cfg.clearance, column, raw);
+  }
   // The rooms' grid nodes themselves, so that where the floor is free a viewpoint sits right on one.
   for (const RegionSpec& r : regions) {
     if (r.code == 's') continue;

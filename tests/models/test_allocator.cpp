@@ -28,6 +28,13 @@ TEST(Allocator, FreedBlocksAreReusedWithoutPageFaults) {
 #if !defined(__GLIBC__)
   GTEST_SKIP() << "glibc only";
 #endif
+#if defined(__SANITIZE_ADDRESS__)  // GCC
+  GTEST_SKIP() << "AddressSanitizer replaces glibc's allocator (and mallopt): nothing to measure";
+#elif defined(__has_feature)  // clang
+#if __has_feature(address_sanitizer)
+  GTEST_SKIP() << "AddressSanitizer replaces glibc's allocator (and mallopt): nothing to measure";
+#endif
+#endif
   toponav::models::keep_freed_memory();
   const size_t bytes = 8u << 20;  // 2048 pages of 4 KB: above glibc's default mmap threshold
   // The first use maps fresh pages (the heap grows): proof that the block is really touched.
