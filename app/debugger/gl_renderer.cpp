@@ -2,6 +2,8 @@
 
 #include <imgui.h>
 
+#include <type_traits>
+
 #include <opencv2/imgproc.hpp>
 
 #include "imgui_impl_opengl3.h"
@@ -22,9 +24,10 @@
 namespace toponav::app {
 
 GlRenderer::GlRenderer(GlProcLoader loader) {
-  if (imgl3wInit2(reinterpret_cast<GL3WGetProcAddressProc>(loader)) != 0)
+  static_assert(std::is_same_v<GL3WGetProcAddressProc, GlProcLoader>, "the loader's type is ImGui's");
+  if (imgl3wInit2(loader) != 0)
     throw sim::Error("gl", "cannot load OpenGL functions");
-  finish_ = reinterpret_cast<void (*)()>(loader("glFinish"));
+  finish_ = loader("glFinish");
   if (!finish_) throw sim::Error("gl", "no glFinish");
   if (!ImGui_ImplOpenGL3_Init("#version 330 core")) throw sim::Error("gl", "ImGui OpenGL3 backend failed to initialise");
 }

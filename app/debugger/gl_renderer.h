@@ -10,7 +10,10 @@
 namespace toponav::app {
 
 /// @brief A context's `get proc address` (OSMesaGetProcAddress, glfwGetProcAddress).
-using GlProcLoader = void* (*)(const char* name);
+/// It returns a generic function pointer, as both do and as ImGui's GL loader calls it (calling
+/// through any other function type is undefined behaviour; UBSan's -fsanitize=function says so).
+using GlProc = void (*)();
+using GlProcLoader = GlProc (*)(const char* name);
 
 class GlRenderer {
  public:

@@ -28,7 +28,7 @@ OffscreenContext::OffscreenContext(int width, int height) : impl_(std::make_uniq
 OffscreenContext::~OffscreenContext() = default;
 
 GlProcLoader OffscreenContext::proc_loader() {
-  return [](const char* name) -> void* { return reinterpret_cast<void*>(OSMesaGetProcAddress(name)); };
+  return [](const char* name) -> GlProc { return OSMesaGetProcAddress(name); };
 }
 
 }  // namespace toponav::app

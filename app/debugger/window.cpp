@@ -99,7 +99,7 @@ int run_window(GuiSession& session, const WindowOptions& options) {
   ui::apply_style();
   ImGui_ImplGlfw_InitForOpenGL(window.get(), true);
   {
-    GlRenderer gl([](const char* n) -> void* { return reinterpret_cast<void*>(glfwGetProcAddress(n)); });
+    GlRenderer gl([](const char* n) -> GlProc { return glfwGetProcAddress(n); });
     ShownImages cache;
     ui::UiState ui;
     ui.live = session.is_live();

@@ -308,8 +308,10 @@ std::vector<Row> rows() {
        }},
       {"a trace cut short", "t.json: malformed JSON",
        [=](const fs::path& D) {
+         // cut after its first key, so the message does not depend on the run's numbers (which
+         // differ in their last digits between compilers)
          const std::string t = read(f.trace);
-         write(D / "t.json", t.substr(0, t.size() / 2));
+         write(D / "t.json", t.substr(0, t.find(':') + 1));
          return "export --trace " + s(D / "t.json") + " --step 0 --format dot --out " + s(D / "out");
        }},
       {"`render --override` at a step past the end", "--override",
