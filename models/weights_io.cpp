@@ -127,7 +127,8 @@ NamedTensors read_weights(const std::filesystem::path& path) {
     }
     r.need(static_cast<size_t>(numel) * sizeof(float));
     Tensor t(shape);
-    std::memcpy(t.data.data(), bytes.data() + r.at, t.size() * sizeof(float));
+    if (t.size() > 0)  // an empty tensor has no buffer: memcpy of a null pointer is undefined
+      std::memcpy(t.data.data(), bytes.data() + r.at, t.size() * sizeof(float));
     r.at += t.size() * sizeof(float);
     for (float x : t.data)
       if (!std::isfinite(x)) throw Error(where, "tensor '" + name + "' holds non-finite values");

@@ -15,7 +15,12 @@ supp="$PWD/tests/sanitizers"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:detect_stack_use_after_return=0"
 export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$supp/ubsan.supp"
-ctest --test-dir build-san --output-on-failure -j"$(nproc)" --timeout 1800
+# The window tests (GuiCli.*) open a GLX context on Xvfb: Mesa's DRI driver leaks 112 bytes and is
+# unloaded before LeakSanitizer runs, so the leak has no module name a suppression could match.
+# They run with ASan and UBSan but without the leak check; every other test has it.
+ctest --test-dir build-san --output-on-failure -j"$(nproc)" --timeout 1800 -E '^GuiCli\.'
+ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" ctest --test-dir build-san --output-on-failure -j"$(nproc)" --timeout 1800 -R '^GuiCli\.'
+
 if [ "$fuzz_seconds" -gt 0 ]; then
   WORK="${WORK:-$(mktemp -d)}" ./scripts/fuzz.sh "$fuzz_seconds"
 fi

@@ -220,3 +220,27 @@ TEST(ModelsWeightsIo, AShapeLargerThanTheFileIsRefusedBeforeAnythingIsAllocated)
   EXPECT_NE(load_error(p, model(2)).find("declares rank"), std::string::npos);
   EXPECT_NE(load_error(out_dir(), model(2)).find("is a folder"), std::string::npos);
 }
+
+TEST(ModelsWeightsIo, AnEmptyTensorReadsAsEmpty) {
+  // found by fuzz_weights: a dimension of 0 made read_weights memcpy into a null buffer (UBSan)
+  std::string b = "TOPONAVW";
+  const auto put = [&](const auto& v) { b.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  put(uint32_t{1});
+  put(uint64_t{0});  // the total size, set below
+  put(uint32_t{1});  // one tensor
+  put(uint32_t{1});
+  b += "e";
+  put(uint32_t{2});  // rank 2: [0, 3]
+  put(int32_t{0});
+  put(int32_t{3});
+  put(uint32_t{0});  // the CRC, set below
+  const uint64_t n = b.size();
+  std::memcpy(b.data() + 12, &n, 8);
+  reseal(b);
+  const fs::path p = out_dir() / "empty_tensor.tpw";
+  write_bytes(p, b);
+  const NamedTensors t = read_weights(p);
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_EQ(t[0].first, "e");
+  EXPECT_EQ(t[0].second.size(), 0u);
+}
