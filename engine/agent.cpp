@@ -1,5 +1,7 @@
 #include "engine/agent.h"
 
+#include "engine/geodesic.h"
+
 #include "engine/episode_generator.h"
 
 #include <algorithm>
@@ -79,8 +81,12 @@ void check_episode(const sim::Building& b, const Episode& e, const std::vector<s
     throw sim::Error(where, "target object " + std::to_string(*e.obj_id) + " is not in building " + b.id);
   const char goal = goal_type(b, e);
   if (!sim::region_code_index(goal)) throw sim::Error(where, "has no known goal room type");
-  if (success_viewpoints(b, e, visible).empty())
-    throw sim::Error(where, std::string("goal '") + goal + "' has no viewpoint in building " + b.id);
+  const std::vector<int> success = success_viewpoints(b, e, visible);
+  if (success.empty()) throw sim::Error(where, std::string("goal '") + goal + "' has no viewpoint in building " + b.id);
+  // a goal no path reaches makes the entry's nav error (and the run's mean) undefined
+  if (shortest_path(b.nav, *b.nav.find(e.start()), success).empty())
+    throw sim::Error(where, std::string("goal '") + goal + "' cannot be reached from start viewpoint " + e.start() +
+                                " in building " + b.id);
 }
 
 sim::SimulatorConfig agent_simulator_config(const AgentSpec& spec, const AgentModules& modules) {

@@ -93,6 +93,14 @@ NavGraph parse_connectivity(const json& conn, const fs::path& file) {
                                               : std::vector<uint8_t>(n, 0));
     g.viewpoints.push_back(vp);
   }
+  // Paths go both ways: a one-way edge makes shortest paths (and every SPL of a run) undefined.
+  // Every real MP3D file is symmetric (all 72 here).
+  for (size_t i = 0; i < g.unobstructed.size(); ++i)
+    for (size_t j = i + 1; j < g.unobstructed.size(); ++j)
+      if (g.unobstructed[i][j] != g.unobstructed[j][i])
+        throw Error(file.string(), "entry " + std::to_string(i) + " (" + g.viewpoints[i].id + "): unobstructed[" +
+                                       std::to_string(j) + "] is " + (g.unobstructed[i][j] ? "true" : "false") + " but entry " +
+                                       std::to_string(j) + "'s unobstructed[" + std::to_string(i) + "] is not (edges go both ways)");
   return g;
 }
 

@@ -161,6 +161,27 @@ std::vector<Row> rows() {
          write(c / "connectivity.json", j.dump());
          return "info " + s(c);
        }},
+      {"connectivity.json: a one-way edge", "(edges go both ways)",
+       [=](const fs::path& D) {
+         const fs::path c = f.copy_building(D);
+         json j = json::parse(read(c / "connectivity.json"));
+         for (size_t k = 1; k < j.size(); ++k)
+           if (j[0]["unobstructed"][k].get<bool>()) {
+             j[0]["unobstructed"][k] = false;  // entry k still says true
+             break;
+           }
+         write(c / "connectivity.json", j.dump());
+         return "info " + s(c);
+       }},
+      {"an episode whose goal no path reaches", "cannot be reached from start viewpoint",
+       [=](const fs::path& D) {
+         const fs::path c = f.copy_building(D);
+         json j = json::parse(read(c / "connectivity.json"));
+         for (auto& e : j)
+           for (auto&& u : e["unobstructed"]) u = false;  // every viewpoint on its own
+         write(c / "connectivity.json", j.dump());
+         return eval_cmd(c.parent_path(), f.episodes, D);
+       }},
       {"`import-mp3d`: a connectivity file that is not JSON", "_connectivity.json: malformed JSON",
        [=](const fs::path& D) {
          const std::string scan = f.building.filename().string();

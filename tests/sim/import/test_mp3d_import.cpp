@@ -62,9 +62,10 @@ class Mp3dImport : public ::testing::Test {
              "_" + std::to_string(::getpid()));
     fs::remove_all(root_);
     fs::create_directories(root_ / "connectivity");
-    // scanA: non-contiguous region indices, an excluded viewpoint, a one-way link (a3 → a1).
+    // scanA: non-contiguous region indices, an excluded viewpoint, a link a1–a3 (links go both
+    // ways: a one-way one is refused, test BadInputIsAOneLineErrorAndLeavesOutUntouched).
     conn_a_ = {entry("a0", true, {false, true, true, false}, -5.48891),
-               entry("a1", true, {true, false, false, false}, 1e-05),
+               entry("a1", true, {true, false, false, true}, 1e-05),
                entry("a2", false, {true, false, false, false}, 2.0),
                entry("a3", true, {false, true, false, false}, 3.25)};
     conn_a_[0]["extra"] = {{"note", "kept"}};
@@ -125,9 +126,9 @@ TEST_F(Mp3dImport, ImportsEveryScanWithConnectivityVerbatim) {
   EXPECT_EQ(bytes(out() / "scanA" / "connectivity.json"),
             bytes(root_ / "connectivity" / "scanA_connectivity.json"));
   const json conn = read(out() / "scanA" / "connectivity.json");
-  EXPECT_EQ(conn, conn_a_);  // excluded a2 kept, one-way link not symmetrised, extra field kept
+  EXPECT_EQ(conn, conn_a_);  // excluded a2 kept, extra field kept
   EXPECT_TRUE(conn[0]["pose"][15].is_number_integer());
-  EXPECT_FALSE(conn[1]["unobstructed"][3].get<bool>());
+  EXPECT_TRUE(conn[1]["unobstructed"][3].get<bool>());
   EXPECT_TRUE(conn[3]["unobstructed"][1].get<bool>());
   const json labels = read(out() / "scanA" / "vp2room_label.json");
   EXPECT_EQ(labels["label_info"], labels_["label_info"]);
@@ -155,7 +156,7 @@ TEST_F(Mp3dImport, ImportedFolderLoadsWithTheSameRoomGraph) {
   }
   EXPECT_EQ(imported.node(2).region_index, 14);  // not renumbered
   EXPECT_EQ(imported.edges(), direct.edges());
-  EXPECT_EQ(direct.num_edges(), 2);  // d–k, and d–h through the one-way link
+  EXPECT_EQ(direct.num_edges(), 2);  // d–k, and d–h through the link a1–a3
 }
 
 TEST_F(Mp3dImport, ScansFileSelectsScans) {
@@ -217,6 +218,7 @@ TEST_F(Mp3dImport, BadInputIsAOneLineErrorAndLeavesOutUntouched) {
          for (int k : {0, 4, 8}) conn_b_[1]["pose"][static_cast<size_t>(k)] = -conn_b_[1]["pose"][static_cast<size_t>(k)].get<double>();
        }, conn_b},
       {"unobstructed too long", [&] { conn_b_[2]["unobstructed"].push_back(false); }, conn_b},
+      {"a one-way link", [&] { conn_b_[0]["unobstructed"][1] = false; }, conn_b},
       {"no unobstructed", [&] { conn_b_[0].erase("unobstructed"); }, conn_b},
       {"no image_id", [&] { conn_b_[0].erase("image_id"); }, conn_b},
       {"duplicate image_id", [&] { conn_b_[1]["image_id"] = "b0"; }, conn_b},
