@@ -124,7 +124,7 @@ void run_jobs(const EvalConfig& cfg, const std::vector<Episode>& episodes, const
 
 /// The entries an interrupted run at `out` finished, by instr_id; its run.json must be `run`'s
 /// and unfinished.
-std::map<std::string, FinishedEntry> finished_at(const fs::path& out, const EvalRun& run) {
+std::map<std::string, FinishedEntry> finished_at(const fs::path& out, const EvalRun& run, bool traces) {
   if (!fs::is_directory(out)) throw sim::Error(out.string(), "nothing to resume: no such folder");
   const EvalRun earlier = load_eval_run(out / "run.json");
   if (earlier.complete)
@@ -138,7 +138,7 @@ std::map<std::string, FinishedEntry> finished_at(const fs::path& out, const Eval
   std::map<std::string, FinishedEntry> done;
   for (FinishedEntry& e : load_entry_files(out / "partial")) {
     const fs::path trace = out / "traces" / trace_file_name(e.result.instr_id);
-    if (!fs::is_regular_file(trace)) throw sim::Error(trace.string(), "missing (the trace of a finished entry)");
+    if (traces && !fs::is_regular_file(trace)) throw sim::Error(trace.string(), "missing (the trace of a finished entry)");
     done.emplace(e.result.instr_id, std::move(e));
   }
   return done;
@@ -210,7 +210,7 @@ EvalSummary run_eval(const EvalConfig& cfg) {
     last = static_cast<int>(job.episode);
     jobs.push_back({episodes.size() - 1, job.instruction});
   }
-  std::map<std::string, FinishedEntry> earlier = cfg.resume ? finished_at(cfg.out, run) : std::map<std::string, FinishedEntry>{};
+  std::map<std::string, FinishedEntry> earlier = cfg.resume ? finished_at(cfg.out, run, cfg.write_traces) : std::map<std::string, FinishedEntry>{};
 
   const std::map<std::string, World> worlds = load_worlds(cfg, episodes, modules);
   // every entry checked before any runs: a bad one fails now, not after the rest has run

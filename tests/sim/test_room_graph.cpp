@@ -46,6 +46,14 @@ NavGraph fixture_graph() {
   return g;  // k0 (region 30) has no links at all
 }
 
+/// `g` with every link both ways, as a connectivity file must be (one-way ones are refused there).
+NavGraph both_ways(NavGraph g) {
+  for (int i = 0; i < g.size(); ++i)
+    for (int j = 0; j < g.size(); ++j)
+      if (g.unobstructed[i][j]) g.unobstructed[j][i] = 1;
+  return g;
+}
+
 fs::path fresh_dir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("toponav_test_" + name + "_" +
                                                     std::to_string(::getpid()));
@@ -205,7 +213,7 @@ TEST(LayoutStats, StatsOfBuildingFolderMatchesInMemory) {
   second.reset_matrices();
   link(second, 0, 1);
   link(second, 1, 2);
-  write_building(fixture_graph(), dir / "bldg_a", "bldg_a");
+  write_building(both_ways(fixture_graph()), dir / "bldg_a", "bldg_a");  // the same rooms and room edges
   write_building(second, dir / "bldg_b", "bldg_b");
   fs::create_directories(dir / ".bldg_c.tmp123");  // an interrupted write is not a building
 
