@@ -125,7 +125,7 @@ void add_world_commands(CLI::App& app, SubcommandTable& table) {
   st->add_option("--buildings", stats.buildings, "folder of building folders")->required();
   st->add_option("--reference", stats.reference,
                  "MP3D folder (connectivity/, vp2room_label.trainval.json, scenes_train.txt); "
-                 "default: the shipped summary resources/mp3d_train_room_stats.json");
+                 "default: $TOPONAV_MP3D, else ../shared/mp3d beside the source tree (MP3D data is never shipped)");
   st->add_option("--save-reference", stats.save_reference, "write the reference statistics as JSON");
   st->add_option("--json", stats.json_out, "also write the comparison as JSON");
   st->add_flag("--verbose", stats.verbose, "a line per building (and per MP3D scan) as it is read");

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates docs/layout-stats.md: 120 generated train layouts vs the 61 real MP3D train scans.
-# Usage: scripts/docs-layout-stats.sh [MP3D_DIR]   (default: the shipped summary in resources/)
+# Usage: scripts/docs-layout-stats.sh [MP3D_DIR]   (default: toponav stats' own, ../shared/mp3d)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=build/app/toponav

@@ -174,10 +174,14 @@ TEST(Generator, SizeBudget) {
   EXPECT_LT(bytes, 20u * 1024 * 1024);
 }
 
-// The generated layouts carry the real MP3D statistics (reference: the shipped summary of the 61
-// train scans, resources/mp3d_train_room_stats.json). Counted from the written files.
+// The generated layouts carry the real MP3D statistics (reference: the 61 train scans, read from
+// the shared data, never from the repository). Counted from the written files.
 TEST(Generator, LayoutStatisticsMatchTheRealOnes) {
-  const sim::LayoutStats reference = sim::load_layout_stats(app::resources_dir() / "mp3d_train_room_stats.json");
+  const fs::path mp3d = std::getenv("TOPONAV_MP3D") ? fs::path(std::getenv("TOPONAV_MP3D"))
+                                                     : (app::resources_dir() / ".." / ".." / "shared" / "mp3d").lexically_normal();
+  if (!fs::is_directory(mp3d / "connectivity"))
+    GTEST_SKIP() << "the real MP3D data is not here (" << mp3d << "); it is not shipped";
+  const sim::LayoutStats reference = sim::mp3d_reference_stats(mp3d);
   ASSERT_EQ(reference.buildings, 61);
   // Sets of 20 (the scale at which real samples already scatter around 0.10 / 0.23) on several
   // seeds, then all of them pooled.
