@@ -18,6 +18,7 @@ add_executable(toponav_tests
   sim/test_room_graph.cpp
   sim/import/test_mp3d_import.cpp
   sim/import/test_mesh_import.cpp
+  sim/import/test_mesh_import_stairs.cpp
   sim/render/test_panorama_renderer.cpp
   sim/render/test_render_golden.cpp sim/render/test_room_lights.cpp sim/render/test_materials.cpp sim/render/test_panorama_cache.cpp
   sim/render/test_colour_baseline.cpp
