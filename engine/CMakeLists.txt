@@ -23,6 +23,7 @@ add_library(toponav_engine
   trace.cpp
   evaluation.cpp
   eval_run.cpp
+  result_spill.cpp
   outcome_diff.cpp
   room_classifier_input.cpp
   learned_perception.cpp

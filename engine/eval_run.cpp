@@ -134,14 +134,31 @@ std::string trace_file_name(const std::string& instr_id) {
 Metrics write_entry_files(const fs::path& dir, const std::vector<FinishedEntry>& entries,
                           const std::map<std::string, std::string>& slots) {
   std::vector<Outcome> outcomes;  // the trajectories (most of an entry's bytes) are not copied
-  std::vector<std::pair<std::string, std::optional<double>>> hindsight;
+  std::vector<std::optional<double>> hindsight;
   for (const FinishedEntry& e : entries) {
     outcomes.push_back(e.outcome);
-    hindsight.emplace_back(e.result.instr_id, e.next_room_accuracy);
+    hindsight.push_back(e.next_room_accuracy);
   }
+  return write_entry_files(dir, outcomes, hindsight, [&](size_t i) { return entries[i].result; }, slots);
+}
+
+Metrics write_entry_files(const fs::path& dir, const std::vector<Outcome>& outcomes,
+                          const std::vector<std::optional<double>>& next_room_accuracy,
+                          const std::function<ResultEntry(size_t)>& result,
+                          const std::map<std::string, std::string>& slots) {
+  if (next_room_accuracy.size() != outcomes.size())
+    throw std::invalid_argument("write_entry_files: one next-room accuracy per outcome");
+  std::vector<std::pair<std::string, std::optional<double>>> hindsight;
+  for (size_t i = 0; i < outcomes.size(); ++i) hindsight.emplace_back(outcomes[i].instr_id, next_room_accuracy[i]);
   Metrics m = aggregate(outcomes);
   m.set_prediction_accuracy(hindsight);
-  save_results(entries.size(), [&](size_t i) -> const ResultEntry& { return entries[i].result; }, dir / "results.json");
+  ResultEntry current;  // one entry in memory at a time
+  save_results(outcomes.size(), [&](size_t i) -> const ResultEntry& {
+    current = result(i);
+    if (current.instr_id != outcomes[i].instr_id)
+      throw std::logic_error("write_entry_files: result " + current.instr_id + " beside outcome " + outcomes[i].instr_id);
+    return current;
+  }, dir / "results.json");
   save_outcomes(outcomes, dir / "outcomes.json");
   save_metrics(m, slots, dir / "metrics.json");
   save_outcomes_csv(outcomes, dir / "outcomes.csv");

@@ -12,6 +12,7 @@
 /// traces in traces/.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -66,6 +67,13 @@ std::string trace_file_name(const std::string& instr_id);
 /// @brief Writes results.json, outcomes.json, metrics.json, outcomes.csv and metrics.csv of
 /// `entries` (in this order) into `dir`. @return the metrics written
 Metrics write_entry_files(const std::filesystem::path& dir, const std::vector<FinishedEntry>& entries,
+                          const std::map<std::string, std::string>& slots);
+/// @brief The same files from the outcomes and hindsight values in memory and each result
+/// fetched (`result(i)`, in order) only as results.json is written: a run of any length holds
+/// one trajectory at a time. Result i must be outcome i's entry.
+Metrics write_entry_files(const std::filesystem::path& dir, const std::vector<Outcome>& outcomes,
+                          const std::vector<std::optional<double>>& next_room_accuracy,
+                          const std::function<ResultEntry(size_t)>& result,
                           const std::map<std::string, std::string>& slots);
 
 /// @brief Reads the entries of `dir`'s results.json, outcomes.json and metrics.json (in file

@@ -13,6 +13,7 @@
 #include "core/interrupt.h"
 #include "engine/results_io.h"
 #include "engine/results_csv.h"
+#include "engine/result_spill.h"
 #include "engine/trace.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
@@ -31,9 +32,12 @@ struct Job {
   size_t instruction = 0;
 };
 
+/// A finished job in memory: its outcome and hindsight (small); its results.json entry is in
+/// the run's ResultSpill.
 struct JobResult {
-  FinishedEntry entry;
-  bool done = false;   //!< ran to the end (its trace is written)
+  Outcome outcome;
+  std::optional<double> next_room_accuracy;
+  bool done = false;   //!< ran to the end (its trace is written, its result spilled)
   std::string error;
 };
 
@@ -89,7 +93,7 @@ FinishedEntry run_job(const EvalConfig& cfg, const Episode& e, size_t instructio
 void run_jobs(const EvalConfig& cfg, const std::vector<Episode>& episodes, const std::vector<Job>& jobs,
               const std::vector<size_t>& pending, const std::map<std::string, World>& worlds,
               const AgentModules& modules, const std::map<std::string, std::string>& slots, const fs::path& traces,
-              std::vector<JobResult>& out) {
+              ResultSpill& spill, std::vector<JobResult>& out) {
   const fs::path root = fs::absolute(cfg.buildings).lexically_normal();
   std::atomic<size_t> next{0};
   std::atomic<int> done{static_cast<int>(out.size() - pending.size())};
@@ -102,7 +106,10 @@ void run_jobs(const EvalConfig& cfg, const std::vector<Episode>& episodes, const
       const size_t j = pending[p];
       try {
         const Episode& e = episodes[jobs[j].episode];
-        out[j].entry = run_job(cfg, e, jobs[j].instruction, worlds.at(e.scan), modules, slots, root, traces);
+        FinishedEntry f = run_job(cfg, e, jobs[j].instruction, worlds.at(e.scan), modules, slots, root, traces);
+        spill.put(j, f.result);
+        out[j].outcome = std::move(f.outcome);
+        out[j].next_room_accuracy = f.next_room_accuracy;
         out[j].done = true;
       } catch (const std::exception& ex) {
         out[j].error = ex.what();
@@ -227,6 +234,7 @@ EvalSummary run_eval(const EvalConfig& cfg) {
   const fs::path& tmp = staging.path();
   fs::create_directory(tmp / "traces");
   std::vector<JobResult> out(jobs.size());
+  ResultSpill spill(tmp / "results.spill", jobs.size());
   std::vector<size_t> pending;
   for (size_t j = 0; j < jobs.size(); ++j) {
     const std::string id = episodes[jobs[j].episode].instr_id(jobs[j].instruction);
@@ -235,35 +243,48 @@ EvalSummary run_eval(const EvalConfig& cfg) {
       pending.push_back(j);
       continue;
     }
-    out[j].entry = std::move(it->second);
+    spill.put(j, it->second.result);
+    out[j].outcome = std::move(it->second.outcome);
+    out[j].next_room_accuracy = it->second.next_room_accuracy;
     out[j].done = true;
     if (cfg.write_traces) link_or_copy(cfg.out / "traces" / trace_file_name(id), tmp / "traces" / trace_file_name(id));
   }
   summary.resumed = static_cast<int>(jobs.size() - pending.size());
+  earlier.clear();
 
   const auto t0 = std::chrono::steady_clock::now();
-  run_jobs(cfg, episodes, jobs, pending, worlds, modules, summary.slots, tmp / "traces", out);
+  run_jobs(cfg, episodes, jobs, pending, worlds, modules, summary.slots, tmp / "traces", spill, out);
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (const JobResult& r : out)
     if (!r.error.empty()) throw sim::Error(cfg.episodes.string(), r.error);
 
-  std::vector<FinishedEntry> finished;
-  for (JobResult& r : out)
-    if (r.done) finished.push_back(std::move(r.entry));
+  // the finished entries in file order: outcomes in memory, results read back from the spill
+  std::vector<size_t> slot;
+  std::vector<Outcome> outcomes;
+  std::vector<std::optional<double>> hindsight;
+  for (size_t j = 0; j < out.size(); ++j)
+    if (out[j].done) {
+      slot.push_back(j);
+      outcomes.push_back(std::move(out[j].outcome));
+      hindsight.push_back(out[j].next_room_accuracy);
+    }
   out = {};
-  summary.entries = static_cast<int>(finished.size());
-  for (const FinishedEntry& e : finished) summary.object_goal_entries += e.outcome.goal_object.has_value();
-  if (finished.size() < jobs.size()) {  // stopped (Ctrl-C): keep what finished, for --resume
-    if (finished.size() == static_cast<size_t>(summary.resumed))
+  summary.entries = static_cast<int>(outcomes.size());
+  for (const Outcome& o : outcomes) summary.object_goal_entries += o.goal_object.has_value();
+  const auto result = [&](size_t i) { return spill.get(slot[i]); };
+  if (outcomes.size() < jobs.size()) {  // stopped (Ctrl-C): keep what finished, for --resume
+    if (outcomes.size() == static_cast<size_t>(summary.resumed))
       throw toponav::Interrupted(cfg.out.string());  // nothing new: leave OUT as it was
-    summary.metrics = write_entry_files(tmp / "partial", finished, summary.slots);
+    summary.metrics = write_entry_files(tmp / "partial", outcomes, hindsight, result, summary.slots);
+    spill.remove();
     run.complete = false;
     save_eval_run(run, tmp / "run.json");
     commit_results(cfg, staging);
-    throw toponav::Interrupted(cfg.out.string(), std::to_string(finished.size()) + " of " + std::to_string(jobs.size()) +
+    throw toponav::Interrupted(cfg.out.string(), std::to_string(outcomes.size()) + " of " + std::to_string(jobs.size()) +
                                                      " entries finished and kept; the same command with --resume runs the rest");
   }
-  summary.metrics = write_entry_files(tmp, finished, summary.slots);
+  summary.metrics = write_entry_files(tmp, outcomes, hindsight, result, summary.slots);
+  spill.remove();
   save_eval_run(run, tmp / "run.json");
   commit_results(cfg, staging);
   return summary;

@@ -4,7 +4,8 @@
 /// writes the results directory of DESIGN.md (results.json, outcomes.json, metrics.json,
 /// traces/, run.json). Each entry is seeded from the run's seed and its instr_id, and entries are
 /// written in file order, so the thread count never changes a byte. Each trace goes to disk when
-/// its entry ends (a run holds only the entries' results and outcomes in memory).
+/// its entry ends and each results.json entry to a spill file read back in file order when the
+/// results are written, so a run holds only the entries' outcomes in memory.
 ///
 /// A run can be one shard of a larger one (--shard I/N: a contiguous block of the entries in
 /// file order; `merge` combines the shards into exactly the files of the whole run), and a

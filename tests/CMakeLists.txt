@@ -30,6 +30,7 @@ add_executable(toponav_tests
   engine/test_agent.cpp
   engine/test_trace.cpp
   engine/test_eval.cpp
+  engine/test_result_spill.cpp
   engine/test_results_csv.cpp
   engine/test_step_marks.cpp
   engine/test_outcome_diff.cpp

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <map>
 #include <memory>
+#include <set>
 
 #include "app/commands.h"
 #include "sim/error.h"
@@ -101,8 +102,10 @@ TEST(Eval, WritesTheResultsDirectory) {
   const fs::path out = fixture().parent_path() / "results_gpm";
   const EvalSummary s = run_eval(config("G,P~,M", 2, out));
   EXPECT_GT(s.entries, 20);
-  for (const char* f : {"results.json", "outcomes.json", "metrics.json", "outcomes.csv", "metrics.csv"})
-    EXPECT_TRUE(fs::exists(out / f)) << f;
+  std::set<std::string> listing;  // exactly DESIGN's files: the run's scratch (its spill) is gone
+  for (const auto& e : fs::directory_iterator(out)) listing.insert(e.path().filename().string());
+  EXPECT_EQ(listing, (std::set<std::string>{"metrics.csv", "metrics.json", "outcomes.csv", "outcomes.json",
+                                            "results.json", "run.json", "traces"}));
   {  // the CSV twins hold what the JSON files hold
     const auto json_rows = load_outcomes(out / "outcomes.json"), csv_rows = load_outcomes_csv(out / "outcomes.csv");
     ASSERT_EQ(csv_rows.size(), json_rows.size());

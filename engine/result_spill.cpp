@@ -1,0 +1,120 @@
+#include "engine/result_spill.h"
+
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "sim/error.h"
+
+namespace toponav::engine {
+namespace {
+
+void put_u32(std::string& b, uint32_t v) { b.append(reinterpret_cast<const char*>(&v), sizeof v); }
+void put_f64(std::string& b, double v) { b.append(reinterpret_cast<const char*>(&v), sizeof v); }
+void put_str(std::string& b, const std::string& s) {
+  put_u32(b, static_cast<uint32_t>(s.size()));
+  b += s;
+}
+
+/// Reads the values put_* appended; a short record is a corrupt spill (never expected).
+class Reader {
+ public:
+  Reader(const std::string& b, const std::string& file) : b_(b), file_(file) {}
+  template <class T>
+  T get() {
+    T v;
+    need(sizeof v);
+    std::memcpy(&v, b_.data() + at_, sizeof v);
+    at_ += sizeof v;
+    return v;
+  }
+  std::string str() {
+    const uint32_t n = get<uint32_t>();
+    need(n);
+    std::string s = b_.substr(at_, n);
+    at_ += n;
+    return s;
+  }
+
+ private:
+  void need(size_t n) const {
+    if (at_ + n > b_.size()) throw sim::Error(file_, "truncated entry in the run's spill file");
+  }
+  const std::string& b_;
+  const std::string& file_;
+  size_t at_ = 0;
+};
+
+}  // namespace
+
+ResultSpill::ResultSpill(std::filesystem::path file, size_t slots) : file_(std::move(file)), records_(slots) {
+  f_ = std::fopen(file_.c_str(), "w+b");
+  if (!f_) throw sim::Error(file_.string(), std::string("cannot create: ") + std::strerror(errno));
+}
+
+ResultSpill::~ResultSpill() { remove(); }
+
+void ResultSpill::remove() {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (!f_) return;
+  std::fclose(f_);
+  f_ = nullptr;
+  std::error_code ec;
+  std::filesystem::remove(file_, ec);
+}
+
+void ResultSpill::put(size_t slot, const ResultEntry& e) {
+  std::string b;
+  put_str(b, e.instr_id);
+  put_u32(b, (e.object_goal ? 1u : 0u) | (e.pred_obj_id ? 2u : 0u));
+  put_u32(b, static_cast<uint32_t>(e.pred_obj_id.value_or(0)));
+  put_u32(b, static_cast<uint32_t>(e.trajectory.size()));
+  for (const TrajectoryPoint& p : e.trajectory) {
+    put_str(b, p.viewpoint);
+    put_f64(b, p.heading);
+    put_f64(b, p.elevation);
+  }
+  std::lock_guard<std::mutex> lock(mu_);
+  if (slot >= records_.size() || records_[slot].set) throw sim::Error(file_.string(), "entry stored twice");
+  if (!f_) throw sim::Error(file_.string(), "the run's spill file is closed");
+  if (std::fseek(f_, static_cast<long>(end_), SEEK_SET) != 0 || std::fwrite(b.data(), 1, b.size(), f_) != b.size())
+    throw sim::Error(file_.string(), std::string("write failed: ") + std::strerror(errno));
+  records_[slot] = {end_, b.size(), true};
+  end_ += b.size();
+}
+
+bool ResultSpill::has(size_t slot) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return slot < records_.size() && records_[slot].set;
+}
+
+ResultEntry ResultSpill::get(size_t slot) const {
+  std::string b;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (slot >= records_.size() || !records_[slot].set) throw sim::Error(file_.string(), "no entry " + std::to_string(slot));
+    const Record& r = records_[slot];
+    b.resize(r.size);
+    if (!f_) throw sim::Error(file_.string(), "the run's spill file is closed");
+    if (std::fflush(f_) != 0 || std::fseek(f_, static_cast<long>(r.offset), SEEK_SET) != 0 ||
+        std::fread(b.data(), 1, b.size(), f_) != b.size())
+      throw sim::Error(file_.string(), std::string("read failed: ") + std::strerror(errno));
+  }
+  Reader in(b, file_.string());
+  ResultEntry e;
+  e.instr_id = in.str();
+  const uint32_t flags = in.get<uint32_t>();
+  const auto pred = static_cast<int>(in.get<uint32_t>());
+  e.object_goal = flags & 1u;
+  if (flags & 2u) e.pred_obj_id = pred;
+  const uint32_t n = in.get<uint32_t>();
+  e.trajectory.resize(n);
+  for (TrajectoryPoint& p : e.trajectory) {
+    p.viewpoint = in.str();
+    p.heading = in.get<double>();
+    p.elevation = in.get<double>();
+  }
+  return e;
+}
+
+}  // namespace toponav::engine
