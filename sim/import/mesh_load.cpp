@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -44,6 +45,7 @@ struct Collector {
   std::vector<int> material_map;  //!< assimp material → mesh material
   LoadedMesh out;
   bool have_bounds = false;
+  bool undo_root = false;  //!< the root's transform is assimp's own z-up → y-up turn: not the file's
 
   /// One material per quantised vertex colour: scans (PLY) carry colour only per vertex.
   int colour_material(const aiColor4D& c) {
@@ -91,7 +93,8 @@ struct Collector {
   }
 
   void walk(const aiNode* node, const aiMatrix4x4& parent, Role role) {
-    const aiMatrix4x4 world = parent * node->mTransformation;
+    const bool own = !(undo_root && node == scene->mRootNode);
+    const aiMatrix4x4 world = own ? parent * node->mTransformation : parent;
     if (names_door(node->mName.C_Str())) role.door = true;
     if (names_stair(node->mName.C_Str())) role.stair = true;
     for (unsigned i = 0; i < node->mNumMeshes; ++i) add_mesh(scene->mMeshes[node->mMeshes[i]], world, role);
@@ -123,6 +126,21 @@ std::vector<int> read_materials(const aiScene* scene, TriangleMesh& mesh) {
   return map;
 }
 
+/// assimp's IFC importer turns the file's z-up frame to y-up (a rotation of -90° about x on the
+/// root node), which no BIM tool shows. True for that rotation (to float precision).
+bool is_y_up_turn(const aiMatrix4x4& m) {
+  const float want[4][4] = {{1, 0, 0, 0}, {0, 0, 1, 0}, {0, -1, 0, 0}, {0, 0, 0, 1}};
+  for (unsigned r = 0; r < 4; ++r)
+    for (unsigned c = 0; c < 4; ++c)
+      if (std::abs(m[r][c] - want[r][c]) > 1e-6f) return false;
+  return true;
+}
+
+bool is_ifc(const fs::path& file) {
+  const std::string ext = lower(file.extension().string());
+  return ext == ".ifc" || ext == ".ifczip";
+}
+
 }  // namespace
 
 bool names_door(std::string_view name) { return lower(name).find("door") != std::string::npos; }
@@ -137,6 +155,7 @@ LoadedMesh load_mesh_file(const fs::path& file, char up) {
   if (!scene || !scene->mRootNode)
     throw Error(file.string(), "cannot read mesh: " + one_line(importer.GetErrorString()));
   Collector c{scene, up, {}, {}};
+  c.undo_root = is_ifc(file) && is_y_up_turn(scene->mRootNode->mTransformation);
   c.material_map = read_materials(scene, c.out.mesh);
   c.walk(scene->mRootNode, aiMatrix4x4(), Role{});
   if (c.out.mesh.triangles.empty()) throw Error(file.string(), "mesh has no triangles");

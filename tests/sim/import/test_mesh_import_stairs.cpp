@@ -14,6 +14,7 @@
 #include "sim/import/mesh_export.h"
 #include "sim/import/mesh_import.h"
 #include "sim/navigability.h"
+#include "tests/sim/import/ifc_writer.h"
 #include "tests/sim/import/mesh_fixture.h"
 
 using namespace toponav::sim;
@@ -206,6 +207,25 @@ TEST(MeshImport, RealSizeSpiralStairUnderItsLandingIsWalkedByName) {
   write_text(dir / "regions.json", tight_spiral_regions().dump());
   const MeshImportResult r = import_mesh(dir / "house.glb", dir / "regions.json", "tight_spiral");
   EXPECT_GT(r.stair_triangles, 0) << "the IfcStairFlight node names the treads";
+  expect_walked_tread_by_tread(r);
+}
+
+// The same house as an IFC2X3 file, read by assimp's IFC importer as a BIM export is: walls,
+// the upper slab and an IfcStairFlight, each a faceted B-rep contained in its storey.
+TEST(MeshImport, RealSizeSpiralStairUnderItsLandingIsWalkedFromAnIfcFile) {
+  const fs::path dir = scratch("tight_spiral_ifc");
+  const std::vector<MeshPart> parts = tight_spiral_house("Flight 1");
+  ASSERT_EQ(parts.size(), 3u);
+  toponav::test::ifc::Writer::write(dir / "house.ifc",
+                           {{"IFCWALL", "Basic Wall", 0, &parts[0]}, {"IFCSLAB", "Floor", 1, &parts[1]},
+                            {"IFCSTAIRFLIGHT", "Flight 1", 0, &parts[2]}},
+                           {0.0, kUpper});
+  write_text(dir / "regions.json", tight_spiral_regions().dump());
+  const MeshImportResult r = import_mesh(dir / "house.ifc", dir / "regions.json", "tight_spiral");
+  size_t triangles = 0;
+  for (const MeshPart& p : parts) triangles += p.mesh.num_triangles();
+  EXPECT_EQ(r.building.mesh->num_triangles(), triangles) << "every face of the IFC file imported";
+  EXPECT_GT(r.stair_triangles, 0) << "the IfcStairFlight names the treads";
   expect_walked_tread_by_tread(r);
 }
 
