@@ -188,7 +188,7 @@ const toponav::OutputLayout& results_dir_layout() {
 }
 
 EvalSummary run_eval(const EvalConfig& cfg) {
-  const std::vector<Episode> all_episodes = load_episodes(cfg.episodes);
+  std::vector<Episode> all_episodes = load_episodes(cfg.episodes);
   AgentModules modules = AgentModules::resolve(cfg.agent.spec, cfg.predictor, cfg.learned);
   modules.navigator = cfg.navigator;
   EvalSummary summary;
@@ -208,15 +208,18 @@ EvalSummary run_eval(const EvalConfig& cfg) {
   run.shards = cfg.shards;
   std::tie(run.first, run.end) = shard_range(run.entries, cfg.shard, cfg.shards);
 
-  // this folder's share: its jobs, and the episodes (and so the buildings) they need
+  // this folder's share: its jobs, and the episodes (and so the buildings) they need, moved
+  // (an episode's jobs are consecutive, so each is taken once)
   std::vector<Episode> episodes;
   std::vector<Job> jobs;
   for (int j = run.first, last = -1; j < run.end; ++j) {
     const Job& job = all_jobs[static_cast<size_t>(j)];
-    if (static_cast<int>(job.episode) != last) episodes.push_back(all_episodes[job.episode]);
+    if (static_cast<int>(job.episode) != last) episodes.push_back(std::move(all_episodes[job.episode]));
     last = static_cast<int>(job.episode);
     jobs.push_back({episodes.size() - 1, job.instruction});
   }
+  all_episodes = {};
+  all_jobs = {};
   std::map<std::string, FinishedEntry> earlier = cfg.resume ? finished_at(cfg.out, run, cfg.write_traces) : std::map<std::string, FinishedEntry>{};
 
   const std::map<std::string, World> worlds = load_worlds(cfg, episodes, modules);
