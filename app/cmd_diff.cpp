@@ -1,5 +1,6 @@
 // toponav diff RESULTS_A RESULTS_B: the episodes whose outcome flips between two runs, and those
-// whose failure tags change while the outcome stays.
+// whose failure tags change while the outcome stays; then the two runs' SR on the entries both
+// hold, and how sure their difference is.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -28,7 +29,8 @@ int cmd_diff(const DiffArgs& args) {
   const std::vector<engine::Outcome> b = engine::load_outcomes(fs::path(args.b) / "outcomes.json");
   // Lines in A's order (the results order), then B's extra episodes in B's order.
   int both = 0, to_success = 0, to_failure = 0, tag_changes = 0, only_a = 0, only_b = 0;
-  for (const engine::OutcomeDiffEntry& e : engine::diff_outcomes(a, b)) {
+  const std::vector<engine::OutcomeDiffEntry> diff = engine::diff_outcomes(a, b);
+  for (const engine::OutcomeDiffEntry& e : diff) {
     switch (e.change) {
       case engine::OutcomeChange::kOnlyA:
         std::printf("only-a  %s  %s\n", e.instr_id.c_str(), describe(*e.a).c_str());
@@ -58,6 +60,11 @@ int cmd_diff(const DiffArgs& args) {
               to_success + to_failure, to_success, to_failure, tag_changes, both);
   if (only_a || only_b) std::printf(", %d only in A, %d only in B", only_a, only_b);
   std::printf("\n");
+  const engine::PairedSrDifference p = engine::paired_sr_difference(diff);
+  if (p.entries > 0)
+    std::printf("SR on them: A %.1f, B %.1f, B - A %+.1f (95%% interval %+.1f .. %+.1f: paired bootstrap over "
+                "their %d episodes, 2000 resamples)\n",
+                p.sr_a, p.sr_b, p.delta, p.lo, p.hi, p.episodes);
   return 0;
 }
 

@@ -89,7 +89,8 @@ void score_heuristic(StepRecord& rec, const NavigatorInput& in) {
 
   // Map progress: towards the nearest known room (other than this one) whose most likely type is
   // the goal's, or (with G) the subgoal's when that room still has unexplored exits.
-  const char sub_type = !subgoal.empty() ? argmax_code(subgoal) : 0;
+  static const bool x_noprog = getenv("X_NOPROG");
+  const char sub_type = !subgoal.empty() && !x_noprog ? argmax_code(subgoal) : 0;
   std::vector<int> target_vps;
   for (const RoomNode& r : rec.graph.rooms) {
     if (r.id == rec.room) continue;
@@ -120,7 +121,8 @@ void score_heuristic(StepRecord& rec, const NavigatorInput& in) {
     const double goal_term = w.goal_view * c.view[goal] * (1.0 - room[goal]);
     double s = goal_term;
     c.terms.push_back({"goal in view", goal_term});
-    if (!subgoal.empty()) {
+    static const bool x_noview = getenv("X_NOVIEW");
+    if (!subgoal.empty() && !x_noview) {
       double sub = 0.0;
       for (size_t k = 0; k < subgoal.size(); ++k) {
         s += w.subgoal_view * subgoal[k] * c.view[k];  // into s term by term, as before: the same logits to the bit

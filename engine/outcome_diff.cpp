@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <map>
+#include <cmath>
 #include <set>
+
+#include "sim/rng.h"
 
 namespace toponav::engine {
 namespace {
@@ -34,6 +37,46 @@ std::vector<OutcomeDiffEntry> diff_outcomes(const std::vector<Outcome>& a, const
   for (const Outcome& ob : b)
     if (!in_a.count(ob.instr_id)) out.push_back({ob.instr_id, OutcomeChange::kOnlyB, nullptr, &ob});
   return out;
+}
+
+PairedSrDifference paired_sr_difference(const std::vector<OutcomeDiffEntry>& diff, int resamples, uint64_t seed) {
+  // per episode: entries, and B's successes minus A's
+  std::map<std::string, std::pair<int, int>> by_episode;
+  PairedSrDifference d;
+  int success_a = 0, success_b = 0;
+  for (const OutcomeDiffEntry& e : diff) {
+    if (!e.a || !e.b) continue;
+    const size_t cut = e.instr_id.rfind('_');
+    auto& [n, gain] = by_episode[cut == std::string::npos ? e.instr_id : e.instr_id.substr(0, cut)];
+    ++n;
+    gain += static_cast<int>(e.b->success) - static_cast<int>(e.a->success);
+    success_a += e.a->success;
+    success_b += e.b->success;
+    ++d.entries;
+  }
+  if (d.entries == 0) return d;
+  d.episodes = static_cast<int>(by_episode.size());
+  d.sr_a = 100.0 * success_a / d.entries;
+  d.sr_b = 100.0 * success_b / d.entries;
+  d.delta = 100.0 * (success_b - success_a) / d.entries;
+  std::vector<std::pair<int, int>> clusters;
+  for (const auto& [id, c] : by_episode) clusters.push_back(c);
+  sim::Rng rng(seed);
+  std::vector<double> draws;
+  for (int r = 0; r < std::max(1, resamples); ++r) {
+    long n = 0, gain = 0;
+    for (size_t i = 0; i < clusters.size(); ++i) {
+      const auto& c = clusters[static_cast<size_t>(rng.range(0, static_cast<int>(clusters.size()) - 1))];
+      n += c.first;
+      gain += c.second;
+    }
+    draws.push_back(100.0 * static_cast<double>(gain) / static_cast<double>(n));
+  }
+  std::sort(draws.begin(), draws.end());
+  auto quantile = [&](double q) { return draws[static_cast<size_t>(std::lround(q * static_cast<double>(draws.size() - 1)))]; };
+  d.lo = quantile(0.025);
+  d.hi = quantile(0.975);
+  return d;
 }
 
 }  // namespace toponav::engine

@@ -37,3 +37,49 @@ TEST(OutcomeDiff, FlipsTagChangesAndEpisodesOfOneRunOnly) {
   EXPECT_EQ(d[4].change, engine::OutcomeChange::kOnlyB);
   EXPECT_EQ(d[4].a, nullptr);
 }
+
+TEST(OutcomeDiff, PairedSrDifferenceOfTheEntriesBothRunsHold) {
+  // four one-instruction episodes; B wins two A lost, and one entry is B's only (left out)
+  const std::vector<engine::Outcome> a = {outcome("0_0", true), outcome("1_0", false), outcome("2_0", false),
+                                          outcome("3_0", false)};
+  const std::vector<engine::Outcome> b = {outcome("0_0", true), outcome("1_0", true), outcome("2_0", true),
+                                          outcome("3_0", false), outcome("9_0", true)};
+  const auto p = engine::paired_sr_difference(engine::diff_outcomes(a, b));
+  EXPECT_EQ(p.entries, 4);
+  EXPECT_EQ(p.episodes, 4);
+  EXPECT_DOUBLE_EQ(p.sr_a, 25.0);
+  EXPECT_DOUBLE_EQ(p.sr_b, 75.0);
+  EXPECT_DOUBLE_EQ(p.delta, 50.0);
+  // every draw's gain lies between none and all four entries won
+  EXPECT_GE(p.lo, 0.0);
+  EXPECT_LE(p.hi, 100.0);
+  EXPECT_LT(p.lo, p.delta);
+  EXPECT_GT(p.hi, p.delta);
+  const auto again = engine::paired_sr_difference(engine::diff_outcomes(a, b));
+  EXPECT_EQ(again.lo, p.lo);  // a fixed seed: the same interval every run
+  EXPECT_EQ(again.hi, p.hi);
+}
+
+TEST(OutcomeDiff, PairedSrDifferenceResamplesAnEpisodesInstructionsTogether) {
+  // one episode of ten instructions all won by B, nine one-instruction episodes alike in both:
+  // resampling entries would call the gain certain; a third of the episode draws (0.9^10)
+  // miss the one episode that moved, so the interval reaches down to no gain at all
+  std::vector<engine::Outcome> a, b;
+  for (int k = 0; k < 10; ++k) a.push_back(outcome("0_" + std::to_string(k), false)), b.push_back(outcome("0_" + std::to_string(k), true));
+  for (int e = 1; e <= 9; ++e) a.push_back(outcome(std::to_string(e) + "_0", e % 2 == 0)), b.push_back(a.back());
+  const auto p = engine::paired_sr_difference(engine::diff_outcomes(a, b));
+  EXPECT_EQ(p.entries, 19);
+  EXPECT_EQ(p.episodes, 10);
+  EXPECT_NEAR(p.delta, 100.0 * 10 / 19, 1e-9);
+  EXPECT_EQ(p.lo, 0.0);
+  EXPECT_GT(p.hi, p.delta);
+}
+
+TEST(OutcomeDiff, PairedSrDifferenceOfIdenticalRunsIsZeroForSure) {
+  const std::vector<engine::Outcome> a = {outcome("0_0", true), outcome("0_1", false), outcome("1_0", true)};
+  const auto p = engine::paired_sr_difference(engine::diff_outcomes(a, a));
+  EXPECT_EQ(p.delta, 0.0);
+  EXPECT_EQ(p.lo, 0.0);
+  EXPECT_EQ(p.hi, 0.0);
+  EXPECT_EQ(engine::paired_sr_difference(engine::diff_outcomes(a, {})).entries, 0);
+}
