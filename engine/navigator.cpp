@@ -88,16 +88,13 @@ void score_heuristic(StepRecord& rec, const NavigatorInput& in) {
   const ClassDistribution subgoal = spec.subgoal ? rec.prediction.subgoal() : ClassDistribution{};
 
   // Map progress: towards the nearest known room (other than this one) whose most likely type is
-  // the goal's, or (with G) the subgoal's when that room still has unexplored exits.
-  static const bool x_noprog = getenv("X_NOPROG");
-  const char sub_type = !subgoal.empty() && !x_noprog ? argmax_code(subgoal) : 0;
+  // the goal's. Not the subgoal's: G imagines the next room, one not entered yet, and known rooms
+  // of its type pulled the agent back into explored ones (measured on val and MP3D val,
+  // docs/prediction.md "In the loop").
   std::vector<int> target_vps;
   for (const RoomNode& r : rec.graph.rooms) {
     if (r.id == rec.room) continue;
-    const char type = argmax_code(r.probs);
-    bool open = false;
-    for (int c : r.cameras) open = open || in.map->has_frontier(rec.graph.cameras[c].viewpoint);
-    if (type == in.goal || (sub_type && type == sub_type && open))
+    if (argmax_code(r.probs) == in.goal)
       for (int c : r.cameras) target_vps.push_back(rec.graph.cameras[c].viewpoint);
   }
   std::vector<double> to_target;
@@ -121,8 +118,7 @@ void score_heuristic(StepRecord& rec, const NavigatorInput& in) {
     const double goal_term = w.goal_view * c.view[goal] * (1.0 - room[goal]);
     double s = goal_term;
     c.terms.push_back({"goal in view", goal_term});
-    static const bool x_noview = getenv("X_NOVIEW");
-    if (!subgoal.empty() && !x_noview) {
+    if (!subgoal.empty()) {
       double sub = 0.0;
       for (size_t k = 0; k < subgoal.size(); ++k) {
         s += w.subgoal_view * subgoal[k] * c.view[k];  // into s term by term, as before: the same logits to the bit
