@@ -28,6 +28,17 @@ acc = m.get("prediction_next_room_accuracy")
 print(f"| {sys.argv[2]} | {m['episodes']} | {m['sr']:.1f} | {m['spl']:.1f} | {m['wrong_room_stop_rate']:.1f} | {'-' if acc is None else f'{acc:.1f}'} |")
 PY
 }
+pair() {  # label buildings episodes spec_a spec_b [eval args for B...]: B − A, paired (toponav diff)
+  local label=$1 b=$2 e=$3 sa=$4 sb=$5
+  shift 5
+  $B eval --buildings "$b" --episodes "$e" --agent "$sa" --max-steps 15 --seed 0 --quiet --out "$work/pa" >/dev/null
+  $B eval --buildings "$b" --episodes "$e" --agent "$sb" --max-steps 15 --seed 0 --quiet --out "$work/pb" "$@" >/dev/null
+  $B diff "$work/pa" "$work/pb" | tail -1 | awk -v l="$label" -v a="$sa" -v b="$sb" '{
+    gsub(",", "", $5); gsub(",", "", $7); gsub(":", "", $16);
+    printf "| %s | `%s` | `%s` | %s | %s | %s | **%s** | %s .. %s |\n", l, a, b, $21, $5, $7, $11, $14, $16 }'
+}
+pair_header='| episodes | A | B | episodes in both | SR A | SR B | B − A | 95 % interval |
+|---|---|---|---|---|---|---|---|'
 score_header='| buildings | model | samples | node top-1 | node top-5 | edge accuracy | edge recall |
 |---|---|---|---|---|---|---|'
 loop_header='| agent | entries | SR | SPL | wrong-room stop (% of failures) | next room imagined right (%) |
@@ -74,4 +85,26 @@ if [ $# -ge 1 ]; then
   row '`G,P*,M` (CGGN, MP3D train)' "$work/mp3d_val" "$work/mp3d_val.json" 'G,P*,M' --predictor "$w"
   row '`G,P*,M` (type-Markov)' "$work/mp3d_val" "$work/mp3d_val.json" 'G,P*,M' --predictor markov
   row '`G*,P*,M` (oracle)' "$work/mp3d_val" "$work/mp3d_val.json" 'G*,P*,M'
+fi
+
+# The same comparisons paired, on sets large enough to tell a few SR points apart: each line is
+# `toponav diff A B`'s last line (episodes resampled with their instructions, 2,000 draws).
+$B episodes --buildings out/buildings/val --task area --count 1000 --seed 1 --out "$work/val1k.json" >/dev/null 2>&1
+echo
+echo "### Paired: B − A in SR points with a 95 % interval (toponav diff), default test, 1,000 val and 1,500 MP3D val episodes"
+echo
+echo "$pair_header"
+pair 'default test (100)' out/buildings/test out/episodes/test_area.json 'P*,M' 'G,P*,M'
+pair 'default test (100)' out/buildings/test out/episodes/test_area.json 'P,M' 'G,P,M'
+pair 'val, seed 1 (1,000)' out/buildings/val "$work/val1k.json" 'P*,M' 'G,P*,M'
+pair 'val, seed 1 (1,000), type-Markov G' out/buildings/val "$work/val1k.json" 'P*,M' 'G,P*,M' --predictor markov
+pair 'val, seed 1 (1,000)' out/buildings/val "$work/val1k.json" 'P*,M' 'G*,P*,M'
+pair 'val, seed 1 (1,000)' out/buildings/val "$work/val1k.json" 'P~,M' 'G,P~,M'
+pair 'val, seed 1 (1,000)' out/buildings/val "$work/val1k.json" 'P,M' 'G,P,M'
+if [ $# -ge 1 ]; then
+  $B episodes --buildings "$work/mp3d_val" --task area --count 1500 --seed 1 --out "$work/mp3d_val1500.json" >/dev/null 2>&1
+  pair 'MP3D val, seed 1 (1,500), MP3D-trained G' "$work/mp3d_val" "$work/mp3d_val1500.json" 'P*,M' 'G,P*,M' --predictor "$w"
+  pair 'MP3D val, seed 1 (1,500), shipped G' "$work/mp3d_val" "$work/mp3d_val1500.json" 'P*,M' 'G,P*,M'
+  pair 'MP3D val, seed 1 (1,500), type-Markov G' "$work/mp3d_val" "$work/mp3d_val1500.json" 'P*,M' 'G,P*,M' --predictor markov
+  pair 'MP3D val, seed 1 (1,500)' "$work/mp3d_val" "$work/mp3d_val1500.json" 'P*,M' 'G*,P*,M'
 fi
