@@ -9,10 +9,14 @@ cd "$(dirname "$0")/.."
 B=${TOPONAV:-build/app/toponav}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-row() {  # spec buildings episodes
-  local line
-  line=$($B eval --buildings "$2" --episodes "$3" --agent "$1" --max-steps 15 --seed 0 --quiet --out "$tmp/r")
-  echo "$line" | awk -v s="$1" '{printf "| `%s` | %s | %s | %s | %s | %s | %s | %s |\n", s, $2, $4, $6, $8, $10, $12, $17}'
+row() {  # spec buildings episodes: one table row from the run's metrics.json (not eval's summary line)
+  $B eval --buildings "$2" --episodes "$3" --agent "$1" --max-steps 15 --seed 0 --quiet --out "$tmp/r" >/dev/null
+  python3 - "$tmp/r/metrics.json" "$1" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1]))
+print(f"| `{sys.argv[2]}` | {m['episodes']} | {m['sr']:.1f} | {m['osr']:.1f} | {m['spl']:.1f} | {m['spl_nearest']:.1f} | "
+      f"{m['nav_error']:.2f} | {m['wrong_room_stop_rate']:.1f}% |")
+PY
 }
 header='| agent | entries | SR | OSR | SPL | SPL-nearest | nav error (m) | wrong-room stop (% of failures) |
 |---|---|---|---|---|---|---|---|'
