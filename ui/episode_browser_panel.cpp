@@ -125,6 +125,10 @@ void draw_episode_browser_panel(const EpisodeList& list, UiState& ui, const Pane
   }
   if (comparing)
     ImGui::TextColored(ImVec4(0.95f, 0.75f, 0.2f, 1), "A vs B: %zu outcome flips, listed first (ok = A>B)", list.first.size());
+  if (comparing && list.paired) {  // is the difference more than chance? (toponav diff's last line)
+    const engine::PairedSrDifference& d = *list.paired;
+    ImGui::Text("B - A: %+.1f SR on %d shared, 95%% %+.1f .. %+.1f", d.delta, d.entries, d.lo, d.hi);
+  }
   // filters
   auto filter_button = [&](const std::string& tag, const std::string& label) {
     const bool on = ui.tag_filter == tag;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "engine/metrics.h"
+#include "engine/outcome_diff.h"
 #include "engine/trace.h"
 #include "sim/building.h"
 #include "ui/top_down_map.h"
@@ -56,6 +57,8 @@ struct EpisodeList {
   /// then shows both outcomes and marks flips.
   std::map<std::string, engine::Outcome> compare;
   std::optional<engine::Metrics> metrics_b;  //!< run B's metrics when two runs are compared
+  /// B − A in SR over the entries both hold, with its 95 % interval (engine/outcome_diff.h)
+  std::optional<engine::PairedSrDifference> paired;
 };
 
 /// @brief Small UI state shared by the panels, plus the intents of the last frame.

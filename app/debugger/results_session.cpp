@@ -14,10 +14,12 @@ ResultsSession::ResultsSession(const std::filesystem::path& dir, std::string bui
   if (compare_dir_.empty()) return;
   const std::vector<engine::Outcome> b = engine::load_outcomes(compare_dir_ / "outcomes.json");
   list_.metrics_b = engine::load_metrics(compare_dir_ / "metrics.json").metrics;
-  for (const engine::OutcomeDiffEntry& e : engine::diff_outcomes(list_.outcomes, b)) {
+  const std::vector<engine::OutcomeDiffEntry> diff = engine::diff_outcomes(list_.outcomes, b);
+  for (const engine::OutcomeDiffEntry& e : diff) {
     if (e.change == engine::OutcomeChange::kFlip) list_.first.push_back(e.instr_id);
     if (e.a && e.b) list_.compare[e.instr_id] = *e.b;
   }
+  if (!list_.compare.empty()) list_.paired = engine::paired_sr_difference(diff);
 }
 
 const engine::Outcome* ResultsSession::outcome_b() const {

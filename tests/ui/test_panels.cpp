@@ -204,6 +204,31 @@ TEST(UiBrowser, FiltersByTagAndListsFirstOnesFirst) {
   EXPECT_EQ(ui::filter_episodes(list, ""), std::vector<int>({2, 0, 1}));
 }
 
+TEST(UiBrowser, TwoRunsShowTheirSrDifferenceAndItsInterval) {
+  Scene& s = scene();
+  ui::EpisodeList list = s.fx.list;
+  for (const engine::Outcome& o : list.outcomes) list.compare[o.instr_id] = o;
+  list.metrics_b = list.metrics;
+  ui::EpisodeView v = s.view(1);
+  ui::UiState ui;
+  ui::FrameInput in;
+  in.views[0] = &v;
+  in.list = &list;
+  const ui::FrameLayout l = ui::frame_layout(in, 1280, 720);
+  const cv::Mat without = s.renderer.render(in, ui).clone();
+  list.paired = engine::PairedSrDifference{3, 3, 50.0, 83.3, 33.3, 0.0, 66.7};
+  const cv::Mat with = s.renderer.render(in, ui).clone();
+  cv::imwrite((test::test_output_dir() / "browser_paired.png").string(), with);
+  // the line is drawn in the browser panel, and nowhere else changes
+  const cv::Rect browser(static_cast<int>(l.browser.x), static_cast<int>(l.browser.y), static_cast<int>(l.browser.w),
+                         static_cast<int>(l.browser.h));
+  cv::Mat d;
+  cv::absdiff(with, without, d);
+  cv::cvtColor(d, d, cv::COLOR_BGR2GRAY);
+  EXPECT_GT(cv::countNonZero(d(browser) > 40), 100) << "no B - A line in the browser";
+  EXPECT_EQ(cv::countNonZero(d > 40), cv::countNonZero(d(browser) > 40)) << "changed outside the browser";
+}
+
 TEST(UiGolden, EveryPanelWithTheBrowserSidebar) {
   expect_matches_golden(scene().frame(scene().view(1), true), "frame_sidebar");
 }

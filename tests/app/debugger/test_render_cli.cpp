@@ -393,6 +393,12 @@ TEST(GuiCli, TwoResultsSideBySideFlipsFirstUnderXvfbMatchesTheHeadlessFrame) {
     if (e.change == engine::OutcomeChange::kFlip) flips.push_back(e.instr_id);
   ASSERT_FALSE(flips.empty()) << "no outcome flips between the random agent and G*,P*,M";
   EXPECT_EQ(s.list().first, flips);
+  // and the browser's B − A line is diff's too
+  ASSERT_TRUE(s.list().paired.has_value());
+  const engine::PairedSrDifference paired = engine::paired_sr_difference(engine::diff_outcomes(a, b));
+  EXPECT_EQ(s.list().paired->delta, paired.delta);
+  EXPECT_EQ(s.list().paired->lo, paired.lo);
+  EXPECT_GT(s.list().paired->delta, 0.0) << "G*,P*,M over the random agent";
   const std::vector<int> order = ui::filter_episodes(s.list(), "");
   for (size_t i = 0; i < flips.size(); ++i) EXPECT_EQ(s.list().outcomes[static_cast<size_t>(order[i])].instr_id, flips[i]);
   s.open(order.front());
