@@ -37,6 +37,14 @@ pair() {  # label buildings episodes spec_a spec_b [eval args for B...]: B − A
     gsub(",", "", $5); gsub(",", "", $7); gsub(":", "", $16);
     printf "| %s | `%s` | `%s` | %s | %s | %s | **%s** | %s .. %s |\n", l, a, b, $21, $5, $7, $11, $14, $16 }'
 }
+pair_g() {  # label buildings episodes spec predictor_a predictor_b: the same spec, two G's, paired
+  local label=$1 b=$2 e=$3 s=$4 pa=$5 pb=$6
+  $B eval --buildings "$b" --episodes "$e" --agent "$s" --max-steps 15 --seed 0 --quiet --out "$work/pa" --predictor "$pa" >/dev/null
+  $B eval --buildings "$b" --episodes "$e" --agent "$s" --max-steps 15 --seed 0 --quiet --out "$work/pb" --predictor "$pb" >/dev/null
+  $B diff "$work/pa" "$work/pb" | tail -1 | awk -v l="$label" -v a="$s, G = $7" -v b="$s, G = $8" '{
+    gsub(",", "", $5); gsub(",", "", $7); gsub(":", "", $16);
+    printf "| %s | `%s` | `%s` | %s | %s | %s | **%s** | %s .. %s |\n", l, a, b, $21, $5, $7, $11, $14, $16 }'
+}
 pair_header='| episodes | A | B | episodes in both | SR A | SR B | B − A | 95 % interval |
 |---|---|---|---|---|---|---|---|'
 score_header='| buildings | model | samples | node top-1 | node top-5 | edge accuracy | edge recall |
@@ -101,10 +109,13 @@ pair 'val, seed 1 (1,000), type-Markov G' out/buildings/val "$work/val1k.json" '
 pair 'val, seed 1 (1,000)' out/buildings/val "$work/val1k.json" 'P*,M' 'G*,P*,M'
 pair 'val, seed 1 (1,000)' out/buildings/val "$work/val1k.json" 'P~,M' 'G,P~,M'
 pair 'val, seed 1 (1,000)' out/buildings/val "$work/val1k.json" 'P,M' 'G,P,M'
+pair_g 'val, seed 1 (1,000)' out/buildings/val "$work/val1k.json" 'G,P*,M' markov resources/models/predictor.tnw type-Markov CGGN
+pair_g 'val, seed 1 (1,000)' out/buildings/val "$work/val1k.json" 'G,P,M' markov resources/models/predictor.tnw type-Markov CGGN
 if [ $# -ge 1 ]; then
   $B episodes --buildings "$work/mp3d_val" --task area --count 1500 --seed 1 --out "$work/mp3d_val1500.json" >/dev/null 2>&1
   pair 'MP3D val, seed 1 (1,500), MP3D-trained G' "$work/mp3d_val" "$work/mp3d_val1500.json" 'P*,M' 'G,P*,M' --predictor "$w"
   pair 'MP3D val, seed 1 (1,500), shipped G' "$work/mp3d_val" "$work/mp3d_val1500.json" 'P*,M' 'G,P*,M'
   pair 'MP3D val, seed 1 (1,500), type-Markov G' "$work/mp3d_val" "$work/mp3d_val1500.json" 'P*,M' 'G,P*,M' --predictor markov
   pair 'MP3D val, seed 1 (1,500)' "$work/mp3d_val" "$work/mp3d_val1500.json" 'P*,M' 'G*,P*,M'
+  pair_g 'MP3D val, seed 1 (1,500)' "$work/mp3d_val" "$work/mp3d_val1500.json" 'G,P*,M' markov "$w" type-Markov 'CGGN (MP3D)'
 fi
