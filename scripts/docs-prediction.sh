@@ -28,25 +28,7 @@ acc = m.get("prediction_next_room_accuracy")
 print(f"| {sys.argv[2]} | {m['episodes']} | {m['sr']:.1f} | {m['spl']:.1f} | {m['wrong_room_stop_rate']:.1f} | {'-' if acc is None else f'{acc:.1f}'} |")
 PY
 }
-pair() {  # label buildings episodes spec_a spec_b [eval args for B...]: B − A, paired (toponav diff)
-  local label=$1 b=$2 e=$3 sa=$4 sb=$5
-  shift 5
-  $B eval --buildings "$b" --episodes "$e" --agent "$sa" --max-steps 15 --seed 0 --quiet --out "$work/pa" >/dev/null
-  $B eval --buildings "$b" --episodes "$e" --agent "$sb" --max-steps 15 --seed 0 --quiet --out "$work/pb" "$@" >/dev/null
-  $B diff "$work/pa" "$work/pb" | tail -1 | awk -v l="$label" -v a="$sa" -v b="$sb" '{
-    gsub(",", "", $5); gsub(",", "", $7); gsub(":", "", $16);
-    printf "| %s | `%s` | `%s` | %s | %s | %s | **%s** | %s .. %s |\n", l, a, b, $21, $5, $7, $11, $14, $16 }'
-}
-pair_g() {  # label buildings episodes spec predictor_a predictor_b: the same spec, two G's, paired
-  local label=$1 b=$2 e=$3 s=$4 pa=$5 pb=$6
-  $B eval --buildings "$b" --episodes "$e" --agent "$s" --max-steps 15 --seed 0 --quiet --out "$work/pa" --predictor "$pa" >/dev/null
-  $B eval --buildings "$b" --episodes "$e" --agent "$s" --max-steps 15 --seed 0 --quiet --out "$work/pb" --predictor "$pb" >/dev/null
-  $B diff "$work/pa" "$work/pb" | tail -1 | awk -v l="$label" -v a="$s, G = $7" -v b="$s, G = $8" '{
-    gsub(",", "", $5); gsub(",", "", $7); gsub(":", "", $16);
-    printf "| %s | `%s` | `%s` | %s | %s | %s | **%s** | %s .. %s |\n", l, a, b, $21, $5, $7, $11, $14, $16 }'
-}
-pair_header='| episodes | A | B | episodes in both | SR A | SR B | B − A | 95 % interval |
-|---|---|---|---|---|---|---|---|'
+. scripts/paired-row.sh  # after the cd above: the repository root
 score_header='| buildings | model | samples | node top-1 | node top-5 | edge accuracy | edge recall |
 |---|---|---|---|---|---|---|'
 loop_header='| agent | entries | SR | SPL | wrong-room stop (% of failures) | next room imagined right (%) |
@@ -101,21 +83,21 @@ $B episodes --buildings out/buildings/val --task area --count 1000 --seed 1 --ou
 echo
 echo "### Paired: B − A in SR points with a 95 % interval (toponav diff), default test, 1,000 val and 1,500 MP3D val episodes"
 echo
-echo "$pair_header"
-pair 'default test (100)' out/buildings/test out/episodes/test_area.json 'P*,M' 'G,P*,M'
-pair 'default test (100)' out/buildings/test out/episodes/test_area.json 'P,M' 'G,P,M'
-pair 'val, seed 1 (1,000)' out/buildings/val "$work/val1k.json" 'P*,M' 'G,P*,M'
-pair 'val, seed 1 (1,000), type-Markov G' out/buildings/val "$work/val1k.json" 'P*,M' 'G,P*,M' --predictor markov
-pair 'val, seed 1 (1,000)' out/buildings/val "$work/val1k.json" 'P*,M' 'G*,P*,M'
-pair 'val, seed 1 (1,000)' out/buildings/val "$work/val1k.json" 'P~,M' 'G,P~,M'
-pair 'val, seed 1 (1,000)' out/buildings/val "$work/val1k.json" 'P,M' 'G,P,M'
-pair_g 'val, seed 1 (1,000)' out/buildings/val "$work/val1k.json" 'G,P*,M' markov resources/models/predictor.tnw type-Markov CGGN
-pair_g 'val, seed 1 (1,000)' out/buildings/val "$work/val1k.json" 'G,P,M' markov resources/models/predictor.tnw type-Markov CGGN
+echo "$paired_header"
+paired_row 'default test (100)' out/buildings/test out/episodes/test_area.json 'P*,M' 'G,P*,M' "--agent P*,M" "--agent G,P*,M"
+paired_row 'default test (100)' out/buildings/test out/episodes/test_area.json 'P,M' 'G,P,M' "--agent P,M" "--agent G,P,M"
+paired_row 'val, seed 1 (1,000)' out/buildings/val "$work/val1k.json" 'P*,M' 'G,P*,M' "--agent P*,M" "--agent G,P*,M"
+paired_row 'val, seed 1 (1,000), type-Markov G' out/buildings/val "$work/val1k.json" 'P*,M' 'G,P*,M' "--agent P*,M" "--agent G,P*,M --predictor markov"
+paired_row 'val, seed 1 (1,000)' out/buildings/val "$work/val1k.json" 'P*,M' 'G*,P*,M' "--agent P*,M" "--agent G*,P*,M"
+paired_row 'val, seed 1 (1,000)' out/buildings/val "$work/val1k.json" 'P~,M' 'G,P~,M' "--agent P~,M" "--agent G,P~,M"
+paired_row 'val, seed 1 (1,000)' out/buildings/val "$work/val1k.json" 'P,M' 'G,P,M' "--agent P,M" "--agent G,P,M"
+paired_row 'val, seed 1 (1,000)' out/buildings/val "$work/val1k.json" 'G,P*,M, G = type-Markov' 'G,P*,M, G = CGGN' "--agent G,P*,M --predictor markov" "--agent G,P*,M --predictor resources/models/predictor.tnw"
+paired_row 'val, seed 1 (1,000)' out/buildings/val "$work/val1k.json" 'G,P,M, G = type-Markov' 'G,P,M, G = CGGN' "--agent G,P,M --predictor markov" "--agent G,P,M --predictor resources/models/predictor.tnw"
 if [ $# -ge 1 ]; then
   $B episodes --buildings "$work/mp3d_val" --task area --count 1500 --seed 1 --out "$work/mp3d_val1500.json" >/dev/null 2>&1
-  pair 'MP3D val, seed 1 (1,500), MP3D-trained G' "$work/mp3d_val" "$work/mp3d_val1500.json" 'P*,M' 'G,P*,M' --predictor "$w"
-  pair 'MP3D val, seed 1 (1,500), shipped G' "$work/mp3d_val" "$work/mp3d_val1500.json" 'P*,M' 'G,P*,M'
-  pair 'MP3D val, seed 1 (1,500), type-Markov G' "$work/mp3d_val" "$work/mp3d_val1500.json" 'P*,M' 'G,P*,M' --predictor markov
-  pair 'MP3D val, seed 1 (1,500)' "$work/mp3d_val" "$work/mp3d_val1500.json" 'P*,M' 'G*,P*,M'
-  pair_g 'MP3D val, seed 1 (1,500)' "$work/mp3d_val" "$work/mp3d_val1500.json" 'G,P*,M' markov "$w" type-Markov 'CGGN (MP3D)'
+  paired_row 'MP3D val, seed 1 (1,500), MP3D-trained G' "$work/mp3d_val" "$work/mp3d_val1500.json" 'P*,M' 'G,P*,M' "--agent P*,M" "--agent G,P*,M --predictor $w"
+  paired_row 'MP3D val, seed 1 (1,500), shipped G' "$work/mp3d_val" "$work/mp3d_val1500.json" 'P*,M' 'G,P*,M' "--agent P*,M" "--agent G,P*,M"
+  paired_row 'MP3D val, seed 1 (1,500), type-Markov G' "$work/mp3d_val" "$work/mp3d_val1500.json" 'P*,M' 'G,P*,M' "--agent P*,M" "--agent G,P*,M --predictor markov"
+  paired_row 'MP3D val, seed 1 (1,500)' "$work/mp3d_val" "$work/mp3d_val1500.json" 'P*,M' 'G*,P*,M' "--agent P*,M" "--agent G*,P*,M"
+  paired_row 'MP3D val, seed 1 (1,500)' "$work/mp3d_val" "$work/mp3d_val1500.json" 'G,P*,M, G = type-Markov' 'G,P*,M, G = CGGN (MP3D)' "--agent G,P*,M --predictor markov" "--agent G,P*,M --predictor $w"
 fi

@@ -9,6 +9,8 @@ cd "$(dirname "$0")/.."
 B=${TOPONAV:-build/app/toponav}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+work=$tmp
+. scripts/paired-row.sh  # after the cd above: the repository root
 row() {  # spec buildings episodes: one table row from the run's metrics.json (not eval's summary line)
   $B eval --buildings "$2" --episodes "$3" --agent "$1" --max-steps 15 --seed 0 --quiet --out "$tmp/r" >/dev/null
   python3 - "$tmp/r/metrics.json" "$1" <<'PY'
@@ -45,6 +47,17 @@ keep_mapping=$(sed -n '/<!-- mapping:begin/,/<!-- mapping:end -->/p' docs/result
   $B experiment ablation --buildings out/buildings/test --episodes out/episodes/test_area.json --seed 0 --quiet \
     --out "$tmp/ablation" >/dev/null
   sed -n '/^| row/,/^$/p' "$tmp/ablation/table.md"  # the table and the blank line after it
+  echo "## Ablation, paired, on 1,000 val episodes (B − A in SR points, 95 % interval: \`toponav diff\`)"
+  echo
+  echo "The 100 default test episodes cannot tell a few SR points apart (intervals of about ±6 to ±11"
+  echo "points); the same rows on 1,000 Area-Goal episodes of the 11 default val buildings (seed 1):"
+  echo
+  $B episodes --buildings out/buildings/val --task area --count 1000 --seed 1 --out "$tmp/val1k.json" >/dev/null 2>&1
+  echo "$paired_header"
+  for p in baseline:G G:G,P G:G,M G,M:G,P,M baseline:G,P,M G,P,M:G*,P*,M; do
+    paired_row 'val (1,000)' out/buildings/val "$tmp/val1k.json" "${p%%:*}" "${p#*:}" "--agent ${p%%:*}" "--agent ${p#*:}"
+  done
+  echo
   echo "## Object goals, default test buildings (100 episodes, seed 0)"
   echo
   $B episodes --buildings out/buildings/test --task object --count 100 --seed 0 --out "$tmp/object.json" 2>/dev/null
