@@ -4,46 +4,13 @@
 #include <cstring>
 #include <string>
 
+#include "core/bytes.h"
 #include "sim/error.h"
 
 namespace toponav::engine {
 namespace {
 
-void put_u32(std::string& b, uint32_t v) { b.append(reinterpret_cast<const char*>(&v), sizeof v); }
-void put_f64(std::string& b, double v) { b.append(reinterpret_cast<const char*>(&v), sizeof v); }
-void put_str(std::string& b, const std::string& s) {
-  put_u32(b, static_cast<uint32_t>(s.size()));
-  b += s;
-}
-
-/// Reads the values put_* appended; a short record is a corrupt spill (never expected).
-class Reader {
- public:
-  Reader(const std::string& b, const std::string& file) : b_(b), file_(file) {}
-  template <class T>
-  T get() {
-    T v;
-    need(sizeof v);
-    std::memcpy(&v, b_.data() + at_, sizeof v);
-    at_ += sizeof v;
-    return v;
-  }
-  std::string str() {
-    const uint32_t n = get<uint32_t>();
-    need(n);
-    std::string s = b_.substr(at_, n);
-    at_ += n;
-    return s;
-  }
-
- private:
-  void need(size_t n) const {
-    if (at_ + n > b_.size()) throw sim::Error(file_, "truncated entry in the run's spill file");
-  }
-  const std::string& b_;
-  const std::string& file_;
-  size_t at_ = 0;
-};
+std::string short_entry(size_t) { return "truncated entry in the run's spill file"; }
 
 }  // namespace
 
@@ -65,14 +32,14 @@ void ResultSpill::remove() {
 
 void ResultSpill::put(size_t slot, const ResultEntry& e) {
   std::string b;
-  put_str(b, e.instr_id);
-  put_u32(b, (e.object_goal ? 1u : 0u) | (e.pred_obj_id ? 2u : 0u));
-  put_u32(b, static_cast<uint32_t>(e.pred_obj_id.value_or(0)));
-  put_u32(b, static_cast<uint32_t>(e.trajectory.size()));
+  put_string(b, e.instr_id);
+  put_bytes(b, (e.object_goal ? 1u : 0u) | (e.pred_obj_id ? 2u : 0u));
+  put_bytes(b, static_cast<uint32_t>(e.pred_obj_id.value_or(0)));
+  put_bytes(b, static_cast<uint32_t>(e.trajectory.size()));
   for (const TrajectoryPoint& p : e.trajectory) {
-    put_str(b, p.viewpoint);
-    put_f64(b, p.heading);
-    put_f64(b, p.elevation);
+    put_string(b, p.viewpoint);
+    put_bytes(b, p.heading);
+    put_bytes(b, p.elevation);
   }
   std::lock_guard<std::mutex> lock(mu_);
   if (slot >= records_.size() || records_[slot].set) throw sim::Error(file_.string(), "entry stored twice");
@@ -100,7 +67,8 @@ ResultEntry ResultSpill::get(size_t slot) const {
         std::fread(b.data(), 1, b.size(), f_) != b.size())
       throw sim::Error(file_.string(), std::string("read failed: ") + std::strerror(errno));
   }
-  Reader in(b, file_.string());
+  const std::string where = file_.string();
+  ByteReader in(b, 0, b.size(), where, short_entry);
   ResultEntry e;
   e.instr_id = in.str();
   const uint32_t flags = in.get<uint32_t>();

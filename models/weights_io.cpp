@@ -12,17 +12,13 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/bytes.h"
 #include "models/error.h"
 
 namespace toponav::models {
 namespace {
 
 constexpr size_t kHeader = 8 + 4 + 8 + 4;  // magic, version, size, count
-
-template <class T>
-void put(std::string& out, T v) {
-  out.append(reinterpret_cast<const char*>(&v), sizeof v);
-}
 
 uint32_t crc_of(const char* data, size_t n) {
   return static_cast<uint32_t>(crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(data), static_cast<uInt>(n)));
@@ -34,24 +30,7 @@ std::string hex(uint32_t v) {
   return buf;
 }
 
-/// Bounds-checked reader over the checked body of a file.
-struct Reader {
-  const std::string& bytes;
-  size_t at;
-  size_t end;
-  const std::string& where;
-  template <class T>
-  T get() {
-    T v;
-    need(sizeof v);
-    std::memcpy(&v, bytes.data() + at, sizeof v);
-    at += sizeof v;
-    return v;
-  }
-  void need(size_t n) const {
-    if (at + n > end) throw Error(where, "malformed: record at byte " + std::to_string(at) + " runs past the data");
-  }
-};
+std::string short_record(size_t at) { return "malformed: record at byte " + std::to_string(at) + " runs past the data"; }
 
 }  // namespace
 
@@ -64,18 +43,17 @@ void save_weights(const std::filesystem::path& path, const NamedParams& params) 
     for (float x : v->value.data)
       if (!std::isfinite(x))
         throw Error(path.string(), "not written: tensor '" + name + "' holds non-finite values (training diverged?)");
-    put(body, static_cast<uint32_t>(name.size()));
-    body += name;
-    put(body, static_cast<uint32_t>(v->value.rank()));
-    for (int d : v->value.shape) put(body, static_cast<int32_t>(d));
+    put_string(body, name);
+    put_bytes(body, static_cast<uint32_t>(v->value.rank()));
+    for (int d : v->value.shape) put_bytes(body, static_cast<int32_t>(d));
     body.append(reinterpret_cast<const char*>(v->value.data.data()), v->value.size() * sizeof(float));
   }
   std::string out(kWeightMagic, 8);
-  put(out, kWeightVersion);
-  put(out, static_cast<uint64_t>(kHeader + body.size() + 4));
-  put(out, static_cast<uint32_t>(params.size()));
+  put_bytes(out, kWeightVersion);
+  put_bytes(out, static_cast<uint64_t>(kHeader + body.size() + 4));
+  put_bytes(out, static_cast<uint32_t>(params.size()));
   out += body;
-  put(out, crc_of(out.data(), out.size()));
+  put_bytes(out, crc_of(out.data(), out.size()));
 
   toponav::write_file_atomically(path, out);
 }
@@ -90,7 +68,7 @@ NamedTensors read_weights(const std::filesystem::path& path) {
     throw Error(where, "wrong magic (not a toponav weight file: expected \"" + std::string(kWeightMagic) + "\")");
   if (bytes.size() < kHeader + 4)
     throw Error(where, "truncated: " + std::to_string(bytes.size()) + " bytes, shorter than the header");
-  Reader r{bytes, 8, bytes.size(), where};
+  ByteReader r(bytes, 8, bytes.size(), where, short_record);
   const auto version = r.get<uint32_t>();
   if (version != kWeightVersion)
     throw Error(where, "format version " + std::to_string(version) + ", this build reads version " +
@@ -105,14 +83,11 @@ NamedTensors read_weights(const std::filesystem::path& path) {
   if (stored != computed)
     throw Error(where, "checksum differs: file says " + hex(stored) + ", contents give " + hex(computed));
 
-  r.end = size - 4;
+  r.set_end(size - 4);
   NamedTensors out;
   const auto count = r.get<uint32_t>();
   for (uint32_t i = 0; i < count; ++i) {
-    const auto len = r.get<uint32_t>();
-    r.need(len);
-    std::string name = bytes.substr(r.at, len);
-    r.at += len;
+    std::string name = r.str();
     const auto rank = r.get<uint32_t>();
     if (rank > 8) throw Error(where, "malformed: tensor '" + name + "' declares rank " + std::to_string(rank));
     r.need(static_cast<size_t>(rank) * 4);
@@ -122,19 +97,18 @@ NamedTensors read_weights(const std::filesystem::path& path) {
       d = r.get<int32_t>();
       if (d < 0) throw Error(where, "malformed: tensor '" + name + "' has a negative dimension");
       numel *= static_cast<uint64_t>(d);
-      if (numel > (r.end - r.at) / sizeof(float) + 1)  // checked before anything is allocated
+      if (numel > r.left() / sizeof(float) + 1)  // checked before anything is allocated
         throw Error(where, "malformed: tensor '" + name + "' declares more values than the file holds");
     }
-    r.need(static_cast<size_t>(numel) * sizeof(float));
+    const char* values = r.take(static_cast<size_t>(numel) * sizeof(float));
     Tensor t(shape);
     if (t.size() > 0)  // an empty tensor has no buffer: memcpy of a null pointer is undefined
-      std::memcpy(t.data.data(), bytes.data() + r.at, t.size() * sizeof(float));
-    r.at += t.size() * sizeof(float);
+      std::memcpy(t.data.data(), values, t.size() * sizeof(float));
     for (float x : t.data)
       if (!std::isfinite(x)) throw Error(where, "tensor '" + name + "' holds non-finite values");
     out.emplace_back(std::move(name), std::move(t));
   }
-  if (r.at != r.end) throw Error(where, "malformed: " + std::to_string(r.end - r.at) + " bytes after the last tensor");
+  if (r.left() != 0) throw Error(where, "malformed: " + std::to_string(r.left()) + " bytes after the last tensor");
   return out;
 }
 
