@@ -19,6 +19,8 @@ std::shared_ptr<const engine::Predictor> predictor_for(const engine::AgentSpec& 
   if (!spec.subgoal || spec.subgoal_oracle) return nullptr;
   if (predictor == kMarkovPredictor)
     return engine::make_type_markov_predictor(engine::load_type_markov(resources_dir() / "type_markov.json"));
+  if (std::filesystem::path(predictor).extension() == ".json")  // a table of `train markov`
+    return engine::make_type_markov_predictor(engine::load_type_markov(predictor), predictor);
   return engine::load_cggn_predictor(predictor.empty() ? resources_dir() / "models" / engine::kPredictorFile
                                                        : std::filesystem::path(predictor));
 }

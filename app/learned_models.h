@@ -22,8 +22,8 @@ inline constexpr char kMarkovPredictor[] = "markov";
 std::shared_ptr<const engine::Perception> learned_perception_for(
     const engine::AgentSpec& spec, size_t memo_bytes = engine::LearnedPerception::kDefaultMemoBytes);
 /// @brief G when `spec` has an unstarred G, else null: the CGGN with `predictor` weights (""
-/// = resources/models/predictor.tnw), or the type-Markov stand-in of resources/type_markov.json
-/// when `predictor` is "markov".
+/// = resources/models/predictor.tnw), or the type-Markov stand-in: of resources/type_markov.json
+/// when `predictor` is "markov", of that table when it names a .json file (`train markov`).
 /// @throws toponav::Error "<file>: <what>" when the file is missing or corrupt
 std::shared_ptr<const engine::Predictor> predictor_for(const engine::AgentSpec& spec, const std::string& predictor = "");
 /// `--navigator` value that selects the heuristic navigator (docs/engine.md).

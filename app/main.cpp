@@ -156,7 +156,7 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
   e->add_option("--top-k", ev.top_k, "k of the P rule")->check(CLI::PositiveNumber);
   e->add_option("--seed", ev.seed, "seed of the random agent and the noisy oracles");
   e->add_option("--threads", ev.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 256));
-  e->add_option("--predictor", ev.predictor, "G: CGGN weights (default resources/models/predictor.tnw), or 'markov' for the type-Markov stand-in");
+  e->add_option("--predictor", ev.predictor, "G: CGGN weights (default resources/models/predictor.tnw), 'markov' for the type-Markov stand-in, or a type-Markov table FILE.json (train markov)");
   e->add_option("--navigator", ev.navigator, "navigator weights (train navigator), or 'heuristic' (default)");
   e->add_option("--out", ev.out, "results directory")->required();
   e->add_flag("--quiet", ev.quiet, "no progress bar");

@@ -42,7 +42,7 @@ class Oracle final : public OraclePredictor {
 
 class TypeMarkov final : public Predictor {
  public:
-  explicit TypeMarkov(const TypeMarkovTable& t) : probs_(t.probabilities()) {}
+  TypeMarkov(const TypeMarkovTable& t, std::string file) : probs_(t.probabilities()), file_(std::move(file)) {}
   Prediction predict(const PredictionInput& in) const override {
     Prediction p;
     p.source = name();
@@ -54,10 +54,13 @@ class TypeMarkov final : public Predictor {
     p.edge_probs = chain_edges(links);
     return p;
   }
-  std::string name() const override { return "type-markov (stand-in for the learned graph predictor)"; }
+  std::string name() const override {
+    return "type-markov (stand-in for the learned graph predictor)" + (file_.empty() ? "" : ", table " + file_);
+  }
 
  private:
   std::vector<double> probs_;  //!< P(next | cur, goal), TypeMarkovTable layout
+  std::string file_;           //!< "" = the shipped table
 };
 
 }  // namespace
@@ -83,8 +86,8 @@ MarkovChain type_markov_chain(const std::vector<double>& probs, ClassDistributio
 }
 
 std::unique_ptr<OraclePredictor> make_oracle_predictor() { return std::make_unique<Oracle>(); }
-std::unique_ptr<Predictor> make_type_markov_predictor(TypeMarkovTable table) {
-  return std::make_unique<TypeMarkov>(table);
+std::unique_ptr<Predictor> make_type_markov_predictor(TypeMarkovTable table, const std::string& table_file) {
+  return std::make_unique<TypeMarkov>(table, table_file);
 }
 
 }  // namespace toponav::engine

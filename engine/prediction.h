@@ -72,6 +72,8 @@ MarkovChain type_markov_chain(const std::vector<double>& probs, ClassDistributio
 /// @brief G*: the true rooms on the shortest path ahead, one-hot, edges of probability 1.
 std::unique_ptr<OraclePredictor> make_oracle_predictor();
 /// @brief G stand-in: chains P(next | current, goal) from the table, stopping at the goal type.
-std::unique_ptr<Predictor> make_type_markov_predictor(TypeMarkovTable table);
+/// @param table_file where the table came from, named in the predictor's name (its slot in
+/// metrics.json); empty for the shipped table (resources/type_markov.json)
+std::unique_ptr<Predictor> make_type_markov_predictor(TypeMarkovTable table, const std::string& table_file = "");
 
 }  // namespace toponav::engine

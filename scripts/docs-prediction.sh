@@ -99,5 +99,5 @@ if [ $# -ge 1 ]; then
   paired_row 'MP3D val, seed 1 (1,500), shipped G' "$work/mp3d_val" "$work/mp3d_val1500.json" 'P*,M' 'G,P*,M' "--agent P*,M" "--agent G,P*,M"
   paired_row 'MP3D val, seed 1 (1,500), type-Markov G' "$work/mp3d_val" "$work/mp3d_val1500.json" 'P*,M' 'G,P*,M' "--agent P*,M" "--agent G,P*,M --predictor markov"
   paired_row 'MP3D val, seed 1 (1,500)' "$work/mp3d_val" "$work/mp3d_val1500.json" 'P*,M' 'G*,P*,M' "--agent P*,M" "--agent G*,P*,M"
-  paired_row 'MP3D val, seed 1 (1,500)' "$work/mp3d_val" "$work/mp3d_val1500.json" 'G,P*,M, G = type-Markov' 'G,P*,M, G = CGGN (MP3D)' "--agent G,P*,M --predictor markov" "--agent G,P*,M --predictor $w"
+  paired_row 'MP3D val, seed 1 (1,500), both G from MP3D train' "$work/mp3d_val" "$work/mp3d_val1500.json" 'G,P*,M, G = type-Markov (MP3D table)' 'G,P*,M, G = CGGN (MP3D)' "--agent G,P*,M --predictor $work/markov_mp3d.json" "--agent G,P*,M --predictor $w"
 fi

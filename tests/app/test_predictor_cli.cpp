@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -126,6 +127,35 @@ TEST(PredictorCli, EvalNamesTheLearnedPredictorAndScoresTheImagination) {
       EXPECT_EQ(t.at("prediction_next_room_accuracy"), per.at(t.at("instr_id").get<std::string>()));
     }
   }
+}
+
+TEST(PredictorCli, ATypeMarkovTableFileIsTheStandInWithThatTable) {
+  const fs::path dir = scratch("markov_file");
+  const fs::path b = buildings(dir, "test", 1, 5);
+  ASSERT_EQ(run("episodes --buildings " + b.string() + " --count 3 --seed 0 --out " + (dir / "ep.json").string()).code, 0);
+  // the shipped table by name and the same table as a file: the same run, the file named in the slot
+  fs::copy_file(fs::path(TOPONAV_SOURCE_DIR) / "resources" / "type_markov.json", dir / "table.json");
+  const std::string eval = "eval --buildings " + b.string() + " --episodes " + (dir / "ep.json").string() +
+                           " --agent G,P*,M --quiet --out ";
+  ASSERT_EQ(run(eval + (dir / "by_name").string() + " --predictor markov").code, 0);
+  const CliRun r = run(eval + (dir / "by_file").string() + " --predictor " + (dir / "table.json").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto bytes = [](const fs::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  EXPECT_EQ(bytes(dir / "by_name" / "results.json"), bytes(dir / "by_file" / "results.json"));
+  EXPECT_EQ(bytes(dir / "by_name" / "outcomes.json"), bytes(dir / "by_file" / "outcomes.json"));
+  const std::string slot = read_json(dir / "by_file" / "metrics.json").at("slots").at("prediction");
+  EXPECT_NE(slot.find("type-markov"), std::string::npos) << slot;
+  EXPECT_NE(slot.find("table.json"), std::string::npos) << slot;
+  // a file that is not a table: one line naming it, nothing written
+  std::ofstream(dir / "not_a_table.json") << "{\"counts\": 3}";
+  const CliRun bad = run(eval + (dir / "bad").string() + " --predictor " + (dir / "not_a_table.json").string());
+  EXPECT_NE(bad.code, 0);
+  EXPECT_EQ(lines(bad.err), 1) << bad.err;
+  EXPECT_NE(bad.err.find("not_a_table.json"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir / "bad"));
 }
 
 TEST(PredictorCli, ShippedWeightsBeatTheTypeMarkovChainOnHeldOutBuildings) {
