@@ -295,3 +295,43 @@ TEST(RoomNavigation, AnUntrainedResidualNetRunsAsTheRuleItCorrects) {
   LearnedRoomPolicy bare(net, false);
   EXPECT_THROW(run_room_episode(gs[0], room_episodes(gs)[0], bare, run), toponav::Error);
 }
+
+TEST(Navigator, MapProgressLeadsToKnownRoomsOfTheGoalTypeNotOfTheSubgoalType) {
+  // hallway camera at viewpoint 0 (here), a second room's camera at viewpoint 2 with an unexplored
+  // exit (4); candidates 1 (towards viewpoint 2) and 3 (away); G imagines a room of that second
+  // room's type next. Known rooms of the subgoal's type are explored ones, not the imagined
+  // next room: they must not pull the agent (they cost SR on val and MP3D val); a known room
+  // of the goal's type must.
+  for (const char second : {'b', 'k'}) {
+    StepRecord rec;
+    rec.graph.add_camera(0, "v0", Eigen::Vector3d(0, 0, 0), one_hot('h'), -1, 0);
+    rec.graph.add_camera(2, "v2", Eigen::Vector3d(2, 0, 0), one_hot(second), -1, 1);
+    rec.room = 0;
+    rec.perception = one_hot('h');
+    rec.prediction.nodes.push_back({one_hot('b'), -1});
+    for (int vp : {1, 3}) {
+      CandidateRecord c;
+      c.index = vp;
+      c.distance = 1.0;
+      c.view = one_hot('h');
+      rec.candidates.push_back(c);
+    }
+    KnownMap map;
+    map.visits = {{0, 1}, {2, 1}};
+    map.neighbours = {{0, {1, 3}}, {2, {1, 4}}};
+    for (int vp = 0; vp <= 4; ++vp) map.positions[vp] = Eigen::Vector3d(vp == 3 ? -1 : vp, 0, 0);
+    AgentSpec spec;
+    spec.subgoal = spec.map_rule = true;
+    NavigatorWeights w;
+    NavigatorInput in;
+    in.spec = &spec, in.weights = &w, in.goal = 'k', in.map = &map, in.viewpoint = 0;
+    score_heuristic(rec, in);
+    if (second == 'k') {
+      EXPECT_DOUBLE_EQ(rec.candidates[0].progress, 1.0) << "towards the known kitchen";
+      EXPECT_DOUBLE_EQ(rec.candidates[1].progress, -1.0);
+    } else {
+      EXPECT_EQ(rec.candidates[0].progress, 0.0) << "pulled towards the explored bedroom";
+      EXPECT_EQ(rec.candidates[1].progress, 0.0);
+    }
+  }
+}
