@@ -49,6 +49,9 @@ struct Scene {
     in.views[0] = &v;
     if (sidebar) in.list = &fx.list;
     if (layout) *layout = ui::frame_layout(in, 1280, 720);
+    // ImGui sizes a window's scrollbar by the previous frame's contents: one frame first, so an
+    // earlier test's longer episode list cannot show through
+    renderer.render(in, ui);
     return renderer.render(in, ui).clone();
   }
 };
