@@ -42,7 +42,9 @@ void ResultSpill::put(size_t slot, const ResultEntry& e) {
     put_bytes(b, p.elevation);
   }
   std::lock_guard<std::mutex> lock(mu_);
-  if (slot >= records_.size() || records_[slot].set) throw sim::Error(file_.string(), "entry stored twice");
+  if (slot >= records_.size())
+    throw sim::Error(file_.string(), "entry " + std::to_string(slot) + " beyond the run's " + std::to_string(records_.size()));
+  if (records_[slot].set) throw sim::Error(file_.string(), "entry " + std::to_string(slot) + " stored twice");
   if (!f_) throw sim::Error(file_.string(), "the run's spill file is closed");
   if (std::fseek(f_, static_cast<long>(end_), SEEK_SET) != 0 || std::fwrite(b.data(), 1, b.size(), f_) != b.size())
     throw sim::Error(file_.string(), std::string("write failed: ") + std::strerror(errno));
