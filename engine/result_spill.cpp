@@ -52,11 +52,6 @@ void ResultSpill::put(size_t slot, const ResultEntry& e) {
   end_ += b.size();
 }
 
-bool ResultSpill::has(size_t slot) const {
-  std::lock_guard<std::mutex> lock(mu_);
-  return slot < records_.size() && records_[slot].set;
-}
-
 ResultEntry ResultSpill::get(size_t slot) const {
   std::string b;
   {

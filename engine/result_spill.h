@@ -25,8 +25,6 @@ class ResultSpill {
 
   /// @brief Stores entry `slot` (any thread; each slot once). @throws sim::Error on a failed write
   void put(size_t slot, const ResultEntry& entry);
-  /// @brief Whether slot `slot` holds an entry.
-  bool has(size_t slot) const;
   /// @brief Entry `slot` as stored, bit for bit (doubles included). Not thread-safe.
   /// @throws sim::Error on a slot never put or a failed read
   ResultEntry get(size_t slot) const;

@@ -77,10 +77,7 @@ TEST(ResultSpill, EntriesPutInAnyOrderFromTwoThreadsReadBackExactly) {
     std::thread other(put, 1);
     put(0);
     other.join();
-    for (int i = 0; i < kN; ++i) {
-      ASSERT_TRUE(spill.has(static_cast<size_t>(i)));
-      expect_same(spill.get(static_cast<size_t>(i)), entry(i).result);
-    }
+    for (int i = 0; i < kN; ++i) expect_same(spill.get(static_cast<size_t>(i)), entry(i).result);
     EXPECT_TRUE(fs::exists(file));
   }
   EXPECT_FALSE(fs::exists(file)) << "the destructor removes the run's scratch";
@@ -91,8 +88,7 @@ TEST(ResultSpill, ASlotIsStoredOnceAndAnEmptyOneIsAnError) {
   spill.put(1, entry(1).result);
   EXPECT_THROW(spill.put(1, entry(1).result), sim::Error);
   EXPECT_THROW(spill.put(3, entry(3).result), sim::Error);  // beyond the slots
-  EXPECT_FALSE(spill.has(0));
-  EXPECT_THROW(spill.get(0), sim::Error);
+  EXPECT_THROW(spill.get(0), sim::Error);  // never put
   spill.remove();
   EXPECT_FALSE(fs::exists(spill.file()));
   EXPECT_THROW(spill.put(2, entry(2).result), sim::Error);  // removed: nothing more is written
