@@ -107,6 +107,7 @@ int cmd_train_localizer(const TrainArgs& a) {
     models::SameRoomConfig c;
     c.feature_dim = cnn.feature_dim();
     c.pose = run.pose;
+    c.appearance_dim = a.appearance == "off" ? 0 : engine::kAppearanceDim;
     models::SameRoomTraining opt;
     opt.seed = a.seed;
     std::vector<float> curve;
@@ -119,8 +120,8 @@ int cmd_train_localizer(const TrainArgs& a) {
     net.set_feature_source(source);
     net.save(run.out);
     const fs::path png = with_suffix(run.out, "_loss.png");
-    ui::write_png_atomically(loss_plot(curve, "same-room BCE per epoch (" + models::pose_input_name(run.pose) + " pose, seed " +
-                                              std::to_string(a.seed) + ")"),
+    ui::write_png_atomically(loss_plot(curve, "same-room BCE per epoch (" + models::pose_input_name(run.pose) + " pose" +
+                                              (c.appearance_dim ? " and colours" : "") + ", seed " + std::to_string(a.seed) + ")"),
                          png);
     std::fprintf(stderr, "train localizer: train accuracy %.1f %%, %.1f s -> %s, %s\n", 100.0 * models::pair_accuracy(net, data),
                  secs, run.out.string().c_str(), png.string().c_str());
@@ -159,6 +160,7 @@ int cmd_eval_localizer(const EvalLocalizerArgs& a) {
     nlohmann::json v;
     v["weights"] = weights[i].filename().string();
     v["pose"] = models::pose_input_name(nets[i].config().pose);
+    v["appearance"] = nets[i].config().appearance_dim > 0;
     v["accuracy"] = acc;
     v["same_room_recall"] = sc.same_room_recall;
     v["different_room_recall"] = sc.different_room_recall;
@@ -178,7 +180,9 @@ int cmd_eval_localizer(const EvalLocalizerArgs& a) {
        << "| variant | weights | accuracy % | same-room recall % | different-room recall % |\n|---|---|---|---|---|\n";
     char buf[256];
     for (const auto& v : variants) {
-      std::snprintf(buf, sizeof buf, "| %s pose | %s | %.1f | %.1f | %.1f |\n", v["pose"].get<std::string>().c_str(),
+      const std::string pose = v["pose"].get<std::string>() == "none" ? "no pose" : v["pose"].get<std::string>() + " pose";
+      std::snprintf(buf, sizeof buf, "| %s%s | %s | %.1f | %.1f | %.1f |\n", pose.c_str(),
+                    v["appearance"].get<bool>() ? ", colours" : "",
                     v["weights"].get<std::string>().c_str(), v["accuracy"].get<double>(),
                     v["same_room_recall"].get<double>(), v["different_room_recall"].get<double>());
       md << buf;

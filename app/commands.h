@@ -215,6 +215,7 @@ struct TrainArgs {
   uint64_t seed = 0;
   TrainPerceptionArgs perception;
   std::string pose = "fourier";  //!< localizer: none | raw | fourier
+  std::string appearance = "on";  //!< localizer: on | off (compare the cameras' colours)
   std::string classifier;        //!< localizer, view: room classifier weights ("" = the shipped one)
   std::string calibrate;         //!< view: held-out buildings the softmax temperature is fit on ("" = none)
   bool variants = false;         //!< localizer: also train the other two pose variants (<out stem>.<pose>.tnw)

@@ -244,6 +244,9 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
   t->add_option("--classifier", tr.classifier, "localizer, view: room classifier weights (default: resources/models/room_classifier.tnw)");
   t->add_option("--calibrate", tr.calibrate,
                 "view: buildings held out from --buildings; the softmax temperature is fit on their views (lowest NLL) and stored");
+  t->add_option("--appearance", tr.appearance,
+                "localizer: on = the net also compares the cameras' floor and wall colours (default), off = features and pose only")
+      ->check(CLI::IsMember({"on", "off"}));
   t->add_flag("--variants", tr.variants, "localizer: also train the other two pose variants next to --out (<stem>.<pose>.tnw)");
 
   {  // navigator; docs/navigation.md

@@ -150,8 +150,9 @@ void Agent::perceive_and_map(const sim::Observation& obs, StepRecord& rec) {
     if (modules_.perception) {
       percept = modules_.perception->perceive(obs);
       std::vector<CameraMemory> earlier;
-      for (size_t i = 0; i < graph_.cameras.size(); ++i) earlier.push_back({graph_.cameras[i].position, &camera_features_[i]});
-      scores = modules_.perception->same_room({obs.position, &percept.feature}, earlier);
+      for (size_t i = 0; i < graph_.cameras.size(); ++i)
+        earlier.push_back({graph_.cameras[i].position, &camera_features_[i], &camera_appearance_[i]});
+      scores = modules_.perception->same_room({obs.position, &percept.feature, &percept.appearance}, earlier);
     } else {
       const OracleQuery q = oracle_query();
       percept.probs = modules_.perception_oracle->classify(q);
@@ -175,6 +176,7 @@ void Agent::perceive_and_map(const sim::Observation& obs, StepRecord& rec) {
     }
     cam = graph_.add_camera(vp, obs.viewpoint, obs.position, std::move(percept.probs), room, steps_);
     camera_features_.push_back(std::move(percept.feature));
+    camera_appearance_.push_back(std::move(percept.appearance));
     rec.new_camera = true;
   }
   if (prev_camera_ >= 0 && prev_camera_ != cam) graph_.connect(prev_camera_, cam);

@@ -136,6 +136,7 @@ class Agent {
   std::shared_ptr<const DistanceField> to_goal_;  //!< towards the nearest success viewpoint
   SceneGraph graph_;
   std::vector<std::vector<float>> camera_features_;  //!< per camera node: CameraPercept::feature
+  std::vector<std::vector<float>> camera_appearance_;  //!< per camera node: CameraPercept::appearance
   KnownMap map_;
   int prev_camera_ = -1;
   int steps_ = 0;

@@ -34,6 +34,9 @@ LearnedPerception::LearnedPerception(std::shared_ptr<const models::RoomClassifie
     throw models::Error(label_, "the same-room classifier expects " + std::to_string(same_room_->config().feature_dim) +
                                     " features per camera, the room classifier gives " +
                                     std::to_string(classifier_->feature_dim()));
+  if (same_room_->config().appearance_dim != 0 && same_room_->config().appearance_dim != kAppearanceDim)
+    throw models::Error(label_, "the same-room classifier compares " + std::to_string(same_room_->config().appearance_dim) +
+                                    " colour numbers per camera, the perception gives " + std::to_string(kAppearanceDim));
   if (views_net_->config().input_dim != view_row_dim(classifier_->feature_dim()))
     throw models::Error(label_, "the view model reads rows of " + std::to_string(views_net_->config().input_dim) +
                                     " values, the room classifier's feature map gives " +
@@ -61,7 +64,7 @@ LearnedPerception::Made LearnedPerception::make(const sim::Observation& o) const
 
   const auto entry_bytes = [&] { return key.first.size() + key.second.size() + 96; };  // a map node, roughly
   size_t bytes = entry_bytes() + sizeof(RoomClassification) + made.camera->distribution.size() * sizeof(double) +
-                 made.camera->feature.size() * sizeof(float);
+                 (made.camera->feature.size() + made.camera->appearance.size()) * sizeof(float);
   for (size_t i = 0; i < made.views.size(); ++i)
     bytes += entry_bytes() + o.candidates[i].viewpoint.size() + sizeof(ClassDistribution) + made.views[i].size() * sizeof(double);
   std::lock_guard<std::mutex> lock(mu_);
@@ -87,7 +90,7 @@ std::shared_ptr<const RoomClassification> LearnedPerception::camera(const sim::O
 
 CameraPercept LearnedPerception::perceive(const sim::Observation& o) const {
   const std::shared_ptr<const RoomClassification> c = camera(o);
-  return {c->distribution, c->feature};
+  return {c->distribution, c->feature, c->appearance};
 }
 
 ClassDistribution LearnedPerception::view(const sim::Observation& o, const sim::Candidate& c) const {
@@ -106,7 +109,8 @@ std::vector<double> LearnedPerception::same_room(const CameraMemory& here, const
   auto input = [](const CameraMemory& m) {
     return models::CameraInput{m.feature->data(),
                                {static_cast<float>(m.position.x()), static_cast<float>(m.position.y()),
-                                static_cast<float>(m.position.z())}};
+                                static_cast<float>(m.position.z())},
+                               m.appearance && !m.appearance->empty() ? m.appearance->data() : nullptr};
   };
   std::vector<models::CameraInput> in;
   for (const CameraMemory& m : earlier) in.push_back(input(m));
@@ -123,7 +127,7 @@ std::shared_ptr<const Perception> load_learned_perception(const std::filesystem:
   models::check_feature_source(views->feature_source(), view_file, classifier_file);
   const std::string label = "learned (room classifier " + classifier_file.filename().string() + ", same-room " +
                             same_room_file.filename().string() + " " + models::pose_input_name(mlp->config().pose) +
-                            " pose, views " + view_file.filename().string() + ")";
+                            (mlp->config().appearance_dim ? " pose and colours" : " pose") + ", views " + view_file.filename().string() + ")";
   return std::make_shared<const LearnedPerception>(std::move(cnn), std::move(mlp), std::move(views), label, memo_bytes);
 }
 

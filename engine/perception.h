@@ -44,12 +44,14 @@ const std::vector<std::string>& similarity_groups();
 struct CameraPercept {
   ClassDistribution probs;
   std::vector<float> feature;
+  std::vector<float> appearance;  //!< colour numbers of the panorama (engine::panorama_appearance; empty for oracles)
 };
 
 /// @brief A camera as the same-room classifier sees it: the agent's own record of it.
 struct CameraMemory {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  //!< m, from the observation's pose
   const std::vector<float>* feature = nullptr;          //!< CameraPercept::feature
+  const std::vector<float>* appearance = nullptr;       //!< CameraPercept::appearance
 };
 
 /// @brief A room node as the join rule sees it: its cameras' scores against the new camera and

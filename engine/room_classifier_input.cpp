@@ -1,5 +1,7 @@
 #include "engine/room_classifier_input.h"
 
+#include <algorithm>
+
 #include "models/error.h"
 #include "sim/region_codes.h"
 
@@ -44,6 +46,26 @@ models::Tensor panorama_input(const sim::RenderOutput& pano, const models::RoomC
   return t;
 }
 
+std::vector<float> panorama_appearance(const models::Tensor& batch, int index) {
+  if (batch.rank() != 4 || batch.dim(1) != 3 || batch.dim(2) < 5 || index < 0 || index >= batch.dim(0))
+    throw models::Error("panorama appearance", "needs image " + std::to_string(index) + " of a [N, 3, H >= 5, W] batch, got " +
+                                                   models::shape_string(batch.shape));
+  const int h = batch.dim(2), w = batch.dim(3);
+  const float* img = batch.data.data() + static_cast<size_t>(index) * 3 * h * w;
+  const auto median = [&](int c, int y0, int y1) {
+    std::vector<float> v;
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < w; ++x) v.push_back(img[(static_cast<size_t>(c) * h + y) * w + x] * models::kInputScale + models::kInputMean);
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  const int floor0 = h - std::max(1, h / 5), wall0 = static_cast<int>(0.4 * h), wall1 = std::max(wall0 + 1, static_cast<int>(0.6 * h));
+  std::vector<float> a;
+  for (int c = 0; c < 3; ++c) a.push_back(median(c, floor0, h));
+  for (int c = 0; c < 3; ++c) a.push_back(median(c, wall0, wall1));
+  return a;
+}
+
 FeatureMap feature_map_of(const models::Tensor& maps, int i) {
   FeatureMap m;
   m.channels = maps.dim(1);
@@ -80,6 +102,7 @@ std::vector<RoomClassification> classify_panoramas(const models::RoomClassifier&
     res[i].feature.assign(out.features.data.begin() + static_cast<long>(i * F),
                           out.features.data.begin() + static_cast<long>((i + 1) * F));
     res[i].map = feature_map_of(out.map, static_cast<int>(i));
+    res[i].appearance = panorama_appearance(batch, static_cast<int>(i));
   }
   return res;
 }

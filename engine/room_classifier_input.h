@@ -39,10 +39,20 @@ struct FeatureMap {
   float at(int c, int y, int x) const { return data[(static_cast<size_t>(c) * rows + y) * cols + x]; }
 };
 
+/// @brief Colour numbers of a panorama per camera (kAppearanceDim).
+inline constexpr int kAppearanceDim = 6;
+
+/// @brief A panorama's colours as the same-room classifier compares them: the per-channel median
+/// sRGB (0..1) of the floor band (the bottom fifth of the rows) and of the wall band (rows 0.4–0.6
+/// of the height), read from image `index` of a classifier input batch [N, 3, H, W] (so training
+/// and inference read the same numbers). Heading-free: every column counts alike.
+std::vector<float> panorama_appearance(const models::Tensor& batch, int index);
+
 /// @brief One camera's perception output.
 struct RoomClassification {
   ClassDistribution distribution;  //!< over all sim::kNumRegionCodes codes; 0 for codes the model lacks
   std::vector<float> feature;      //!< [F] penultimate activations (the camera node feature)
+  std::vector<float> appearance;   //!< [kAppearanceDim] panorama_appearance of the input
   FeatureMap map;                  //!< what `feature` averages: the views towards candidates read it
 };
 

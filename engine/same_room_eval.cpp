@@ -1,6 +1,7 @@
 #include "engine/same_room_eval.h"
 
 #include "engine/perception.h"
+#include "engine/room_classifier_input.h"
 
 #include <algorithm>
 #include <string>
@@ -17,7 +18,7 @@ models::PairSet camera_pairs(const models::RoomClassifier& cnn, const engine::Pa
   const models::ImageSet& images = ps.images.front();
   const int n = images.size(), F = cnn.feature_dim();
   models::PairSet set;
-  std::vector<float> feats(static_cast<size_t>(n) * F);
+  std::vector<float> feats(static_cast<size_t>(n) * F), colours;
   constexpr int kBatch = 32;
   for (int i = 0; i < n; i += kBatch) {
     const int m = std::min(kBatch, n - i);
@@ -25,8 +26,13 @@ models::PairSet camera_pairs(const models::RoomClassifier& cnn, const engine::Pa
     for (int k = 0; k < m; ++k) images.write(i + k, batch, k);
     const models::RoomClassifierOutput out = cnn.forward(batch);
     std::copy(out.features.data.begin(), out.features.data.end(), feats.begin() + static_cast<long>(i) * F);
+    for (int k = 0; k < m; ++k) {
+      const std::vector<float> a = panorama_appearance(batch, k);  // what the agent's camera carries
+      colours.insert(colours.end(), a.begin(), a.end());
+    }
   }
   set.features = models::Tensor::from({n, F}, std::move(feats));
+  set.appearance = models::Tensor::from({n, kAppearanceDim}, std::move(colours));
   set.positions.resize(static_cast<size_t>(n));
   int used = 0;
   for (size_t bi = 0; bi < ps.building_ids.size(); ++bi) {
@@ -60,11 +66,8 @@ models::PairSet camera_pairs(const models::RoomClassifier& cnn, const engine::Pa
 PairScores score_pairs(const models::SameRoomNet& net, const models::PairSet& data) {
   PairScores s;
   int right_same = 0, right_diff = 0;
-  const int F = net.config().feature_dim;
   for (const auto& p : data.pairs) {
-    const models::CameraInput ca{data.features.data.data() + static_cast<size_t>(p.a) * F, data.positions[static_cast<size_t>(p.a)]};
-    const models::CameraInput cb{data.features.data.data() + static_cast<size_t>(p.b) * F, data.positions[static_cast<size_t>(p.b)]};
-    const bool said_same = net.score(ca, cb) > kSameRoomThreshold;  // the mapping rule
+    const bool said_same = net.score(data.camera(p.a), data.camera(p.b)) > kSameRoomThreshold;  // the mapping rule
     if (p.same > 0.5f) ++s.same, right_same += said_same;
     else ++s.different, right_diff += !said_same;
   }

@@ -14,20 +14,22 @@
 namespace toponav::models {
 namespace {
 
-constexpr float kMetaVersion = 1.0f;  //!< layout of the "meta" tensor below
+/// Layout of the "meta" tensor below. Version 1 (no appearance) files still load.
+constexpr float kMetaVersion = 2.0f;
 
 std::vector<int> layer_sizes(const SameRoomConfig& c) {
-  std::vector<int> s = {2 * c.feature_dim + pose_dim(c.pose)};
+  std::vector<int> s = {2 * c.feature_dim + pose_dim(c.pose) + c.appearance_dim};
   s.insert(s.end(), c.hidden.begin(), c.hidden.end());
   s.push_back(1);
   return s;
 }
 
-/// [version, feature_dim, pose variant, L, hidden count, hidden...]: the architecture, so a
-/// weight file says what it is.
+/// [version, feature_dim, pose variant, L, appearance_dim, hidden count, hidden...]: the
+/// architecture, so a weight file says what it is (version 1 had no appearance_dim).
 Tensor meta_tensor(const SameRoomConfig& c) {
   std::vector<float> m = {kMetaVersion, static_cast<float>(c.feature_dim), static_cast<float>(c.pose),
-                          static_cast<float>(kFourierLength), static_cast<float>(c.hidden.size())};
+                          static_cast<float>(kFourierLength), static_cast<float>(c.appearance_dim),
+                          static_cast<float>(c.hidden.size())};
   for (int h : c.hidden) m.push_back(static_cast<float>(h));
   const int n = static_cast<int>(m.size());
   return Tensor::from({n}, std::move(m));
@@ -88,7 +90,14 @@ SameRoomNet::SameRoomNet(SameRoomConfig config, Rng& rng)
       inv_std_(constant(Tensor({config_.feature_dim}, 1.0f))),
       meta_(constant(meta_tensor(config_))) {}
 
-int SameRoomNet::input_dim() const { return 2 * config_.feature_dim + pose_dim(config_.pose); }
+int SameRoomNet::input_dim() const { return 2 * config_.feature_dim + pose_dim(config_.pose) + config_.appearance_dim; }
+
+CameraInput PairSet::camera(int i) const {
+  const size_t d = static_cast<size_t>(features.dim(1)), k = static_cast<size_t>(i);
+  const bool colours = appearance.rank() == 2 && appearance.dim(1) > 0;
+  return {features.data.data() + k * d, positions[k],
+          colours ? appearance.data.data() + k * static_cast<size_t>(appearance.dim(1)) : nullptr};
+}
 
 void SameRoomNet::input_row(const CameraInput& a, const CameraInput& b, float* row) const {
   const int d = config_.feature_dim;
@@ -98,12 +107,19 @@ void SameRoomNet::input_row(const CameraInput& a, const CameraInput& b, float* r
     row[i] = (a.feature[i] - mu[i]) * is[i];
     row[d + i] = (b.feature[i] - mu[i]) * is[i];
   }
-  if (config_.pose == PoseInput::kNone) return;
-  const auto u = relative_pose(a.position, b.position);
-  const std::vector<float> p =
-      config_.pose == PoseInput::kRaw ? std::vector<float>(u.begin(), u.end())
-                                      : fourier_encode(std::vector<float>(u.begin(), u.end()), kFourierLength);
-  std::copy(p.begin(), p.end(), row + 2 * d);
+  const int pd = pose_dim(config_.pose);
+  if (config_.pose != PoseInput::kNone) {
+    const auto u = relative_pose(a.position, b.position);
+    const std::vector<float> p =
+        config_.pose == PoseInput::kRaw ? std::vector<float>(u.begin(), u.end())
+                                        : fourier_encode(std::vector<float>(u.begin(), u.end()), kFourierLength);
+    std::copy(p.begin(), p.end(), row + 2 * d);
+  }
+  if (config_.appearance_dim == 0) return;
+  if (!a.appearance || !b.appearance)
+    throw Error("same-room classifier", "this net compares the cameras' colours; a camera has none");
+  for (int i = 0; i < config_.appearance_dim; ++i)
+    row[2 * d + pd + i] = kAppearanceScale * std::fabs(a.appearance[i] - b.appearance[i]);
 }
 
 std::vector<double> SameRoomNet::scores(const CameraInput& a, const std::vector<CameraInput>& others) const {
@@ -153,20 +169,28 @@ SameRoomNet SameRoomNet::load(const std::filesystem::path& path) {
     if (name == "meta") meta = &t;
   if (!meta) throw Error(path.string(), "missing tensor 'meta' (not a same-room classifier)");
   const std::vector<float>& m = meta->data;
-  if (m.size() < 5 || m[0] != kMetaVersion || m[3] != static_cast<float>(kFourierLength) ||
-      m.size() != 5 + static_cast<size_t>(m[4]) || m[1] < 1 || m[2] < 0 || m[2] > 2)
-    throw Error(path.string(), "tensor 'meta' does not describe a same-room classifier this build reads");
+  const auto small_whole = [](float v, float lo, float hi) { return std::isfinite(v) && v >= lo && v <= hi && v == std::floor(v); };
+  // Every number is checked before any cast: a file holding 1e30 is refused, not undefined behaviour.
+  const bool v1 = !m.empty() && m[0] == 1.0f, v2 = !m.empty() && m[0] == kMetaVersion;
+  const size_t head = v2 ? 6 : 5;  // entries before the hidden widths
+  const bool ok = (v1 || v2) && m.size() >= head && small_whole(m[1], 1, 1 << 16) && small_whole(m[2], 0, 2) &&
+                  m[3] == static_cast<float>(kFourierLength) && (!v2 || small_whole(m[4], 0, 64)) &&
+                  small_whole(m[head - 1], 0, 16) && m.size() == head + static_cast<size_t>(m[head - 1]) &&
+                  std::all_of(m.begin() + static_cast<long>(head), m.end(), [&](float h) { return small_whole(h, 1, 1 << 16); });
+  if (!ok) throw Error(path.string(), "tensor 'meta' does not describe a same-room classifier this build reads");
   SameRoomConfig c;
   c.feature_dim = static_cast<int>(m[1]);
   c.pose = static_cast<PoseInput>(static_cast<int>(m[2]));
+  c.appearance_dim = v2 ? static_cast<int>(m[4]) : 0;
   c.hidden.clear();
-  for (size_t i = 5; i < m.size(); ++i) c.hidden.push_back(static_cast<int>(m[i]));
+  for (size_t i = head; i < m.size(); ++i) c.hidden.push_back(static_cast<int>(m[i]));
   const Tensor* source = nullptr;
   for (const auto& [name, t] : file)
     if (name == "features_of") source = &t;
   Rng rng(0);
   SameRoomNet net(c, rng);
   NamedParams p = net.all_params();
+  if (v1) p.front().second = constant(Tensor(meta->shape));  // read, not kept: the net describes itself as version 2
   Var source_var = constant(Tensor({2}));
   if (source) p.emplace_back("features_of", source_var);
   load_weights(path, p);
@@ -180,16 +204,18 @@ SameRoomNet train_same_room(const PairSet& data, SameRoomConfig config, const Sa
     throw Error("same-room training", "features are " + shape_string(data.features.shape) + ", expected [V, " +
                                           std::to_string(config.feature_dim) + "]");
   if (data.pairs.empty()) throw Error("same-room training", "no pairs");
+  const int have = data.appearance.rank() == 2 ? data.appearance.dim(1) : 0;
+  if (config.appearance_dim != 0 && config.appearance_dim != have)
+    throw Error("same-room training", "the net reads " + std::to_string(config.appearance_dim) +
+                                          " colour numbers per camera, the set has " + std::to_string(have));
   Rng rng(opt.seed);
   SameRoomNet net(std::move(config), rng);
   net.set_normalisation(data.features);
   Adam adam(values_of(net.trainable()), {.lr = opt.lr, .weight_decay = opt.weight_decay});
-  const int w = net.input_dim(), d = net.config().feature_dim;
+  const int w = net.input_dim();
   std::vector<size_t> order(data.pairs.size());
   std::iota(order.begin(), order.end(), size_t{0});
-  auto camera = [&](int i) {
-    return CameraInput{data.features.data.data() + static_cast<size_t>(i) * d, data.positions[static_cast<size_t>(i)]};
-  };
+  auto camera = [&](int i) { return data.camera(i); };
   for (int epoch = 0; epoch < opt.epochs; ++epoch) {
     for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[static_cast<size_t>(rng.index(static_cast<int>(i)))]);
     double total = 0.0;
@@ -218,12 +244,9 @@ SameRoomNet train_same_room(const PairSet& data, SameRoomConfig config, const Sa
 
 double pair_accuracy(const SameRoomNet& net, const PairSet& data) {
   if (data.pairs.empty()) return 0.0;
-  const int d = net.config().feature_dim;
   int right = 0;
   for (const LabelledPair& p : data.pairs) {
-    const CameraInput a{data.features.data.data() + static_cast<size_t>(p.a) * d, data.positions[static_cast<size_t>(p.a)]};
-    const CameraInput b{data.features.data.data() + static_cast<size_t>(p.b) * d, data.positions[static_cast<size_t>(p.b)]};
-    right += (net.score(a, b) > 0.5) == (p.same > 0.5f);
+    right += (net.score(data.camera(p.a), data.camera(p.b)) > 0.5) == (p.same > 0.5f);
   }
   return static_cast<double>(right) / static_cast<double>(data.pairs.size());
 }

@@ -16,6 +16,13 @@
 ///
 /// Variants (the paper's localisation study): no pose; raw u (4 numbers); u Fourier-encoded with
 /// L = 5: per component [u, sin(2^k π u), cos(2^k π u)] for k = 0..L−1 (44 numbers).
+///
+/// Appearance (optional, `SameRoomConfig::appearance_dim`): each camera also carries a few colour
+/// numbers of its panorama (engine::panorama_appearance: the median colour of the floor band and
+/// of the wall band); the net reads kAppearanceScale · |a − b| per number. The room classifier's
+/// features are trained to name the room *type*, so two rooms of one type that look different to
+/// a person (two hallway regions of one corridor, one with a slate floor and green walls, the
+/// next with white tiles) score as the same room without it (docs/perception.md, Mapping).
 #include <array>
 #include <filesystem>
 #include <functional>
@@ -40,6 +47,7 @@ constexpr int kFourierLength = 5;        //!< L of the paper's best variant
 constexpr float kPoseScale = 10.0f;      //!< m per unit of u
 constexpr float kPoseClamp = 2.0f;       //!< u is clamped to [0, kPoseClamp]
 constexpr int kRelativePoseDim = 4;      //!< |Δx|, |Δy|, |Δz|, ‖Δxy‖
+constexpr float kAppearanceScale = 10.0f;  //!< the appearance input is this × |a − b|
 
 /// u of two camera positions (m): see the file comment.
 std::array<float, kRelativePoseDim> relative_pose(const std::array<float, 3>& a, const std::array<float, 3>& b);
@@ -53,12 +61,14 @@ struct SameRoomConfig {
   int feature_dim = 64;                   //!< per camera (the room classifier's penultimate width)
   PoseInput pose = PoseInput::kFourier;
   std::vector<int> hidden = {256, 128, 64};  //!< FC1–FC3 widths; FC4 gives the logit
+  int appearance_dim = 0;                 //!< colour numbers per camera it reads (0: none)
 };
 
 /// @brief One camera as the net sees it.
 struct CameraInput {
   const float* feature = nullptr;  //!< feature_dim values
   std::array<float, 3> position{};  //!< m
+  const float* appearance = nullptr;  //!< SameRoomConfig::appearance_dim values (unused when 0)
 };
 
 /// @brief The MLP with its input standardisation (feature mean and std from the training set).
@@ -73,6 +83,7 @@ class SameRoomNet {
   const SameRoomConfig& config() const { return config_; }
   int input_dim() const;
   /// Writes one input row for (a, b) in this order into `row` (input_dim() floats).
+  /// @throws Error when the net reads appearance and a camera has none
   void input_row(const CameraInput& a, const CameraInput& b, float* row) const;
   /// Logits [N, 1] of input rows [N, input_dim()].
   Var logits(const Var& x) const { return mlp_(x); }
@@ -117,7 +128,10 @@ struct LabelledPair {
 struct PairSet {
   Tensor features;                               //!< [V, feature_dim]
   std::vector<std::array<float, 3>> positions;   //!< V, m
+  Tensor appearance;                             //!< [V, A] colour numbers per camera (A may be 0)
   std::vector<LabelledPair> pairs;
+  /// Camera `i` as the net sees it (appearance when the set has it).
+  CameraInput camera(int i) const;
 };
 
 struct SameRoomTraining {

@@ -56,6 +56,7 @@ std::shared_ptr<const LearnedPerception> tiny_perception(size_t memo_bytes = Lea
   models::SameRoomConfig sc;
   sc.feature_dim = cnn->feature_dim();
   sc.hidden = {16, 8, 4};
+  sc.appearance_dim = kAppearanceDim;  // the shipped kind: features, pose and colours
   models::Rng rng(3);
   auto mlp = std::make_shared<const models::SameRoomNet>(sc, rng);
   return std::make_shared<const LearnedPerception>(cnn, mlp, tiny_view_net(*cnn, rng), "learned (test nets)", memo_bytes);
@@ -223,6 +224,7 @@ TEST(LearnedPerception, ViewsAreTheViewModelOnTheCameraMap) {
   models::SameRoomConfig src;
   src.feature_dim = cnn->feature_dim();
   src.hidden = {16, 8, 4};
+  src.appearance_dim = kAppearanceDim;
   const models::SameRoomNet unused(src, rng);  // drawn first, as tiny_perception does
   const auto views = tiny_view_net(*cnn, rng);
   const RoomClassification rc = classify_panorama(*cnn, o.world_panorama->get());

@@ -178,3 +178,33 @@ TEST(RoomClassifier, TrainingSetAndInferenceInputsAgree) {
   odd.width = 100;
   EXPECT_THROW(engine::write_panorama_input(odd, b, 0), models::Error);
 }
+
+TEST(RoomClassifier, PanoramaAppearanceIsTheMedianColourOfTheFloorAndWallBands) {
+  // A 64×32 panorama: ceiling rows white, wall rows (12..19) green with a dark doorway 6 columns
+  // wide, floor rows (26..31) slate with a red rug under 10 columns: the medians ignore both.
+  sim::RenderOutput r;
+  r.width = 64, r.height = 32;
+  r.rgb.resize(64 * 32 * 3);
+  auto put = [&](int x, int y, int R, int G, int B) {
+    uint8_t* p = r.rgb.data() + r.index(x, y) * 3;
+    p[0] = static_cast<uint8_t>(R), p[1] = static_cast<uint8_t>(G), p[2] = static_cast<uint8_t>(B);
+  };
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 64; ++x) {
+      if (y < 12) put(x, y, 250, 250, 250);
+      else if (y < 20) x < 6 ? put(x, y, 10, 10, 10) : put(x, y, 60, 160, 70);
+      else if (y < 26) put(x, y, 128, 128, 128);
+      else x >= 30 && x < 40 ? put(x, y, 200, 20, 20) : put(x, y, 70, 80, 90);
+    }
+  models::RoomClassifierConfig c;
+  c.width = 32, c.height = 16;  // box-filtered 2×2 first, as the classifier reads it
+  const std::vector<float> a = engine::panorama_appearance(engine::panorama_input(r, c), 0);
+  ASSERT_EQ(a.size(), static_cast<size_t>(engine::kAppearanceDim));
+  const float want[6] = {70, 80, 90, 60, 160, 70};
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(a[static_cast<size_t>(k)], want[k] / 255.0f, 1e-4) << k;
+  // The heading does not matter: a rolled input gives the same numbers.
+  models::Tensor rolled({1, 3, 16, 32});
+  engine::write_panorama_input(r, rolled, 0, 11);
+  EXPECT_EQ(engine::panorama_appearance(rolled, 0), a);
+  EXPECT_THROW(engine::panorama_appearance(rolled, 1), models::Error);
+}

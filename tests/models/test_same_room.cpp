@@ -191,3 +191,102 @@ TEST(SameRoom, RecordsTheRoomClassifierItsFeaturesCameFrom) {
   }
   std::filesystem::remove_all(dir);
 }
+
+namespace {
+
+/// Toy pairs whose features and poses carry nothing: every camera has the same feature
+/// distribution and position spread; same-room pairs share a room colour, different-room pairs
+/// are of two rooms whose colours differ by at least 0.1 in one channel.
+PairSet colour_pairs(uint64_t seed, int pairs) {
+  Rng rng(seed);
+  constexpr int kRooms = 16, kPerRoom = 6, kDim = 6, kColours = 6;
+  std::vector<std::vector<float>> colour(kRooms, std::vector<float>(kColours));
+  for (int r = 0; r < kRooms; ++r)
+    for (int k = 0; k < kColours; ++k) colour[static_cast<size_t>(r)][static_cast<size_t>(k)] = 0.3f + 0.02f * static_cast<float>(r % 4);
+  for (int r = 0; r < kRooms; ++r) colour[static_cast<size_t>(r)][static_cast<size_t>(r % kColours)] += 0.1f + 0.02f * static_cast<float>(r / kColours);
+  PairSet s;
+  s.features = Tensor({kRooms * kPerRoom, kDim});
+  s.appearance = Tensor({kRooms * kPerRoom, kColours});
+  std::vector<int> room;
+  for (int r = 0; r < kRooms; ++r)
+    for (int c = 0; c < kPerRoom; ++c) {
+      const int i = static_cast<int>(room.size());
+      room.push_back(r);
+      for (int k = 0; k < kDim; ++k) s.features.mat()(i, k) = static_cast<float>(rng.normal());
+      for (int k = 0; k < kColours; ++k)
+        s.appearance.mat()(i, k) = colour[static_cast<size_t>(r)][static_cast<size_t>(k)] + static_cast<float>(0.005 * rng.normal());
+      s.positions.push_back({static_cast<float>(3.0 * rng.uniform()), static_cast<float>(3.0 * rng.uniform()), 1.5f});
+    }
+  const int n = static_cast<int>(room.size());
+  while (static_cast<int>(s.pairs.size()) < pairs) {
+    const bool want_same = s.pairs.size() % 2 == 0;
+    const int a = rng.index(n), b = rng.index(n);
+    if (a == b || (room[static_cast<size_t>(a)] == room[static_cast<size_t>(b)]) != want_same) continue;
+    s.pairs.push_back({a, b, want_same ? 1.0f : 0.0f});
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST(SameRoom, ANetThatComparesColoursTellsRoomsApartThatFeaturesAndPoseCannot) {
+  const PairSet train = colour_pairs(1, 3000), test = colour_pairs(2, 600);
+  SameRoomTraining opt;
+  opt.epochs = 15;
+  opt.batch = 50;
+  opt.lr = 3e-3f;
+  SameRoomConfig c = small_config(PoseInput::kFourier);
+  c.appearance_dim = 6;
+  const SameRoomNet net = train_same_room(train, c, opt);
+  EXPECT_EQ(net.input_dim(), 2 * 6 + 44 + 6);
+  const double with = pair_accuracy(net, test);
+  const double without = pair_accuracy(train_same_room(train, small_config(PoseInput::kFourier), opt), test);
+  EXPECT_GT(with, 0.9);
+  EXPECT_LT(without, 0.65);
+  // The colour input is 10·|a − b| per number: symmetric, and zero for the same colours.
+  std::vector<float> row(static_cast<size_t>(net.input_dim()));
+  const CameraInput a = test.camera(0), b = test.camera(7);
+  net.input_row(a, b, row.data());
+  for (int k = 0; k < 6; ++k) EXPECT_FLOAT_EQ(row[static_cast<size_t>(56 + k)], kAppearanceScale * std::fabs(a.appearance[k] - b.appearance[k]));
+  EXPECT_DOUBLE_EQ(net.score(a, b), net.score(b, a));
+  // A camera without colours is an error for such a net, not a silent zero.
+  const CameraInput bare{a.feature, a.position, nullptr};
+  EXPECT_THROW(net.score(bare, b), Error);
+  // A set without colours cannot train it.
+  PairSet no_colours = train;
+  no_colours.appearance = Tensor();
+  EXPECT_THROW(train_same_room(no_colours, c, opt), Error);
+}
+
+TEST(SameRoom, AVersionOneFileLoadsAsANetWithoutAppearance) {
+  const auto dir = std::filesystem::temp_directory_path() / "toponav_same_room_v1_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  SameRoomTraining opt;
+  opt.epochs = 1;
+  const PairSet s = toy_pairs(3, 100);
+  const SameRoomNet net = train_same_room(s, small_config(PoseInput::kRaw), opt);
+  // The layout before colours: [1, feature_dim, pose, L, hidden count, hidden...].
+  NamedParams p = net.all_params();
+  ASSERT_EQ(p.front().first, "meta");
+  p.front().second = constant(Tensor::from({8}, {1, 6, 1, 5, 3, 32, 16, 8}));
+  save_weights(dir / "v1.tnw", p);
+  const SameRoomNet back = SameRoomNet::load(dir / "v1.tnw");
+  EXPECT_EQ(back.config().appearance_dim, 0);
+  EXPECT_EQ(back.config().pose, PoseInput::kRaw);
+  EXPECT_EQ(back.config().hidden, (std::vector<int>{32, 16, 8}));
+  EXPECT_DOUBLE_EQ(back.score(s.camera(0), s.camera(5)), net.score(s.camera(0), s.camera(5)));
+  // Numbers that are not small whole ones are refused before any cast (1e30 as a width, 16.5, 2.5).
+  for (const std::vector<float>& bad : {std::vector<float>{1, 1e30f, 1, 5, 3, 32, 16, 8}, std::vector<float>{1, 6, 1, 5, 3, 32, 16.5f, 8},
+                                        std::vector<float>{2, 6, 1, 5, 2.5f, 3, 32, 16, 8}, std::vector<float>{2, 6, 1, 5, 0, 1e30f, 32}}) {
+    p.front().second = constant(Tensor::from({static_cast<int>(bad.size())}, bad));
+    save_weights(dir / "bad.tnw", p);
+    try {
+      SameRoomNet::load(dir / "bad.tnw");
+      FAIL() << "a meta of " << bad[1] << " loaded";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("bad.tnw"), std::string::npos) << e.what();
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
