@@ -86,11 +86,9 @@ int cmd_eval_perception(const EvalPerceptionArgs& a) {
     const models::ViewNet net = models::ViewNet::load(view_file);
     try {
       models::check_feature_source(net.feature_source(), view_file, weights);
-      if (net.config().input_dim != engine::view_row_dim(model.feature_dim()))
-        throw models::Error(view_file.string(), "reads rows of " + std::to_string(net.config().input_dim) + " values, " +
-                                                     weights.filename().string() + " gives " +
-                                                     std::to_string(engine::view_row_dim(model.feature_dim())));
-      const ViewScores v = score_views(net, engine::view_samples(model, set, sim::list_building_folders(a.buildings), net.classes()));
+      engine::ViewSampleOptions so;
+      so.fine = engine::reads_fine_rows(net, model.feature_dim(), model.config().fine_dim(), view_file.string());
+      const ViewScores v = score_views(net, engine::view_samples(model, set, sim::list_building_folders(a.buildings), net.classes(), so));
       j["view_top1"] = v.top1;
       j["view_top1_other_room"] = v.top1_other_room;
       j["view_candidates"] = v.candidates;

@@ -66,13 +66,17 @@ int cmd_train_view(const TrainArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   const engine::PanoramaSet ps = panorama_set_for(cnn, dirs, tp.cache, tp.threads, tp.quiet, "train view");
-  const engine::ViewSamples data = engine::view_samples(cnn, ps, dirs, cnn.classes());
+  if (a.view_target != "own" && a.view_target != "cone") throw sim::Error("--target", "'" + a.view_target + "' is not own | cone");
+  engine::ViewSampleOptions so;
+  so.fine = a.view_fine;
+  so.cone = a.view_target == "cone";
+  const engine::ViewSamples data = engine::view_samples(cnn, ps, dirs, cnn.classes(), so);
   if (!tp.quiet)
     std::fprintf(stderr, "train view: %d views (%zu into another room) of %d panoramas, %d buildings (%.0f s)\n", data.set.size(),
                  static_cast<size_t>(std::count(data.other_room.begin(), data.other_room.end(), 1)), ps.images.front().size(),
                  data.buildings, seconds());
   models::ViewNetConfig c;
-  c.input_dim = engine::view_row_dim(cnn.feature_dim());
+  c.input_dim = data.set.rows.dim(1);  // engine::view_row_dim of the layout asked for
   c.classes = cnn.classes();
   models::ViewTraining opt;
   opt.seed = a.seed;
@@ -85,14 +89,17 @@ int cmd_train_view(const TrainArgs& a) {
   if (!a.calibrate.empty()) {  // temperature scaling on held-out views (the top class does not change)
     const std::vector<fs::path> held = sim::list_building_folders(a.calibrate);
     const engine::PanoramaSet hps = panorama_set_for(cnn, held, tp.cache, tp.threads, tp.quiet, "train view (calibration)");
-    const engine::ViewSamples hv = engine::view_samples(cnn, hps, held, cnn.classes());
+    engine::ViewSampleOptions ho = so;
+    ho.cone = false;  // the temperature is fit to the labels
+    const engine::ViewSamples hv = engine::view_samples(cnn, hps, held, cnn.classes(), ho);
     const double before = models::view_nll(net, hv.set);
     net.set_temperature(models::fit_temperature(net, hv.set));
     std::fprintf(stderr, "train view: temperature %.3f fit on %d held-out views of %d buildings (NLL %.3f -> %.3f nats)\n",
                  net.temperature(), hv.set.size(), hv.buildings, before, models::view_nll(net, hv.set));
   }
   net.save(a.out);
-  ui::write_png_atomically(ui::draw_loss_curve({}, curve, "view model: cross-entropy per epoch (seed " + std::to_string(a.seed) + ")"),
+  ui::write_png_atomically(ui::draw_loss_curve({}, curve, std::string("view model") + (so.fine ? " (fine)" : "") + ": cross-entropy per epoch against " +
+                                                              (so.cone ? "the view cone's types" : "the candidate's type") + " (seed " + std::to_string(a.seed) + ")"),
                            png);
   const ViewScores s = score_views(net, data);
   std::fprintf(stderr, "train view: train top-1 %.1f %% (into another room %.1f %%), %.0f s -> %s, %s\n", s.top1, s.top1_other_room,

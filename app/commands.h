@@ -219,6 +219,8 @@ struct TrainArgs {
   std::string classifier;        //!< localizer, view: room classifier weights ("" = the shipped one)
   std::string calibrate;         //!< view: held-out buildings the softmax temperature is fit on ("" = none)
   bool variants = false;         //!< localizer: also train the other two pose variants (<out stem>.<pose>.tnw)
+  bool view_fine = false;        //!< view: rows also pool the classifier's map of the stage before the last
+  std::string view_target = "own";  //!< view: own (the candidate's room type) | cone (the types its view cone shows)
   TrainPredictorArgs predictor;
   TrainNavigatorArgs navigator;
 };

@@ -244,6 +244,10 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
   t->add_option("--classifier", tr.classifier, "localizer, view: room classifier weights (default: resources/models/room_classifier.tnw)");
   t->add_option("--calibrate", tr.calibrate,
                 "view: buildings held out from --buildings; the softmax temperature is fit on their views (lowest NLL) and stored");
+  t->add_flag("--fine", tr.view_fine, "view: rows also pool the room classifier's map of the stage before the last (twice the columns)");
+  t->add_option("--target", tr.view_target,
+                "view: own = train on the candidate's room type (default), cone = on the room types its view cone shows (the oracles' cone)")
+      ->check(CLI::IsMember({"own", "cone"}));
   t->add_option("--appearance", tr.appearance,
                 "localizer: on = the net also compares the cameras' floor and wall colours (default), off = features and pose only")
       ->check(CLI::IsMember({"on", "off"}));

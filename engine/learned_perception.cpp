@@ -10,14 +10,26 @@
 #include "sim/simulator.h"
 
 namespace toponav::engine {
+bool reads_fine_rows(const models::ViewNet& net, int feature_dim, int fine_dim, const std::string& where) {
+  const int w = net.config().input_dim;
+  if (w == view_row_dim(feature_dim)) return false;
+  if (fine_dim > 0 && w == view_row_dim(feature_dim, fine_dim)) return true;
+  throw models::Error(where, "the view model reads rows of " + std::to_string(w) + " values, the room classifier's feature maps give " +
+                                 std::to_string(view_row_dim(feature_dim)) + " (or " + std::to_string(view_row_dim(feature_dim, fine_dim)) +
+                                 " with the finer map)");
+}
+
 std::vector<ClassDistribution> classify_views(const models::ViewNet& net, const FeatureMap& map,
-                                              const std::vector<sim::Candidate>& candidates) {
+                                              const std::vector<sim::Candidate>& candidates, const FeatureMap* fine) {
   if (candidates.empty()) return {};
-  const int dim = view_row_dim(map.channels), n = static_cast<int>(candidates.size());
+  const bool use_fine = reads_fine_rows(net, map.channels, fine ? fine->channels : 0, "view model");
+  const int dim = net.config().input_dim, n = static_cast<int>(candidates.size());
   models::Tensor rows({n, dim});
   for (int i = 0; i < n; ++i) {
     const sim::Candidate& c = candidates[static_cast<size_t>(i)];
-    view_row(map, c.heading, c.elevation, c.distance, rows.data.data() + static_cast<size_t>(i) * dim);
+    float* row = rows.data.data() + static_cast<size_t>(i) * dim;
+    if (use_fine) view_row(map, *fine, c.heading, c.elevation, c.distance, row);
+    else view_row(map, c.heading, c.elevation, c.distance, row);
   }
   const models::Tensor p = net.probabilities(rows);
   std::vector<ClassDistribution> out;
@@ -37,10 +49,7 @@ LearnedPerception::LearnedPerception(std::shared_ptr<const models::RoomClassifie
   if (same_room_->config().appearance_dim != 0 && same_room_->config().appearance_dim != kAppearanceDim)
     throw models::Error(label_, "the same-room classifier compares " + std::to_string(same_room_->config().appearance_dim) +
                                     " colour numbers per camera, the perception gives " + std::to_string(kAppearanceDim));
-  if (views_net_->config().input_dim != view_row_dim(classifier_->feature_dim()))
-    throw models::Error(label_, "the view model reads rows of " + std::to_string(views_net_->config().input_dim) +
-                                    " values, the room classifier's feature map gives " +
-                                    std::to_string(view_row_dim(classifier_->feature_dim())));
+  reads_fine_rows(*views_net_, classifier_->feature_dim(), classifier_->config().fine_dim(), label_);
 }
 
 std::pair<int, int> LearnedPerception::panorama_size() const {
@@ -58,8 +67,9 @@ LearnedPerception::Made LearnedPerception::make(const sim::Observation& o) const
                                         std::to_string(pano.width) + "x" + std::to_string(pano.height));
   RoomClassification c = classify_panorama(*classifier_, pano);
   Made made;
-  made.views = classify_views(*views_net_, c.map, o.candidates);
-  c.map = {};  // the views are made; the map is not kept
+  made.views = classify_views(*views_net_, c.map, o.candidates, &c.fine_map);
+  c.map = {};  // the views are made; the maps are not kept
+  c.fine_map = {};
   made.camera = std::make_shared<const RoomClassification>(std::move(c));
 
   const auto entry_bytes = [&] { return key.first.size() + key.second.size() + 96; };  // a map node, roughly

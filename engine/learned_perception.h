@@ -77,8 +77,14 @@ class LearnedPerception final : public Perception {
 };
 
 /// @brief The views of `map`'s candidates as region-code distributions (one row per candidate).
+/// A net whose input width is a fine row's (engine/view_features.h) also reads `fine`.
+/// @throws models::Error when the net reads neither layout of these maps
 std::vector<ClassDistribution> classify_views(const models::ViewNet& net, const FeatureMap& map,
-                                              const std::vector<sim::Candidate>& candidates);
+                                              const std::vector<sim::Candidate>& candidates, const FeatureMap* fine = nullptr);
+
+/// @brief True when `net` reads fine rows of a classifier with feature widths F and F'
+/// (false: coarse rows). @throws models::Error when it reads neither.
+bool reads_fine_rows(const models::ViewNet& net, int feature_dim, int fine_dim, const std::string& where);
 
 /// @brief Loads the three networks; the implementation's name says which files.
 /// @throws models::Error "<file>: <what>" on a missing or corrupt weight file, or one trained on

@@ -105,21 +105,27 @@ char argmax_code(const ClassDistribution& p) {
   return sim::kRegionCodes[std::max_element(p.begin(), p.end()) - p.begin()].code;
 }
 
-ClassDistribution OraclePerception::classify_view(const OracleQuery& q, int to) const {
-  const auto& g = q.truth->nav();
-  const int from = q.viewpoint;
+std::vector<std::pair<int, double>> view_cone(const sim::NavGraph& g, int from, int to) {
   const Eigen::Vector3d here = g.viewpoints[from].position;
   const Eigen::Vector3d dir = (g.viewpoints[to].position - here).normalized();
   const double cos_sector = std::cos(30.0 * M_PI / 180.0);
-  ClassDistribution p(N, 0.0);
-  double total = 0.0;
+  std::vector<std::pair<int, double>> cone;
   for (int u = 0; u < g.size(); ++u) {
     if (u == from || !g.viewpoints[u].included || g.viewpoints[u].region_index < 0) continue;
     if (u != to && !g.visible[from][u]) continue;
     const Eigen::Vector3d d = g.viewpoints[u].position - here;
     const double len = d.norm();
     if (u != to && (len < 1e-6 || d.dot(dir) / len < cos_sector)) continue;
-    const double w = 1.0 / (1.0 + len);
+    cone.emplace_back(u, 1.0 / (1.0 + len));
+  }
+  return cone;
+}
+
+ClassDistribution OraclePerception::classify_view(const OracleQuery& q, int to) const {
+  const int from = q.viewpoint;
+  ClassDistribution p(N, 0.0);
+  double total = 0.0;
+  for (const auto& [u, w] : view_cone(q.truth->nav(), from, to)) {
     const ClassDistribution q2 = observe(q, u, from);
     for (int k = 0; k < N; ++k) p[k] += w * q2[k];
     total += w;

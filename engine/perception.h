@@ -88,6 +88,13 @@ class Perception {
   virtual std::pair<int, int> panorama_size() const = 0;
 };
 
+/// @brief Ground truth: what the view from viewpoint `from` towards its candidate `to` shows —
+/// the labelled, included viewpoints in line of sight (`visible`) within ±30° of the candidate's
+/// heading, each weighted by 1 / (1 + distance), `to` itself always included. Read only by the
+/// oracles' views (OraclePerception::classify_view) and by the view model's training targets
+/// (`train view --target cone`), never by a learned slot.
+std::vector<std::pair<int, double>> view_cone(const sim::NavGraph& g, int from, int to);
+
 /// @brief An oracle perception slot (P*, P~): reads the ground truth through the query.
 class OraclePerception {
  public:

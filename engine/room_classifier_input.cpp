@@ -102,6 +102,7 @@ std::vector<RoomClassification> classify_panoramas(const models::RoomClassifier&
     res[i].feature.assign(out.features.data.begin() + static_cast<long>(i * F),
                           out.features.data.begin() + static_cast<long>((i + 1) * F));
     res[i].map = feature_map_of(out.map, static_cast<int>(i));
+    if (out.fine_map.rank() == 4) res[i].fine_map = feature_map_of(out.fine_map, static_cast<int>(i));
     res[i].appearance = panorama_appearance(batch, static_cast<int>(i));
   }
   return res;

@@ -54,6 +54,7 @@ struct RoomClassification {
   std::vector<float> feature;      //!< [F] penultimate activations (the camera node feature)
   std::vector<float> appearance;   //!< [kAppearanceDim] panorama_appearance of the input
   FeatureMap map;                  //!< what `feature` averages: the views towards candidates read it
+  FeatureMap fine_map;             //!< the stage before the last (twice the columns): fine view models read it
 };
 
 /// @brief Image `i`'s map of a forward pass's `map` [N, F, h, w].

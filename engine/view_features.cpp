@@ -35,12 +35,25 @@ void pool(const FeatureMap& m, const std::vector<double>& w, int y0, int y1, flo
   }
 }
 
-}  // namespace
-
-void view_row(const FeatureMap& m, double heading, double elevation, double distance, float* row) {
+void check_map(const FeatureMap& m) {
   if (m.channels < 1 || m.rows < 2 || m.cols < 1 || m.data.size() != static_cast<size_t>(m.channels) * m.rows * m.cols)
     throw models::Error("view features", "feature map " + std::to_string(m.channels) + "x" + std::to_string(m.rows) + "x" +
                                              std::to_string(m.cols) + " needs at least 2 rows and matching data");
+}
+
+}  // namespace
+
+void view_row(const FeatureMap& m, const FeatureMap& fine, double heading, double elevation, double distance, float* row) {
+  view_row(m, heading, elevation, distance, row);
+  check_map(fine);
+  const std::vector<double> w = column_weights(fine.cols, heading, kViewFineSigmaDeg);
+  float* out = row + view_row_dim(m.channels);
+  pool(fine, w, 0, fine.rows / 2, out);
+  pool(fine, w, fine.rows / 2, fine.rows, out + fine.channels);
+}
+
+void view_row(const FeatureMap& m, double heading, double elevation, double distance, float* row) {
+  check_map(m);
   if (!std::isfinite(heading) || !std::isfinite(elevation) || !std::isfinite(distance))
     throw models::Error("view features", "candidate heading, elevation and distance must be finite");
   const int F = m.channels, half = m.rows / 2;

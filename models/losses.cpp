@@ -3,6 +3,8 @@
 #include <cassert>
 #include <cmath>
 
+#include "models/error.h"
+
 namespace toponav::models {
 namespace {
 
@@ -50,6 +52,25 @@ Var cross_entropy(const Var& logits, const std::vector<int>& labels, const std::
                          g(n, c) += static_cast<float>(k * (p(n, c) - (c == labels[static_cast<size_t>(n)])));
                      }
                    });
+}
+
+Var soft_cross_entropy(const Var& logits, const Tensor& targets) {
+  const Eigen::MatrixXd p = softmax(logits->value);
+  if (targets.rank() != 2 || targets.dim(0) != p.rows() || targets.dim(1) != p.cols())
+    throw Error("soft cross-entropy", "targets are " + shape_string(targets.shape) + " for logits " + shape_string(logits->value.shape));
+  const int n = static_cast<int>(p.rows()), c = static_cast<int>(p.cols());
+  double loss = 0.0;
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < c; ++k) {
+      const double t = targets.data[static_cast<size_t>(i) * c + k];
+      if (t > 0.0) loss -= t * std::log(p(i, k));
+    }
+  return make_node(Tensor::from({1}, {static_cast<float>(loss / n)}), {logits}, [p, targets, n, c](Node& self) {
+    auto g = self.parents[0]->grad_buffer().mat();
+    const double k = self.grad[0] / n;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < c; ++j) g(i, j) += static_cast<float>(k * (p(i, j) - targets.data[static_cast<size_t>(i) * c + j]));
+  });
 }
 
 Var focal_loss(const Var& logits, const std::vector<int>& labels, float gamma, const std::vector<float>& class_weights) {

@@ -18,6 +18,10 @@ Var focal_loss(const Var& logits, const std::vector<int>& labels, float gamma,
                const std::vector<float>& class_weights = {});
 
 /// Mean binary cross-entropy of sigmoid(logits) against targets in [0, 1] (same element count).
+/// Mean over the rows of −Σ_c t_c log softmax(logits)_c, targets [N, C] with rows summing to 1
+/// (a soft label); the gradient is softmax − t. @throws Error on a shape mismatch.
+Var soft_cross_entropy(const Var& logits, const Tensor& targets);
+
 Var binary_cross_entropy(const Var& logits, const std::vector<float>& targets);
 
 /// −log Σ_k α_k Π_e θ_{k,e}^{y_e} (1 − θ_{k,e})^{1 − y_e} for one graph's new edges, with

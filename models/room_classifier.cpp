@@ -120,10 +120,11 @@ NamedParams RoomClassifier::params() const {
   return p;
 }
 
-Var RoomClassifier::map_eval(const Var& x) const {
+Var RoomClassifier::map_eval(const Var& x, Var* before_last) const {
   Var h = x;
   for (size_t i = 0; i < convs_.size(); ++i) {
     h = relu(norms_[i].eval(convs_[i](h)));
+    if (before_last && i + 2 == convs_.size()) *before_last = h;
     if (i + 1 < convs_.size()) h = max_pool2d(h, 2, 2);
   }
   return h;
@@ -133,10 +134,11 @@ RoomClassifierOutput RoomClassifier::forward(const Tensor& images) const {
   if (images.rank() != 4 || images.dim(1) != 3 || images.dim(2) != config_.height || images.dim(3) != config_.width)
     throw Error("room classifier", "input has shape " + shape_string(images.shape) + ", expected [N, 3, " +
                                        std::to_string(config_.height) + ", " + std::to_string(config_.width) + "]");
-  const Var map = map_eval(constant(images));
+  Var fine;
+  const Var map = map_eval(constant(images), &fine);
   const Var f = global_avg_pool(map);
   const Var logits = head_(f);
-  return {logits->value, f->value, map->value};
+  return {logits->value, f->value, map->value, fine ? fine->value : Tensor()};
 }
 
 RoomClassifier::Graph RoomClassifier::forward_train(const Var& images) {

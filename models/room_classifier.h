@@ -41,6 +41,8 @@ struct RoomClassifierConfig {
 
   int num_classes() const { return static_cast<int>(classes.size()); }
   int feature_dim() const { return channels.empty() ? 0 : channels.back(); }  //!< F
+  /// F': channels of RoomClassifierOutput::fine_map (0 for a one-stage net).
+  int fine_dim() const { return channels.size() < 2 ? 0 : channels[channels.size() - 2]; }
 };
 
 /// @brief Outputs of a forward pass over N images.
@@ -49,6 +51,8 @@ struct RoomClassifierOutput {
   Tensor features;  //!< [N, F], F = config().feature_dim(): the camera node feature
   Tensor map;       //!< [N, F, h, w]: the last stage's activations before the average pool
                     //!< (column j looks along the panorama's columns j·W/w … (j+1)·W/w)
+  Tensor fine_map;  //!< [N, F', 2h, 2w]: the stage before the last, before its max pool (empty
+                    //!< for a one-stage net): twice the angular resolution of `map`
 };
 
 /// @brief Input pixel normalisation: value = (byte / 255 − kInputMean) / kInputScale, per channel.
@@ -89,7 +93,9 @@ class RoomClassifier {
   NamedParams params() const;
 
  private:
-  Var map_eval(const Var& x) const;  //!< the last stage's activations (eval mode)
+  /// The last stage's activations (eval mode); `before_last`, when given, receives the stage
+  /// before the last's activations before its pool.
+  Var map_eval(const Var& x, Var* before_last = nullptr) const;
   RoomClassifierConfig config_;
   std::vector<Conv2d> convs_;
   std::vector<BatchNorm> norms_;

@@ -153,6 +153,10 @@ ViewNet train_view_net(const ViewSet& data, ViewNetConfig config, const ViewTrai
                                      " labels, expected width " + std::to_string(config.input_dim));
   for (int l : data.labels)
     if (l < 0 || l >= config.num_classes()) throw Error("view training", "label " + std::to_string(l) + " is not a class");
+  const bool soft = !data.targets.data.empty();
+  if (soft && (data.targets.rank() != 2 || data.targets.dim(0) != data.size() || data.targets.dim(1) != config.num_classes()))
+    throw Error("view training", "targets are " + shape_string(data.targets.shape) + ", expected [" + std::to_string(data.size()) +
+                                     ", " + std::to_string(config.num_classes()) + "]");
   Rng rng(opt.seed);
   ViewNet net(std::move(config), rng);
   net.set_normalisation(data.rows);
@@ -165,15 +169,17 @@ ViewNet train_view_net(const ViewSet& data, ViewNetConfig config, const ViewTrai
     double total = 0.0;
     for (size_t start = 0; start < order.size(); start += static_cast<size_t>(opt.batch)) {
       const size_t n = std::min(order.size() - start, static_cast<size_t>(opt.batch));
-      Tensor x({static_cast<int>(n), d});
+      const int nc = net.config().num_classes();
+      Tensor x({static_cast<int>(n), d}), t(soft ? Shape{static_cast<int>(n), nc} : Shape{0});
       std::vector<int> y(n);
       for (size_t k = 0; k < n; ++k) {
         const size_t r = order[start + k];
         std::copy_n(data.rows.data.begin() + static_cast<long>(r * d), d, x.data.begin() + static_cast<long>(k * d));
+        if (soft) std::copy_n(data.targets.data.begin() + static_cast<long>(r * nc), nc, t.data.begin() + static_cast<long>(k * nc));
         y[k] = data.labels[r];
       }
       adam.zero_grad();
-      const Var loss = cross_entropy(net.logits(x), y);
+      const Var loss = soft ? soft_cross_entropy(net.logits(x), t) : cross_entropy(net.logits(x), y);
       backward(loss);
       adam.step();
       total += static_cast<double>(loss->value[0]) * static_cast<double>(n);

@@ -30,6 +30,7 @@ struct ViewNetConfig {
 struct ViewSet {
   Tensor rows;              //!< [N, input_dim]
   std::vector<int> labels;  //!< [N] index into the classes
+  Tensor targets;           //!< [N, C] soft targets, rows summing to 1 (empty: train on the labels)
   int size() const { return static_cast<int>(labels.size()); }
 };
 
@@ -77,7 +78,8 @@ struct ViewTraining {
   uint64_t seed = 0;  //!< initialisation and row order
 };
 
-/// @brief Trains with cross-entropy; `progress(epoch, mean_loss)` after every epoch.
+/// @brief Trains with cross-entropy against the labels, or against the soft targets when the set
+/// has them (models::soft_cross_entropy); `progress(epoch, mean_loss)` after every epoch.
 /// Deterministic given the seed. @throws Error on an empty set or mismatched shapes.
 ViewNet train_view_net(const ViewSet& data, ViewNetConfig config, const ViewTraining& opt,
                        std::vector<float>* loss_curve = nullptr, const std::function<void(int, float)>& progress = {});

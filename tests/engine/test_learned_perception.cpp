@@ -307,3 +307,38 @@ TEST(LearnedPerception, ViewModelOfAnotherClassifierIsRefusedInOneLine) {
   v.save(res / "view.tnw");
   EXPECT_NO_THROW(load_learned_perception(res / "rc.tnw", res / "sr.tnw", res / "view.tnw"));
 }
+
+TEST(LearnedPerception, AFineViewModelReadsTheFinerMapAndAWrongWidthIsRefused) {
+  const auto b = generated();
+  sim::SimulatorConfig sc;
+  sc.render = false;
+  sc.world_panorama = true;
+  sim::Simulator w(b, sc);
+  const sim::Observation o = w.reset({b->nav.viewpoints[0].id, 0.0});
+  ASSERT_FALSE(o.candidates.empty());
+  auto cnn = std::make_shared<const models::RoomClassifier>(tiny_cnn_config(), 7);
+  models::Rng rng(3);
+  models::SameRoomConfig src;
+  src.feature_dim = cnn->feature_dim();
+  src.hidden = {16, 8, 4};
+  auto mlp = std::make_shared<const models::SameRoomNet>(src, rng);
+  models::ViewNetConfig vc;
+  vc.input_dim = view_row_dim(cnn->feature_dim(), cnn->config().fine_dim());
+  vc.hidden = {8};
+  vc.classes = cnn->classes();
+  auto fine_net = std::make_shared<const models::ViewNet>(vc, rng);
+  const LearnedPerception p(cnn, mlp, fine_net, "learned (fine views)");
+  const RoomClassification rc = classify_panorama(*cnn, o.world_panorama->get());
+  ASSERT_EQ(rc.fine_map.cols, 2 * rc.map.cols);
+  const std::vector<ClassDistribution> expect = classify_views(*fine_net, rc.map, o.candidates, &rc.fine_map);
+  for (size_t i = 0; i < o.candidates.size(); ++i) EXPECT_EQ(p.view(o, o.candidates[i]), expect[i]);
+  EXPECT_THROW(classify_views(*fine_net, rc.map, o.candidates), models::Error);  // no fine map given
+  vc.input_dim += 1;
+  auto odd = std::make_shared<const models::ViewNet>(vc, rng);
+  try {
+    LearnedPerception bad(cnn, mlp, odd, "learned (odd views)");
+    FAIL() << "a view model of another width was accepted";
+  } catch (const models::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("reads rows of"), std::string::npos) << e.what();
+  }
+}

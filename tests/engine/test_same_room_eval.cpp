@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "engine/perception.h"
 #include "engine/same_room_eval.h"
 #include "engine/view_data.h"
 #include "engine/view_features.h"
@@ -102,4 +103,69 @@ TEST(ViewData, EveryLabelledNeighbourIsARowWithItsOwnType) {
     ++row;
   }
   EXPECT_GT(row, 0u);
+}
+
+// Fine rows are the coarse row followed by the fine map's pools, and cone targets are the
+// oracles' view cone over the classes (engine::view_cone), counted here from the graph.
+TEST(ViewData, FineRowsAndConeTargets) {
+  const fs::path dir = fs::path(TOPONAV_TEST_OUTPUT) / "view_data_fine";
+  fs::remove_all(dir);
+  ASSERT_EQ(test::run_toponav("view_data_fine", "gen --split train --count 1 --seed 2 --quiet --out " + (dir / "b").string()).code, 0);
+  const std::vector<fs::path> dirs = sim::list_building_folders(dir / "b");
+  const models::RoomClassifier cnn = tiny_classifier();
+  ASSERT_GT(cnn.config().fine_dim(), 0);
+  const engine::PanoramaSet ps = engine::render_panorama_set(dirs, tiny_set_config());
+  const std::string classes = cnn.classes();
+  const engine::ViewSamples coarse = engine::view_samples(cnn, ps, dirs, classes);
+  engine::ViewSampleOptions o;
+  o.fine = true;
+  o.cone = true;
+  const engine::ViewSamples v = engine::view_samples(cnn, ps, dirs, classes, o);
+  ASSERT_EQ(v.set.labels, coarse.set.labels);
+  const int F = cnn.feature_dim(), Ff = cnn.config().fine_dim(), dim = engine::view_row_dim(F), n = v.set.size();
+  ASSERT_EQ(v.set.rows.dim(1), engine::view_row_dim(F, Ff));
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < dim; ++k) ASSERT_EQ(v.set.rows.mat()(i, k), coarse.set.rows.mat()(i, k)) << i << " " << k;
+  // the fine block of the first panorama's first row, by hand
+  models::Tensor one({1, 3, 16, 32});
+  ps.images.front().write(0, one, 0);
+  const models::RoomClassifierOutput fw = cnn.forward(one);
+  const engine::FeatureMap map = engine::feature_map_of(fw.map, 0), fine = engine::feature_map_of(fw.fine_map, 0);
+  EXPECT_EQ(fine.cols, 2 * map.cols);
+  const sim::Building b = sim::load_building(dirs.front(), false);
+  const int first = *b.nav.find(ps.viewpoint.front());
+  const sim::Viewpoint& here = b.nav.viewpoints[static_cast<size_t>(first)];
+  int j0 = -1;
+  for (int j : b.nav.neighbours(first))
+    if (j0 < 0 && b.nav.viewpoints[static_cast<size_t>(j)].region_index >= 0 &&
+        classes.find(b.nav.viewpoints[static_cast<size_t>(j)].region_code) != std::string::npos)
+      j0 = j;
+  ASSERT_GE(j0, 0);
+  const Eigen::Vector3d d = b.nav.viewpoints[static_cast<size_t>(j0)].position - here.position;
+  std::vector<float> expect(static_cast<size_t>(engine::view_row_dim(F, Ff)));
+  engine::view_row(map, fine, sim::heading_between(here.position, b.nav.viewpoints[static_cast<size_t>(j0)].position),
+                   std::atan2(d.z(), std::hypot(d.x(), d.y())), d.norm(), expect.data());
+  for (size_t k = 0; k < expect.size(); ++k) EXPECT_NEAR(v.set.rows.mat()(0, static_cast<int>(k)), expect[k], 1e-5) << k;
+  // targets: rows sum to 1, the candidate's own type always carries weight, and the first row's
+  // target is the cone's weights over the classes
+  ASSERT_EQ(v.set.targets.dim(0), n);
+  ASSERT_EQ(v.set.targets.dim(1), static_cast<int>(classes.size()));
+  int mixed = 0;
+  for (int i = 0; i < n; ++i) {
+    double sum = 0.0;
+    for (int k = 0; k < v.set.targets.dim(1); ++k) sum += v.set.targets.mat()(i, k);
+    EXPECT_NEAR(sum, 1.0, 1e-5) << i;
+    EXPECT_GT(v.set.targets.mat()(i, v.set.labels[static_cast<size_t>(i)]), 0.0f) << i;
+    mixed += v.set.targets.mat()(i, v.set.labels[static_cast<size_t>(i)]) < 0.999f;
+  }
+  EXPECT_GT(mixed, 0) << "some views show more than the candidate's own type";
+  std::vector<double> want(classes.size(), 0.0);
+  double total = 0.0;
+  for (const auto& [u, w] : engine::view_cone(b.nav, first, j0)) {
+    const size_t k = classes.find(b.nav.viewpoints[static_cast<size_t>(u)].region_code);
+    if (k == std::string::npos) continue;
+    want[k] += w;
+    total += w;
+  }
+  for (size_t k = 0; k < want.size(); ++k) EXPECT_NEAR(v.set.targets.mat()(0, static_cast<int>(k)), want[k] / total, 1e-5) << k;
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "models/conv.h"
+#include "models/error.h"
 #include "models/layers.h"
 #include "models/losses.h"
 #include "tests/models/grad_check.h"
@@ -182,4 +183,26 @@ TEST(ModelsLosses, MixtureOfBernoulliEqualsDirectSum) {
   const Tensor one = randn({3, 1}, 38);
   EXPECT_NEAR(mixture_bernoulli_nll(constant(Tensor({1})), constant(one), y)->value[0],
               3.0 * binary_cross_entropy(constant(one), y)->value[0], 1e-5);
+}
+
+TEST(ModelsLosses, SoftCrossEntropyByHandItsGradientAndOneHotTargetsAreCrossEntropy) {
+  // logits (0, ln 3) → p = (1/4, 3/4); target (0.5, 0.5): −(0.5 ln ¼ + 0.5 ln ¾).
+  const Var z = constant(Tensor::from({1, 2}, {0.0f, std::log(3.0f)}));
+  EXPECT_NEAR(soft_cross_entropy(z, Tensor::from({1, 2}, {0.5f, 0.5f}))->value[0], -0.5 * (std::log(0.25) + std::log(0.75)), 1e-6);
+  const Var w = parameter(randn({4, 3}, 38, 1.5));
+  const Tensor t = Tensor::from({4, 3}, {0.2f, 0.3f, 0.5f, 1, 0, 0, 0, 0.6f, 0.4f, 0.1f, 0.1f, 0.8f});
+  check_gradients([&] { return soft_cross_entropy(w, t); }, {w}, "soft cross-entropy");
+  const std::vector<int> y{0, 2, 1, 2};
+  Tensor one_hot({4, 3});
+  for (int i = 0; i < 4; ++i) one_hot.mat()(i, y[static_cast<size_t>(i)]) = 1.0f;
+  w->grad = Tensor();  // the check above leaves its gradients
+  const Var hard = cross_entropy(w, y);
+  backward(hard);
+  const Tensor g = w->grad;
+  w->grad = Tensor();
+  const Var soft = soft_cross_entropy(w, one_hot);
+  backward(soft);
+  EXPECT_NEAR(soft->value[0], hard->value[0], 1e-6);
+  for (size_t i = 0; i < g.size(); ++i) EXPECT_NEAR(w->grad[i], g[i], 1e-7) << i;
+  EXPECT_THROW(soft_cross_entropy(w, Tensor({4, 2})), Error);
 }
