@@ -40,9 +40,9 @@ $T train localizer --buildings "$S/train" --out resources/models/same_room.tnw -
 localizer_done=$(date +%s)
 # The view model on the feature maps of train buildings the classifier never saw (train split,
 # seed 1), so its inputs look like the ones it meets on new buildings (docs/perception.md).
-$T gen --split train --count 120 --seed 1 --quiet --out "$S/view_train"
+$T gen --split train --count 360 --seed 1 --quiet --out "$S/view_train"
 $T train view --buildings "$S/view_train" --out resources/models/view.tnw --cache "$S/cache" \
-  --classifier resources/models/room_classifier.tnw --seed 0 --quiet
+  --classifier resources/models/room_classifier.tnw --seed 0 --fine --target cone --quiet
 view_s=$(( $(date +%s) - localizer_done ))
 total=$(( $(date +%s) - start ))
 localizer_s=$(( localizer_done - perception_done ))
