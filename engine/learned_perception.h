@@ -9,9 +9,9 @@
 /// sim::SimulatorConfig::world_panorama), so a viewpoint always gives the same output whatever
 /// the agent's heading (a revisit adds no evidence; docs/engine.md). The view towards a candidate
 /// is the view model (models/view_net.h) on the classifier's feature map of that panorama pooled
-/// around the candidate's heading (engine/view_features.h), trained on views labelled with the
-/// room type of the candidate's viewpoint: it names where the candidate leads, not the room the
-/// agent stands in. One classifier pass per viewpoint serves the camera and all its views.
+/// around the candidate's heading (engine/view_features.h), trained on what the view towards a
+/// candidate shows (its viewpoint's room type, or the types of its view cone): it names where the
+/// candidate leads, not the room the agent stands in. One classifier pass per viewpoint serves the camera and all its views.
 #include <filesystem>
 #include <map>
 #include <memory>

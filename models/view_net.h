@@ -4,7 +4,8 @@
 /// agent sees towards it (engine/view_features.h makes the input rows from the room
 /// classifier's feature map). Its softmax is the candidate feature u_i of the navigator and the
 /// rules (the paper's Navigation section). Trained with cross-entropy on views labelled with the
-/// room type of the candidate's viewpoint (docs/perception.md, "Views towards candidates").
+/// room type of the candidate's viewpoint, or against soft targets (the types its view cone
+/// shows; docs/perception.md, "Views towards candidates" and "Finer views").
 #include <cstdint>
 #include <filesystem>
 #include <functional>
