@@ -62,6 +62,15 @@ std::shared_ptr<const LearnedPerception> tiny_perception(size_t memo_bytes = Lea
   return std::make_shared<const LearnedPerception>(cnn, mlp, tiny_view_net(*cnn, rng), "learned (test nets)", memo_bytes);
 }
 
+/// The observation at viewpoint 0 of `b`, with its world-aligned panorama and no render.
+sim::Observation first_observation(const std::shared_ptr<const sim::Building>& b) {
+  sim::SimulatorConfig sc;
+  sc.render = false;
+  sc.world_panorama = true;
+  sim::Simulator w(b, sc);
+  return w.reset({b->nav.viewpoints[0].id, 0.0});
+}
+
 Episode episode_to(const sim::Building& b, char goal) {
   int start = 0;
   while (b.nav.viewpoints[start].region_code == goal) ++start;
@@ -212,11 +221,7 @@ TEST(LearnedPerception, ABoundedMemoGivesTheSameOutputsOnAnyNumberOfThreads) {
 TEST(LearnedPerception, ViewsAreTheViewModelOnTheCameraMap) {
   const auto b = generated();
   const auto p = tiny_perception();
-  sim::SimulatorConfig sc;
-  sc.render = false;
-  sc.world_panorama = true;
-  sim::Simulator w(b, sc);
-  const sim::Observation o = w.reset({b->nav.viewpoints[0].id, 0.0});
+  const sim::Observation o = first_observation(b);
   ASSERT_FALSE(o.candidates.empty());
   // the same numbers by hand: classifier map of the panorama -> view row -> view model
   auto cnn = std::make_shared<const models::RoomClassifier>(tiny_cnn_config(), 7);
@@ -310,11 +315,7 @@ TEST(LearnedPerception, ViewModelOfAnotherClassifierIsRefusedInOneLine) {
 
 TEST(LearnedPerception, AFineViewModelReadsTheFinerMapAndAWrongWidthIsRefused) {
   const auto b = generated();
-  sim::SimulatorConfig sc;
-  sc.render = false;
-  sc.world_panorama = true;
-  sim::Simulator w(b, sc);
-  const sim::Observation o = w.reset({b->nav.viewpoints[0].id, 0.0});
+  const sim::Observation o = first_observation(b);
   ASSERT_FALSE(o.candidates.empty());
   auto cnn = std::make_shared<const models::RoomClassifier>(tiny_cnn_config(), 7);
   models::Rng rng(3);
