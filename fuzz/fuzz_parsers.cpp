@@ -22,6 +22,8 @@
 #include "engine/results_io.h"
 #include "engine/trace.h"
 #include "engine/type_markov.h"
+#include "models/same_room.h"
+#include "models/view_net.h"
 #include "models/weights_io.h"
 #include "sim/building_io.h"
 #include "sim/import/mesh_import.h"
@@ -107,6 +109,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     std::memcpy(&fixed[size - 4], &crc, 4);
     write(d / "w.tnw", reinterpret_cast<const uint8_t*>(fixed.data()), size);
     parse([&] { models::read_weights(d / "w.tnw"); });
+    // the loaders that build a network from the file's own architecture numbers
+    parse([&] { models::SameRoomNet::load(d / "w.tnw"); });
+    parse([&] { models::ViewNet::load(d / "w.tnw"); });
   }
 #elif defined(TOPONAV_FUZZ_REGIONS)
   write(d / "regions.json", data, size);

@@ -184,6 +184,9 @@ SameRoomNet SameRoomNet::load(const std::filesystem::path& path) {
   c.appearance_dim = v2 ? static_cast<int>(m[4]) : 0;
   c.hidden.clear();
   for (size_t i = head; i < m.size(); ++i) c.hidden.push_back(static_cast<int>(m[i]));
+  std::vector<double> widths;
+  for (int s : layer_sizes(c)) widths.push_back(s);
+  check_declared_values(file, mlp_parameter_count(widths) + 2.0 * c.feature_dim, path);  // + the standardisation
   const Tensor* source = nullptr;
   for (const auto& [name, t] : file)
     if (name == "features_of") source = &t;

@@ -123,6 +123,9 @@ ViewNet ViewNet::load(const std::filesystem::path& path) {
     if (k < 33 || k > 126) throw bad();
     c.classes.push_back(static_cast<char>(k));
   }
+  std::vector<double> widths;
+  for (int s : layer_sizes(c)) widths.push_back(s);
+  check_declared_values(file, mlp_parameter_count(widths) + 2.0 * c.input_dim, path);  // + the standardisation
   Rng rng(0);
   ViewNet net(c, rng);
   NamedParams p = net.all_params();

@@ -143,6 +143,22 @@ void load_weights(const std::filesystem::path& path, const NamedParams& params) 
   for (const auto& [name, v] : params) v->value.data = by_name[name]->data;
 }
 
+double mlp_parameter_count(const std::vector<double>& widths) {
+  double n = 0.0;
+  for (size_t i = 1; i < widths.size(); ++i) n += widths[i - 1] * widths[i] + widths[i];
+  return n;
+}
+
+void check_declared_values(const NamedTensors& file, double declared, const std::filesystem::path& path) {
+  double held = 0.0;
+  for (const auto& [name, t] : file) held += static_cast<double>(t.size());
+  if (!(declared <= held)) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "its architecture declares %.0f values, the file holds %.0f", declared, held);
+    throw Error(path.string(), buf);
+  }
+}
+
 Tensor checksum_tensor(uint32_t crc) {
   return Tensor::from({2}, {static_cast<float>(crc >> 16), static_cast<float>(crc & 0xffffu)});
 }

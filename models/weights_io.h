@@ -32,6 +32,14 @@ uint32_t weights_checksum(const std::filesystem::path& path);
 /// Reads a weight file into `params`: the file must hold exactly these names with these shapes.
 void load_weights(const std::filesystem::path& path, const NamedParams& params);
 
+/// Number of weights and biases of an MLP of these layer widths (in, hidden..., out), as a double
+/// (so a hostile width cannot overflow it).
+double mlp_parameter_count(const std::vector<double>& widths);
+/// @brief Throws Error ("<path>: ...", one line) when an architecture read from a file's own
+/// numbers declares more values than the file's tensors hold: checked before the network is
+/// built, so a small file cannot make a loader allocate gigabytes.
+void check_declared_values(const NamedTensors& file, double declared, const std::filesystem::path& path);
+
 /// A checksum as a [2] tensor of two exactly representable floats (16 bits each): how a weight
 /// file records the weight file it depends on (e.g. "features_of": the room classifier).
 Tensor checksum_tensor(uint32_t crc);

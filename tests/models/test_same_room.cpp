@@ -288,5 +288,15 @@ TEST(SameRoom, AVersionOneFileLoadsAsANetWithoutAppearance) {
       EXPECT_NE(std::string(e.what()).find("bad.tnw"), std::string::npos) << e.what();
     }
   }
+  // An architecture far larger than the file (widths of 60,000: 3.6e9 weights from a small
+  // file) is refused before any network is built, not allocated.
+  p.front().second = constant(Tensor::from({9}, {2, 6, 1, 5, 0, 3, 60000, 60000, 8}));
+  save_weights(dir / "huge.tnw", p);
+  try {
+    SameRoomNet::load(dir / "huge.tnw");
+    FAIL() << "a net of 60,000-wide layers was built from a small file";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("huge.tnw: its architecture declares"), std::string::npos) << e.what();
+  }
   std::filesystem::remove_all(dir);
 }

@@ -130,6 +130,16 @@ TEST(ViewNet, BadInputAndBadFilesAreOneLineErrors) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("non-finite"), std::string::npos) << e.what();
   }
+  // an architecture far larger than the file: refused before the network is built
+  // ([version 1, input 1e6, 2 classes, 2 hidden of 1e5, codes 'a' 'b']: 1e11 weights)
+  save_weights(d / "huge.tnw", {{"meta", constant(Tensor::from({8}, {1.0f, 1e6f, 2.0f, 2.0f, 1e5f, 1e5f, 97.0f, 98.0f}))},
+                                {"pad", constant(Tensor({1}))}});
+  try {
+    ViewNet::load(d / "huge.tnw");
+    FAIL() << "a net of 1e11 weights was built from a small file";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("huge.tnw: its architecture declares"), std::string::npos) << e.what();
+  }
   std::ofstream(d / "text.tnw") << "not weights";
   EXPECT_THROW(ViewNet::load(d / "text.tnw"), Error);
   EXPECT_THROW(ViewNet::load(d / "missing.tnw"), Error);
