@@ -22,6 +22,7 @@
 #include "engine/results_io.h"
 #include "engine/trace.h"
 #include "engine/type_markov.h"
+#include "models/room_classifier.h"
 #include "models/same_room.h"
 #include "models/view_net.h"
 #include "models/weights_io.h"
@@ -112,6 +113,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     // the loaders that build a network from the file's own architecture numbers
     parse([&] { models::SameRoomNet::load(d / "w.tnw"); });
     parse([&] { models::ViewNet::load(d / "w.tnw"); });
+    parse([&] { models::RoomClassifier::load(d / "w.tnw"); });
   }
 #elif defined(TOPONAV_FUZZ_REGIONS)
   write(d / "regions.json", data, size);

@@ -97,6 +97,9 @@ RoomClassifier RoomClassifier::load(const std::filesystem::path& file) {
   } catch (const Error& e) {
     throw Error(where, e.what());
   }
+  double declared = static_cast<double>(c.feature_dim()) * c.num_classes();  // at least the conv kernels and the head
+  for (size_t i = 0; i < c.channels.size(); ++i) declared += 9.0 * (i ? c.channels[i - 1] : 3) * c.channels[i];
+  check_declared_values(tensors, declared, file);
   RoomClassifier m(c, 0);
   NamedParams all = m.params();
   append(all, "", config_tensors(c, render));

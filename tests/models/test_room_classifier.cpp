@@ -208,3 +208,18 @@ TEST(RoomClassifier, PanoramaAppearanceIsTheMedianColourOfTheFloorAndWallBands) 
   EXPECT_EQ(engine::panorama_appearance(rolled, 0), a);
   EXPECT_THROW(engine::panorama_appearance(rolled, 1), models::Error);
 }
+
+TEST(RoomClassifier, AnArchitectureLargerThanItsFileIsRefusedBeforeItIsBuilt) {
+  // config tensors only, declaring two stages of 30,000 channels (8.1e9 kernel weights)
+  const fs::path f = out_dir() / "huge.tnw";
+  models::save_weights(f, {{"config.input_size", models::constant(models::Tensor::from({2}, {16.0f, 8.0f}))},
+                           {"config.stem_stride", models::constant(models::Tensor::from({1}, {1.0f}))},
+                           {"config.channels", models::constant(models::Tensor::from({2}, {30000.0f, 30000.0f}))},
+                           {"config.classes", models::constant(models::Tensor::from({2}, {97.0f, 98.0f}))}});
+  try {
+    RoomClassifier::load(f);
+    FAIL() << "a classifier of 30,000-channel stages was built from a small file";
+  } catch (const models::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("huge.tnw: its architecture declares"), std::string::npos) << e.what();
+  }
+}
