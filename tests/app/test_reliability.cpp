@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "models/weights_io.h"
 #include "tests/app/cli_run.h"
 
 namespace fs = std::filesystem;
@@ -296,6 +297,11 @@ std::vector<Row> rows() {
        [=](const fs::path& D) {
          write(D / "w.tnw", "not weights\n");
          return eval_cmd(f.buildings, f.episodes, D, "G,P*,M") + " --navigator " + s(D / "w.tnw");
+       }},
+      {"a same-room weight file (valid checksum) whose meta declares 60,000-wide layers", "w.tnw: its architecture declares",
+       [=](const fs::path& D) {
+         toponav::models::save_weights(D / "w.tnw", {{"meta", toponav::models::constant(toponav::models::Tensor::from({9}, {2, 64, 2, 5, 6, 3, 60000, 60000, 8}))}});
+         return "eval-localizer --buildings " + s(f.buildings) + " --weights " + s(D / "w.tnw") + " --out " + s(D / "out.json");
        }},
       {"results: outcomes.json of the wrong type", "outcomes.json: not a JSON array",
        [=](const fs::path& D) {
