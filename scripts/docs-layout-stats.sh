@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Regenerates docs/layout-stats.md: 120 generated train layouts vs the 61 real MP3D train scans.
-# Usage: scripts/docs-layout-stats.sh [MP3D_DIR]   (default: toponav stats' own, ../shared/mp3d)
+# Prints a markdown page: 120 generated train layouts vs the 61 real MP3D train scans. The page
+# holds the real scans' counts (MP3D-derived, research terms), so it goes to standard output and
+# never into the repository; docs/layout.md quotes only the comparison.
+# Usage: scripts/docs-layout-stats.sh [MP3D_DIR] > FILE   (default: toponav stats' own, ../shared/mp3d)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=build/app/toponav
@@ -28,5 +30,4 @@ ref=()
     $B stats --buildings "$tmp/v$s" "${ref[@]}" 2>/dev/null | grep "total variation"
   done
   echo '```'
-} > docs/layout-stats.md
-echo "wrote docs/layout-stats.md"
+}
