@@ -15,8 +15,9 @@ bool reads_fine_rows(const models::ViewNet& net, int feature_dim, int fine_dim, 
   if (w == view_row_dim(feature_dim)) return false;
   if (fine_dim > 0 && w == view_row_dim(feature_dim, fine_dim)) return true;
   throw models::Error(where, "the view model reads rows of " + std::to_string(w) + " values, the room classifier's feature maps give " +
-                                 std::to_string(view_row_dim(feature_dim)) + " (or " + std::to_string(view_row_dim(feature_dim, fine_dim)) +
-                                 " with the finer map)");
+                                 std::to_string(view_row_dim(feature_dim)) +
+                                 (fine_dim > 0 ? " (or " + std::to_string(view_row_dim(feature_dim, fine_dim)) + " with the finer map)"
+                                               : " (no finer map given)"));
 }
 
 std::vector<ClassDistribution> classify_views(const models::ViewNet& net, const FeatureMap& map,

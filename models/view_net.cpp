@@ -164,7 +164,7 @@ ViewNet train_view_net(const ViewSet& data, ViewNetConfig config, const ViewTrai
   ViewNet net(std::move(config), rng);
   net.set_normalisation(data.rows);
   Adam adam(values_of(net.trainable()), {.lr = opt.lr, .weight_decay = opt.weight_decay});
-  const int d = net.config().input_dim;
+  const int d = net.config().input_dim, nc = net.config().num_classes();
   std::vector<size_t> order(static_cast<size_t>(data.size()));
   std::iota(order.begin(), order.end(), size_t{0});
   for (int epoch = 0; epoch < opt.epochs; ++epoch) {
@@ -172,7 +172,6 @@ ViewNet train_view_net(const ViewSet& data, ViewNetConfig config, const ViewTrai
     double total = 0.0;
     for (size_t start = 0; start < order.size(); start += static_cast<size_t>(opt.batch)) {
       const size_t n = std::min(order.size() - start, static_cast<size_t>(opt.batch));
-      const int nc = net.config().num_classes();
       Tensor x({static_cast<int>(n), d}), t(soft ? Shape{static_cast<int>(n), nc} : Shape{0});
       std::vector<int> y(n);
       for (size_t k = 0; k < n; ++k) {

@@ -1,4 +1,5 @@
 // toponav bench: the learned models — training steps, inference of each shipped network.
+#include <array>
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -70,12 +71,14 @@ void bm_same_room_scores(benchmark::State& state) {
   const auto f = resources_dir() / "models" / engine::kSameRoomFile;
   models::Rng rng(0);
   const models::SameRoomNet net = std::filesystem::exists(f) ? models::SameRoomNet::load(f) : models::SameRoomNet({}, rng);
-  std::vector<float> feats(static_cast<size_t>(17 * net.config().feature_dim));
+  const size_t F = static_cast<size_t>(net.config().feature_dim), A = static_cast<size_t>(net.config().appearance_dim);
+  std::vector<float> feats(17 * F), colours(17 * A);  // colours: the shipped net compares them
   for (float& v : feats) v = static_cast<float>(rng.normal());
+  for (float& v : colours) v = static_cast<float>(rng.uniform());
+  auto camera = [&](size_t i, std::array<float, 3> at) { return models::CameraInput{feats.data() + i * F, at, colours.data() + i * A}; };
   std::vector<models::CameraInput> others;
-  for (int i = 1; i <= 16; ++i)
-    others.push_back({feats.data() + static_cast<size_t>(i) * net.config().feature_dim, {float(i), 0.5f * i, 1.5f}});
-  const models::CameraInput here{feats.data(), {0, 0, 1.5f}};
+  for (int i = 1; i <= 16; ++i) others.push_back(camera(static_cast<size_t>(i), {float(i), 0.5f * i, 1.5f}));
+  const models::CameraInput here = camera(0, {0, 0, 1.5f});
   for (auto _ : state) benchmark::DoNotOptimize(net.scores(here, others).data());
   state.counters["pairs/s"] = benchmark::Counter(static_cast<double>(state.iterations() * 16), benchmark::Counter::kIsRate);
 }
@@ -112,10 +115,10 @@ void bm_views_5_candidates(benchmark::State& state, std::shared_ptr<const sim::B
   const models::ViewNet net = std::filesystem::exists(f) ? models::ViewNet::load(f) : models::ViewNet(vc, rng);
   const sim::PanoramaRenderer r(*b);
   const sim::RenderOutput pano = r.render_panorama(b->nav.viewpoints.front().position.cast<float>(), 0.0, 512, 256);
-  const engine::FeatureMap map = engine::classify_panorama(model, pano).map;
+  const engine::RoomClassification c = engine::classify_panorama(model, pano);
   std::vector<sim::Candidate> cands(5);
   for (int i = 0; i < 5; ++i) cands[static_cast<size_t>(i)].heading = 1.2 * i, cands[static_cast<size_t>(i)].distance = 1.0 + i;
-  for (auto _ : state) benchmark::DoNotOptimize(engine::classify_views(net, map, cands).data());
+  for (auto _ : state) benchmark::DoNotOptimize(engine::classify_views(net, c.map, cands, &c.fine_map).data());
   models::set_num_threads(0);
 }
 

@@ -379,3 +379,12 @@ TEST(CliHostile, OutOfRangeNumbersAndFoldersGivenAsFilesAreOneLineErrorsNamingTh
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("--count"), std::string::npos) << r.err;
 }
+
+// Every benchmark of `toponav bench` runs once with the shipped models: a benchmark that no
+// longer fits a retrained file (a same-room net that compares colours, a view model that reads
+// the finer map) aborts here instead of in the next person's measurement.
+TEST(BenchCli, EveryBenchmarkRunsOnceWithTheShippedModels) {
+  const CliRun r = toponav::test::run_toponav("bench_cli", "bench --benchmark_min_time=0.001");
+  if (r.err.find("this build has no benchmarks") != std::string::npos) GTEST_SKIP() << "built without benchmarks";
+  EXPECT_EQ(r.code, 0) << r.err;
+}
