@@ -3,6 +3,7 @@
 // CGGN (unless --predictor names one) and one navigator per learned row, by student forcing —
 // then runs every row on every episode of --eval and writes DIR/table.json, DIR/table.md and
 // the trained weights with their loss curves under DIR/models/.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -62,6 +63,19 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 int experiment_area_goal_rooms(const ExperimentArgs& a) {
   if (a.train.empty() || a.eval.empty()) throw sim::Error("experiment area-goal-rooms", "--train and --eval are required");
   if (a.max_steps < 1) throw sim::Error("--max-steps", "must be at least 1");
+  if (a.epochs + a.improve < 1) throw sim::Error("--epochs", "0 imitation epochs need --improve");
+  std::vector<std::string> order;
+  if (a.rows.empty()) order = area_goal_room_rows();
+  else {
+    std::stringstream list(a.rows);
+    for (std::string row; std::getline(list, row, ',');) {
+      if (std::find(area_goal_room_rows().begin(), area_goal_room_rows().end(), row) == area_goal_room_rows().end())
+        throw sim::Error("--rows", "unknown row '" + row + "'");
+      if (std::find(order.begin(), order.end(), row) != order.end()) throw sim::Error("--rows", "row '" + row + "' twice");
+      order.push_back(row);
+    }
+    if (order.empty()) throw sim::Error("--rows", "no row given");
+  }
   static const toponav::OutputLayout layout{{"table.json"}, {"table.md"}, {"models", true}};
   const fs::path out = toponav::check_output_folder(a.out, layout, a.force);
   const auto t_all = std::chrono::steady_clock::now();
@@ -74,10 +88,12 @@ int experiment_area_goal_rooms(const ExperimentArgs& a) {
   toponav::StagingDir staging(out);
   fs::create_directories(staging.path() / "models");
 
-  // G: the CGGN, trained on --train unless given.
+  // G: the CGGN, trained on --train unless given (or no row needs it).
   std::shared_ptr<const engine::Predictor> predictor;
   std::string predictor_source;
-  if (!a.predictor.empty()) {
+  const bool needs_g = std::any_of(order.begin(), order.end(), [&](const std::string& r) { return row_spec(r, a.map_rule).predictor; });
+  if (!needs_g) {
+  } else if (!a.predictor.empty()) {
     predictor = engine::load_cggn_predictor(a.predictor);
     predictor_source = fs::absolute(a.predictor).string();
   } else {
@@ -98,10 +114,10 @@ int experiment_area_goal_rooms(const ExperimentArgs& a) {
   // Every row trains (when learned) and runs on its own thread: rows share nothing but the
   // read-only graphs, prior and CGGN, and each is seeded alone, so the table is the same for any
   // thread count.
-  const std::vector<std::string>& order = area_goal_room_rows();
   struct RowResult {
     engine::RoomScores scores;
     std::vector<float> curve;
+    engine::RoomImproveLog improve;
     std::optional<models::NavigatorNet> net;
     double train_s = 0.0;
   };
@@ -123,12 +139,28 @@ int experiment_area_goal_rooms(const ExperimentArgs& a) {
       engine::RoomTraining opt;
       opt.seed = a.seed;
       opt.epochs = a.epochs;
+      opt.improve_epochs = a.improve;
+      opt.episodes_per_epoch = a.train_episodes;
+      opt.improve_lr = a.improve_lr;
+      opt.improve_temperature = a.improve_temperature;
       if (a.residual) opt.residual_on = prior;
       const auto t0 = std::chrono::steady_clock::now();
-      r.net.emplace(engine::train_room_navigator(train, spec.graph, rc, opt, &r.curve, [&](int epoch, float loss) {
-        if (!a.quiet) std::fprintf(stderr, "area-goal-rooms: %s epoch %d/%d loss %.3f (%.0f s)\n", row.c_str(), epoch + 1, opt.epochs, loss, seconds_since(t0));
-      }));
+      r.net.emplace(engine::train_room_navigator(
+          train, spec.graph, rc, opt, &r.curve,
+          [&](int epoch, float value) {
+            if (a.quiet) return;
+            if (epoch < opt.epochs)
+              std::fprintf(stderr, "area-goal-rooms: %s epoch %d/%d loss %.3f (%.0f s)\n", row.c_str(), epoch + 1, opt.epochs, value, seconds_since(t0));
+            else
+              std::fprintf(stderr, "area-goal-rooms: %s improvement epoch %d/%d, greedy SR on --train %.1f (%.0f s)\n", row.c_str(),
+                           epoch - opt.epochs + 1, opt.improve_epochs, value, seconds_since(t0));
+          },
+          &r.improve));
       r.train_s = seconds_since(t0);
+      if (!a.quiet)
+        for (size_t k = 0; k < r.improve.greedy_sr.size(); ++k)
+          std::fprintf(stderr, "area-goal-rooms: %s improvement epoch %zu: greedy SR on --train %.1f, with the best action at one step %.1f\n",
+                       row.c_str(), k + 1, r.improve.greedy_sr[k], r.improve.best_sr[k]);
       policy = std::make_unique<engine::LearnedRoomPolicy>(*r.net, false, prior);
     }
     std::vector<engine::RoomRun> runs;
@@ -146,12 +178,17 @@ int experiment_area_goal_rooms(const ExperimentArgs& a) {
     const RowResult& r = results[i];
     if (r.net) {
       r.net->save(staging.path() / "models" / (row + ".tnw"));
-      ui::write_png_atomically(ui::draw_loss_curve({}, r.curve, "navigator " + row + " (student forcing), loss per epoch"),
-                               staging.path() / "models" / (row + "_loss.png"));
+      if (!r.curve.empty())
+        ui::write_png_atomically(ui::draw_loss_curve({}, r.curve, "navigator " + row + " (student forcing), loss per epoch"),
+                                 staging.path() / "models" / (row + "_loss.png"));
+      if (!r.improve.greedy_sr.empty())
+        ui::write_png_atomically(ui::draw_loss_curve({}, r.improve.greedy_sr, "navigator " + row + " (rollout improvement), greedy SR % on --train per epoch"),
+                                 staging.path() / "models" / (row + "_improve.png"));
     }
     const engine::RoomScores& s = r.scores;
     rows[row] = {{"episodes", s.episodes}, {"sr", s.sr}, {"spl", s.spl}};
     notes[row] = spec.what + (spec.kind == RowSpec::kLearned && a.residual ? ", residual on rule_dfs_prior" : "") +
+                 (spec.kind == RowSpec::kLearned && a.improve > 0 ? ", rollout improvement " + std::to_string(a.improve) + " epochs" : "") +
                  (spec.map_rule ? ", M" : "") + (spec.predictor ? ", G = CGGN" : "");
     char line[384];
     std::snprintf(line, sizeof line, "| `%s` | %s | %d | %.1f | %.1f | %.0f |\n", row.c_str(), notes[row].get<std::string>().c_str(), s.episodes, s.sr, s.spl, r.train_s);
@@ -159,8 +196,9 @@ int experiment_area_goal_rooms(const ExperimentArgs& a) {
   }
   nlohmann::json j = {{"experiment", "area-goal-rooms"}, {"train", fs::absolute(a.train).string()},
                       {"eval", fs::absolute(a.eval).string()}, {"seed", a.seed}, {"max_steps", a.max_steps},
-                      {"rows", rows}, {"order", area_goal_room_rows()}, {"rows_what", notes},
+                      {"rows", rows}, {"order", order}, {"rows_what", notes},
                       {"predictor", predictor_source}, {"map_rule", a.map_rule}, {"residual", a.residual},
+                      {"epochs", a.epochs}, {"improve_epochs", a.improve}, {"train_episodes", a.train_episodes},
                       {"note", "unstarred learned rows perceive room types through the noisy oracle (graph-only buildings); starred rows and rule_dfs_prior see true types; SR and SPL in percent, SPL on room hops"},
                       {"seconds", seconds_since(t_all)}};
   sim::write_json_atomically(staging.path() / "table.json", j);

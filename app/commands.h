@@ -145,6 +145,11 @@ struct ExperimentArgs {
   int predictor_iterations = 2000;  //!< area-goal-rooms: CGGN training steps when --predictor is not given
   bool map_rule = false;       //!< area-goal-rooms: the learned rows also apply M
   bool residual = false;       //!< area-goal-rooms: the learned rows correct rule_dfs_prior's scores
+  int improve = 0;             //!< area-goal-rooms: rollout-improvement epochs after the imitation (engine::RoomTraining)
+  float improve_lr = 1e-4f;    //!< area-goal-rooms: their Adam learning rate
+  float improve_temperature = 0.1f;  //!< area-goal-rooms: τ of their targets softmax(return / τ)
+  int train_episodes = 0;      //!< area-goal-rooms: training episodes per epoch (0 = all; else a random subset)
+  std::string rows;            //!< area-goal-rooms: comma-separated subset of the rows ("" = all)
   std::string navigator = "heuristic";  //!< ablation: as eval's --navigator
   std::string predictor;       //!< as eval's --predictor
   uint64_t seed = 0;

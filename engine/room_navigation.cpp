@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "engine/geodesic.h"
+#include "models/losses.h"
 #include "models/ops.h"
 #include "models/optim.h"
 #include "sim/region_codes.h"
@@ -251,7 +252,11 @@ RoomRun run_room_episode(const PredictorGraph& g, const RoomEpisode& e, RoomPoli
           break;
         }
     int action = -1;
-    if (c.sample) {
+    if (static_cast<size_t>(step) < c.forced.size()) {
+      action = c.forced[static_cast<size_t>(step)];
+      if (action < 0 || action >= static_cast<int>(s.size()) || masked[static_cast<size_t>(action)])
+        throw toponav::Error(g.building, "a forced room action is not open");
+    } else if (c.sample) {
       double top = -std::numeric_limits<double>::infinity(), sum = 0.0;
       for (size_t i = 0; i < s.size(); ++i)
         if (!masked[i]) top = std::max(top, s[i]);
@@ -313,12 +318,31 @@ RoomScores score_room_runs(const std::vector<RoomRun>& runs) {
   return s;
 }
 
+double room_reward(const RoomRun& r) { return (r.success ? 1.0 : 0.0) + r.spl; }
+
+namespace {
+
+/// Closed actions leave the softmax (the action taken, or the teacher, stays in).
+std::vector<models::Var> open_logits(std::vector<models::Var> logits, const RoomRun& r, const std::vector<int>& keep) {
+  for (size_t t = 0; t < logits.size(); ++t) {
+    models::Tensor m({1, static_cast<int>(r.masked[t].size())});
+    bool any = false;
+    for (size_t i = 0; i < r.masked[t].size(); ++i)
+      if (r.masked[t][i] && static_cast<int>(i) != keep[t]) m[i] = -1e4f, any = true;
+    if (any) logits[t] = models::add(logits[t], models::constant(std::move(m)));
+  }
+  return logits;
+}
+
+}  // namespace
+
 models::NavigatorNet train_room_navigator(const std::vector<PredictorGraph>& graphs, bool graph_variant,
                                           const RoomRunConfig& run, const RoomTraining& opt, std::vector<float>* curve,
-                                          const std::function<void(int, float)>& progress) {
+                                          const std::function<void(int, float)>& progress, RoomImproveLog* improve) {
   const std::vector<RoomEpisode> episodes = room_episodes(graphs);
   if (episodes.empty()) throw toponav::Error("train navigator", "the training graphs give no room episode");
-  if (opt.epochs < 1 || opt.batch < 1) throw toponav::Error("train navigator", "epochs and batch must be at least 1");
+  if (opt.epochs < 0 || opt.improve_epochs < 0 || opt.epochs + opt.improve_epochs < 1 || opt.batch < 1)
+    throw toponav::Error("train navigator", "some epochs and a batch of at least 1 are needed");
   models::Rng rng(opt.seed);
   models::NavigatorConfig nc = navigator_config(graph_variant);
   nc.residual = opt.residual_on != nullptr;
@@ -340,15 +364,7 @@ models::NavigatorNet train_room_navigator(const std::vector<PredictorGraph>& gra
         const RoomEpisode& e = episodes[order[k]];
         LearnedRoomPolicy policy(net, true, opt.residual_on);
         const RoomRun r = run_room_episode(graphs[static_cast<size_t>(e.graph)], e, policy, rc);
-        std::vector<models::Var> logits = policy.logits();
-        for (size_t t = 0; t < logits.size(); ++t) {  // closed actions leave the softmax
-          models::Tensor m({1, static_cast<int>(r.masked[t].size())});
-          bool any = false;
-          for (size_t i = 0; i < r.masked[t].size(); ++i)
-            if (r.masked[t][i] && static_cast<int>(i) != r.open_teacher[t]) m[i] = -1e4f, any = true;
-          if (any) logits[t] = models::add(logits[t], models::constant(std::move(m)));
-        }
-        const models::Var loss = models::episode_loss(logits, r.open_teacher);
+        const models::Var loss = models::episode_loss(open_logits(policy.logits(), r, r.open_teacher), r.open_teacher);
         total += static_cast<double>(loss->value[0]);
         models::backward(models::scale(loss, 1.0f / static_cast<float>(end - start)));
       }
@@ -358,6 +374,73 @@ models::NavigatorNet train_room_navigator(const std::vector<PredictorGraph>& gra
     const float mean = static_cast<float>(total / static_cast<double>(n));
     if (curve) curve->push_back(mean);
     if (progress) progress(epoch, mean);
+  }
+  if (opt.improve_epochs > 0) {
+    models::Adam adam2(values_of(net.trainable()), {.lr = opt.improve_lr});
+    const double tau = static_cast<double>(opt.improve_temperature);
+    for (int epoch = 0; epoch < opt.improve_epochs; ++epoch) {
+      for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[static_cast<size_t>(rng.index(static_cast<int>(i)))]);
+      const size_t n = opt.episodes_per_epoch > 0 ? std::min(order.size(), static_cast<size_t>(opt.episodes_per_epoch)) : order.size();
+      RoomRunConfig rc = run;
+      rc.seed = run.seed * 1000003ull + static_cast<uint64_t>(opt.epochs + epoch);
+      double greedy_successes = 0.0, best_successes = 0.0;
+      for (size_t start = 0; start < n; start += static_cast<size_t>(opt.batch)) {
+        const size_t end = std::min(n, start + static_cast<size_t>(opt.batch));
+        adam2.zero_grad();
+        for (size_t k = start; k < end; ++k) {
+          const RoomEpisode& e = episodes[order[k]];
+          const PredictorGraph& g = graphs[static_cast<size_t>(e.graph)];
+          LearnedRoomPolicy policy(net, true, opt.residual_on);
+          const RoomRun greedy = run_room_episode(g, e, policy, rc);
+          const double r_greedy = room_reward(greedy);
+          greedy_successes += greedy.success ? 1.0 : 0.0;
+          bool best_success = greedy.success;
+          std::vector<models::Var> logits = open_logits(policy.logits(), greedy, greedy.actions);
+          models::Var loss;
+          int informative = 0;
+          for (size_t t = 0; t < greedy.actions.size(); ++t) {
+            const std::vector<bool>& masked = greedy.masked[t];
+            std::vector<double> ret(masked.size(), -1.0);
+            RoomRunConfig fork = rc;
+            fork.forced.assign(greedy.actions.begin(), greedy.actions.begin() + static_cast<std::ptrdiff_t>(t));
+            fork.forced.push_back(0);
+            for (size_t a = 0; a < masked.size(); ++a) {
+              if (masked[a]) continue;
+              if (static_cast<int>(a) == greedy.actions[t]) {
+                ret[a] = r_greedy;
+                continue;
+              }
+              fork.forced.back() = static_cast<int>(a);
+              LearnedRoomPolicy rollout(net, false, opt.residual_on);
+              const RoomRun r = run_room_episode(g, e, rollout, fork);
+              ret[a] = room_reward(r);
+              best_success = best_success || r.success;
+            }
+            double hi = -1.0, lo = 1e9;
+            for (size_t a = 0; a < masked.size(); ++a)
+              if (!masked[a]) hi = std::max(hi, ret[a]), lo = std::min(lo, ret[a]);
+            if (hi - lo < 1e-9) continue;  // every open action returns the same: nothing to learn here
+            models::Tensor target({1, static_cast<int>(masked.size())});
+            double z = 0.0;
+            for (size_t a = 0; a < masked.size(); ++a)
+              if (!masked[a]) z += std::exp((ret[a] - hi) / tau);
+            for (size_t a = 0; a < masked.size(); ++a)
+              if (!masked[a]) target[a] = static_cast<float>(std::exp((ret[a] - hi) / tau) / z);
+            const models::Var l = models::soft_cross_entropy(logits[t], target);
+            loss = loss ? models::add(loss, l) : l;
+            ++informative;
+          }
+          best_successes += best_success ? 1.0 : 0.0;
+          if (loss) models::backward(models::scale(loss, 1.0f / static_cast<float>(end - start)));
+          (void)informative;
+        }
+        adam2.step();
+      }
+      adam2.zero_grad();
+      const float sr = static_cast<float>(100.0 * greedy_successes / static_cast<double>(n));
+      if (improve) improve->greedy_sr.push_back(sr), improve->best_sr.push_back(static_cast<float>(100.0 * best_successes / static_cast<double>(n)));
+      if (progress) progress(opt.epochs + epoch, sr);
+    }
   }
   return net;
 }

@@ -112,6 +112,8 @@ struct RoomRunConfig {
   /// student forcing: draw the action from the softmax of the unmasked scores with this RNG
   /// (training) instead of taking the best
   std::function<double()> sample;
+  /// the first actions of the run (action indices as RoomRun::actions); each must be open
+  std::vector<int> forced;
 };
 
 struct RoomRun {
@@ -140,23 +142,44 @@ struct RoomScores {
 RoomScores score_room_runs(const std::vector<RoomRun>& runs);
 
 struct RoomTraining {
-  int epochs = 4;
+  int epochs = 4;             //!< imitation epochs (0: none, then improve_epochs must be set)
   int batch = 16;             //!< episodes per Adam step
   float lr = 1e-3f;
   int episodes_per_epoch = 0; //!< 0 = all; else a random subset each epoch
   uint64_t seed = 0;
   /// set: a residual net (models::NavigatorConfig::residual) correcting prior_room_scores() of this prior
   std::shared_ptr<const TypePrior> residual_on;
+  /// Rollout policy improvement after the imitation epochs (0: none). Each episode is run
+  /// greedily; at every step each open action is tried and the run continued greedily from it
+  /// (the same noisy draws), which gives that action's return R = success + SPL under the
+  /// policy itself; the step's logits are trained (soft cross-entropy) towards softmax(R / τ) over
+  /// the open actions, steps whose actions all return the same skipped. Unlike imitating the
+  /// shortest-path teacher, which knows the graph, this scores each action by what the agent's
+  /// own exploration makes of it within the step limit; averaged over training episodes, the
+  /// target is the best action given what the agent sees.
+  int improve_epochs = 0;
+  float improve_lr = 1e-4f;
+  float improve_temperature = 0.1f;
 };
+
+/// @brief The improvement phase's return of one run: success (0 or 1) + SPL (0..1).
+double room_reward(const RoomRun& r);
 
 /// @brief Student-forcing imitation on the training graphs' episodes: each episode is rolled
 /// out with actions drawn from the current policy (rule layers of `run` applied), the loss is
 /// the cross-entropy of every step's logits over the open actions against the open teacher
 /// (RoomRun::open_teacher: without rule layers, the shortest-path teacher). `curve` receives the mean
-/// loss of every epoch; `progress(epoch, loss)` after each.
+/// loss of every epoch; `progress(epoch, loss)` after each. Then `opt.improve_epochs` of rollout
+/// policy improvement (RoomTraining); `improve` receives each of its epochs' figures and
+/// `progress(opt.epochs + k, greedy SR)` is called after epoch k.
+struct RoomImproveLog {
+  std::vector<float> greedy_sr;  //!< per epoch: SR (percent) of the greedy runs on the training episodes
+  std::vector<float> best_sr;    //!< per epoch: SR if every step took its best-returning action (an upper mark)
+};
 models::NavigatorNet train_room_navigator(const std::vector<PredictorGraph>& graphs, bool graph_variant,
                                           const RoomRunConfig& run, const RoomTraining& opt,
                                           std::vector<float>* curve = nullptr,
-                                          const std::function<void(int, float)>& progress = {});
+                                          const std::function<void(int, float)>& progress = {},
+                                          RoomImproveLog* improve = nullptr);
 
 }  // namespace toponav::engine

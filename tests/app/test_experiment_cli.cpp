@@ -3,6 +3,8 @@
 // folder toponav did not write is refused before any work.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -94,4 +96,25 @@ TEST(ExperimentCli, AreaGoalRoomsTrainsAndScoresEveryRow) {
   const toponav::test::CliRun refused = run(cmd + (dir / "mine").string());
   EXPECT_NE(refused.code, 0);
   EXPECT_TRUE(fs::exists(dir / "mine" / "notes.txt"));
+  // a subset of rows, trained by rollout improvement alone: only those rows, no CGGN trained
+  const std::string sub = "experiment area-goal-rooms --train " + (dir / "train").string() + " --eval " + (dir / "eval").string() +
+                          " --epochs 0 --improve 1 --train-episodes 20 --max-steps 6 --quiet --rows rule_dfs_prior,baseline_star --out ";
+  const toponav::test::CliRun rows = run(sub + (dir / "rows").string());
+  ASSERT_EQ(rows.code, 0) << rows.err;
+  std::ifstream g(dir / "rows" / "table.json");
+  const nlohmann::json u = nlohmann::json::parse(g);
+  EXPECT_EQ(u["order"].get<std::vector<std::string>>(), (std::vector<std::string>{"rule_dfs_prior", "baseline_star"}));
+  EXPECT_EQ(u["rows"].size(), 2u);
+  EXPECT_EQ(u["rows"]["rule_dfs_prior"]["sr"], t["rows"]["rule_dfs_prior"]["sr"]);  // the rule is the same in either run
+  EXPECT_EQ(u["improve_epochs"].get<int>(), 1);
+  EXPECT_TRUE(fs::exists(dir / "rows" / "models" / "baseline_star_improve.png"));
+  EXPECT_FALSE(fs::exists(dir / "rows" / "models" / "predictor.tnw"));
+  for (const char* bad : {"--rows nope", "--rows baseline,baseline", "--epochs 0"}) {
+    SCOPED_TRACE(bad);
+    const toponav::test::CliRun b = run("experiment area-goal-rooms --train " + (dir / "train").string() + " --eval " + (dir / "eval").string() +
+                                        " --quiet " + bad + " --out " + (dir / "bad").string());
+    EXPECT_NE(b.code, 0);
+    EXPECT_EQ(std::count(b.err.begin(), b.err.end(), '\n'), 1) << b.err;
+    EXPECT_FALSE(fs::exists(dir / "bad"));
+  }
 }

@@ -335,3 +335,77 @@ TEST(Navigator, MapProgressLeadsToKnownRoomsOfTheGoalTypeNotOfTheSubgoalType) {
     }
   }
 }
+
+TEST(RoomNavigation, ForcedActionsAreTakenFirstAndAClosedOneIsRefused) {
+  const PredictorGraph g = house();
+  const RoomEpisode e{0, 0, T('k')};
+  ScriptedPolicy kitchen_then_stop({0});  // scores the kitchen (candidate 0 of room 0) best, then STOP
+  RoomRunConfig run;
+  run.forced = {1};  // the bedroom
+  const RoomRun r = run_room_episode(g, e, kitchen_then_stop, run);
+  ASSERT_EQ(r.rooms.size(), 2u);
+  EXPECT_EQ(r.rooms[1], 2);  // the forced bedroom, not the kitchen the policy scored best; then its STOP
+  EXPECT_TRUE(r.stopped);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.actions[0], 1);
+  // with M, a visited room is closed: forcing a return to it is refused
+  RoomRunConfig back = run;
+  back.map_rule = true;
+  back.forced = {1, 0};  // bedroom, then straight back to the hallway (visited; the kitchen 3 is open)
+  ScriptedPolicy any({});
+  EXPECT_THROW(run_room_episode(g, e, any, back), toponav::Error);
+}
+
+TEST(RoomNavigation, RolloutImprovementRaisesTheGreedySuccessOfAnUntrainedNet) {
+  // the student-forcing houses: the kitchen hangs off one hallway of a chain, bedrooms are dead ends
+  models::Rng rng(11);
+  std::vector<PredictorGraph> gs;
+  for (int k = 0; k < 24; ++k) {
+    const int halls = 2 + rng.index(3);
+    std::vector<int> type;
+    std::vector<std::pair<int, int>> edges;
+    for (int i = 0; i < halls; ++i) {
+      type.push_back(T('h'));
+      if (i > 0) edges.emplace_back(i - 1, i);
+    }
+    const int kitchen_at = rng.index(halls);
+    for (int i = 0; i < halls; ++i) {
+      const int n = static_cast<int>(type.size());
+      type.push_back(T('b'));
+      edges.emplace_back(i, n);
+      if (i == kitchen_at) {
+        type.push_back(T('k'));
+        edges.emplace_back(i, n + 1);
+      }
+    }
+    gs.push_back(graph_of(type, edges, "g" + std::to_string(k)));
+  }
+  RoomRunConfig run;
+  run.max_steps = 6;
+  auto greedy_sr = [&](const models::NavigatorNet& net) {
+    LearnedRoomPolicy p(net, false);
+    std::vector<RoomRun> runs;
+    for (const RoomEpisode& e : room_episodes(gs)) runs.push_back(run_room_episode(gs[static_cast<size_t>(e.graph)], e, p, run));
+    return score_room_runs(runs).sr;
+  };
+  RoomTraining opt;
+  opt.epochs = 0;
+  opt.improve_epochs = 6;
+  opt.improve_lr = 1e-3f;
+  opt.seed = 2;
+  RoomImproveLog log;
+  const models::NavigatorNet net = train_room_navigator(gs, true, run, opt, nullptr, {}, &log);
+  ASSERT_EQ(log.greedy_sr.size(), 6u);
+  ASSERT_EQ(log.best_sr.size(), 6u);
+  for (size_t k = 0; k < 6; ++k) EXPECT_GE(log.best_sr[k], log.greedy_sr[k]);  // one better step never loses
+  // the untrained net of the same seed, for comparison
+  models::Rng init(2);
+  const models::NavigatorNet untrained(navigator_config(true), init);
+  const double before = greedy_sr(untrained), after = greedy_sr(net);
+  EXPECT_GT(after, before + 20.0) << "before " << before << " after " << after;
+  EXPECT_GT(log.greedy_sr.back(), log.greedy_sr.front());
+  // neither phase given: refused
+  RoomTraining none;
+  none.epochs = 0;
+  EXPECT_THROW(train_room_navigator(gs, true, run, none), toponav::Error);
+}
