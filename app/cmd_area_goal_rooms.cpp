@@ -159,7 +159,7 @@ int experiment_area_goal_rooms(const ExperimentArgs& a) {
       r.train_s = seconds_since(t0);
       if (!a.quiet)
         for (size_t k = 0; k < r.improve.greedy_sr.size(); ++k)
-          std::fprintf(stderr, "area-goal-rooms: %s improvement epoch %zu: greedy SR on --train %.1f, with the best action at one step %.1f\n",
+          std::fprintf(stderr, "area-goal-rooms: %s improvement epoch %zu: greedy SR on --train %.1f, greedy or one step off it %.1f\n",
                        row.c_str(), k + 1, r.improve.greedy_sr[k], r.improve.best_sr[k]);
       policy = std::make_unique<engine::LearnedRoomPolicy>(*r.net, false, prior);
     }

@@ -190,8 +190,8 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
   ex->add_option("--max-steps", xa.max_steps, "area-goal-rooms: room steps (default 15)")->check(CLI::Range(1, 1000));
   ex->add_option("--epochs", xa.epochs, "area-goal-rooms: navigator imitation epochs (default 4; 0 needs --improve)")->check(CLI::Range(0, 1000));
   ex->add_option("--improve", xa.improve, "area-goal-rooms: rollout policy-improvement epochs after the imitation (default 0)")->check(CLI::Range(0, 1000));
-  ex->add_option("--improve-lr", xa.improve_lr, "area-goal-rooms: their learning rate (default 1e-4)")->check(CLI::Range(1e-7, 1.0));
-  ex->add_option("--improve-temperature", xa.improve_temperature, "area-goal-rooms: tau of their targets softmax(return / tau) (default 0.1)")->check(CLI::Range(1e-4, 100.0));
+  ex->add_option("--improve-lr", xa.improve_lr, "area-goal-rooms: their learning rate (default 1e-4)")->check(finite_in(1e-7, 1.0));
+  ex->add_option("--improve-temperature", xa.improve_temperature, "area-goal-rooms: tau of their targets softmax(return / tau) (default 0.1)")->check(finite_in(1e-4, 100.0));
   ex->add_option("--train-episodes", xa.train_episodes, "area-goal-rooms: training episodes per epoch (default 0 = all; else a random subset each epoch)")->check(CLI::Range(0, 100000000));
   ex->add_option("--rows", xa.rows, "area-goal-rooms: comma-separated rows to run (default all)");
   ex->add_option("--predictor-iterations", xa.predictor_iterations, "area-goal-rooms: CGGN steps when --predictor is not given (default 2000)")->check(CLI::Range(1, 1000000));

@@ -334,6 +334,54 @@ std::vector<models::Var> open_logits(std::vector<models::Var> logits, const Room
   return logits;
 }
 
+struct ImprovementStep {
+  models::Var loss;  //!< null when no step of the run was informative
+  bool greedy_success = false, best_success = false;
+};
+
+/// One episode of rollout improvement (RoomTraining::improve_epochs): the greedy run with its
+/// tape, every open action of every step tried and continued greedily, the soft targets.
+ImprovementStep improvement_loss(const models::NavigatorNet& net, const PredictorGraph& g, const RoomEpisode& e,
+                                 const RoomRunConfig& rc, const RoomTraining& opt) {
+  const double tau = static_cast<double>(opt.improve_temperature);
+  LearnedRoomPolicy policy(net, true, opt.residual_on);
+  const RoomRun greedy = run_room_episode(g, e, policy, rc);
+  const double r_greedy = room_reward(greedy);
+  ImprovementStep out;
+  out.greedy_success = out.best_success = greedy.success;
+  const std::vector<models::Var> logits = open_logits(policy.logits(), greedy, greedy.actions);
+  RoomRunConfig fork = rc;
+  for (size_t t = 0; t < greedy.actions.size(); ++t) {
+    const std::vector<bool>& masked = greedy.masked[t];
+    std::vector<double> ret(masked.size(), 0.0);
+    fork.forced.assign(greedy.actions.begin(), greedy.actions.begin() + static_cast<std::ptrdiff_t>(t));
+    fork.forced.push_back(0);
+    double hi = -std::numeric_limits<double>::infinity(), lo = std::numeric_limits<double>::infinity();
+    for (size_t a = 0; a < masked.size(); ++a) {
+      if (masked[a]) continue;
+      if (static_cast<int>(a) == greedy.actions[t]) ret[a] = r_greedy;
+      else {
+        fork.forced.back() = static_cast<int>(a);
+        LearnedRoomPolicy rollout(net, false, opt.residual_on);
+        const RoomRun r = run_room_episode(g, e, rollout, fork);
+        ret[a] = room_reward(r);
+        out.best_success = out.best_success || r.success;
+      }
+      hi = std::max(hi, ret[a]), lo = std::min(lo, ret[a]);
+    }
+    if (!(hi - lo > 1e-9)) continue;  // every open action returns the same: nothing to learn here
+    models::Tensor target({1, static_cast<int>(masked.size())});
+    double z = 0.0;
+    for (size_t a = 0; a < masked.size(); ++a)
+      if (!masked[a]) z += std::exp((ret[a] - hi) / tau);
+    for (size_t a = 0; a < masked.size(); ++a)
+      if (!masked[a]) target[a] = static_cast<float>(std::exp((ret[a] - hi) / tau) / z);
+    const models::Var l = models::soft_cross_entropy(logits[t], target);
+    out.loss = out.loss ? models::add(out.loss, l) : l;
+  }
+  return out;
+}
+
 }  // namespace
 
 models::NavigatorNet train_room_navigator(const std::vector<PredictorGraph>& graphs, bool graph_variant,
@@ -377,7 +425,6 @@ models::NavigatorNet train_room_navigator(const std::vector<PredictorGraph>& gra
   }
   if (opt.improve_epochs > 0) {
     models::Adam adam2(values_of(net.trainable()), {.lr = opt.improve_lr});
-    const double tau = static_cast<double>(opt.improve_temperature);
     for (int epoch = 0; epoch < opt.improve_epochs; ++epoch) {
       for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[static_cast<size_t>(rng.index(static_cast<int>(i)))]);
       const size_t n = opt.episodes_per_epoch > 0 ? std::min(order.size(), static_cast<size_t>(opt.episodes_per_epoch)) : order.size();
@@ -389,50 +436,10 @@ models::NavigatorNet train_room_navigator(const std::vector<PredictorGraph>& gra
         adam2.zero_grad();
         for (size_t k = start; k < end; ++k) {
           const RoomEpisode& e = episodes[order[k]];
-          const PredictorGraph& g = graphs[static_cast<size_t>(e.graph)];
-          LearnedRoomPolicy policy(net, true, opt.residual_on);
-          const RoomRun greedy = run_room_episode(g, e, policy, rc);
-          const double r_greedy = room_reward(greedy);
-          greedy_successes += greedy.success ? 1.0 : 0.0;
-          bool best_success = greedy.success;
-          std::vector<models::Var> logits = open_logits(policy.logits(), greedy, greedy.actions);
-          models::Var loss;
-          int informative = 0;
-          for (size_t t = 0; t < greedy.actions.size(); ++t) {
-            const std::vector<bool>& masked = greedy.masked[t];
-            std::vector<double> ret(masked.size(), -1.0);
-            RoomRunConfig fork = rc;
-            fork.forced.assign(greedy.actions.begin(), greedy.actions.begin() + static_cast<std::ptrdiff_t>(t));
-            fork.forced.push_back(0);
-            for (size_t a = 0; a < masked.size(); ++a) {
-              if (masked[a]) continue;
-              if (static_cast<int>(a) == greedy.actions[t]) {
-                ret[a] = r_greedy;
-                continue;
-              }
-              fork.forced.back() = static_cast<int>(a);
-              LearnedRoomPolicy rollout(net, false, opt.residual_on);
-              const RoomRun r = run_room_episode(g, e, rollout, fork);
-              ret[a] = room_reward(r);
-              best_success = best_success || r.success;
-            }
-            double hi = -1.0, lo = 1e9;
-            for (size_t a = 0; a < masked.size(); ++a)
-              if (!masked[a]) hi = std::max(hi, ret[a]), lo = std::min(lo, ret[a]);
-            if (hi - lo < 1e-9) continue;  // every open action returns the same: nothing to learn here
-            models::Tensor target({1, static_cast<int>(masked.size())});
-            double z = 0.0;
-            for (size_t a = 0; a < masked.size(); ++a)
-              if (!masked[a]) z += std::exp((ret[a] - hi) / tau);
-            for (size_t a = 0; a < masked.size(); ++a)
-              if (!masked[a]) target[a] = static_cast<float>(std::exp((ret[a] - hi) / tau) / z);
-            const models::Var l = models::soft_cross_entropy(logits[t], target);
-            loss = loss ? models::add(loss, l) : l;
-            ++informative;
-          }
-          best_successes += best_success ? 1.0 : 0.0;
-          if (loss) models::backward(models::scale(loss, 1.0f / static_cast<float>(end - start)));
-          (void)informative;
+          const ImprovementStep st = improvement_loss(net, graphs[static_cast<size_t>(e.graph)], e, rc, opt);
+          greedy_successes += st.greedy_success ? 1.0 : 0.0;
+          best_successes += st.best_success ? 1.0 : 0.0;
+          if (st.loss) models::backward(models::scale(st.loss, 1.0f / static_cast<float>(end - start)));
         }
         adam2.step();
       }

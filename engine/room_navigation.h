@@ -174,7 +174,7 @@ double room_reward(const RoomRun& r);
 /// `progress(opt.epochs + k, greedy SR)` is called after epoch k.
 struct RoomImproveLog {
   std::vector<float> greedy_sr;  //!< per epoch: SR (percent) of the greedy runs on the training episodes
-  std::vector<float> best_sr;    //!< per epoch: SR if every step took its best-returning action (an upper mark)
+  std::vector<float> best_sr;    //!< per epoch: share (percent) of episodes where the greedy run or one of its one-step deviations succeeds
 };
 models::NavigatorNet train_room_navigator(const std::vector<PredictorGraph>& graphs, bool graph_variant,
                                           const RoomRunConfig& run, const RoomTraining& opt,
