@@ -63,7 +63,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 int experiment_area_goal_rooms(const ExperimentArgs& a) {
   if (a.train.empty() || a.eval.empty()) throw sim::Error("experiment area-goal-rooms", "--train and --eval are required");
   if (a.max_steps < 1) throw sim::Error("--max-steps", "must be at least 1");
-  if (a.epochs + a.improve < 1) throw sim::Error("--epochs", "0 imitation epochs need --improve");
   std::vector<std::string> order;
   if (a.rows.empty()) order = area_goal_room_rows();
   else {
@@ -76,6 +75,8 @@ int experiment_area_goal_rooms(const ExperimentArgs& a) {
     }
     if (order.empty()) throw sim::Error("--rows", "no row given");
   }
+  const bool trains = std::any_of(order.begin(), order.end(), [&](const std::string& r) { return row_spec(r, a.map_rule).kind == RowSpec::kLearned; });
+  if (trains && a.epochs + a.improve < 1) throw sim::Error("--epochs", "0 imitation epochs need --improve");
   static const toponav::OutputLayout layout{{"table.json"}, {"table.md"}, {"models", true}};
   const fs::path out = toponav::check_output_folder(a.out, layout, a.force);
   const auto t_all = std::chrono::steady_clock::now();
