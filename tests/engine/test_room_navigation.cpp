@@ -31,6 +31,33 @@ PredictorGraph graph_of(std::vector<int> type, const std::vector<std::pair<int, 
 /// hallway 0 — kitchen 1, hallway 0 — bedroom 2 — kitchen 3.
 PredictorGraph house() { return graph_of({T('h'), T('k'), T('b'), T('k')}, {{0, 1}, {0, 2}, {2, 3}}); }
 
+/// `count` houses: a chain of 2–4 hallways, a bedroom (dead end) off each, and the kitchen off
+/// one hallway drawn at random: learnable, since the kitchen always hangs off a hallway.
+std::vector<PredictorGraph> hallway_houses(models::Rng& rng, int count) {
+  std::vector<PredictorGraph> out;
+  for (int k = 0; k < count; ++k) {
+    const int halls = 2 + rng.index(3);
+    std::vector<int> type;
+    std::vector<std::pair<int, int>> edges;
+    for (int i = 0; i < halls; ++i) {
+      type.push_back(T('h'));
+      if (i > 0) edges.emplace_back(i - 1, i);
+    }
+    const int kitchen_at = rng.index(halls);
+    for (int i = 0; i < halls; ++i) {
+      const int n = static_cast<int>(type.size());
+      type.push_back(T('b'));
+      edges.emplace_back(i, n);
+      if (i == kitchen_at) {
+        type.push_back(T('k'));
+        edges.emplace_back(i, n + 1);
+      }
+    }
+    out.push_back(graph_of(type, edges, "g" + std::to_string(k)));
+  }
+  return out;
+}
+
 /// Plays a fixed list of action indices (candidate index, or the candidates' count for STOP),
 /// and remembers what it was shown.
 class ScriptedPolicy final : public RoomPolicy {
@@ -174,27 +201,8 @@ TEST(RoomNavigation, MapRuleMasksVisitedRoomsThenBacktracks) {
 TEST(RoomNavigation, StudentForcingLowersTheLossAndBeatsRandom) {
   // Houses where the kitchen always hangs off a hallway and bedrooms are dead ends: learnable.
   models::Rng rng(7);
-  std::vector<PredictorGraph> train, test;
-  for (int k = 0; k < 48; ++k) {
-    const int halls = 2 + rng.index(3);
-    std::vector<int> type;
-    std::vector<std::pair<int, int>> edges;
-    for (int i = 0; i < halls; ++i) {
-      type.push_back(T('h'));
-      if (i > 0) edges.emplace_back(i - 1, i);
-    }
-    const int kitchen_at = rng.index(halls);
-    for (int i = 0; i < halls; ++i) {
-      const int n = static_cast<int>(type.size());
-      type.push_back(T('b'));
-      edges.emplace_back(i, n);
-      if (i == kitchen_at) {
-        type.push_back(T('k'));
-        edges.emplace_back(i, n + 1);
-      }
-    }
-    (k < 36 ? train : test).push_back(graph_of(type, edges, "g" + std::to_string(k)));
-  }
+  const std::vector<PredictorGraph> all = hallway_houses(rng, 48);
+  const std::vector<PredictorGraph> train(all.begin(), all.begin() + 36), test(all.begin() + 36, all.end());
   RoomRunConfig run;
   run.max_steps = 10;
   RoomTraining opt;
@@ -357,29 +365,8 @@ TEST(RoomNavigation, ForcedActionsAreTakenFirstAndAClosedOneIsRefused) {
 }
 
 TEST(RoomNavigation, RolloutImprovementRaisesTheGreedySuccessOfAnUntrainedNet) {
-  // the student-forcing houses: the kitchen hangs off one hallway of a chain, bedrooms are dead ends
   models::Rng rng(11);
-  std::vector<PredictorGraph> gs;
-  for (int k = 0; k < 24; ++k) {
-    const int halls = 2 + rng.index(3);
-    std::vector<int> type;
-    std::vector<std::pair<int, int>> edges;
-    for (int i = 0; i < halls; ++i) {
-      type.push_back(T('h'));
-      if (i > 0) edges.emplace_back(i - 1, i);
-    }
-    const int kitchen_at = rng.index(halls);
-    for (int i = 0; i < halls; ++i) {
-      const int n = static_cast<int>(type.size());
-      type.push_back(T('b'));
-      edges.emplace_back(i, n);
-      if (i == kitchen_at) {
-        type.push_back(T('k'));
-        edges.emplace_back(i, n + 1);
-      }
-    }
-    gs.push_back(graph_of(type, edges, "g" + std::to_string(k)));
-  }
+  const std::vector<PredictorGraph> gs = hallway_houses(rng, 24);
   RoomRunConfig run;
   run.max_steps = 6;
   auto greedy_sr = [&](const models::NavigatorNet& net) {
