@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 #include <optional>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -63,18 +64,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 int experiment_area_goal_rooms(const ExperimentArgs& a) {
   if (a.train.empty() || a.eval.empty()) throw sim::Error("experiment area-goal-rooms", "--train and --eval are required");
   if (a.max_steps < 1) throw sim::Error("--max-steps", "must be at least 1");
-  std::vector<std::string> order;
-  if (a.rows.empty()) order = area_goal_room_rows();
-  else {
-    std::stringstream list(a.rows);
-    for (std::string row; std::getline(list, row, ',');) {
-      if (std::find(area_goal_room_rows().begin(), area_goal_room_rows().end(), row) == area_goal_room_rows().end())
-        throw sim::Error("--rows", "unknown row '" + row + "'");
-      if (std::find(order.begin(), order.end(), row) != order.end()) throw sim::Error("--rows", "row '" + row + "' twice");
-      order.push_back(row);
-    }
-    if (order.empty()) throw sim::Error("--rows", "no row given");
-  }
+  const std::vector<std::string> order = a.rows.empty() ? area_goal_room_rows() : a.rows;  // names checked by the parser
+  if (std::set<std::string>(order.begin(), order.end()).size() != order.size()) throw sim::Error("--rows", "a row is named twice");
   const bool trains = std::any_of(order.begin(), order.end(), [&](const std::string& r) { return row_spec(r, a.map_rule).kind == RowSpec::kLearned; });
   if (trains && a.epochs + a.improve < 1) throw sim::Error("--epochs", "0 imitation epochs need --improve");
   static const toponav::OutputLayout layout{{"table.json"}, {"table.md"}, {"models", true}};
@@ -152,16 +143,12 @@ int experiment_area_goal_rooms(const ExperimentArgs& a) {
             if (a.quiet) return;
             if (epoch < opt.epochs)
               std::fprintf(stderr, "area-goal-rooms: %s epoch %d/%d loss %.3f (%.0f s)\n", row.c_str(), epoch + 1, opt.epochs, value, seconds_since(t0));
-            else
-              std::fprintf(stderr, "area-goal-rooms: %s improvement epoch %d/%d, greedy SR on --train %.1f (%.0f s)\n", row.c_str(),
-                           epoch - opt.epochs + 1, opt.improve_epochs, value, seconds_since(t0));
+            else  // r.improve holds this epoch's figures already
+              std::fprintf(stderr, "area-goal-rooms: %s improvement epoch %d/%d, greedy SR on --train %.1f, greedy or one step off it %.1f (%.0f s)\n",
+                           row.c_str(), epoch - opt.epochs + 1, opt.improve_epochs, value, r.improve.best_sr.back(), seconds_since(t0));
           },
           &r.improve));
       r.train_s = seconds_since(t0);
-      if (!a.quiet)
-        for (size_t k = 0; k < r.improve.greedy_sr.size(); ++k)
-          std::fprintf(stderr, "area-goal-rooms: %s improvement epoch %zu: greedy SR on --train %.1f, greedy or one step off it %.1f\n",
-                       row.c_str(), k + 1, r.improve.greedy_sr[k], r.improve.best_sr[k]);
       policy = std::make_unique<engine::LearnedRoomPolicy>(*r.net, false, prior);
     }
     std::vector<engine::RoomRun> runs;

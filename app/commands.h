@@ -149,7 +149,7 @@ struct ExperimentArgs {
   float improve_lr = 1e-4f;    //!< area-goal-rooms: their Adam learning rate
   float improve_temperature = 0.1f;  //!< area-goal-rooms: τ of their targets softmax(return / τ)
   int train_episodes = 0;      //!< area-goal-rooms: training episodes per epoch (0 = all; else a random subset)
-  std::string rows;            //!< area-goal-rooms: comma-separated subset of the rows ("" = all)
+  std::vector<std::string> rows;  //!< area-goal-rooms: a subset of the rows, in table order of the user's list (empty = all)
   std::string navigator = "heuristic";  //!< ablation: as eval's --navigator
   std::string predictor;       //!< as eval's --predictor
   uint64_t seed = 0;

@@ -193,7 +193,9 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
   ex->add_option("--improve-lr", xa.improve_lr, "area-goal-rooms: their learning rate (default 1e-4)")->check(finite_in(1e-7, 1.0));
   ex->add_option("--improve-temperature", xa.improve_temperature, "area-goal-rooms: tau of their targets softmax(return / tau) (default 0.1)")->check(finite_in(1e-4, 100.0));
   ex->add_option("--train-episodes", xa.train_episodes, "area-goal-rooms: training episodes per epoch (default 0 = all; else a random subset each epoch)")->check(CLI::Range(0, 100000000));
-  ex->add_option("--rows", xa.rows, "area-goal-rooms: comma-separated rows to run (default all)");
+  ex->add_option("--rows", xa.rows, "area-goal-rooms: comma-separated rows to run (default all)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(area_goal_room_rows()));
   ex->add_option("--predictor-iterations", xa.predictor_iterations, "area-goal-rooms: CGGN steps when --predictor is not given (default 2000)")->check(CLI::Range(1, 1000000));
   ex->add_flag("--map-rule", xa.map_rule, "area-goal-rooms: the learned rows also apply M");
   ex->add_flag("--residual", xa.residual,

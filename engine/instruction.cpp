@@ -586,7 +586,7 @@ InstructionGoal parse_instruction(std::string_view text) {
 
   InstructionGoal goal;
   const int n = static_cast<int>(ms.size());
-  // "go into the hallway and into the next bedroom": the last room reached by a motion word
+  // "walk into the corridor, then into the bedroom": the last room reached by a motion word
   // ("to", "into", "enter") before the first action clause is the goal.
   const int nav_end = navigation_end(tok);
   int goal_mention = -1;

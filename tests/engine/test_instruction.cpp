@@ -134,7 +134,7 @@ TEST(Instruction, ParsesHowPeopleWrite) {
       {"Go to the hall bathroom", 'a', ""},
       {"Go to the master bedroom's closet and bring me the shoes", 'c', ""},
       {"Go through the living room into the kitchen and clean the stove", 'k', "stove"},
-      {"Go into the hallway and into the next bedroom on your right and remove the picture", 'b', ""},
+      {"Walk into the corridor, then into the second bedroom on the left and remove the picture", 'b', ""},
       {"Take the stairs down to the garage and wash the car", 'g', "car"},
       {"Go to the gym and run on the treadmill", 'w', "treadmill"},
       {"Go to the toilet", 't', ""},
@@ -145,7 +145,7 @@ TEST(Instruction, ParsesHowPeopleWrite) {
       {"Bring me the towel from the bathroom", 'a', ""},
       {"Clean the kitchen island", 'k', "kitchen island"},
       {"Go to the hallway near the study and clean the console table", 'h', "console table"},
-      {"Go to the bathroom with the granite sink and take down the picture", 'a', ""},
+      {"Go to the bathroom with the blue tiles and take down the picture", 'a', ""},
       {"Walk past the kitchen and enter the pantry", 'c', ""},
       {"Go to the room with the piano", 0, "piano"},
   };
