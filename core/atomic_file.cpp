@@ -105,7 +105,12 @@ fs::path make_temp_dir_beside(const fs::path& target_in) {
   throw Error(target.string(), "cannot find a free staging folder name in " + folder_of(target).string());
 }
 
-void commit_file(const fs::path& tmp, const fs::path& target) {
+void commit_file(const fs::path& tmp, const fs::path& target_in) {
+  const fs::path target = through_link(target_in);
+  if (const std::string kind = special_file_kind(target); !kind.empty()) {
+    remove_quietly(tmp);
+    throw Error(target.string(), "is " + kind + ", not a regular file; toponav does not write over it");
+  }
   std::error_code ec;
   fs::rename(tmp, target, ec);
   if (!ec) return;
@@ -115,8 +120,10 @@ void commit_file(const fs::path& tmp, const fs::path& target) {
 }
 
 void write_stream_atomically(const fs::path& path_in, const std::function<void(std::ostream&)>& write, bool durable) {
-  const fs::path path = without_trailing_slash(path_in);
+  const fs::path path = through_link(without_trailing_slash(path_in));
   if (fs::is_directory(path)) throw Error(path.string(), "is a folder, not a file");
+  if (const std::string kind = special_file_kind(path); !kind.empty())
+    throw Error(path.string(), "is " + kind + ", not a regular file; toponav does not write over it");
   const fs::path tmp = make_temp_file_beside(path);
   try {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -139,7 +146,9 @@ void write_file_atomically(const fs::path& path, std::string_view bytes, bool du
 }
 
 void replace_atomically(const fs::path& source, const fs::path& target_in) {
-  const fs::path target = without_trailing_slash(target_in);
+  const fs::path target = through_link(without_trailing_slash(target_in));
+  if (const std::string kind = special_file_kind(target); !kind.empty())
+    throw Error(target.string(), "is " + kind + "; toponav puts its output only in the place of its own files and folders");
   std::error_code ec;
   if (!fs::exists(fs::symlink_status(target))) {
     fs::rename(source, target, ec);
@@ -172,7 +181,7 @@ void replace_atomically(const fs::path& source, const fs::path& target_in) {
 }
 
 StagingDir::StagingDir(const fs::path& final_dir)
-    : final_(without_trailing_slash(final_dir)), path_(make_temp_dir_beside(final_)) {}
+    : final_(through_link(without_trailing_slash(final_dir))), path_(make_temp_dir_beside(final_)) {}
 
 StagingDir::~StagingDir() {
   if (!committed_) remove_quietly(path_);

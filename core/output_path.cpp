@@ -55,6 +55,34 @@ std::string listing(std::vector<std::string> names) {
 
 }  // namespace
 
+std::string special_file_kind(const fs::path& path) {
+  std::error_code ec;
+  const fs::file_status link = fs::symlink_status(path, ec);
+  if (ec || !fs::exists(link)) return "";
+  const fs::file_status st = fs::status(path, ec);
+  if (fs::is_symlink(link) && (ec || !fs::exists(st))) return "a symbolic link to nothing";
+  if (fs::is_regular_file(st) || fs::is_directory(st)) return "";
+  if (fs::is_block_file(st) || fs::is_character_file(st)) return "a device";
+  if (fs::is_fifo(st)) return "a FIFO";
+  if (fs::is_socket(st)) return "a socket";
+  return "not a regular file";
+}
+
+fs::path through_link(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::is_symlink(fs::symlink_status(path, ec))) return path;
+  const fs::path real = fs::canonical(path, ec);
+  return ec ? path : real;
+}
+
+namespace {
+void refuse_special(const fs::path& path, const char* what) {
+  const std::string kind = special_file_kind(path);
+  if (!kind.empty())
+    throw Error(path.string(), "is " + kind + ", not a " + what + "; toponav writes only regular files and folders, so give another path");
+}
+}  // namespace
+
 fs::path without_trailing_slash(const fs::path& path) {
   std::string s = path.string();
   while (s.size() > 1 && s.back() == '/') s.pop_back();
@@ -79,6 +107,8 @@ fs::path check_output_folder(const fs::path& out, const OutputLayout& layout, bo
   const std::string name = dir.filename().string();
   if (name.empty() || name == "." || name == "..")
     throw Error(out.string(), "names no folder of its own; give the output folder a name");
+  refuse_special(dir, "folder");
+  if (fs::is_symlink(fs::symlink_status(dir))) return check_output_folder(through_link(dir), layout, force);
   check_writable_parent(dir);
   std::error_code ec;
   const fs::file_status st = fs::status(dir, ec);
@@ -109,7 +139,8 @@ void check_output_file(const fs::path& out) {
   if (s.back() == '/') throw Error(s, "ends in '/' but names a file; drop the slash");
   std::error_code ec;
   if (fs::is_directory(out, ec)) throw Error(s, "is a folder; a file goes here, so name the file");
-  check_writable_parent(out);
+  refuse_special(out, "regular file");
+  check_writable_parent(through_link(out));
 }
 
 }  // namespace toponav

@@ -29,6 +29,16 @@ using OutputLayout = std::vector<OutputEntry>;
 /// @brief `path` without trailing slashes ("frames/" → "frames"; "/" stays "/").
 std::filesystem::path without_trailing_slash(const std::filesystem::path& path);
 
+/// @brief What `path` is when it exists and is neither a regular file nor a folder, symbolic links
+/// followed ("a device", "a FIFO", "a socket", "not a regular file"; "a symbolic link to nothing"
+/// for a dangling one); "" otherwise. Outputs are never written over such a path, --force or not:
+/// renaming onto a device replaces the device node, not what it stands for.
+std::string special_file_kind(const std::filesystem::path& path);
+
+/// @brief An output path with a symbolic link at its end resolved to what it points to (so the
+/// output replaces the linked file or folder and the link stays); any other path unchanged.
+std::filesystem::path through_link(const std::filesystem::path& path);
+
 /// @brief Whether the entry `entry` (a path inside an output folder) is one `layout` declares.
 bool layout_covers(const OutputLayout& layout, const std::filesystem::path& entry);
 

@@ -3,6 +3,7 @@
 #include "core/atomic_file.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include "tests/core/error_of.h"
 
@@ -163,4 +164,45 @@ TEST(StagingDir, CannotBeMadeUnderAFile) {
   write_file_atomically(dir / "plain", "x");
   const std::string msg = error_of([&] { StagingDir s(dir / "plain" / "out"); });
   expect_one_line_naming(msg, dir / "plain" / "out");
+}
+
+// A FIFO or a device at the target is not a file toponav wrote: renaming over it replaced
+// /dev/null with a PNG (found by a hostile-input sweep). Refused, the target untouched. A symbolic
+// link is written through: the file or folder it names is replaced, the link stays.
+TEST(AtomicFile, RefusesDevicesAndFifosAndWritesThroughLinks) {
+  const fs::path dir = fresh("special");
+  const fs::path fifo = dir / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0666), 0);
+  const std::string m1 = error_of([&] { write_file_atomically(fifo, "png"); });
+  expect_one_line_naming(m1, fifo);
+  EXPECT_NE(m1.find("FIFO"), std::string::npos) << m1;
+  EXPECT_TRUE(fs::is_fifo(fs::symlink_status(fifo)));
+  EXPECT_NE(error_of([&] { write_file_atomically("/dev/null", "png"); }).find("device"), std::string::npos);
+  const fs::path tmp = make_temp_file_beside(dir / "x.bin");
+  expect_one_line_naming(error_of([&] { commit_file(tmp, fifo); }), fifo);
+  EXPECT_FALSE(fs::exists(tmp));
+
+  std::ofstream(dir / "old.png") << "old";
+  const fs::path link = dir / "link.png";
+  fs::create_symlink("old.png", link);
+  write_file_atomically(link, "new");
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(link)));
+  EXPECT_EQ(read(dir / "old.png"), "new");
+  fs::create_symlink("nothing.png", dir / "dangling.png");
+  EXPECT_NE(error_of([&] { write_file_atomically(dir / "dangling.png", "x"); }).find("symbolic link to nothing"),
+            std::string::npos);
+
+  // a results folder behind a link: the folder is replaced, the link stays
+  fs::create_directories(dir / "real");
+  std::ofstream(dir / "real" / "old.json") << "{}";
+  fs::create_directory_symlink("real", dir / "results");
+  {
+    StagingDir s(dir / "results");
+    std::ofstream(s.path() / "a.json") << "{}";
+    s.commit();
+  }
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir / "results")));
+  EXPECT_TRUE(fs::exists(dir / "real" / "a.json"));
+  EXPECT_FALSE(fs::exists(dir / "real" / "old.json"));
+  EXPECT_EQ(leftovers(dir), 0);
 }

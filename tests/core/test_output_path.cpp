@@ -153,3 +153,26 @@ TEST(OutputFile, ExistingFileAndMissingParentAreFine) {
   const std::string msg = error_of([&] { check_output_file(dir / "plain" / "m.json"); });
   EXPECT_NE(msg.find("is a file"), std::string::npos) << msg;
 }
+
+// Checked before any work: an output that is a FIFO, a device or a link to nothing is refused,
+// --force or not (force replaces the user's files and folders, never what is not a file); a
+// link to a folder is checked, and returned, as the folder it names.
+TEST(OutputFile, SpecialFilesAreRefusedAndLinksFollowed) {
+  const fs::path dir = fresh("special");
+  ASSERT_EQ(::mkfifo((dir / "pipe").c_str(), 0666), 0);
+  expect_one_line(error_of([&] { check_output_file(dir / "pipe"); }));
+  EXPECT_NE(error_of([&] { check_output_file(dir / "pipe"); }).find("FIFO"), std::string::npos);
+  EXPECT_NE(error_of([&] { check_output_file("/dev/null"); }).find("device"), std::string::npos);
+  touch(dir / "t.txt");
+  fs::create_symlink("t.txt", dir / "l.txt");
+  EXPECT_NO_THROW(check_output_file(dir / "l.txt"));
+  fs::create_symlink("none.txt", dir / "d.txt");
+  EXPECT_NE(error_of([&] { check_output_file(dir / "d.txt"); }).find("symbolic link to nothing"), std::string::npos);
+  fs::create_directories(dir / "real");
+  touch(dir / "real" / "notes.txt");
+  fs::create_directory_symlink("real", dir / "out");
+  EXPECT_NE(error_of([&] { check_output_folder(dir / "out", kEvalLayout, false); }).find("notes.txt"), std::string::npos);
+  EXPECT_EQ(check_output_folder(dir / "out", kEvalLayout, true), fs::canonical(dir / "real"));
+  for (bool force : {false, true})
+    EXPECT_NE(error_of([&] { check_output_folder(dir / "pipe", kEvalLayout, force); }).find("FIFO"), std::string::npos);
+}
