@@ -1,6 +1,10 @@
 #include "engine/episode.h"
 
+#include <algorithm>
+#include <climits>
 #include <cmath>
+#include <cstdint>
+#include <map>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -63,6 +67,8 @@ Episode read_episode(const fs::path& file, size_t index, const json& j) {
   Episode e;
   const json& pid = r.field("path_id");
   if (pid.is_number_integer()) {
+    if (pid.is_number_unsigned() && pid.get<uint64_t>() > static_cast<uint64_t>(INT64_MAX))
+      r.fail("'path_id' " + pid.dump() + " is out of range");
     e.path_id = std::to_string(pid.get<int64_t>());
     e.path_id_is_number = true;
   } else if (pid.is_string() && !pid.get<std::string>().empty()) {
@@ -70,10 +76,18 @@ Episode read_episode(const fs::path& file, size_t index, const json& j) {
   } else {
     r.fail("'path_id' is neither an integer nor a non-empty string");
   }
+  const auto control = [](const std::string& t) {
+    return std::any_of(t.begin(), t.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; });
+  };
+  if (control(e.path_id)) r.fail("'path_id' holds a control character");  // a NUL cut trace file names short
   r.name_episode("path_id " + e.path_id);
   if (j.contains("id")) e.id = r.string("id");
+  if (control(e.id)) r.fail("'id' holds a control character");
   e.scan = r.string("scan");
   if (e.scan.empty()) r.fail("'scan' is empty");
+  // a building folder's name under --buildings, never a path out of it
+  if (e.scan == "." || e.scan == ".." || e.scan.find_first_of("/\\") != std::string::npos || control(e.scan))
+    r.fail("'scan' \"" + e.scan + "\" is not a building folder's name");
   e.path = r.strings("path");
   if (e.path.empty()) r.fail("'path' is empty");
   for (const std::string& v : e.path)
@@ -85,7 +99,9 @@ Episode read_episode(const fs::path& file, size_t index, const json& j) {
   if (e.instructions.empty()) r.fail("'instructions' is empty");
   if (j.contains("objId")) {
     const json& o = j["objId"];
-    if (!o.is_number_integer()) r.fail("'objId' is not an integer");
+    if (!o.is_number_integer() || o.get<int64_t>() < 0 || o.get<int64_t>() > INT32_MAX ||
+        (o.is_number_unsigned() && o.get<uint64_t>() > static_cast<uint64_t>(INT32_MAX)))
+      r.fail("'objId' is not an object id (an integer 0 .. " + std::to_string(INT32_MAX) + ")");
     e.obj_id = o.get<int>();
   }
   if (j.contains("goal_object_class")) e.goal_object_class = r.string("goal_object_class");
@@ -126,6 +142,13 @@ std::string json_problem(const std::exception& ex) {
 
 }  // namespace
 
+std::string trace_file_name(const std::string& instr_id) {
+  std::string s = instr_id;
+  for (char& c : s)
+    if (c == '/' || c == '\\') c = '_';
+  return s + ".json";
+}
+
 std::vector<Episode> load_episodes(const fs::path& file) {
   const std::string text = read_text(file);
   json j;
@@ -138,12 +161,20 @@ std::vector<Episode> load_episodes(const fs::path& file) {
   std::vector<Episode> out;
   out.reserve(j.size());
   std::set<std::string> seen_ids, seen_path_ids;
+  std::map<std::string, std::string> trace_of;  // trace file name → the instr_id that has it
   for (size_t i = 0; i < j.size(); ++i) {
     Episode e = read_episode(file, i, j[i]);
     const bool fresh = e.id.empty() ? seen_path_ids.insert(e.path_id).second : seen_ids.insert(e.id).second;
     if (!fresh)
       throw sim::Error(file.string(), "episode " + std::to_string(i) + ": duplicate " +
                                           (e.id.empty() ? "path_id " + e.path_id : "id '" + e.id + "'"));
+    // two ids that differ only in '/' against '_' would share one trace file, one run's traces lost
+    for (size_t k = 0; k < e.instructions.size(); ++k) {
+      const auto [at, added] = trace_of.emplace(trace_file_name(e.instr_id(k)), e.instr_id(k));
+      if (!added)
+        throw sim::Error(file.string(), "episode " + std::to_string(i) + ": instr_id \"" + e.instr_id(k) +
+                                            "\" and \"" + at->second + "\" would share the trace file " + at->first);
+    }
     out.push_back(std::move(e));
   }
   return out;

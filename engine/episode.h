@@ -42,4 +42,7 @@ std::vector<Episode> load_episodes(const std::filesystem::path& file);
 /// @brief Writes episodes as a JSON array, atomically (temp file, then rename).
 void save_episodes(const std::vector<Episode>& episodes, const std::filesystem::path& file);
 
+/// @brief eval's trace file name for an instr_id (path separators replaced, ".json").
+std::string trace_file_name(const std::string& instr_id);
+
 }  // namespace toponav::engine

@@ -124,13 +124,6 @@ std::string run_difference(const EvalRun& a, const EvalRun& b, const std::string
   return "";
 }
 
-std::string trace_file_name(const std::string& instr_id) {
-  std::string s = instr_id;
-  for (char& c : s)
-    if (c == '/' || c == '\\') c = '_';
-  return s + ".json";
-}
-
 Metrics write_entry_files(const fs::path& dir, const std::vector<FinishedEntry>& entries,
                           const std::map<std::string, std::string>& slots) {
   std::vector<Outcome> outcomes;  // the trajectories (most of an entry's bytes) are not copied

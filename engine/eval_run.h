@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "engine/metrics.h"
+#include "engine/episode.h"  // trace_file_name
 #include "engine/results_io.h"
 
 namespace toponav::engine {
@@ -61,8 +62,6 @@ struct FinishedEntry {
   std::optional<double> next_room_accuracy;  //!< hindsight on G (engine/hindsight.h)
 };
 
-/// @brief eval's trace file name for an instr_id (path separators replaced, ".json").
-std::string trace_file_name(const std::string& instr_id);
 
 /// @brief Writes results.json, outcomes.json, metrics.json, outcomes.csv and metrics.csv of
 /// `entries` (in this order) into `dir`. @return the metrics written

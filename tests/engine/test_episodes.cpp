@@ -197,6 +197,19 @@ TEST(Episodes, BadFilesGiveOneLineErrorsNamingTheFile) {
   expect_one_line_error(f, "[{\"scan\": \"b\", \"path_id\": 1, \"id\": \"1_2\", " + ok_tail +
                                "}, {\"scan\": \"b\", \"path_id\": 1, \"id\": \"1_2\", " + ok_tail + "}]",
                         "duplicate id '1_2'");
+  // found by a hostile-input sweep: each of these was accepted, and lost or misread something
+  expect_one_line_error(f, "[{\"scan\": \"b\", \"path_id\": \"a/b\", " + ok_tail + "}, {\"scan\": \"b\", \"path_id\": \"a_b\", " +
+                               ok_tail + "}]",
+                        "would share the trace file a_b_0.json");  // one trace overwrote the other
+  expect_one_line_error(f, "[{\"scan\": \"b\", \"path_id\": \"ab\\u0000cd\", " + ok_tail + "}]", "control character");
+  expect_one_line_error(f, "[{\"scan\": \"../../elsewhere/b\", \"path_id\": 1, " + ok_tail + "}]",
+                        "is not a building folder's name");  // a building from outside --buildings
+  expect_one_line_error(f, "[{\"scan\": \"..\", \"path_id\": 1, " + ok_tail + "}]", "is not a building folder's name");
+  expect_one_line_error(f, "[{\"scan\": \"b\", \"path_id\": 18446744073709551615, " + ok_tail + "}]",
+                        "out of range");  // read as -1
+  expect_one_line_error(f, "[{\"scan\": \"b\", \"path_id\": 1, \"objId\": 4294967296, " + ok_tail + "}]",
+                        "'objId' is not an object id");  // read as object 0
+  expect_one_line_error(f, "[{\"scan\": \"b\", \"path_id\": 1, \"objId\": -1, " + ok_tail + "}]", "'objId'");
   EXPECT_THROW(engine::load_episodes(f.parent_path() / "missing.json"), sim::Error);
 }
 
