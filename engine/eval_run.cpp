@@ -1,5 +1,6 @@
 #include "engine/eval_run.h"
 
+#include <algorithm>
 #include <cinttypes>
 #include <cstdio>
 #include <fstream>
@@ -11,6 +12,7 @@
 #include "core/output_path.h"
 #include "engine/evaluation.h"
 #include "engine/results_csv.h"
+#include "sim/building_io.h"
 #include "sim/error.h"
 #include "sim/json_file.h"
 
@@ -52,11 +54,32 @@ std::string file_digest(const fs::path& file) {
   return hex;
 }
 
+std::string buildings_digest(const fs::path& root) {
+  std::vector<fs::path> dirs = sim::list_building_folders(root);
+  std::sort(dirs.begin(), dirs.end());
+  uint64_t h = 1469598103934665603ull;
+  const auto mix = [&](const std::string& s) {
+    for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+    h = (h ^ 0xffu) * 1099511628211ull;  // a separator no name holds
+  };
+  for (const fs::path& d : dirs) {
+    mix(d.filename().string());
+    for (const char* f : {"connectivity.json", "vp2room_label.json", "building.json"}) {
+      std::error_code ec;
+      mix(fs::is_regular_file(d / f, ec) ? file_digest(d / f) : std::string("-"));
+    }
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016" PRIx64, h);
+  return hex;
+}
+
 void save_eval_run(const EvalRun& r, const fs::path& file) {
-  const json j = {{"complete", r.complete}, {"entries", r.entries},   {"episodes_digest", r.episodes_digest},
+  json j = {{"complete", r.complete}, {"entries", r.entries},   {"episodes_digest", r.episodes_digest},
                   {"first", r.first},       {"end", r.end},           {"max_steps", r.max_steps},
                   {"seed", r.seed},         {"shard", r.shard},       {"shards", r.shards},
                   {"slots", r.slots},       {"top_k", r.top_k}};
+  if (!r.buildings_digest.empty()) j["buildings_digest"] = r.buildings_digest;
   sim::write_json_atomically(file, j);
 }
 
@@ -91,6 +114,10 @@ EvalRun load_eval_run(const fs::path& file) {
   r.seed = j.at("seed").get<uint64_t>();
   if (!field("episodes_digest").is_string()) throw fail("\"episodes_digest\" is not a string");
   r.episodes_digest = j.at("episodes_digest").get<std::string>();
+  if (j.contains("buildings_digest")) {
+    if (!j.at("buildings_digest").is_string()) throw fail("\"buildings_digest\" is not a string");
+    r.buildings_digest = j.at("buildings_digest").get<std::string>();
+  }
   const json& slots = field("slots");
   if (!slots.is_object()) throw fail("\"slots\" is not an object");
   for (const auto& [k, v] : slots.items()) {
@@ -115,6 +142,8 @@ std::string run_difference(const EvalRun& a, const EvalRun& b, const std::string
       if (!a.slots.count(k) || a.slots.at(k) != v) return differ("slot " + k, a.slots.count(k) ? a.slots.at(k) : "(none)", v);
     return "the slots differ";
   }
+  if (!a.buildings_digest.empty() && !b.buildings_digest.empty() && a.buildings_digest != b.buildings_digest)
+    return differ("--buildings (digest of their graph files)", a.buildings_digest, b.buildings_digest);
   if (a.seed != b.seed) return differ("--seed", std::to_string(a.seed), std::to_string(b.seed));
   if (a.max_steps != b.max_steps) return differ("--max-steps", std::to_string(a.max_steps), std::to_string(b.max_steps));
   if (a.top_k != b.top_k) return differ("--top-k", std::to_string(a.top_k), std::to_string(b.top_k));

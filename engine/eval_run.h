@@ -6,7 +6,8 @@
 ///
 /// run.json: {"complete", "entries" (of the whole run, every shard), "episodes_digest" (FNV-1a
 /// of the episodes file's bytes), "first", "end" (this folder's entries: [first, end) in file
-/// order), "max_steps", "seed", "shard", "shards", "slots", "top_k"}. An interrupted run's folder
+/// order), "max_steps", "seed", "shard", "shards", "slots", "top_k", "buildings_digest"
+/// (buildings_digest of --buildings)}. An interrupted run's folder
 /// has "complete": false, no results.json at its top (nothing reads it as a finished run) and
 /// the entries it finished under partial/ (results.json, outcomes.json, metrics.json), their
 /// traces in traces/.
@@ -31,6 +32,9 @@ struct EvalRun {
   int max_steps = 0;
   int top_k = 0;
   std::string episodes_digest;  //!< 16 hex digits
+  /// buildings_digest() of --buildings; "" in a run.json written before it was recorded (then
+  /// not compared)
+  std::string buildings_digest;
   int entries = 0;              //!< of the whole run
   int shard = 0, shards = 1;    //!< this folder is shard `shard` (0-based) of `shards`
   int first = 0, end = 0;       //!< its entries, in file order
@@ -46,6 +50,12 @@ std::pair<int, int> parse_shard(const std::string& text);
 
 /// @brief The digest of a file's bytes (FNV-1a 64, hex). @throws sim::Error naming the file
 std::string file_digest(const std::filesystem::path& file);
+
+/// @brief A digest of a folder of buildings: every building folder's name and the bytes of its
+/// graph files (connectivity.json, vp2room_label.json, building.json), in name order. Resuming
+/// or merging runs over buildings that differ in any of them is refused (meshes are not read:
+/// too large to hash at every start).
+std::string buildings_digest(const std::filesystem::path& root);
 
 void save_eval_run(const EvalRun& run, const std::filesystem::path& file);
 /// @throws sim::Error "FILE: …" on a missing or malformed run.json

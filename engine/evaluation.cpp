@@ -203,6 +203,7 @@ EvalSummary run_eval(const EvalConfig& cfg) {
   run.max_steps = cfg.agent.max_steps;
   run.top_k = cfg.agent.top_k;
   run.episodes_digest = file_digest(cfg.episodes);
+  run.buildings_digest = buildings_digest(cfg.buildings);
   run.entries = static_cast<int>(all_jobs.size());
   run.shard = cfg.shard;
   run.shards = cfg.shards;

@@ -316,6 +316,17 @@ TEST(EvalShards, ShardsMergeIntoExactlyTheFilesOfTheWholeRun) {
   EXPECT_NE(error_of([&] { merge_results({shards[0], other.out, shards[2]}, root / "m2", false); }).find("--seed 3 in " + shards[0].string() + ", 4 in this one"),
             std::string::npos);
   EXPECT_NE(error_of([&] { merge_results({root / "whole", fixture()}, root / "m2", false); }).find("no run.json"), std::string::npos);
+  // a shard run on other buildings (one connectivity file changed): refused, not mixed in
+  const fs::path moved = root / "other_buildings";
+  fs::copy(fixture(), moved, fs::copy_options::recursive);
+  { std::ofstream(sim::list_building_folders(moved).front() / "connectivity.json", std::ios::app) << "\n"; }
+  EvalConfig elsewhere = config("G,P~,M", 2, root / "elsewhere");
+  elsewhere.buildings = moved;
+  elsewhere.shard = 1;
+  elsewhere.shards = 3;
+  run_eval(elsewhere);
+  EXPECT_NE(error_of([&] { merge_results({shards[0], elsewhere.out, shards[2]}, root / "m2", false); }).find("--buildings"),
+            std::string::npos);
   EXPECT_FALSE(fs::exists(root / "m2"));
   EXPECT_EQ(staging_leftovers(root), 0u);
 }
@@ -352,6 +363,13 @@ TEST(EvalResume, AStoppedRunKeepsItsFinishedEntriesAndResumesToTheWholeRunsBytes
   EvalConfig wrong = config("G,P~", 2, out);
   wrong.resume = true;
   EXPECT_NE(toponav::test::error_of([&] { run_eval(wrong); }).find("cannot resume"), std::string::npos);
+  const fs::path moved = root / "other_buildings";  // the same buildings but one changed file
+  fs::copy(fixture(), moved, fs::copy_options::recursive);
+  { std::ofstream(sim::list_building_folders(moved).front() / "connectivity.json", std::ios::app) << "\n"; }
+  EvalConfig elsewhere = config("G,P~,M", 2, out);
+  elsewhere.buildings = moved;
+  elsewhere.resume = true;
+  EXPECT_NE(toponav::test::error_of([&] { run_eval(elsewhere); }).find("--buildings"), std::string::npos);
   EvalConfig again = stopping_after(9);
   again.resume = true;
   EXPECT_THROW(run_eval(again), toponav::Interrupted);
