@@ -79,7 +79,7 @@ int cmd_info(const InfoArgs& a) {
                         {"position", {v.position.x(), v.position.y(), v.position.z()}}});
       j["viewpoint_list"] = std::move(list);
     }
-    std::printf("%s\n", j.dump(1).c_str());
+    std::printf("%s\n", j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
     return 0;
   }
   std::printf("building      %s (%s)\n", b.id.c_str(), b.has_geometry() ? "mesh" : "graph-only");

@@ -17,7 +17,7 @@ int cmd_parse(const ParseArgs& a) {
   j["room"] = g.room ? nlohmann::json(std::string(1, g.room)) : nlohmann::json(nullptr);
   j["room_name"] = g.room ? nlohmann::json(std::string(sim::region_code_name(g.room))) : nlohmann::json(nullptr);
   j["object"] = g.object.empty() ? nlohmann::json(nullptr) : nlohmann::json(g.object);
-  std::printf("%s\n", j.dump().c_str());
+  std::printf("%s\n", j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   return 0;
 }
 

@@ -107,7 +107,7 @@ int cmd_eval_predictor(const EvalPredictorArgs& a) {
                             {"cggn", scores(e.cggn)},
                             {"type_markov", scores(e.type_markov)},
                             {"baseline", scores(e.type_markov)}};  // DESIGN's Conventions name it so too
-  toponav::write_file_atomically(a.out, j.dump(2) + "\n");
+  toponav::write_file_atomically(a.out, j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   std::printf("eval-predictor: %d samples, B = %d, %zu buildings\n", e.samples, e.nodes, graphs.size());
   std::printf("  cggn        node top-1 %.1f  top-5 %.1f  edge accuracy %.1f  recall %.1f\n", e.cggn.node_top1,
               e.cggn.node_top5, e.cggn.edge_accuracy, e.cggn.edge_recall);

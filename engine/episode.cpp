@@ -68,7 +68,7 @@ Episode read_episode(const fs::path& file, size_t index, const json& j) {
   const json& pid = r.field("path_id");
   if (pid.is_number_integer()) {
     if (pid.is_number_unsigned() && pid.get<uint64_t>() > static_cast<uint64_t>(INT64_MAX))
-      r.fail("'path_id' " + pid.dump() + " is out of range");
+      r.fail("'path_id' " + pid.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + " is out of range");
     e.path_id = std::to_string(pid.get<int64_t>());
     e.path_id_is_number = true;
   } else if (pid.is_string() && !pid.get<std::string>().empty()) {
@@ -209,7 +209,7 @@ nlohmann::ordered_json to_json(const Episode& e) {
 void save_episodes(const std::vector<Episode>& episodes, const fs::path& file) {
   nlohmann::ordered_json arr = nlohmann::ordered_json::array();
   for (const Episode& e : episodes) arr.push_back(to_json(e));
-  const std::string text = arr.dump(1) + "\n";
+  const std::string text = arr.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 
   // An episodes file goes into an existing folder (a typo in --out must not grow new folders).
   const fs::path dir = file.parent_path().empty() ? fs::path(".") : file.parent_path();

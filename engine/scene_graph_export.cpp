@@ -142,7 +142,7 @@ std::string scene_graph_json(const Trace& t, int step) {
                   {"imagined", imagined},
                   {"imagined_edges", imagined_edges},
                   {"true_region", r.truth.region}};
-  return j.dump(1) + "\n";
+  return j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 std::string scene_graph_dot(const Trace& t, int step) {

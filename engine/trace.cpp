@@ -271,7 +271,7 @@ std::string trace_json(const Trace& t) {
                   {"grounded_object", t.grounded_object ? json(*t.grounded_object) : json()},
                   {"prediction_next_room_accuracy",
                    t.prediction_next_room_accuracy ? json(*t.prediction_next_room_accuracy) : json()}};
-  return j.dump() + "\n";
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 Trace trace_header(const std::filesystem::path& buildings_root, const Episode& episode, size_t instruction,

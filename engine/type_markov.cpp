@@ -1,5 +1,6 @@
 #include "engine/type_markov.h"
 
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <queue>
@@ -88,19 +89,27 @@ TypeMarkovTable load_type_markov(const std::filesystem::path& file) {
   TypeMarkovTable t;
   try {
     const nlohmann::json j = nlohmann::json::parse(in);
-    if (j.value("format", "") != "toponav-type-markov") throw sim::Error(file.string(), "not a type-Markov table");
+    if (!j.is_object() || !j.contains("format") || !j["format"].is_string() || j.value("format", "") != "toponav-type-markov") throw sim::Error(file.string(), "not a type-Markov table");
     if (j.value("version", 0) != 1) throw sim::Error(file.string(), "unsupported version");
     t.buildings = j.at("buildings").get<int>();
     t.source = j.value("source", "");
-    for (const auto& [c, byg] : j.at("counts").items())
-      for (const auto& [g, byn] : byg.items())
-        for (const auto& [n, v] : byn.items()) {
+    const auto object = [&](const nlohmann::json& v, const std::string& what) -> const nlohmann::json& {
+      if (!v.is_object()) throw sim::Error(file.string(), what + " is not an object");
+      return v;
+    };
+    for (const auto& [c, byg] : object(j.at("counts"), "\"counts\"").items())
+      for (const auto& [g, byn] : object(byg, "\"counts\"." + c).items())
+        for (const auto& [n, v] : object(byn, "\"counts\"." + c + "." + g).items()) {
           const auto ci = sim::region_code_index(c), gi = sim::region_code_index(g), ni = sim::region_code_index(n);
           if (!ci || !gi || !ni) throw sim::Error(file.string(), "unknown region code in '" + c + g + n + "'");
+          if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0)
+            throw sim::Error(file.string(), "count '" + c + g + n + "' is not a non-negative number");
           t.at(*ci, *gi, *ni) = v.get<double>();
         }
-  } catch (const nlohmann::json::exception& e) {
-    throw sim::Error(file.string(), std::string("malformed table: ") + e.what());
+  } catch (const nlohmann::json::exception& e) {  // its messages start "[json.exception.…] "; the rest is the problem
+    std::string m = e.what();
+    if (const size_t p = m.find("] "); p != std::string::npos) m = m.substr(p + 2);
+    throw sim::Error(file.string(), "malformed table: " + m);
   }
   return t;
 }

@@ -111,7 +111,7 @@ void write_nav_files(const Building& b, const fs::path& dir) {
   json labels = {{"label_info", {{"label_name", label_name}, {"label2index", label2index},
                                  {"index2label", index2label}}},
                  {"pano_info", {{b.id, panos}}}};
-  write_text(dir / "vp2room_label.json", labels.dump(1) + "\n");
+  write_text(dir / "vp2room_label.json", labels.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 namespace {
@@ -141,7 +141,7 @@ void write_building_json(const Building& b, const fs::path& file) {
   json root = {{"version", kBuildingJsonVersion}, {"id", b.id},
                {"camera_height", b.camera_height}, {"floors", floors},
                {"regions", regions},           {"objects", objects}};
-  write_text(file, root.dump(1) + "\n");
+  write_text(file, root.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 void read_building_json(Building& b, const fs::path& file) {

@@ -28,7 +28,7 @@ nlohmann::json read_json_file(const fs::path& file) {
 void write_text_atomically(const fs::path& file, const std::string& text) { toponav::write_file_atomically(file, text); }
 
 void write_json_atomically(const fs::path& file, const nlohmann::json& j, int indent) {
-  write_text_atomically(file, j.dump(indent) + "\n");
+  write_text_atomically(file, j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 void write_json_array_atomically(const fs::path& file, size_t count, const std::function<nlohmann::json(size_t)>& element) {
@@ -38,7 +38,7 @@ void write_json_array_atomically(const fs::path& file, size_t count, const std::
       for (size_t i = 0; i < count; ++i) {
         // one level deeper than on its own: every line of its dump one space further in (a
         // newline inside a JSON string is written escaped, so each '\n' here ends a line)
-        std::string text = element(i).dump(1);
+        std::string text = element(i).dump(1, ' ', false, nlohmann::json::error_handler_t::replace);
         out << ' ';
         for (char c : text) {
           out << c;

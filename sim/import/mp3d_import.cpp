@@ -121,7 +121,7 @@ NavGraph Mp3dSource::copy_scan(const std::string& scan, const fs::path& dir) con
   fs::create_directories(dir);
   // Every entry is kept as it is, in order, so the file's bytes are the copy.
   write_text(dir / "connectivity.json", conn);
-  write_text(dir / "vp2room_label.json", labels.dump(1) + "\n");
+  write_text(dir / "vp2room_label.json", labels.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   return g;
 }
 

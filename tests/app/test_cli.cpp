@@ -354,6 +354,10 @@ TEST(Cli, ParsePrintsTheGoalAsJson) {
   const CliRun missing = run("parse");
   EXPECT_NE(missing.code, 0);
   EXPECT_NE(missing.err.find("instruction"), std::string::npos) << missing.err;
+  // bytes that are not UTF-8 were a raw "[json.exception.type_error.316]"; now replaced (U+FFFD)
+  const auto bad = nlohmann::json::parse(stdout_of("parse \"$(printf 'Walk into the kitchen \\377\\376')\""));
+  EXPECT_EQ(bad["room"], "k");
+  EXPECT_NE(bad["instruction"].get<std::string>().find("\xef\xbf\xbd"), std::string::npos) << bad.dump();
 }
 
 TEST(CliHostile, OutOfRangeNumbersAndFoldersGivenAsFilesAreOneLineErrorsNamingTheFile) {

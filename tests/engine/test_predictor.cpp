@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
 #include <set>
 
 #include "engine/hindsight.h"
@@ -253,4 +254,36 @@ TEST(Hindsight, RoomEntriesAreJudgedByThePreviousStepsFirstImaginedNode) {
   EXPECT_FALSE(room_entry_check(steps, 1).has_value());  // same region, no entry
   steps[1].prediction.nodes.clear(), steps[2].prediction.nodes.clear();
   EXPECT_FALSE(next_room_accuracy(steps).has_value());  // nothing imagined, nothing judged
+}
+
+// A type-Markov table given as --predictor FILE.json: bad ones are refused in one line naming
+// the file, without nlohmann's "[json.exception…]" prefix, and counts must be numbers >= 0.
+TEST(TypeMarkovTable, BadTablesAreRefusedInOneLineNamingTheFile) {
+  const std::filesystem::path dir = std::filesystem::path(TOPONAV_TEST_OUTPUT) / "type_markov_bad";
+  std::filesystem::create_directories(dir);
+  const std::string head = R"({"format": "toponav-type-markov", "version": 1, "buildings": 1, "counts": )";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"({"a":)", "malformed table"},
+      {"[]", "not a type-Markov table"},
+      {head + R"({"h": {"k": {"l": "3"}}}})", "is not a non-negative number"},
+      {head + R"({"h": {"k": {"l": -3}}}})", "is not a non-negative number"},
+      {head + R"([]})", "\"counts\" is not an object"},
+      {head + R"({"h": {"k": 5}}})", "is not an object"},
+  };
+  int i = 0;
+  for (const auto& [text, expect] : cases) {
+    const std::filesystem::path f = dir / ("t" + std::to_string(i++) + ".json");
+    { std::ofstream(f) << text; }
+    try {
+      engine::load_type_markov(f);
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const std::exception& e) {
+      const std::string m = e.what();
+      EXPECT_EQ(m.rfind(f.string() + ": ", 0), 0u) << m;
+      EXPECT_NE(m.find(expect), std::string::npos) << m;
+      EXPECT_EQ(m.find("json.exception"), std::string::npos) << m;
+      EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    }
+  }
+  EXPECT_NO_THROW(engine::load_type_markov(std::filesystem::path(TOPONAV_SOURCE_DIR) / "resources" / "type_markov.json"));
 }
