@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -152,8 +153,8 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
   e->add_option("--agent", ev.agent, "random | baseline | G | G,P | G,M | G,P,M (slots: G subgoals, P perception rule, M map rule); "
                 "a star = that slot from ground truth (G*, P*: oracles), P~ = the noisy-oracle perception (G,P~,M); "
                 "the experiments' @50 rows are --max-steps 50");
-  e->add_option("--max-steps", ev.max_steps, "steps per episode (15 or 50 in the paper)")->check(CLI::PositiveNumber);
-  e->add_option("--top-k", ev.top_k, "k of the P rule")->check(CLI::PositiveNumber);
+  e->add_option("--max-steps", ev.max_steps, "steps per episode (15 or 50 in the paper)")->check(CLI::Range(1, 100000));
+  e->add_option("--top-k", ev.top_k, "k of the P rule")->check(CLI::Range(1, 1000));
   e->add_option("--seed", ev.seed, "seed of the random agent and the noisy oracles");
   e->add_option("--threads", ev.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 256));
   e->add_option("--predictor", ev.predictor, "G: CGGN weights (default resources/models/predictor.tnw), 'markov' for the type-Markov stand-in, or a type-Markov table FILE.json (train markov)");
@@ -224,7 +225,7 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
   t->add_option("--seed", tr.seed, "seed");
   {  // perception (the room classifier); docs/perception.md
     auto& tp = tr.perception;
-    t->add_option("--epochs", tp.epochs, "perception, view: epochs (default 14, view 30)")->check(CLI::PositiveNumber)->each([&tp](const std::string&) { tp.epochs_given = true; });
+    t->add_option("--epochs", tp.epochs, "perception, view: epochs (default 14, view 30)")->check(CLI::Range(1, std::numeric_limits<int>::max()))->each([&tp](const std::string&) { tp.epochs_given = true; });
     t->add_option("--size", tp.size, "perception: input WIDTHxHEIGHT dividing --render-size (default 128x64)");
     t->add_option("--render-size", tp.render_size,
                   "perception: panoramas rendered at WIDTHxHEIGHT, then box-filtered to --size; every user of the weights renders so "
@@ -279,9 +280,9 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
     t->add_option("--layers", tp.layers, "predictor: rounds of message passing (R)")->check(CLI::Range(1, 64));
     t->add_option("--mixtures", tp.mixtures, "predictor: Bernoulli mixture components (K)")->check(CLI::Range(1, 256));
     t->add_option("--nodes", tp.nodes, "predictor: rooms generated per step (B, default 5)")->check(CLI::Range(1, 64));
-    t->add_option("--nearest-share", tp.nearest_share, "predictor: share of samples on a shortest path to the start's nearest room of the end's type")->check(CLI::Range(0.0, 1.0));
-    t->add_option("--shortest-share", tp.shortest_share, "predictor: share of samples on a shortest path instead of a uniform simple one")->check(CLI::Range(0.0, 1.0));
-    t->add_option("--soft-share", tp.soft_share, "predictor: share of samples with noisy room distributions (default 0.5)")->check(CLI::Range(0.0, 1.0));
+    t->add_option("--nearest-share", tp.nearest_share, "predictor: share of samples on a shortest path to the start's nearest room of the end's type")->check(finite_in(0.0, 1.0));
+    t->add_option("--shortest-share", tp.shortest_share, "predictor: share of samples on a shortest path instead of a uniform simple one")->check(finite_in(0.0, 1.0));
+    t->add_option("--soft-share", tp.soft_share, "predictor: share of samples with noisy room distributions (default 0.5)")->check(finite_in(0.0, 1.0));
   }
 
   auto* epr = app.add_subcommand("eval-predictor", "graph prediction scores of the CGGN and the type-Markov chain on the same samples");
@@ -346,7 +347,7 @@ void add_debugger_commands(CLI::App& app, SubcommandTable& table) {
   rd->add_option("--shard", rend.shard,
                  "with --results: I/N, only the I-th (from 0) of N contiguous blocks of the episodes picked (one --out per shard)");
   rd->add_option("--buildings", rend.buildings, "replaces the trace's buildings root");
-  rd->add_option("--step", rend.step, "render only step K")->check(CLI::NonNegativeNumber);
+  rd->add_option("--step", rend.step, "render only step K")->check(CLI::Range(0, std::numeric_limits<int>::max()));
   rd->add_option("--out", rend.out, "frames folder (--trace) or videos folder (--results)")->required();
   rd->add_option("--video", rend.video, "--trace: also write this H.264 MP4");
   rd->add_option("--tween", rend.tween,
@@ -356,7 +357,7 @@ void add_debugger_commands(CLI::App& app, SubcommandTable& table) {
   auto* ex = app.add_subcommand("export", "one step's scene graph, imagined rooms included, as JSON or Graphviz DOT");
   ExportArgs& exp = command<ExportArgs>(table, ex, cmd_export);
   ex->add_option("--trace", exp.trace, "a trace file (eval's RESULTS_DIR/traces/ID.json)")->required();
-  ex->add_option("--step", exp.step, "the step, 0-based")->required()->check(CLI::NonNegativeNumber);
+  ex->add_option("--step", exp.step, "the step, 0-based")->required()->check(CLI::Range(0, std::numeric_limits<int>::max()));
   ex->add_option("--format", exp.format, "json | dot (render DOT with Graphviz: dot -Tpng)")
       ->check(CLI::IsMember({"json", "dot"}))
       ->capture_default_str();
@@ -379,7 +380,7 @@ void add_debugger_commands(CLI::App& app, SubcommandTable& table) {
                  "episodes whose outcome flips listed first")
       ->allow_extra_args(false);
   gu->add_option("--screenshot", gui.screenshot, "debug: after --frames frames write the window to this PNG and exit");
-  gu->add_option("--frames", gui.frames, "debug: frames to draw before --screenshot")->check(CLI::PositiveNumber);
+  gu->add_option("--frames", gui.frames, "debug: frames to draw before --screenshot")->check(CLI::Range(1, std::numeric_limits<int>::max()));
 
   auto* de = app.add_subcommand("demo", "the README's main job: default buildings, panoramas and a map");
   DemoArgs& demo = command<DemoArgs>(table, de, cmd_demo);
@@ -421,7 +422,7 @@ int main(int argc, char** argv) {
     if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);  // --help
     // a bad flag is one line, as every other error (CLI11's own adds a second: "Run with --help …")
     std::fprintf(stderr, "toponav: %s (--help lists the options)\n", e.what());
-    return e.get_exit_code();
+    return 2;  // a usage error, whichever of CLI11's codes (101 ..) it carries (docs/reliability.md)
   }
   try {
     for (const Subcommand& c : table)

@@ -392,3 +392,19 @@ TEST(BenchCli, EveryBenchmarkRunsOnceWithTheShippedModels) {
   if (r.err.find("this build has no benchmarks") != std::string::npos) GTEST_SKIP() << "built without benchmarks";
   EXPECT_EQ(r.code, 0) << r.err;
 }
+
+// A flag the parser refuses exits 2 (docs/reliability.md), in one line that names the flag and
+// gives a readable range (CLI::PositiveNumber printed "0.000000 to 17976931348623157…"), and a
+// NaN share is refused rather than read as "use the default".
+TEST(Cli, RefusedFlagsExitTwoInOneReadableLine) {
+  for (const std::string& args : {std::string("eval --buildings x --episodes y --agent random --out z --max-steps 0"),
+                                  std::string("eval --buildings x --episodes y --agent random --out z --top-k 0"),
+                                  std::string("train predictor --buildings x --out y.tnw --nearest-share nan"),
+                                  std::string("train predictor --buildings x --out y.tnw --soft-share nan"),
+                                  std::string("eval --no-such-flag")}) {
+    const CliRun r = run(args);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.err.find("1797693"), std::string::npos) << r.err;
+  }
+}
