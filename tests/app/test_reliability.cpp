@@ -5,6 +5,7 @@
 //   TOPONAV_UPDATE_DOCS=1 ./build/tests/toponav_tests --gtest_filter='Reliability.*'
 // rewrites that table from the messages actually printed.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -366,6 +367,42 @@ std::vector<Row> rows() {
        }},
       {"an unknown flag", "--no-such-flag",
        [=](const fs::path& D) { return "info " + s(D) + " --no-such-flag"; }},
+      // found by a hostile-input sweep on 2026-12-24 (session 28)
+      {"`pano --out` a FIFO (a device node was replaced by the PNG)", "pipe.png: is a FIFO, not a regular file",
+       [=](const fs::path& D) {
+         EXPECT_EQ(::mkfifo((D / "pipe.png").c_str(), 0666), 0);
+         return "pano " + b + " --viewpoint " + vp + " --size 8x4 --out " + s(D / "pipe.png");
+       }},
+      {"`pano --out` a symbolic link to nothing", "link.png: is a symbolic link to nothing",
+       [=](const fs::path& D) {
+         fs::create_symlink(D / "out" / "none.png", D / "link.png");
+         return "pano " + b + " --viewpoint " + vp + " --size 8x4 --out " + s(D / "link.png");
+       }},
+      {"`eval --max-steps 0`", "--max-steps: Value 0 not in range 1 to 100000",
+       [=](const fs::path& D) { return eval_cmd(f.buildings, f.episodes, D) + " --max-steps 0"; }},
+      {"episodes file: ids 'a/b' and 'a_b' (their traces would share one file)", "would share the trace file a_b_0.json",
+       [=](const fs::path& D) {
+         json e = json::parse(read(f.episodes));
+         e[0]["path_id"] = "a/b";
+         e[1]["path_id"] = "a_b";
+         write(D / "e.json", e.dump());
+         return eval_cmd(f.buildings, D / "e.json", D);
+       }},
+      {"episodes file: a scan that is a path out of --buildings", "'scan' \"../elsewhere\" is not a building folder's name",
+       [=](const fs::path& D) {
+         f.episodes_with(D / "e.json", "scan", "../elsewhere");
+         return eval_cmd(f.buildings, D / "e.json", D);
+       }},
+      {"episodes file: an objId of 2^32 (was read as object 0)", "'objId' is not an object id",
+       [=](const fs::path& D) {
+         f.episodes_with(D / "e.json", "objId", 4294967296ll);
+         return eval_cmd(f.buildings, D / "e.json", D);
+       }},
+      {"a type-Markov table with a negative count", "t.json: count 'hkl' is not a non-negative number",
+       [=](const fs::path& D) {
+         write(D / "t.json", R"({"format": "toponav-type-markov", "version": 1, "buildings": 1, "counts": {"h": {"k": {"l": -3}}}})");
+         return eval_cmd(f.buildings, f.episodes, D, "G,P*,M") + " --predictor " + s(D / "t.json");
+       }},
   };
   return r;
 }
