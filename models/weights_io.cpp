@@ -85,9 +85,11 @@ NamedTensors read_weights(const std::filesystem::path& path) {
 
   r.set_end(size - 4);
   NamedTensors out;
+  std::set<std::string> seen;
   const auto count = r.get<uint32_t>();
   for (uint32_t i = 0; i < count; ++i) {
     std::string name = r.str();
+    if (!seen.insert(name).second) throw Error(where, "malformed: tensor '" + name + "' appears twice");
     const auto rank = r.get<uint32_t>();
     if (rank > 8) throw Error(where, "malformed: tensor '" + name + "' declares rank " + std::to_string(rank));
     r.need(static_cast<size_t>(rank) * 4);

@@ -244,3 +244,31 @@ TEST(ModelsWeightsIo, AnEmptyTensorReadsAsEmpty) {
   EXPECT_EQ(t[0].first, "e");
   EXPECT_EQ(t[0].second.size(), 0u);
 }
+
+// A second copy of a tensor appended (count, size and checksum made right): the last copy used to
+// win silently (a zeroed duplicate embedding changed an eval's SPL). Refused, naming the tensor.
+TEST(ModelsWeightsIo, ADuplicatedTensorIsRefused) {
+  const fs::path p = out_dir() / "dup.tpw";
+  std::string b = saved(p);
+  uint32_t len = 0, rank = 0, count = 0;
+  std::memcpy(&count, b.data() + 20, 4);
+  std::memcpy(&len, b.data() + 24, 4);
+  std::memcpy(&rank, b.data() + 28 + len, 4);
+  uint64_t numel = 1;
+  for (uint32_t k = 0; k < rank; ++k) {
+    int32_t d = 0;
+    std::memcpy(&d, b.data() + 32 + len + 4 * k, 4);
+    numel *= static_cast<uint64_t>(d);
+  }
+  const std::string first = b.substr(24, 8 + len + 4 * rank + 4 * numel);
+  const std::string name = b.substr(28, len);
+  b.insert(b.size() - 4, first);
+  ++count;
+  std::memcpy(b.data() + 20, &count, 4);
+  const uint64_t size = b.size();
+  std::memcpy(b.data() + 12, &size, 8);
+  reseal(b);
+  write_bytes(p, b);
+  const std::string m = load_error(p, model(1));
+  EXPECT_NE(m.find("tensor '" + name + "' appears twice"), std::string::npos) << m;
+}
