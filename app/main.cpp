@@ -19,6 +19,18 @@ using namespace toponav::app;
 
 namespace {
 
+/// A seed: decimal digits only, at most 2^64 - 1 (CLI11 read "-1" as 2^64 - 1 and "" as 0).
+CLI::Validator seed_value() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        const bool digits = !v.empty() && v.size() <= 20 && v.find_first_not_of("0123456789") == std::string::npos;
+        if (!digits || (v.size() == 20 && v > "18446744073709551615"))
+          return "'" + v + "' is not a seed (a whole number 0 .. 18446744073709551615)";
+        return {};
+      },
+      "SEED");
+}
+
 /// --force of the subcommands whose --out is a folder ("Outputs are the user's", DESIGN.md).
 void add_force_flag(CLI::App* sub, bool& force) {
   sub->add_flag("--force", force, "write --out even when it holds files toponav did not write (they may be replaced or deleted)");
@@ -61,7 +73,7 @@ void add_world_commands(CLI::App& app, SubcommandTable& table) {
   g->add_option("--split", gen.split, "train | val | test")->check(CLI::IsMember({"train", "val", "test"}));
   g->add_option("--count", gen.count, "number of buildings (default: 61 train / 11 val / 18 test)")
       ->check(CLI::Range(0, 100000));
-  g->add_option("--seed", gen.seed, "generation seed");
+  g->add_option("--seed", gen.seed, "generation seed")->check(seed_value());
   g->add_option("--out", gen.out, "output folder (holds building folders only)")->required();
   g->add_flag("--quiet", gen.quiet, "no progress output");
   add_force_flag(g, gen.force);
@@ -140,7 +152,7 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
   ep->add_option("--buildings", eps.buildings, "folder of building folders");
   ep->add_option("--task", eps.task, "area | object")->check(CLI::IsMember({"area", "object"}));
   ep->add_option("--count", eps.count, "number of episodes")->check(CLI::Range(1, 10000000));
-  ep->add_option("--seed", eps.seed, "seed");
+  ep->add_option("--seed", eps.seed, "seed")->check(seed_value());
   ep->add_option("--out", eps.out, "episodes.json");
   ep->add_option("--evaluate-parser", eps.evaluate_parser,
                  "score the instruction parser on a REVERIE file and exit (needs --labels)");
@@ -155,7 +167,7 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
                 "the experiments' @50 rows are --max-steps 50");
   e->add_option("--max-steps", ev.max_steps, "steps per episode (15 or 50 in the paper)")->check(CLI::Range(1, 100000));
   e->add_option("--top-k", ev.top_k, "k of the P rule")->check(CLI::Range(1, 1000));
-  e->add_option("--seed", ev.seed, "seed of the random agent and the noisy oracles");
+  e->add_option("--seed", ev.seed, "seed of the random agent and the noisy oracles")->check(seed_value());
   e->add_option("--threads", ev.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 256));
   e->add_option("--predictor", ev.predictor, "G: CGGN weights (default resources/models/predictor.tnw), 'markov' for the type-Markov stand-in, or a type-Markov table FILE.json (train markov)");
   e->add_option("--navigator", ev.navigator, "navigator weights (train navigator), or 'heuristic' (default)");
@@ -203,7 +215,7 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
                "area-goal-rooms: each learned row's net corrects rule_dfs_prior's scores (logits = a * rule + net)");
   ex->add_option("--navigator", xa.navigator, "ablation: navigator weights for every row, '' for the shipped pair, or 'heuristic' (default)");
   ex->add_option("--predictor", xa.predictor, "G's weights for every row (as eval); area-goal-rooms: instead of training one");
-  ex->add_option("--seed", xa.seed, "seed");
+  ex->add_option("--seed", xa.seed, "seed")->check(seed_value());
   ex->add_option("--threads", xa.threads, "threads (0 = all cores)")->check(CLI::Range(0, 64));
   ex->add_option("--out", xa.out, "DIR")->required();
   ex->add_flag("--force", xa.force, "replace --out even when it holds files toponav did not write");
@@ -222,7 +234,7 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
   t->add_option("what", tr.what, "markov | perception | localizer | view | predictor | navigator")->required()->check(CLI::IsMember({"markov", "perception", "localizer", "view", "predictor", "navigator"}));
   t->add_option("--buildings", tr.buildings, "train buildings")->required();
   t->add_option("--out", tr.out, "output file")->required();
-  t->add_option("--seed", tr.seed, "seed");
+  t->add_option("--seed", tr.seed, "seed")->check(seed_value());
   {  // perception (the room classifier); docs/perception.md
     auto& tp = tr.perception;
     t->add_option("--epochs", tp.epochs, "perception, view: epochs (default 14, view 30)")->check(CLI::Range(1, std::numeric_limits<int>::max()))->each([&tp](const std::string&) { tp.epochs_given = true; });
@@ -292,7 +304,7 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
   epr->add_option("--markov", evr.markov, "type-Markov table of the baseline (default: resources/type_markov.json)");
   epr->add_option("--nodes", evr.nodes, "rooms generated (B; the weights' own)")->check(CLI::Range(1, 64));
   epr->add_option("--samples", evr.samples, "samples")->check(CLI::Range(1, 10000000));
-  epr->add_option("--seed", evr.seed, "sample seed");
+  epr->add_option("--seed", evr.seed, "sample seed")->check(seed_value());
   epr->add_option("--threads", evr.threads, "threads")->check(CLI::Range(1, 64));
   epr->add_option("--out", evr.out, "FILE.json")->required();
 
@@ -314,7 +326,7 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
   elc->add_option("--buildings", el.buildings, "test buildings")->required();
   elc->add_option("--weights", el.weights, "same-room weight files (default: resources/models/same_room.tnw)");
   elc->add_option("--classifier", el.classifier, "room classifier weights (default: resources/models/room_classifier.tnw)");
-  elc->add_option("--seed", el.seed, "pair sampling seed");
+  elc->add_option("--seed", el.seed, "pair sampling seed")->check(seed_value());
   elc->add_option("--cache", el.cache, "folder caching rendered panorama sets (as eval-perception's)");
   elc->add_option("--out", el.out, "metrics JSON (same_room_accuracy = the first weights')")->required();
   elc->add_option("--append-md", el.append_md, "append a results table to this markdown file (docs/results.md)");

@@ -401,7 +401,10 @@ TEST(Cli, RefusedFlagsExitTwoInOneReadableLine) {
                                   std::string("eval --buildings x --episodes y --agent random --out z --top-k 0"),
                                   std::string("train predictor --buildings x --out y.tnw --nearest-share nan"),
                                   std::string("train predictor --buildings x --out y.tnw --soft-share nan"),
-                                  std::string("eval --no-such-flag")}) {
+                                  std::string("eval --no-such-flag"),
+                                  std::string("episodes --buildings x --count 1 --out e.json --seed -1"),  // was 2^64 - 1
+                                  std::string("episodes --buildings x --count 1 --out e.json --seed ''"),  // was 0
+                                  std::string("gen --split test --out g --seed 99999999999999999999")}) {
     const CliRun r = run(args);
     EXPECT_EQ(r.code, 2) << args << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;

@@ -217,7 +217,7 @@ TEST(CliHabits, HelpShowsDefaultsAndInfoListsViewpoints) {
   const fs::path help = w.root / "help.txt";
   ASSERT_EQ(std::system((std::string(TOPONAV_BINARY) + " eval --help > " + help.string()).c_str()), 0);
   const std::string h = text_of(help);
-  for (const char* s : {"--agent TEXT=G,P,M", "--max-steps INT:INT in [1 - 100000]=15", "--top-k INT:INT in [1 - 1000]=3", "--seed UINT=0", "P~",
+  for (const char* s : {"--agent TEXT=G,P,M", "--max-steps INT:INT in [1 - 100000]=15", "--top-k INT:INT in [1 - 1000]=3", "--seed UINT:SEED=0", "P~",
                         "--out TEXT REQUIRED"})
     EXPECT_NE(h.find(s), std::string::npos) << s << "\n" << h;
   ASSERT_EQ(std::system((std::string(TOPONAV_BINARY) + " pano --help > " + help.string()).c_str()), 0);
