@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <cstdio>
 #include <cstdlib>
@@ -442,6 +443,10 @@ int main(int argc, char** argv) {
   } catch (const toponav::Interrupted& e) {
     std::fprintf(stderr, "toponav: %s\n", e.what());
     return 130;
+  } catch (const std::filesystem::filesystem_error& e) {  // "PATH: problem", as every other error
+    const std::string where = e.path1().empty() ? std::string("filesystem") : e.path1().string();
+    std::fprintf(stderr, "toponav: %s: %s\n", where.c_str(), e.code().message().c_str());
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "toponav: %s\n", e.what());
     return 1;

@@ -411,3 +411,17 @@ TEST(Cli, RefusedFlagsExitTwoInOneReadableLine) {
     EXPECT_EQ(r.err.find("1797693"), std::string::npos) << r.err;
   }
 }
+
+// A filesystem error that escapes a command reads "PATH: problem" like every other error, not
+// the standard library's "filesystem error: status: …" (a symbolic link that points at itself).
+TEST(Cli, FilesystemErrorsNameThePathInOneLine) {
+  const fs::path dir = scratch("fs_error");
+  fs::create_directories(dir);
+  fs::remove(dir / "loop");
+  fs::create_symlink("loop", dir / "loop");
+  const CliRun r = run("info " + (dir / "loop").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err.rfind("toponav: " + (dir / "loop").string() + ": ", 0), 0u) << r.err;
+  EXPECT_EQ(r.err.find("filesystem error"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
