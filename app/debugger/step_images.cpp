@@ -7,6 +7,7 @@
 
 #include "ui/image_output.h"
 #include "sim/building_io.h"
+#include "sim/error.h"
 
 namespace toponav::app {
 namespace fs = std::filesystem;
@@ -23,9 +24,17 @@ std::shared_ptr<const sim::Building> load_trace_building(const engine::Trace& tr
   // loading a mesh and building its BVH cost far more than a frame: keep the last buildings
   static std::vector<std::pair<std::string, std::shared_ptr<const sim::Building>>> cache;
   const std::string key = fs::absolute(dir).lexically_normal().string();
+  // a trace edited or mixed up to name another building would show that building's panoramas
+  // under its own labels: its every viewpoint must be the building's
+  const auto checked = [&](std::shared_ptr<const sim::Building> b) {
+    for (const std::string& v : trace.trajectory)
+      if (!b->nav.find(v))
+        throw sim::Error(dir.string(), "has no viewpoint " + v + " of trace " + trace.instr_id + ": the trace is not of this building");
+    return b;
+  };
   for (const auto& [k, b] : cache)
-    if (k == key) return b;
-  auto b = std::make_shared<const sim::Building>(sim::load_building(dir, true, std::move(textures)));
+    if (k == key) return checked(b);
+  auto b = checked(std::make_shared<const sim::Building>(sim::load_building(dir, true, std::move(textures))));
   if (cache.size() >= 4) cache.erase(cache.begin());
   cache.emplace_back(key, b);
   return b;

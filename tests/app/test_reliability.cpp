@@ -398,6 +398,13 @@ std::vector<Row> rows() {
          f.episodes_with(D / "e.json", "objId", 4294967296ll);
          return eval_cmd(f.buildings, D / "e.json", D);
        }},
+      {"a trace whose trajectory is not of its building (rendered another building's panoramas)", "of trace",
+       [=](const fs::path& D) {
+         json t = json::parse(read(f.trace));
+         t["trajectory"][0] = "nowhere";
+         write(D / "t.json", t.dump());
+         return "render --trace " + s(D / "t.json") + " --step 0 --out " + s(D / "out");
+       }},
       {"a type-Markov table with a negative count", "t.json: count 'hkl' is not a non-negative number",
        [=](const fs::path& D) {
          write(D / "t.json", R"({"format": "toponav-type-markov", "version": 1, "buildings": 1, "counts": {"h": {"k": {"l": -3}}}})");
