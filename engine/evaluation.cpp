@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <fstream>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include "core/atomic_file.h"
@@ -39,6 +42,12 @@ struct JobResult {
   std::optional<double> next_room_accuracy;
   bool done = false;   //!< ran to the end (its trace is written, its result spilled)
   std::string error;
+  bool output_error = false;  //!< the error is the output's (a full disk), not the episodes file's
+};
+
+/// A trace that could not be written: the output's fault, so not reported as the episodes file's.
+struct OutputWriteFailed : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 /// One simulator, ground truth and scoring context per building, shared read-only by all workers.
@@ -79,10 +88,13 @@ FinishedEntry run_job(const EvalConfig& cfg, const Episode& e, size_t instructio
   if (cfg.write_traces) {
     record_result(t, agent);
     const fs::path file = traces / trace_file_name(r.result.instr_id);
+    errno = 0;
     std::ofstream f(file, std::ios::binary);
     f << trace_json(t);
     f.close();
-    if (!f) throw sim::Error(file.string(), "write failed");
+    if (!f)  // named where the user will look for it (the staging folder's name means nothing to them)
+      throw OutputWriteFailed((cfg.out / "traces" / file.filename()).string() + ": cannot write" +
+                              (errno ? std::string(" (") + std::strerror(errno) + ")" : std::string()));
   }
   return r;
 }
@@ -111,6 +123,10 @@ void run_jobs(const EvalConfig& cfg, const std::vector<Episode>& episodes, const
         out[j].outcome = std::move(f.outcome);
         out[j].next_room_accuracy = f.next_room_accuracy;
         out[j].done = true;
+      } catch (const OutputWriteFailed& ex) {
+        out[j].error = ex.what();
+        out[j].output_error = true;
+        failed = true;
       } catch (const std::exception& ex) {
         out[j].error = ex.what();
         failed = true;
@@ -260,7 +276,10 @@ EvalSummary run_eval(const EvalConfig& cfg) {
   run_jobs(cfg, episodes, jobs, pending, worlds, modules, summary.slots, tmp / "traces", spill, out);
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (const JobResult& r : out)
-    if (!r.error.empty()) throw sim::Error(cfg.episodes.string(), r.error);
+    if (!r.error.empty()) {
+      if (r.output_error) throw std::runtime_error(r.error);
+      throw sim::Error(cfg.episodes.string(), r.error);
+    }
 
   // the finished entries in file order: outcomes in memory, results read back from the spill
   std::vector<size_t> slot;
