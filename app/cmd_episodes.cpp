@@ -97,7 +97,7 @@ int cmd_episodes(const EpisodesArgs& a) {
   if (a.task != "area" && a.task != "object") throw sim::Error("episodes", "--task must be area or object, not '" + a.task + "'");
   if (a.count <= 0) throw sim::Error("episodes", "--count must be positive");
   const fs::path out = a.out;
-  toponav::check_output_file(out);
+  toponav::check_output_file(out, toponav::OutputKind::kJson);
   const fs::path out_dir = out.parent_path().empty() ? fs::path(".") : out.parent_path();
   if (!fs::is_directory(out_dir)) throw sim::Error(out.string(), "folder " + out_dir.string() + " does not exist");
 

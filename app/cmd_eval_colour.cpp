@@ -51,7 +51,7 @@ std::vector<sim::ColourSample> samples_of(const std::string& dir, const sim::Col
 }  // namespace
 
 int cmd_eval_colour(const EvalColourArgs& a) {
-  if (!a.out.empty()) toponav::check_output_file(a.out);
+  if (!a.out.empty()) toponav::check_output_file(a.out, toponav::OutputKind::kJson);
   sim::ColourSampleConfig cfg;
   const auto x = a.size.find('x');
   try {

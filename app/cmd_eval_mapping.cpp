@@ -18,7 +18,7 @@ namespace toponav::app {
 namespace fs = std::filesystem;
 
 int cmd_eval_mapping(const EvalMappingArgs& a) {
-  toponav::check_output_file(a.out);
+  toponav::check_output_file(a.out, toponav::OutputKind::kJson);
   nlohmann::json runs = nlohmann::json::array();
   std::string md = "\n| run | perception | episodes | rooms created | rooms visited | purity % | completeness % | fused room type % (rooms) | fused type % (cameras) | single-panorama type % |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const std::string& dir : a.results) {

@@ -24,9 +24,9 @@ namespace fs = std::filesystem;
 
 int cmd_eval_perception(const EvalPerceptionArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
-  toponav::check_output_file(a.out);
-  toponav::check_output_file(score_image_paths(a.out).first);
-  toponav::check_output_file(score_image_paths(a.out).second);
+  toponav::check_output_file(a.out, toponav::OutputKind::kJson);
+  toponav::check_output_file(score_image_paths(a.out).first, toponav::OutputKind::kPng);
+  toponav::check_output_file(score_image_paths(a.out).second, toponav::OutputKind::kPng);
   fs::path weights = a.weights.empty() ? resources_dir() / "models" : fs::path(a.weights);
   if (fs::is_directory(weights)) weights /= engine::kRoomClassifierFile;
   const models::RoomClassifier model = models::RoomClassifier::load(weights);

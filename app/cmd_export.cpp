@@ -12,7 +12,7 @@
 namespace toponav::app {
 
 int cmd_export(const ExportArgs& a) {
-  if (!a.out.empty()) toponav::check_output_file(a.out);
+  if (!a.out.empty()) toponav::check_output_file(a.out, a.format == "dot" ? toponav::OutputKind::kDot : toponav::OutputKind::kJson);
   const engine::Trace t = engine::load_trace(a.trace);
   std::string text;
   try {

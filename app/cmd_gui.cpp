@@ -5,9 +5,10 @@
 #include <cstdlib>
 
 #include "app/commands.h"
-#include "app/resources.h"
 #include "app/debugger/gui_session.h"
 #include "app/debugger/window.h"
+#include "app/resources.h"
+#include "core/output_path.h"
 #include "engine/trace.h"
 #include "sim/error.h"
 
@@ -25,6 +26,7 @@ int cmd_gui(const GuiArgs& a) {
     return 1;
   }
   // Data first: a bad input fails before a window opens.
+  if (!a.screenshot.empty()) toponav::check_output_file(a.screenshot, toponav::OutputKind::kPng);
   const auto textures = furniture_textures();
   GuiSession session = !a.results.empty() ? GuiSession::results(a.results, a.buildings, textures)
                        : !a.trace.empty() ? [&] {

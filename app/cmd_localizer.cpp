@@ -91,8 +91,8 @@ int cmd_train_localizer(const TrainArgs& a) {
     for (models::PoseInput p : {models::PoseInput::kNone, models::PoseInput::kRaw, models::PoseInput::kFourier})
       if (p != *pose) runs.push_back({p, with_suffix(a.out, "." + models::pose_input_name(p) + fs::path(a.out).extension().string())});
   for (const PoseInputRun& run : runs) {  // every file this run writes, checked before any work
-    toponav::check_output_file(run.out);
-    toponav::check_output_file(with_suffix(run.out, "_loss.png"));
+    toponav::check_output_file(run.out, toponav::OutputKind::kWeights);
+    toponav::check_output_file(with_suffix(run.out, "_loss.png"), toponav::OutputKind::kPng);
   }
   const fs::path cnn_file = classifier_path(a.classifier);
   const models::RoomClassifier cnn = models::RoomClassifier::load(cnn_file);
@@ -130,7 +130,7 @@ int cmd_train_localizer(const TrainArgs& a) {
 }
 
 int cmd_eval_localizer(const EvalLocalizerArgs& a) {
-  toponav::check_output_file(a.out);
+  toponav::check_output_file(a.out, toponav::OutputKind::kJson);
   const std::vector<fs::path> dirs = sim::list_building_folders(a.buildings);
   std::vector<fs::path> weights;
   if (a.weights.empty()) weights.push_back(resources_dir() / "models" / engine::kSameRoomFile);

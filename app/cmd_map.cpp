@@ -14,7 +14,7 @@
 namespace toponav::app {
 
 int cmd_map(const MapArgs& a) {
-  toponav::check_output_file(a.out);
+  toponav::check_output_file(a.out, toponav::OutputKind::kPng);
   // The map needs regions, floors and the graph only; skipping the mesh keeps big buildings fast.
   const sim::Building b = sim::load_building(a.building, /*load_mesh=*/false);
   ui::TopDownMapConfig cfg;

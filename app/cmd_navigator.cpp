@@ -107,7 +107,7 @@ int cmd_train_navigator(const TrainArgs& a) {
   if (spec.random) throw sim::Error("--agent", "the random agent has nothing to train");
   const fs::path out = a.out;
   const fs::path curve = out.parent_path() / (out.stem().string() + "_loss.png");
-  toponav::check_output_file(curve);
+  toponav::check_output_file(curve, toponav::OutputKind::kPng);
   const int epochs = a.perception.epochs_given ? a.perception.epochs : 4;
   return a.navigator.level == "room" ? train_room(a, spec, epochs, out, curve) : train_viewpoint(a, spec, epochs, out, curve);
 }

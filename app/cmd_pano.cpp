@@ -37,7 +37,7 @@ void parse_size(const std::string& s, int& width, int& height) {
 }  // namespace
 
 int cmd_pano(const PanoArgs& a) {
-  toponav::check_output_file(a.out);
+  toponav::check_output_file(a.out, toponav::OutputKind::kPng);
   int width = 0, height = 0;
   parse_size(a.size, width, height);
   auto shown = [](double v) {

@@ -31,7 +31,7 @@ fs::path shipped_predictor_file() { return resources_dir() / "models" / engine::
 int cmd_train_predictor(const TrainArgs& a) {
   const TrainPredictorArgs& p = a.predictor;
   const fs::path out = a.out, curve = curve_path(out);
-  toponav::check_output_file(curve);
+  toponav::check_output_file(curve, toponav::OutputKind::kPng);
   const auto train = engine::load_predictor_graphs(a.buildings);
   const auto val = p.val.empty() ? std::vector<engine::PredictorGraph>{} : engine::load_predictor_graphs(p.val);
   models::set_num_threads(a.perception.threads);
@@ -82,7 +82,7 @@ int cmd_train_predictor(const TrainArgs& a) {
 }
 
 int cmd_eval_predictor(const EvalPredictorArgs& a) {
-  toponav::check_output_file(a.out);
+  toponav::check_output_file(a.out, toponav::OutputKind::kJson);
   const fs::path weights = a.weights.empty() ? shipped_predictor_file() : fs::path(a.weights);
   const models::Cggn net = models::Cggn::load(weights);
   engine::check_predictor_classes(net, weights);

@@ -234,7 +234,7 @@ int cmd_render(const RenderArgs& a) {
   // Outputs are the user's: checked before any frame is drawn.
   const fs::path out = toponav::check_output_folder(a.out, frames ? kFramesLayout : kVideosLayout, a.force);
   if (!a.video.empty()) {
-    toponav::check_output_file(a.video);
+    toponav::check_output_file(a.video, toponav::OutputKind::kMp4);
     if (is_inside(a.video, out))
       throw sim::Error(a.video, "is inside --out " + out.string() + ", which is replaced as a whole; put the video beside it");
   }

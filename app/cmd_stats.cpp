@@ -29,8 +29,8 @@ std::filesystem::path default_reference() {
 }  // namespace
 
 int cmd_stats(const StatsArgs& a) {
-  if (!a.save_reference.empty()) toponav::check_output_file(a.save_reference);
-  if (!a.json_out.empty()) toponav::check_output_file(a.json_out);
+  if (!a.save_reference.empty()) toponav::check_output_file(a.save_reference, toponav::OutputKind::kJson);
+  if (!a.json_out.empty()) toponav::check_output_file(a.json_out, toponav::OutputKind::kJson);
   const sim::LayoutStats generated = sim::stats_of_buildings(a.buildings, progress_for(a.verbose));
   const std::filesystem::path mp3d = a.reference.empty() ? default_reference() : std::filesystem::path(a.reference);
   if (!std::filesystem::is_directory(mp3d))

@@ -40,7 +40,7 @@ void check_replaceable(const TrainArgs& a) {
 }  // namespace
 
 int cmd_train(const TrainArgs& a) {
-  toponav::check_output_file(a.out);
+  toponav::check_output_file(a.out, a.what == "markov" ? toponav::OutputKind::kJson : toponav::OutputKind::kWeights);
   check_replaceable(a);
   if (a.what == "localizer") return cmd_train_localizer(a);
   if (a.what == "perception") return cmd_train_perception(a);

@@ -57,8 +57,8 @@ int cmd_train_perception(const TrainArgs& a) {
   if (p.threads < 1) throw sim::Error("--threads", "at least 1");
   if (a.out.empty()) throw sim::Error("--out", "missing");
   const fs::path curve = p.curve.empty() ? fs::path(a.out).replace_extension(".loss.png") : fs::path(p.curve);
-  toponav::check_output_file(curve);
-  if (!p.report.empty()) toponav::check_output_file(p.report);
+  toponav::check_output_file(curve, toponav::OutputKind::kPng);
+  if (!p.report.empty()) toponav::check_output_file(p.report, toponav::OutputKind::kJson);
   models::RoomTrainConfig tc;
   tc.epochs = p.epochs;
   tc.batch = p.batch;

@@ -57,7 +57,7 @@ ViewScores score_views(const models::ViewNet& net, const engine::ViewSamples& s)
 
 int cmd_train_view(const TrainArgs& a) {
   const fs::path png = fs::path(a.out).parent_path() / (fs::path(a.out).stem().string() + "_loss.png");
-  toponav::check_output_file(png);
+  toponav::check_output_file(png, toponav::OutputKind::kPng);
   const auto& tp = a.perception;
   models::set_num_threads(tp.threads);
   const fs::path cnn_file = a.classifier.empty() ? resources_dir() / "models" / engine::kRoomClassifierFile : fs::path(a.classifier);

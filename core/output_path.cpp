@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <fstream>
+#include <string_view>
 #include <system_error>
 
 #include "core/atomic_file.h"
@@ -133,7 +135,24 @@ fs::path check_output_folder(const fs::path& out, const OutputLayout& layout, bo
                                 "); choose another --out or pass --force");
 }
 
-void check_output_file(const fs::path& out) {
+bool looks_like(const fs::path& path, OutputKind kind) {
+  std::ifstream in(path, std::ios::binary);
+  char buf[64] = {};
+  in.read(buf, sizeof buf);
+  const std::string head(buf, static_cast<size_t>(std::max<std::streamsize>(in.gcount(), 0)));
+  const size_t text = head.find_first_not_of(" \t\r\n");
+  const auto starts = [&](std::string_view p) { return text != std::string::npos && head.compare(text, p.size(), p) == 0; };
+  switch (kind) {
+    case OutputKind::kPng: return head.rfind("\x89PNG\r\n\x1a\n", 0) == 0;
+    case OutputKind::kJson: return starts("{") || starts("[");
+    case OutputKind::kMp4: return head.size() >= 8 && head.compare(4, 4, "ftyp") == 0;
+    case OutputKind::kDot: return starts("graph") || starts("digraph") || starts("strict");
+    case OutputKind::kWeights: return head.rfind("TOPONAVW", 0) == 0;  // models/weights_io.h
+  }
+  return false;
+}
+
+void check_output_file(const fs::path& out, OutputKind kind) {
   const std::string s = out.string();
   if (s.empty()) throw Error("--out", "is empty");
   if (s.back() == '/') throw Error(s, "ends in '/' but names a file; drop the slash");
@@ -141,6 +160,10 @@ void check_output_file(const fs::path& out) {
   if (fs::is_directory(out, ec)) throw Error(s, "is a folder; a file goes here, so name the file");
   refuse_special(out, "regular file");
   check_writable_parent(through_link(out));
+  static const char* const kNames[] = {"PNG image", "JSON file", "MP4 video", "DOT graph", "toponav weight file"};
+  if (fs::is_regular_file(out, ec) && !looks_like(out, kind))
+    throw Error(s, std::string("exists and is not a ") + kNames[static_cast<int>(kind)] +
+                       ", so toponav did not write it; remove it or choose another path");
 }
 
 }  // namespace toponav

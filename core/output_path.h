@@ -50,9 +50,21 @@ bool layout_covers(const OutputLayout& layout, const std::filesystem::path& entr
 ///   not write (gpm/, oracle/); choose another --out or pass --force"
 std::filesystem::path check_output_folder(const std::filesystem::path& out, const OutputLayout& layout, bool force);
 
+/// @brief What a command writes at an output file path. An existing file there is replaced only
+/// when it is of that kind (by its first bytes: a PNG, a JSON document, an MP4, a DOT graph): a
+/// user's notes or photo given as --out by mistake are refused, not lost. (A file of the same
+/// kind that a user wrote cannot be told from toponav's own and is replaced; weight files carry
+/// toponav's magic.)
+enum class OutputKind { kPng, kJson, kMp4, kDot, kWeights };
+
+/// @brief Whether the existing file `path` begins as a file of `kind` does.
+bool looks_like(const std::filesystem::path& path, OutputKind kind);
+
 /// @brief Checks an output file before any work: not an existing folder, no trailing slash, its
-/// folder exists and is writable or can be created. An existing file is replaced (atomically) later.
-/// @throws Error "<out>: <problem>" in one line
-void check_output_file(const std::filesystem::path& out);
+/// folder exists and is writable or can be created, and an existing file is of `kind` (it is
+/// replaced atomically later).
+/// @throws Error "<out>: <problem>" in one line, e.g. "notes.txt: exists and is not a JSON file,
+///   so toponav did not write it; remove it or choose another path"
+void check_output_file(const std::filesystem::path& out, OutputKind kind);
 
 }  // namespace toponav

@@ -405,6 +405,18 @@ std::vector<Row> rows() {
          write(D / "t.json", t.dump());
          return "render --trace " + s(D / "t.json") + " --step 0 --out " + s(D / "out");
        }},
+      {"`episodes --out` onto a user's notes (they were replaced)", "notes.txt: exists and is not a JSON file",
+       [=](const fs::path& D) {
+         write(D / "notes.txt", "my notes");
+         return "episodes --buildings " + s(f.buildings) + " --count 2 --out " + s(D / "notes.txt");
+       },
+       "notes.txt"},
+      {"`pano --out` onto a user's text file", "a.png: exists and is not a PNG image",
+       [=](const fs::path& D) {
+         write(D / "a.png", "not a picture");
+         return "pano " + b + " --viewpoint " + vp + " --size 8x4 --out " + s(D / "a.png");
+       },
+       "a.png"},
       {"a type-Markov table with a negative count", "t.json: count 'hkl' is not a non-negative number",
        [=](const fs::path& D) {
          write(D / "t.json", R"({"format": "toponav-type-markov", "version": 1, "buildings": 1, "counts": {"h": {"k": {"l": -3}}}})");

@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "core/error.h"
@@ -136,22 +137,48 @@ TEST(OutputLayout, PatternsAndRequiredFiles) {
 TEST(OutputFile, FolderOrTrailingSlashIsRefused) {
   const fs::path dir = fresh("file");
   fs::create_directories(dir / "map.png");
-  std::string msg = error_of([&] { check_output_file(dir / "map.png"); });
+  std::string msg = error_of([&] { check_output_file(dir / "map.png", OutputKind::kPng); });
   EXPECT_NE(msg.find("is a folder"), std::string::npos) << msg;
   expect_one_line(msg);
-  msg = error_of([&] { check_output_file((dir / "pano.png").string() + "/"); });
+  msg = error_of([&] { check_output_file((dir / "pano.png").string() + "/", OutputKind::kPng); });
   EXPECT_NE(msg.find("ends in '/'"), std::string::npos) << msg;
 }
 
 TEST(OutputFile, ExistingFileAndMissingParentAreFine) {
   const fs::path dir = fresh("file_ok");
-  touch(dir / "old.json");
-  EXPECT_NO_THROW(check_output_file(dir / "old.json"));
-  EXPECT_NO_THROW(check_output_file(dir / "new" / "deeper" / "m.json"));
+  std::ofstream(dir / "old.json") << " {\"sr\": 1}";
+  EXPECT_NO_THROW(check_output_file(dir / "old.json", OutputKind::kJson));
+  EXPECT_NO_THROW(check_output_file(dir / "new" / "deeper" / "m.json", OutputKind::kJson));
   EXPECT_FALSE(fs::exists(dir / "new"));
   touch(dir / "plain");
-  const std::string msg = error_of([&] { check_output_file(dir / "plain" / "m.json"); });
+  const std::string msg = error_of([&] { check_output_file(dir / "plain" / "m.json", OutputKind::kJson); });
   EXPECT_NE(msg.find("is a file"), std::string::npos) << msg;
+}
+
+// An existing file is replaced only when it is of the kind the command writes there: a user's
+// notes given as `episodes --out` were silently replaced (found by a hostile-input sweep).
+TEST(OutputFile, AnExistingFileOfAnotherKindIsRefused) {
+  const fs::path dir = fresh("kinds");
+  std::ofstream(dir / "notes.txt") << "my notes";
+  for (OutputKind k : {OutputKind::kPng, OutputKind::kJson, OutputKind::kMp4, OutputKind::kDot, OutputKind::kWeights}) {
+    const std::string msg = error_of([&] { check_output_file(dir / "notes.txt", k); });
+    EXPECT_NE(msg.find("exists and is not a"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("remove it or choose another path"), std::string::npos) << msg;
+    expect_one_line(msg);
+  }
+  std::ofstream(dir / "p.png") << "\x89PNG\r\n\x1a\n....";
+  std::ofstream(dir / "v.mp4") << std::string("\0\0\0\x20", 4) << "ftypisom";
+  std::ofstream(dir / "g.dot") << "graph scene {\n}";
+  std::ofstream(dir / "w.tnw") << "TOPONAVW....";
+  std::ofstream(dir / "e.json") << "\n[{\"scan\": \"b\"}]";
+  EXPECT_NO_THROW(check_output_file(dir / "p.png", OutputKind::kPng));
+  EXPECT_NO_THROW(check_output_file(dir / "v.mp4", OutputKind::kMp4));
+  EXPECT_NO_THROW(check_output_file(dir / "g.dot", OutputKind::kDot));
+  EXPECT_NO_THROW(check_output_file(dir / "w.tnw", OutputKind::kWeights));
+  EXPECT_NO_THROW(check_output_file(dir / "e.json", OutputKind::kJson));
+  EXPECT_ANY_THROW(check_output_file(dir / "p.png", OutputKind::kJson));
+  std::ifstream notes(dir / "notes.txt");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(notes), {}), "my notes");
 }
 
 // Checked before any work: an output that is a FIFO, a device or a link to nothing is refused,
@@ -160,14 +187,14 @@ TEST(OutputFile, ExistingFileAndMissingParentAreFine) {
 TEST(OutputFile, SpecialFilesAreRefusedAndLinksFollowed) {
   const fs::path dir = fresh("special");
   ASSERT_EQ(::mkfifo((dir / "pipe").c_str(), 0666), 0);
-  expect_one_line(error_of([&] { check_output_file(dir / "pipe"); }));
-  EXPECT_NE(error_of([&] { check_output_file(dir / "pipe"); }).find("FIFO"), std::string::npos);
-  EXPECT_NE(error_of([&] { check_output_file("/dev/null"); }).find("device"), std::string::npos);
-  touch(dir / "t.txt");
-  fs::create_symlink("t.txt", dir / "l.txt");
-  EXPECT_NO_THROW(check_output_file(dir / "l.txt"));
+  expect_one_line(error_of([&] { check_output_file(dir / "pipe", OutputKind::kPng); }));
+  EXPECT_NE(error_of([&] { check_output_file(dir / "pipe", OutputKind::kPng); }).find("FIFO"), std::string::npos);
+  EXPECT_NE(error_of([&] { check_output_file("/dev/null", OutputKind::kPng); }).find("device"), std::string::npos);
+  std::ofstream(dir / "t.json") << "{}";
+  fs::create_symlink("t.json", dir / "l.json");
+  EXPECT_NO_THROW(check_output_file(dir / "l.json", OutputKind::kJson));
   fs::create_symlink("none.txt", dir / "d.txt");
-  EXPECT_NE(error_of([&] { check_output_file(dir / "d.txt"); }).find("symbolic link to nothing"), std::string::npos);
+  EXPECT_NE(error_of([&] { check_output_file(dir / "d.txt", OutputKind::kJson); }).find("symbolic link to nothing"), std::string::npos);
   fs::create_directories(dir / "real");
   touch(dir / "real" / "notes.txt");
   fs::create_directory_symlink("real", dir / "out");
