@@ -139,30 +139,30 @@ TEST(Episodes, ReadsReverieFilesAndParsesTheirGoal) {
   // REVERIE's shape: `id`, integer path_id repeated over two targets of one path, objId, no
   // goal_region_label; the first instruction of the second one names no room.
   spit(dir / "REVERIE_fixture.json", R"([
-    {"id": "1357_66", "path": ["a1", "b2", "c3"], "objId": 66, "heading": 4.59, "scan": "s1",
-     "path_id": 1357, "instructions": ["Go to the bathroom on the second floor and clean the sink",
+    {"id": "4242_31", "path": ["a1", "b2", "c3"], "objId": 31, "heading": 4.59, "scan": "s1",
+     "path_id": 4242, "instructions": ["Go to the bathroom on the second floor and clean the sink",
                                        "Go to the washroom upstairs and wipe the basin"]},
-    {"id": "1357_70", "path": ["a1", "b2", "d4"], "objId": 70, "heading": 4.59, "scan": "s1",
-     "path_id": 1357, "instructions": ["Pick up the cushion", "Walk into the family room and wipe the lamp"]}
+    {"id": "4242_38", "path": ["a1", "b2", "d4"], "objId": 38, "heading": 4.59, "scan": "s1",
+     "path_id": 4242, "instructions": ["Pick up the cushion", "Walk into the family room and wipe the lamp"]}
   ])");
   const std::vector<Episode> eps = engine::load_episodes(dir / "REVERIE_fixture.json");
   ASSERT_EQ(eps.size(), 2u);
-  EXPECT_EQ(eps[0].path_id, "1357");
+  EXPECT_EQ(eps[0].path_id, "4242");
   EXPECT_TRUE(eps[0].path_id_is_number);
-  EXPECT_EQ(eps[0].id, "1357_66");
-  EXPECT_EQ(eps[0].obj_id, 66);
+  EXPECT_EQ(eps[0].id, "4242_31");
+  EXPECT_EQ(eps[0].obj_id, 31);
   EXPECT_EQ(eps[0].task(), engine::Task::kObject);
   EXPECT_EQ(eps[0].goal_region_label, 'a');
   EXPECT_EQ(eps[0].goal_object_class, "sink");
   EXPECT_EQ(eps[0].start(), "a1");
   EXPECT_EQ(eps[1].goal_region_label, 'f');  // from the first instruction that names a room
-  EXPECT_EQ(eps[0].instr_id(0), "1357_66_0");  // REVERIE's instr_id: path_id repeats
-  EXPECT_EQ(eps[1].instr_id(1), "1357_70_1");
+  EXPECT_EQ(eps[0].instr_id(0), "4242_31_0");  // REVERIE's instr_id: path_id repeats
+  EXPECT_EQ(eps[1].instr_id(1), "4242_38_1");
   // Written back: integer path_id, id kept, the parsed goal made explicit.
   engine::save_episodes(eps, dir / "ours.json");
   const std::string text = slurp(dir / "ours.json");
-  EXPECT_NE(text.find("\"path_id\": 1357"), std::string::npos);
-  EXPECT_NE(text.find("\"id\": \"1357_66\""), std::string::npos);
+  EXPECT_NE(text.find("\"path_id\": 4242"), std::string::npos);
+  EXPECT_NE(text.find("\"id\": \"4242_31\""), std::string::npos);
   EXPECT_NE(text.find("\"goal_region_label\": \"a\""), std::string::npos);
   const std::vector<Episode> back = engine::load_episodes(dir / "ours.json");
   ASSERT_EQ(back.size(), 2u);
