@@ -161,7 +161,8 @@ void check_output_file(const fs::path& out, OutputKind kind) {
   refuse_special(out, "regular file");
   check_writable_parent(through_link(out));
   static const char* const kNames[] = {"PNG image", "JSON file", "MP4 video", "DOT graph", "toponav weight file"};
-  if (fs::is_regular_file(out, ec) && !looks_like(out, kind))
+  // an empty file holds nothing to lose (e.g. one made by mktemp for the output)
+  if (fs::is_regular_file(out, ec) && fs::file_size(out, ec) > 0 && !ec && !looks_like(out, kind))
     throw Error(s, std::string("exists and is not a ") + kNames[static_cast<int>(kind)] +
                        ", so toponav did not write it; remove it or choose another path");
 }

@@ -61,8 +61,8 @@ enum class OutputKind { kPng, kJson, kMp4, kDot, kWeights };
 bool looks_like(const std::filesystem::path& path, OutputKind kind);
 
 /// @brief Checks an output file before any work: not an existing folder, no trailing slash, its
-/// folder exists and is writable or can be created, and an existing file is of `kind` (it is
-/// replaced atomically later).
+/// folder exists and is writable or can be created, and an existing file is empty or of `kind`
+/// (it is replaced atomically later).
 /// @throws Error "<out>: <problem>" in one line, e.g. "notes.txt: exists and is not a JSON file,
 ///   so toponav did not write it; remove it or choose another path"
 void check_output_file(const std::filesystem::path& out, OutputKind kind);

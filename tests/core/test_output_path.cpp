@@ -177,6 +177,8 @@ TEST(OutputFile, AnExistingFileOfAnotherKindIsRefused) {
   EXPECT_NO_THROW(check_output_file(dir / "w.tnw", OutputKind::kWeights));
   EXPECT_NO_THROW(check_output_file(dir / "e.json", OutputKind::kJson));
   EXPECT_ANY_THROW(check_output_file(dir / "p.png", OutputKind::kJson));
+  std::ofstream(dir / "empty.json").close();  // e.g. made by mktemp: nothing to lose
+  EXPECT_NO_THROW(check_output_file(dir / "empty.json", OutputKind::kPng));
   std::ifstream notes(dir / "notes.txt");
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(notes), {}), "my notes");
 }
