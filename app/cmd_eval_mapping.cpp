@@ -8,7 +8,9 @@
 
 #include "app/commands.h"
 #include "core/output_path.h"
+#include "engine/episode.h"
 #include "engine/mapping_metrics.h"
+#include "engine/results_io.h"
 #include "engine/trace.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
@@ -25,9 +27,18 @@ int cmd_eval_mapping(const EvalMappingArgs& a) {
     const fs::path traces = fs::path(dir) / "traces";
     if (!fs::is_directory(traces)) throw sim::Error(dir, "not an eval results directory (no traces/)");
     std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(traces))
-      if (e.path().extension() == ".json") files.push_back(e.path());
-    std::sort(files.begin(), files.end());
+    if (fs::exists(fs::path(dir) / "outcomes.json")) {
+      // every entry the run scored, in its order: a missing trace is an error, not a smaller score
+      for (const engine::Outcome& o : engine::load_outcomes(fs::path(dir) / "outcomes.json")) {
+        files.push_back(traces / engine::trace_file_name(o.instr_id));
+        if (!fs::exists(files.back()))
+          throw sim::Error(files.back().string(), "missing: outcomes.json lists entry " + o.instr_id);
+      }
+    } else {
+      for (const auto& e : fs::directory_iterator(traces))
+        if (e.path().extension() == ".json") files.push_back(e.path());
+      std::sort(files.begin(), files.end());
+    }
     if (files.empty()) throw sim::Error(traces.string(), "no traces");
     std::map<std::string, sim::NavGraph> navs;
     engine::MappingTally tally;

@@ -32,6 +32,11 @@ CLI::Validator seed_value() {
       "SEED");
 }
 
+/// A value that must not be empty when the option is given ('' used to mean "not given").
+CLI::Validator non_empty() {
+  return CLI::Validator([](std::string& v) -> std::string { return v.empty() ? "is empty" : ""; }, "");
+}
+
 /// --force of the subcommands whose --out is a folder ("Outputs are the user's", DESIGN.md).
 void add_force_flag(CLI::App* sub, bool& force) {
   sub->add_flag("--force", force, "write --out even when it holds files toponav did not write (they may be replaced or deleted)");
@@ -175,7 +180,8 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
   e->add_option("--out", ev.out, "results directory")->required();
   e->add_flag("--quiet", ev.quiet, "no progress bar");
   e->add_option("--shard", ev.shard,
-                "I/N: run only the I-th (from 0) of N contiguous blocks of the entries; `toponav merge` joins the N folders");
+                "I/N: run only the I-th (from 0) of N contiguous blocks of the entries; `toponav merge` joins the N folders")
+      ->check(non_empty());
   e->add_option("--cache-mb", ev.cache_mb,
                 "MB the learned perception may keep of its networks' outputs (emptied and refilled when full; results do not change)")
       ->check(CLI::Range(1, 1 << 20));
@@ -358,11 +364,12 @@ void add_debugger_commands(CLI::App& app, SubcommandTable& table) {
                  "step K, the forced action, the agent onward, beside the recording");
   rd->add_option("--filter", rend.filter, "with --results: only episodes with this tag");
   rd->add_option("--shard", rend.shard,
-                 "with --results: I/N, only the I-th (from 0) of N contiguous blocks of the episodes picked (one --out per shard)");
+                 "with --results: I/N, only the I-th (from 0) of N contiguous blocks of the episodes picked (one --out per shard)")
+      ->check(non_empty());
   rd->add_option("--buildings", rend.buildings, "replaces the trace's buildings root");
   rd->add_option("--step", rend.step, "render only step K")->check(CLI::Range(0, std::numeric_limits<int>::max()));
   rd->add_option("--out", rend.out, "frames folder (--trace) or videos folder (--results)")->required();
-  rd->add_option("--video", rend.video, "--trace: also write this H.264 MP4");
+  rd->add_option("--video", rend.video, "--trace: also write this H.264 MP4")->check(non_empty());
   rd->add_option("--tween", rend.tween,
                  "videos: N frames per step, the N-1 in-between ones seen along the hop (played N times faster)");
   add_force_flag(rd, rend.force);

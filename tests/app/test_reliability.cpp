@@ -417,6 +417,14 @@ std::vector<Row> rows() {
          return "pano " + b + " --viewpoint " + vp + " --size 8x4 --out " + s(D / "a.png");
        },
        "a.png"},
+      {"`eval-mapping` of a run whose trace is missing (it scored the others, exit 0)", "missing: outcomes.json lists entry",
+       [=](const fs::path& D) {
+         fs::copy(f.results, D / "r", fs::copy_options::recursive);
+         fs::remove(*fs::directory_iterator(D / "r" / "traces"));
+         return "eval-mapping --results " + s(D / "r") + " --out " + s(D / "out" / "m.json");
+       }},
+      {"`eval --shard ''` (it ran unsharded)", "--shard: is empty",
+       [=](const fs::path& D) { return eval_cmd(f.buildings, f.episodes, D) + " --shard ''"; }},
       {"a type-Markov table with a negative count", "t.json: count 'hkl' is not a non-negative number",
        [=](const fs::path& D) {
          write(D / "t.json", R"({"format": "toponav-type-markov", "version": 1, "buildings": 1, "counts": {"h": {"k": {"l": -3}}}})");
@@ -498,4 +506,17 @@ TEST(Reliability, EveryHostileInputOfTheTableIsOneLineNonZeroAndWritesNothing) {
   const bool same = doc.substr(a + begin.size(), b - a - begin.size()) == table;
   EXPECT_TRUE(same) << "docs/reliability.md's table is not what the commands print (TOPONAV_UPDATE_DOCS=1 rewrites it); "
                        "the table printed:\n" << table;
+}
+
+// eval-mapping scores every entry of a run, in outcomes.json's order (the table's row checks the
+// refusal when a trace is missing; this, that a whole run still scores).
+TEST(Reliability, EvalMappingScoresEveryEntryOfARun) {
+  const Fixture& f = fixture();
+  const fs::path out = f.root / "mapping.json";
+  fs::remove(out);
+  const auto r = toponav::test::run_toponav("reliability", "eval-mapping --results " + s(f.results) + " --out " + s(out), env());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(read(out));
+  const size_t entries = json::parse(read(f.results / "outcomes.json")).size();
+  EXPECT_EQ(j["runs"][0]["episodes"].get<size_t>(), entries) << j.dump();
 }
