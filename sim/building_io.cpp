@@ -4,6 +4,7 @@
 #include "sim/mesh_glb.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -154,9 +155,18 @@ void read_building_json(Building& b, const fs::path& file) {
       throw Error(file.string(), "unsupported version " + std::to_string(version) + " (expected " +
                                      std::to_string(kBuildingJsonVersion) + ")");
     b.camera_height = root.value("camera_height", 1.5);
-    for (const json& f : root.at("floors"))
+    if (!(b.camera_height > 0.0 && b.camera_height <= 10.0)) {
+      char v[32];
+      std::snprintf(v, sizeof v, "%g", b.camera_height);
+      throw Error(file.string(), std::string("camera_height ") + v + " is not in (0, 10] m");
+    }
+    for (const json& f : root.at("floors")) {
       b.floors.push_back({f.at("index").get<int>(), f.at("z_floor").get<double>(),
                           f.at("z_ceiling").get<double>()});
+      const Floor& fl = b.floors.back();
+      if (!(std::isfinite(fl.z_floor) && std::isfinite(fl.z_ceiling) && fl.z_ceiling > fl.z_floor))
+        throw Error(file.string(), "floor " + std::to_string(fl.index) + ": z_ceiling must lie above z_floor (finite, m)");
+    }
     for (const json& r : root.at("regions")) {
       Region reg;
       reg.index = r.at("index").get<int>();
@@ -166,6 +176,9 @@ void read_building_json(Building& b, const fs::path& file) {
                                        code + "'");
       reg.code = code[0];
       reg.floor = r.at("floor").get<int>();
+      if (std::none_of(b.floors.begin(), b.floors.end(), [&](const Floor& f) { return f.index == reg.floor; }))
+        throw Error(file.string(), "region " + std::to_string(reg.index) + " is on floor " + std::to_string(reg.floor) +
+                                       ", which 'floors' does not list");
       reg.box = parse_box(r, file);
       b.regions.push_back(reg);
     }
@@ -200,6 +213,11 @@ Building load_building(const fs::path& dir_in, bool load_mesh, std::shared_ptr<T
   const fs::path bj = dir / "building.json";
   if (fs::exists(bj)) {
     read_building_json(b, bj);
+    // a viewpoint labelled with a region building.json lacks would count as a room of its own
+    for (const Viewpoint& v : b.nav.viewpoints)
+      if (v.region_index >= 0 && !b.find_region(v.region_index))
+        throw Error((dir / "vp2room_label.json").string(), "viewpoint " + v.id + ": region_index " +
+                                                               std::to_string(v.region_index) + " is not a region of building.json");
     const fs::path glb = dir / "mesh.glb";
     if (!fs::exists(glb)) throw Error(glb.string(), "missing mesh (building.json names a mesh building)");
     if (load_mesh) {

@@ -425,6 +425,39 @@ std::vector<Row> rows() {
        }},
       {"`eval --shard ''` (it ran unsharded)", "--shard: is empty",
        [=](const fs::path& D) { return eval_cmd(f.buildings, f.episodes, D) + " --shard ''"; }},
+      {"vp2room: a viewpoint in region 999, which building.json lacks (a phantom room)", "is not a region of building.json",
+       [=](const fs::path& D) {
+         const fs::path c = f.copy_building(D);
+         json j = json::parse(read(c / "vp2room_label.json"));
+         json& panos = j["pano_info"].begin().value();
+         panos.begin().value()["region_index"] = "999";
+         write(c / "vp2room_label.json", j.dump());
+         return "info " + s(c);
+       }},
+      {"building.json: camera_height 1e300", "camera_height",
+       [=](const fs::path& D) {
+         const fs::path c = f.copy_building(D);
+         json j = json::parse(read(c / "building.json"));
+         j["camera_height"] = 1e300;
+         write(c / "building.json", j.dump());
+         return "info " + s(c);
+       }},
+      {"building.json: a floor whose ceiling is below its floor", "z_ceiling must lie above z_floor",
+       [=](const fs::path& D) {
+         const fs::path c = f.copy_building(D);
+         json j = json::parse(read(c / "building.json"));
+         j["floors"][0]["z_ceiling"] = -1.0;
+         write(c / "building.json", j.dump());
+         return "info " + s(c);
+       }},
+      {"building.json: a region on a floor 'floors' does not list", "which 'floors' does not list",
+       [=](const fs::path& D) {
+         const fs::path c = f.copy_building(D);
+         json j = json::parse(read(c / "building.json"));
+         j["regions"][0]["floor"] = 99;
+         write(c / "building.json", j.dump());
+         return "info " + s(c);
+       }},
       {"a type-Markov table with a negative count", "t.json: count 'hkl' is not a non-negative number",
        [=](const fs::path& D) {
          write(D / "t.json", R"({"format": "toponav-type-markov", "version": 1, "buildings": 1, "counts": {"h": {"k": {"l": -3}}}})");
