@@ -13,6 +13,7 @@
 #include "core/atomic_file.h"
 #include "engine/instruction.h"
 #include "sim/error.h"
+#include "sim/json_file.h"
 #include "sim/region_codes.h"
 
 namespace toponav::engine {
@@ -133,13 +134,6 @@ std::string read_text(const fs::path& file) {
   return ss.str();
 }
 
-// nlohmann's messages start with "[json.exception.parse_error.101] "; the rest is the problem.
-std::string json_problem(const std::exception& ex) {
-  std::string m = ex.what();
-  const size_t p = m.find("] ");
-  return p == std::string::npos ? m : m.substr(p + 2);
-}
-
 }  // namespace
 
 std::string trace_file_name(const std::string& instr_id) {
@@ -155,7 +149,7 @@ std::vector<Episode> load_episodes(const fs::path& file) {
   try {
     j = json::parse(text);
   } catch (const json::exception& ex) {  // parse errors and out-of-range numbers
-    throw sim::Error(file.string(), "malformed JSON: " + json_problem(ex));
+    throw sim::Error(file.string(), "malformed JSON: " + sim::json_problem(ex));
   }
   if (!j.is_array()) throw sim::Error(file.string(), "is not a JSON array of episodes");
   std::vector<Episode> out;

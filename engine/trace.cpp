@@ -340,9 +340,7 @@ Trace load_trace(const std::filesystem::path& file) {
     if (j.contains("prediction_next_room_accuracy") && !j.at("prediction_next_room_accuracy").is_null())
       t.prediction_next_room_accuracy = j.at("prediction_next_room_accuracy").get<double>();
   } catch (const json::exception& e) {
-    std::string what = e.what();
-    if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-    throw sim::Error(file.string(), "bad trace: " + what);
+    throw sim::Error(file.string(), "bad trace: " + sim::json_problem(e));
   } catch (const std::runtime_error& e) {
     throw sim::Error(file.string(), std::string("bad trace: ") + e.what());
   }

@@ -8,6 +8,7 @@
 #include "core/atomic_file.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
+#include "sim/json_file.h"
 #include "sim/region_codes.h"
 #include "sim/room_graph.h"
 
@@ -106,10 +107,8 @@ TypeMarkovTable load_type_markov(const std::filesystem::path& file) {
             throw sim::Error(file.string(), "count '" + c + g + n + "' is not a non-negative number");
           t.at(*ci, *gi, *ni) = v.get<double>();
         }
-  } catch (const nlohmann::json::exception& e) {  // its messages start "[json.exception.…] "; the rest is the problem
-    std::string m = e.what();
-    if (const size_t p = m.find("] "); p != std::string::npos) m = m.substr(p + 2);
-    throw sim::Error(file.string(), "malformed table: " + m);
+  } catch (const nlohmann::json::exception& e) {
+    throw sim::Error(file.string(), "malformed table: " + sim::json_problem(e));
   }
   return t;
 }

@@ -196,9 +196,7 @@ void read_building_json(Building& b, const fs::path& file) {
       b.objects.push_back(obj);
     }
   } catch (const json::exception& e) {
-    std::string what = e.what();
-    if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-    throw Error(file.string(), "bad building.json: " + what);
+    throw Error(file.string(), "bad building.json: " + json_problem(e));
   }
 }
 

@@ -8,6 +8,13 @@
 namespace toponav::sim {
 namespace fs = std::filesystem;
 
+std::string json_problem(const std::exception& e) {
+  // nlohmann's messages start with "[json.exception.parse_error.101] "; keep the useful part
+  std::string what = e.what();
+  if (const size_t p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
+  return what;
+}
+
 nlohmann::json read_json_file(const fs::path& file) {
   // a folder opens as a stream on Linux and fails inside the first read ("basic_filebuf::underflow")
   if (fs::is_directory(file)) throw Error(file.string(), "is a folder, not a JSON file");
@@ -16,10 +23,7 @@ nlohmann::json read_json_file(const fs::path& file) {
   try {
     return nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception& e) {  // parse errors, and numbers out of range (1e400)
-    std::string what = e.what();
-    // nlohmann's messages start with "[json.exception.parse_error.101] "; keep the useful part.
-    if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-    throw Error(file.string(), "malformed JSON: " + what);
+    throw Error(file.string(), "malformed JSON: " + json_problem(e));
   } catch (const std::ios_base::failure& e) {
     throw Error(file.string(), std::string("cannot read: ") + e.what());
   }

@@ -9,6 +9,9 @@
 
 namespace toponav::sim {
 
+/// @brief The problem an nlohmann exception names, without its "[json.exception.…] " prefix.
+std::string json_problem(const std::exception& e);
+
 /// @brief Parses a JSON file. @throws Error "FILE: cannot open" or "FILE: malformed JSON: …"
 nlohmann::json read_json_file(const std::filesystem::path& file);
 

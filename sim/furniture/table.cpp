@@ -5,6 +5,7 @@
 #include <set>
 
 #include "sim/error.h"
+#include "sim/json_file.h"
 #include "sim/region_codes.h"
 
 namespace toponav::sim {
@@ -78,9 +79,7 @@ FurnitureTable load_furniture_table(const std::filesystem::path& file) {
       t.rooms[code[0]] = p;
     }
   } catch (const json::exception& e) {
-    std::string what = e.what();
-    if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-    throw Error(file.string(), "bad furniture table: " + what);
+    throw Error(file.string(), "bad furniture table: " + json_problem(e));
   }
   return t;
 }

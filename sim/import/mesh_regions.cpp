@@ -203,9 +203,7 @@ RegionsFile read_regions_file(const fs::path& file) {
     for (size_t i = 0; i < regions.size(); ++i)
       out.regions.push_back(parse_region(regions[i], i, out.up, file));
   } catch (const json::exception& e) {
-    std::string what = e.what();
-    if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-    throw Error(file.string(), "bad REGIONS.json: " + what);
+    throw Error(file.string(), "bad REGIONS.json: " + json_problem(e));
   }
   return out;
 }

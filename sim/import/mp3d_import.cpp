@@ -9,6 +9,7 @@
 #include "core/atomic_file.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
+#include "sim/json_file.h"
 #include "sim/import/mp3d_format.h"
 #include "sim/region_codes.h"
 #include "sim/room_graph.h"
@@ -39,9 +40,7 @@ json parse_json(const std::string& text, const fs::path& file) {
   try {
     return json::parse(text);
   } catch (const json::exception& e) {  // parse errors and out-of-range numbers
-    std::string what = e.what();
-    if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-    throw Error(file.string(), "malformed JSON: " + one_line(what));
+    throw Error(file.string(), "malformed JSON: " + one_line(json_problem(e)));
   }
 }
 
