@@ -71,6 +71,14 @@ struct Fixture {
     fs::copy(building, to, fs::copy_options::recursive);
     return to;
   }
+  /// A copy of the building under D whose JSON file `name` `edit` changed; returns `info` of it.
+  std::string info_with(const fs::path& D, const std::string& name, const std::function<void(json&)>& edit) const {
+    const fs::path c = copy_building(D);
+    json j = json::parse(read(c / name));
+    edit(j);
+    write(c / name, j.dump());
+    return "info " + s(c);
+  }
   /// `episodes` with entry 0's field `key` set to `value`, written to `file`.
   void episodes_with(const fs::path& file, const std::string& key, const json& value, size_t entry = 0) const {
     json e = json::parse(read(episodes));
@@ -119,19 +127,15 @@ std::vector<Row> rows() {
        }},
       {"building.json: a field of the wrong type", "building.json",
        [=](const fs::path& D) {
-         const fs::path c = f.copy_building(D);
-         json j = json::parse(read(c / "building.json"));
-         j["version"] = "two";
-         write(c / "building.json", j.dump());
-         return "info " + s(c);
+         return f.info_with(D, "building.json", [](json& j) {
+           j["version"] = "two";
+         });
        }},
       {"building.json: an unknown region code", "unknown region code",
        [=](const fs::path& D) {
-         const fs::path c = f.copy_building(D);
-         json j = json::parse(read(c / "building.json"));
-         j["regions"][0]["code"] = "#";
-         write(c / "building.json", j.dump());
-         return "info " + s(c);
+         return f.info_with(D, "building.json", [](json& j) {
+           j["regions"][0]["code"] = "#";
+         });
        }},
       {"the building's mesh missing", "mesh.glb",
        [=](const fs::path& D) {
@@ -141,39 +145,31 @@ std::vector<Row> rows() {
        }},
       {"connectivity.json: a pose with x = 1e39 (overflows float)", "connectivity.json",
        [=](const fs::path& D) {
-         const fs::path c = f.copy_building(D);
-         json j = json::parse(read(c / "connectivity.json"));
-         j[0]["pose"][3] = 1e39;
-         write(c / "connectivity.json", j.dump());
-         return "info " + s(c);
+         return f.info_with(D, "connectivity.json", [](json& j) {
+           j[0]["pose"][3] = 1e39;
+         });
        }},
       {"connectivity.json: a pose of sixteen 1e308s (not rigid)", "not a rigid transform",
        [=](const fs::path& D) {
-         const fs::path c = f.copy_building(D);
-         json j = json::parse(read(c / "connectivity.json"));
-         j[0]["pose"] = json(std::vector<double>(16, 1e308));
-         write(c / "connectivity.json", j.dump());
-         return "info " + s(c);
+         return f.info_with(D, "connectivity.json", [](json& j) {
+           j[0]["pose"] = json(std::vector<double>(16, 1e308));
+         });
        }},
       {"connectivity.json: a duplicate image_id", "connectivity.json",
        [=](const fs::path& D) {
-         const fs::path c = f.copy_building(D);
-         json j = json::parse(read(c / "connectivity.json"));
-         j[1]["image_id"] = j[0]["image_id"];
-         write(c / "connectivity.json", j.dump());
-         return "info " + s(c);
+         return f.info_with(D, "connectivity.json", [](json& j) {
+           j[1]["image_id"] = j[0]["image_id"];
+         });
        }},
       {"connectivity.json: a one-way edge", "(edges go both ways)",
        [=](const fs::path& D) {
-         const fs::path c = f.copy_building(D);
-         json j = json::parse(read(c / "connectivity.json"));
-         for (size_t k = 1; k < j.size(); ++k)
-           if (j[0]["unobstructed"][k].get<bool>()) {
-             j[0]["unobstructed"][k] = false;  // entry k still says true
-             break;
-           }
-         write(c / "connectivity.json", j.dump());
-         return "info " + s(c);
+         return f.info_with(D, "connectivity.json", [](json& j) {
+           for (size_t k = 1; k < j.size(); ++k)
+             if (j[0]["unobstructed"][k].get<bool>()) {
+               j[0]["unobstructed"][k] = false;  // entry k still says true
+               break;
+             }
+         });
        }},
       {"an episode whose goal no path reaches", "cannot be reached from start viewpoint",
        [=](const fs::path& D) {
@@ -427,36 +423,28 @@ std::vector<Row> rows() {
        [=](const fs::path& D) { return eval_cmd(f.buildings, f.episodes, D) + " --shard ''"; }},
       {"vp2room: a viewpoint in region 999, which building.json lacks (a phantom room)", "is not a region of building.json",
        [=](const fs::path& D) {
-         const fs::path c = f.copy_building(D);
-         json j = json::parse(read(c / "vp2room_label.json"));
-         json& panos = j["pano_info"].begin().value();
-         panos.begin().value()["region_index"] = "999";
-         write(c / "vp2room_label.json", j.dump());
-         return "info " + s(c);
+         return f.info_with(D, "vp2room_label.json", [](json& j) {
+           json& panos = j["pano_info"].begin().value();
+           panos.begin().value()["region_index"] = "999";
+         });
        }},
       {"building.json: camera_height 1e300", "camera_height",
        [=](const fs::path& D) {
-         const fs::path c = f.copy_building(D);
-         json j = json::parse(read(c / "building.json"));
-         j["camera_height"] = 1e300;
-         write(c / "building.json", j.dump());
-         return "info " + s(c);
+         return f.info_with(D, "building.json", [](json& j) {
+           j["camera_height"] = 1e300;
+         });
        }},
       {"building.json: a floor whose ceiling is below its floor", "z_ceiling must lie above z_floor",
        [=](const fs::path& D) {
-         const fs::path c = f.copy_building(D);
-         json j = json::parse(read(c / "building.json"));
-         j["floors"][0]["z_ceiling"] = -1.0;
-         write(c / "building.json", j.dump());
-         return "info " + s(c);
+         return f.info_with(D, "building.json", [](json& j) {
+           j["floors"][0]["z_ceiling"] = -1.0;
+         });
        }},
       {"building.json: a region on a floor 'floors' does not list", "which 'floors' does not list",
        [=](const fs::path& D) {
-         const fs::path c = f.copy_building(D);
-         json j = json::parse(read(c / "building.json"));
-         j["regions"][0]["floor"] = 99;
-         write(c / "building.json", j.dump());
-         return "info " + s(c);
+         return f.info_with(D, "building.json", [](json& j) {
+           j["regions"][0]["floor"] = 99;
+         });
        }},
       {"a type-Markov table with a negative count", "t.json: count 'hkl' is not a non-negative number",
        [=](const fs::path& D) {
