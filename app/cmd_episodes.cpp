@@ -11,6 +11,7 @@
 #include <string>
 
 #include "app/commands.h"
+#include "core/input_path.h"
 #include "core/output_path.h"
 #include "engine/episode.h"
 #include "engine/episode_generator.h"
@@ -27,6 +28,7 @@ using RoomLabels = std::map<std::string, std::map<std::string, char>>;  // scan 
 
 // pano_info[scan][viewpoint].region_label of a vp2room_label.json (DESIGN.md); "-" = no label.
 RoomLabels load_room_labels(const fs::path& file) {
+  toponav::check_input_file(file, "JSON file");
   std::ifstream in(file);
   if (!in) throw sim::Error(file.string(), "cannot be read");
   nlohmann::json j;

@@ -18,14 +18,14 @@ int cmd_map(const MapArgs& a) {
   // The map needs regions, floors and the graph only; skipping the mesh keeps big buildings fast.
   const sim::Building b = sim::load_building(a.building, /*load_mesh=*/false);
   ui::TopDownMapConfig cfg;
-  cfg.floor = a.floor;
-  if (a.floor >= 0) {
+  if (a.floor) {
+    cfg.floor = *a.floor;
     const ui::FloorLevels lv = ui::floor_levels(b);
-    if (std::find(lv.ids.begin(), lv.ids.end(), a.floor) == lv.ids.end()) {
+    if (std::find(lv.ids.begin(), lv.ids.end(), *a.floor) == lv.ids.end()) {
       std::string have;
       for (int id : lv.ids) have += (have.empty() ? "" : ", ") + std::to_string(id);
       std::string problem = "--floor ";
-      problem += std::to_string(a.floor) + ": no such floor (floors: " + have + ")";
+      problem += std::to_string(*a.floor) + ": no such floor (floors: " + have + ")";
       throw sim::Error(a.building, problem);
     }
   }

@@ -63,7 +63,7 @@ int cmd_pano(const PanoArgs& a);
 struct MapArgs {
   std::string building;
   std::string out;
-  int floor = -1;  //!< -1 = all floors side by side
+  std::optional<int> floor;  //!< none = all floors side by side
   std::string trace;  //!< draw this trace's path, shortest path and goal rooms
 };
 int cmd_map(const MapArgs& a);

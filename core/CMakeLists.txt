@@ -2,6 +2,7 @@
 # of files and folders, and the check of output paths. Depends on the standard library only.
 add_library(toponav_core STATIC
   atomic_file.cpp
+  input_path.cpp
   interrupt.cpp
   output_path.cpp)
 add_library(toponav::core ALIAS toponav_core)

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/input_path.h"
 #include "engine/instruction.h"
 #include "sim/error.h"
 #include "sim/json_file.h"
@@ -126,7 +127,7 @@ Episode read_episode(const fs::path& file, size_t index, const json& j) {
 }
 
 std::string read_text(const fs::path& file) {
-  if (fs::is_directory(file)) throw sim::Error(file.string(), "is a folder, not an episodes file");
+  toponav::check_input_file(file, "episodes file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw sim::Error(file.string(), "cannot be read");
   std::ostringstream ss;

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "core/atomic_file.h"
+#include "core/input_path.h"
 #include "core/output_path.h"
 #include "engine/evaluation.h"
 #include "engine/results_csv.h"
@@ -41,6 +42,7 @@ std::pair<int, int> parse_shard(const std::string& text) {
 }
 
 std::string file_digest(const fs::path& file) {
+  toponav::check_input_file(file, "file");
   std::ifstream in(file, std::ios::binary);
   if (!in || fs::is_directory(file)) throw sim::Error(file.string(), "cannot open");
   uint64_t h = 1469598103934665603ull;

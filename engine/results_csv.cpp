@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/input_path.h"
 #include "engine/geodesic.h"
 #include "sim/error.h"
 
@@ -82,7 +83,7 @@ struct Row {
 };
 
 std::string read_text(const fs::path& file) {
-  if (fs::is_directory(file)) throw sim::Error(file.string(), "is a folder, not a CSV file");
+  toponav::check_input_file(file, "CSV file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw sim::Error(file.string(), "cannot be read");
   std::stringstream ss;

@@ -6,6 +6,7 @@
 #include <queue>
 
 #include "core/atomic_file.h"
+#include "core/input_path.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
 #include "sim/json_file.h"
@@ -84,7 +85,7 @@ void save_type_markov(const TypeMarkovTable& t, const std::filesystem::path& fil
 }
 
 TypeMarkovTable load_type_markov(const std::filesystem::path& file) {
-  if (std::filesystem::is_directory(file)) throw sim::Error(file.string(), "is a folder, not a type-Markov table");
+  toponav::check_input_file(file, "type-Markov table");
   std::ifstream in(file);
   if (!in) throw sim::Error(file.string(), "cannot open");
   TypeMarkovTable t;

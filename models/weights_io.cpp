@@ -13,6 +13,7 @@
 
 #include "core/atomic_file.h"
 #include "core/bytes.h"
+#include "core/input_path.h"
 #include "models/error.h"
 
 namespace toponav::models {
@@ -60,7 +61,7 @@ void save_weights(const std::filesystem::path& path, const NamedParams& params) 
 
 NamedTensors read_weights(const std::filesystem::path& path) {
   const std::string where = path.string();
-  if (std::filesystem::is_directory(path)) throw Error(where, "is a folder, not a weight file");
+  toponav::check_input_file(path, "weight file");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw Error(where, "cannot open weight file");
   const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());

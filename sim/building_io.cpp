@@ -164,6 +164,9 @@ void read_building_json(Building& b, const fs::path& file) {
       b.floors.push_back({f.at("index").get<int>(), f.at("z_floor").get<double>(),
                           f.at("z_ceiling").get<double>()});
       const Floor& fl = b.floors.back();
+      if (fl.index < 0) throw Error(file.string(), "floor index " + std::to_string(fl.index) + " is negative (floors count from 0)");
+      if (std::count_if(b.floors.begin(), b.floors.end(), [&](const Floor& o) { return o.index == fl.index; }) > 1)
+        throw Error(file.string(), "floor " + std::to_string(fl.index) + " is listed twice");
       if (!(std::isfinite(fl.z_floor) && std::isfinite(fl.z_ceiling) && fl.z_ceiling > fl.z_floor))
         throw Error(file.string(), "floor " + std::to_string(fl.index) + ": z_ceiling must lie above z_floor (finite, m)");
     }

@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "core/atomic_file.h"
+#include "core/input_path.h"
 #include "sim/error.h"
 
 namespace toponav::sim {
@@ -17,7 +18,7 @@ std::string json_problem(const std::exception& e) {
 
 nlohmann::json read_json_file(const fs::path& file) {
   // a folder opens as a stream on Linux and fails inside the first read ("basic_filebuf::underflow")
-  if (fs::is_directory(file)) throw Error(file.string(), "is a folder, not a JSON file");
+  toponav::check_input_file(file, "JSON file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw Error(file.string(), "cannot open");
   try {

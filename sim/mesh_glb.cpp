@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 #include <tuple>
 
+#include "core/input_path.h"
 #include "sim/mesh_glb.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
@@ -351,6 +352,7 @@ MeshModel read_model(const aiScene* scene, const aiNode* node, const std::vector
 
 TriangleMesh read_mesh_glb(const fs::path& file) {
   if (!fs::exists(file)) throw Error(file.string(), "missing mesh");
+  toponav::check_input_file(file, "mesh file");
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(file.string(), aiProcess_Triangulate);
   if (!scene || !scene->mRootNode)

@@ -11,6 +11,7 @@
 #include <map>
 #include <string>
 
+#include "core/input_path.h"
 #include "sim/error.h"
 #include "sim/import/mesh_import.h"
 
@@ -148,6 +149,7 @@ bool names_door(std::string_view name) { return lower(name).find("door") != std:
 bool names_stair(std::string_view name) { return lower(name).find("stair") != std::string::npos; }
 
 LoadedMesh load_mesh_file(const fs::path& file, char up) {
+  toponav::check_input_file(file, "mesh file");
   if (!fs::is_regular_file(file)) throw Error(file.string(), "cannot read mesh: no such file");
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/input_path.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
 #include "sim/json_file.h"
@@ -28,6 +29,7 @@ std::string one_line(std::string s) {
 }
 
 std::string read_text(const fs::path& file) {
+  toponav::check_input_file(file, "JSON file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw Error(file.string(), "cannot open");
   std::ostringstream text;
@@ -125,6 +127,7 @@ NavGraph Mp3dSource::copy_scan(const std::string& scan, const fs::path& dir) con
 }
 
 std::vector<std::string> read_scan_list(const fs::path& file) {
+  toponav::check_input_file(file, "scan list");
   std::ifstream in(file);
   if (!in) throw Error(file.string(), "cannot open");
   std::vector<std::string> out;

@@ -446,6 +446,34 @@ std::vector<Row> rows() {
            j["regions"][0]["floor"] = 99;
          });
        }},
+      // found by the same sweep, fixed in session 29
+      {"`map --floor -5` (drew every floor, exit 0)", "--floor -5: no such floor (floors: 0",
+       [=](const fs::path& D) { return "map " + b + " --floor -5 --out " + s(D / "out" / "m.png"); }},
+      {"building.json: a negative floor index", "floor index -2 is negative (floors count from 0)",
+       [=](const fs::path& D) {
+         return f.info_with(D, "building.json", [](json& j) { j["floors"][0]["index"] = -2; });
+       }},
+      {"building.json: a floor listed twice", "floor 0 is listed twice",
+       [=](const fs::path& D) {
+         return f.info_with(D, "building.json", [](json& j) { j["floors"].push_back(j["floors"][0]); });
+       }},
+      {"connectivity.json a FIFO (the reader waited for a writer forever)", "connectivity.json: is a FIFO, not a JSON file",
+       [=](const fs::path& D) {
+         const fs::path c = f.copy_building(D);
+         fs::remove(c / "connectivity.json");
+         EXPECT_EQ(::mkfifo((c / "connectivity.json").c_str(), 0666), 0);
+         return "info " + s(c);
+       }},
+      {"an episodes file that is a FIFO", "pipe.json: is a FIFO, not an episodes file",
+       [=](const fs::path& D) {
+         EXPECT_EQ(::mkfifo((D / "pipe.json").c_str(), 0666), 0);
+         return eval_cmd(f.buildings, D / "pipe.json", D);
+       }},
+      {"a weight file that is a FIFO", "pipe.tnw: is a FIFO, not a weight file",
+       [=](const fs::path& D) {
+         EXPECT_EQ(::mkfifo((D / "pipe.tnw").c_str(), 0666), 0);
+         return eval_cmd(f.buildings, f.episodes, D, "G,P*,M") + " --predictor " + s(D / "pipe.tnw");
+       }},
       {"a type-Markov table with a negative count", "t.json: count 'hkl' is not a non-negative number",
        [=](const fs::path& D) {
          write(D / "t.json", R"({"format": "toponav-type-markov", "version": 1, "buildings": 1, "counts": {"h": {"k": {"l": -3}}}})");

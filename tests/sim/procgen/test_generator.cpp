@@ -216,5 +216,5 @@ TEST(Generator, LayoutStatisticsMatchTheRealOnes) {
   EXPECT_LE(cmp.tv_pairs, 0.28);  // 60 layouts; the docs' figure (≤ 0.25) is on ≥ 100
   // every MP3D code with ≥ 1 % of the real rooms is generated
   for (const auto& [code, n] : reference.type_counts)
-    if (n >= 0.01 * reference.rooms) EXPECT_GT(pooled.type_counts[code], 0) << code;
+    if (n >= 0.01 * reference.rooms) { EXPECT_GT(pooled.type_counts[code], 0) << code; }
 }

@@ -1,0 +1,24 @@
+#include "core/input_path.h"
+
+#include "core/error.h"
+#include "core/output_path.h"
+
+namespace toponav {
+namespace fs = std::filesystem;
+
+namespace {
+std::string with_article(const std::string& what) {
+  const bool vowel = !what.empty() && std::string("aeiouAEIOU").find(what[0]) != std::string::npos;
+  return (vowel ? "an " : "a ") + what;
+}
+}  // namespace
+
+void check_input_file(const fs::path& path, const std::string& what) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw Error(path.string(), "is a folder, not " + with_article(what));
+  const std::string kind = special_file_kind(path);
+  if (kind.empty() || kind == "a symbolic link to nothing") return;  // missing: the reader's own "cannot open"
+  throw Error(path.string(), "is " + kind + ", not " + with_article(what) + "; toponav reads only regular files");
+}
+
+}  // namespace toponav
