@@ -13,6 +13,7 @@
 #include "core/output_path.h"
 #include "engine/evaluation.h"
 #include "engine/results_csv.h"
+#include "engine/trace.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
 #include "sim/json_file.h"
@@ -215,6 +216,13 @@ std::vector<FinishedEntry> load_entry_files(const fs::path& dir) {
   return out;
 }
 
+void check_kept_trace(const fs::path& trace, const std::string& instr_id) {
+  if (!fs::is_regular_file(trace)) throw sim::Error(trace.string(), "missing (the trace of a finished entry)");
+  const Trace t = load_trace(trace);
+  if (t.instr_id != instr_id)
+    throw sim::Error(trace.string(), "the trace of \"" + t.instr_id + "\", not of \"" + instr_id + "\"");
+}
+
 void link_or_copy(const fs::path& from, const fs::path& to) {
   std::error_code ec;
   fs::create_hard_link(from, to, ec);
@@ -270,7 +278,10 @@ Metrics merge_results(const std::vector<fs::path>& shards, const fs::path& out, 
     if (static_cast<int>(part.size()) != s.run.end - s.run.first)
       throw sim::Error((s.dir / "results.json").string(), std::to_string(part.size()) + " entries; run.json says " +
                                                               std::to_string(s.run.end - s.run.first));
-    for (FinishedEntry& e : part) entries.push_back(std::move(e));
+    for (FinishedEntry& e : part) {
+      check_kept_trace(s.dir / "traces" / trace_file_name(e.result.instr_id), e.result.instr_id);
+      entries.push_back(std::move(e));
+    }
   }
   std::set<std::string> seen;
   for (const FinishedEntry& e : entries)

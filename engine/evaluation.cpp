@@ -161,7 +161,7 @@ std::map<std::string, FinishedEntry> finished_at(const fs::path& out, const Eval
   std::map<std::string, FinishedEntry> done;
   for (FinishedEntry& e : load_entry_files(out / "partial")) {
     const fs::path trace = out / "traces" / trace_file_name(e.result.instr_id);
-    if (traces && !fs::is_regular_file(trace)) throw sim::Error(trace.string(), "missing (the trace of a finished entry)");
+    if (traces) check_kept_trace(trace, e.result.instr_id);
     done.emplace(e.result.instr_id, std::move(e));
   }
   return done;

@@ -74,6 +74,11 @@ fs::path episodes_file() {
   return f;
 }
 
+std::string read_file(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
 std::map<std::string, std::string> tree(const fs::path& root) {
   std::map<std::string, std::string> out;
   for (const auto& e : fs::recursive_directory_iterator(root))
@@ -316,6 +321,20 @@ TEST(EvalShards, ShardsMergeIntoExactlyTheFilesOfTheWholeRun) {
   EXPECT_NE(error_of([&] { merge_results({shards[0], other.out, shards[2]}, root / "m2", false); }).find("--seed 3 in " + shards[0].string() + ", 4 in this one"),
             std::string::npos);
   EXPECT_NE(error_of([&] { merge_results({root / "whole", fixture()}, root / "m2", false); }).find("no run.json"), std::string::npos);
+  // a shard whose trace was cut short, or holds another entry's trace: refused, naming the trace
+  {
+    const fs::path t = fs::directory_iterator(shards[1] / "traces")->path();
+    const fs::path other_trace = fs::directory_iterator(shards[2] / "traces")->path();
+    const std::string bytes = read_file(t);
+    { std::ofstream(t, std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() / 2); }
+    const std::string cut = error_of([&] { merge_results(shards, root / "m2", false); });
+    EXPECT_NE(cut.find(t.string() + ": malformed JSON"), std::string::npos) << cut;
+    fs::copy_file(other_trace, t, fs::copy_options::overwrite_existing);
+    const std::string foreign = error_of([&] { merge_results(shards, root / "m2", false); });
+    EXPECT_NE(foreign.find(t.string() + ": the trace of"), std::string::npos) << foreign;
+    { std::ofstream(t, std::ios::binary | std::ios::trunc) << bytes; }
+    EXPECT_FALSE(fs::exists(root / "m2"));
+  }
   // a shard run on other buildings (one connectivity file changed): refused, not mixed in
   const fs::path moved = root / "other_buildings";
   fs::copy(fixture(), moved, fs::copy_options::recursive);
@@ -376,6 +395,15 @@ TEST(EvalResume, AStoppedRunKeepsItsFinishedEntriesAndResumesToTheWholeRunsBytes
   EXPECT_GT(load_results(out / "partial" / "results.json").size(), kept);
   EvalConfig rest = config("G,P~,M", 1, out);
   rest.resume = true;
+  {  // a kept trace cut short is refused before any work, naming it; the folder stays as it was
+    const fs::path t = fs::directory_iterator(out / "traces")->path();
+    const std::string bytes = read_file(t);
+    { std::ofstream(t, std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() - 2); }
+    const std::string cut = toponav::test::error_of([&] { run_eval(rest); });
+    EXPECT_NE(cut.find(t.string() + ": malformed JSON"), std::string::npos) << cut;
+    EXPECT_TRUE(fs::exists(out / "partial"));
+    { std::ofstream(t, std::ios::binary | std::ios::trunc) << bytes; }
+  }
   const EvalSummary resumed = run_eval(rest);
   EXPECT_EQ(resumed.entries, whole.entries);
   EXPECT_GT(resumed.resumed, static_cast<int>(kept));
