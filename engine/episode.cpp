@@ -165,6 +165,9 @@ std::vector<Episode> load_episodes(const fs::path& file) {
                                           (e.id.empty() ? "path_id " + e.path_id : "id '" + e.id + "'"));
     // two ids that differ only in '/' against '_' would share one trace file, one run's traces lost
     for (size_t k = 0; k < e.instructions.size(); ++k) {
+      if (e.instr_id(k).size() > kMaxInstrIdBytes)
+        throw sim::Error(file.string(), "episode " + std::to_string(i) + ": instr_id is " + std::to_string(e.instr_id(k).size()) + " bytes; files are named after it, so at most " +
+                                            std::to_string(kMaxInstrIdBytes));
       const auto [at, added] = trace_of.emplace(trace_file_name(e.instr_id(k)), e.instr_id(k));
       if (!added)
         throw sim::Error(file.string(), "episode " + std::to_string(i) + ": instr_id \"" + e.instr_id(k) +

@@ -42,6 +42,11 @@ std::vector<Episode> load_episodes(const std::filesystem::path& file);
 /// @brief Writes episodes as a JSON array, atomically (temp file, then rename).
 void save_episodes(const std::vector<Episode>& episodes, const std::filesystem::path& file);
 
+/// @brief The longest instr_id an episodes file may hold (bytes): eval names a trace after it
+/// ("<id>.json") and render a video ("<id>.mp4", written as ".<id>.mp4.tmp-<16 hex>.mp4"), and
+/// a file name has at most 255 bytes.
+constexpr size_t kMaxInstrIdBytes = 225;
+
 /// @brief eval's trace file name for an instr_id (path separators replaced, ".json").
 std::string trace_file_name(const std::string& instr_id);
 

@@ -474,6 +474,12 @@ std::vector<Row> rows() {
          EXPECT_EQ(::mkfifo((D / "pipe.tnw").c_str(), 0666), 0);
          return eval_cmd(f.buildings, f.episodes, D, "G,P*,M") + " --predictor " + s(D / "pipe.tnw");
        }},
+      {"episodes file: a path_id of 251 characters (its trace could not be written, after the run)",
+       "episode 0: instr_id is 253 bytes; files are named after it, so at most 225",
+       [=](const fs::path& D) {
+         f.episodes_with(D / "e.json", "path_id", std::string(251, 'p'));
+         return eval_cmd(f.buildings, D / "e.json", D);
+       }},
       {"a type-Markov table with a negative count", "t.json: count 'hkl' is not a non-negative number",
        [=](const fs::path& D) {
          write(D / "t.json", R"({"format": "toponav-type-markov", "version": 1, "buildings": 1, "counts": {"h": {"k": {"l": -3}}}})");
