@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <fstream>
 #include <string_view>
 #include <system_error>
+#include <vector>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -135,21 +137,61 @@ fs::path check_output_folder(const fs::path& out, const OutputLayout& layout, bo
                                 "); choose another --out or pass --force");
 }
 
-bool looks_like(const fs::path& path, OutputKind kind) {
+namespace {
+
+/// The chunk types of a PNG file, in order ("" on a broken chunk list).
+std::vector<std::string> png_chunks(std::ifstream& in) {
+  std::vector<std::string> types;
+  in.seekg(8);
+  for (unsigned char h[8]; types.size() < 100000 && in.read(reinterpret_cast<char*>(h), 8);) {
+    const uint64_t len = (uint64_t{h[0]} << 24) | (uint64_t{h[1]} << 16) | (uint64_t{h[2]} << 8) | h[3];
+    types.emplace_back(reinterpret_cast<const char*>(h + 4), 4);
+    if (types.back() == "IEND") break;
+    in.seekg(static_cast<std::streamoff>(len + 4), std::ios::cur);  // data and CRC
+  }
+  return types;
+}
+
+}  // namespace
+
+std::string not_written_by_toponav(const fs::path& path, OutputKind kind) {
   std::ifstream in(path, std::ios::binary);
   char buf[64] = {};
   in.read(buf, sizeof buf);
   const std::string head(buf, static_cast<size_t>(std::max<std::streamsize>(in.gcount(), 0)));
-  const size_t text = head.find_first_not_of(" \t\r\n");
-  const auto starts = [&](std::string_view p) { return text != std::string::npos && head.compare(text, p.size(), p) == 0; };
+  in.clear();
+  const auto starts = [&](std::string_view p) { return head.compare(0, p.size(), p) == 0; };
   switch (kind) {
-    case OutputKind::kPng: return head.rfind("\x89PNG\r\n\x1a\n", 0) == 0;
-    case OutputKind::kJson: return starts("{") || starts("[");
-    case OutputKind::kMp4: return head.size() >= 8 && head.compare(4, 4, "ftyp") == 0;
-    case OutputKind::kDot: return starts("graph") || starts("digraph") || starts("strict");
-    case OutputKind::kWeights: return head.rfind("TOPONAVW", 0) == 0;  // models/weights_io.h
+    case OutputKind::kPng: {
+      if (!starts("\x89PNG\r\n\x1a\n")) return "is not a PNG image";
+      // toponav's encoder (OpenCV's) writes the image chunks only; a photo or screenshot saved by
+      // another program carries metadata (text, colour profile, resolution, EXIF)
+      for (const std::string& t : png_chunks(in))
+        if (t != "IHDR" && t != "IDAT" && t != "IEND")
+          return "is a PNG image holding a '" + t + "' chunk, which toponav never writes";
+      return "";
+    }
+    case OutputKind::kJson: {
+      const size_t first = head.find_first_not_of(" \t\r\n");
+      if (first == std::string::npos || (head[first] != '{' && head[first] != '[')) return "is not a JSON file";
+      // toponav writes JSON indented by one space (two for eval-predictor, eval-mapping and the
+      // perception reports): "{\n \"…", "[\n  {…", or an empty "[]" / "{}"
+      const bool empty = head.size() >= 2 && (head[1] == ']' || head[1] == '}');
+      const size_t indent = head.size() >= 2 && head[1] == '\n' ? head.find_first_not_of(' ', 2) - 2 : 0;
+      const bool indented = (indent == 1 || indent == 2) && head.size() > 2 + indent && head[2 + indent] != '\n' &&
+                            head[2 + indent] != '\t';
+      if (first == 0 && (empty || indented)) return "";
+      return "is a JSON file not laid out as toponav writes one (indents of one or two spaces)";
+    }
+    case OutputKind::kMp4:
+      return head.size() >= 8 && head.compare(4, 4, "ftyp") == 0 ? "" : "is not an MP4 video";
+    case OutputKind::kDot:
+      // the one DOT toponav writes: export --format dot's scene graph
+      return starts("graph scene {\n") ? "" : "is not a DOT graph toponav writes (those begin 'graph scene {')";
+    case OutputKind::kWeights:
+      return starts("TOPONAVW") ? "" : "is not a toponav weight file";  // models/weights_io.h
   }
-  return false;
+  return "is not a file toponav writes";
 }
 
 void check_output_file(const fs::path& out, OutputKind kind) {
@@ -160,11 +202,10 @@ void check_output_file(const fs::path& out, OutputKind kind) {
   if (fs::is_directory(out, ec)) throw Error(s, "is a folder; a file goes here, so name the file");
   refuse_special(out, "regular file");
   check_writable_parent(through_link(out));
-  static const char* const kNames[] = {"PNG image", "JSON file", "MP4 video", "DOT graph", "toponav weight file"};
   // an empty file holds nothing to lose (e.g. one made by mktemp for the output)
-  if (fs::is_regular_file(out, ec) && fs::file_size(out, ec) > 0 && !ec && !looks_like(out, kind))
-    throw Error(s, std::string("exists and is not a ") + kNames[static_cast<int>(kind)] +
-                       ", so toponav did not write it; remove it or choose another path");
+  if (fs::is_regular_file(out, ec) && fs::file_size(out, ec) > 0 && !ec)
+    if (const std::string why = not_written_by_toponav(out, kind); !why.empty())
+      throw Error(s, "exists and " + why + ", so toponav did not write it; remove it or choose another path");
 }
 
 }  // namespace toponav

@@ -51,14 +51,17 @@ bool layout_covers(const OutputLayout& layout, const std::filesystem::path& entr
 std::filesystem::path check_output_folder(const std::filesystem::path& out, const OutputLayout& layout, bool force);
 
 /// @brief What a command writes at an output file path. An existing file there is replaced only
-/// when it is of that kind (by its first bytes: a PNG, a JSON document, an MP4, a DOT graph): a
-/// user's notes or photo given as --out by mistake are refused, not lost. (A file of the same
-/// kind that a user wrote cannot be told from toponav's own and is replaced; weight files carry
-/// toponav's magic.)
+/// when it is laid out as toponav writes that kind (not_written_by_toponav): a user's notes,
+/// photo, minified or four-space JSON or own graph given as --out by mistake are refused, not lost.
 enum class OutputKind { kPng, kJson, kMp4, kDot, kWeights };
 
-/// @brief Whether the existing file `path` begins as a file of `kind` does.
-bool looks_like(const std::filesystem::path& path, OutputKind kind);
+/// @brief Why the existing file `path` is not one toponav wrote as `kind`, as a clause ("is not
+/// a PNG image", "is a PNG image holding a 'tEXt' chunk, which toponav never writes"); "" when it
+/// may be. By the bytes toponav writes: a PNG of image chunks only (OpenCV's encoder; other
+/// programs add metadata chunks), JSON indented by one or two spaces (nlohmann's dump), an MP4
+/// ('ftyp' box first), a DOT beginning "graph scene {" (export's), a weight file's magic. A file
+/// another program wrote in exactly that layout cannot be told apart and is replaced.
+std::string not_written_by_toponav(const std::filesystem::path& path, OutputKind kind);
 
 /// @brief Checks an output file before any work: not an existing folder, no trailing slash, its
 /// folder exists and is writable or can be created, and an existing file is empty or of `kind`

@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -146,7 +147,7 @@ TEST(OutputFile, FolderOrTrailingSlashIsRefused) {
 
 TEST(OutputFile, ExistingFileAndMissingParentAreFine) {
   const fs::path dir = fresh("file_ok");
-  std::ofstream(dir / "old.json") << " {\"sr\": 1}";
+  std::ofstream(dir / "old.json") << "{\n \"sr\": 1\n}\n";
   EXPECT_NO_THROW(check_output_file(dir / "old.json", OutputKind::kJson));
   EXPECT_NO_THROW(check_output_file(dir / "new" / "deeper" / "m.json", OutputKind::kJson));
   EXPECT_FALSE(fs::exists(dir / "new"));
@@ -170,17 +171,47 @@ TEST(OutputFile, AnExistingFileOfAnotherKindIsRefused) {
   std::ofstream(dir / "v.mp4") << std::string("\0\0\0\x20", 4) << "ftypisom";
   std::ofstream(dir / "g.dot") << "graph scene {\n}";
   std::ofstream(dir / "w.tnw") << "TOPONAVW....";
-  std::ofstream(dir / "e.json") << "\n[{\"scan\": \"b\"}]";
+  std::ofstream(dir / "e.json") << "[\n {\n  \"scan\": \"b\"\n }\n]\n";
+  std::ofstream(dir / "r.json") << "{\n  \"samples\": 3\n}\n";  // eval-predictor's two-space indents
   EXPECT_NO_THROW(check_output_file(dir / "p.png", OutputKind::kPng));
   EXPECT_NO_THROW(check_output_file(dir / "v.mp4", OutputKind::kMp4));
   EXPECT_NO_THROW(check_output_file(dir / "g.dot", OutputKind::kDot));
   EXPECT_NO_THROW(check_output_file(dir / "w.tnw", OutputKind::kWeights));
   EXPECT_NO_THROW(check_output_file(dir / "e.json", OutputKind::kJson));
+  EXPECT_NO_THROW(check_output_file(dir / "r.json", OutputKind::kJson));
   EXPECT_ANY_THROW(check_output_file(dir / "p.png", OutputKind::kJson));
   std::ofstream(dir / "empty.json").close();  // e.g. made by mktemp: nothing to lose
   EXPECT_NO_THROW(check_output_file(dir / "empty.json", OutputKind::kPng));
   std::ifstream notes(dir / "notes.txt");
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(notes), {}), "my notes");
+}
+
+// A file of the right kind that another program wrote is refused too, judged by what toponav
+// never writes: a PNG's metadata chunks, JSON laid out otherwise, a DOT graph not export's.
+TEST(OutputFile, AFileOfTheSameKindThatToponavDidNotWriteIsRefused) {
+  const fs::path dir = fresh("same_kind");
+  auto chunk = [](const std::string& type, const std::string& data) {
+    const uint32_t n = static_cast<uint32_t>(data.size());
+    std::string c = {static_cast<char>(n >> 24), static_cast<char>(n >> 16), static_cast<char>(n >> 8), static_cast<char>(n)};
+    return c + type + data + std::string(4, '\0');  // the CRC is not checked
+  };
+  const std::string sig = "\x89PNG\r\n\x1a\n", ihdr = chunk("IHDR", std::string(13, '\1'));
+  std::ofstream(dir / "ours.png") << sig << ihdr << chunk("IDAT", "xyz") << chunk("IEND", "");
+  std::ofstream(dir / "photo.png") << sig << ihdr << chunk("pHYs", std::string(9, '\0')) << chunk("IDAT", "xyz")
+                                   << chunk("tEXt", std::string("Software\0GIMP", 13)) << chunk("IEND", "");
+  EXPECT_NO_THROW(check_output_file(dir / "ours.png", OutputKind::kPng));
+  std::string msg = error_of([&] { check_output_file(dir / "photo.png", OutputKind::kPng); });
+  EXPECT_NE(msg.find("photo.png: exists and is a PNG image holding a 'pHYs' chunk, which toponav never writes"),
+            std::string::npos) << msg;
+  expect_one_line(msg);
+  for (const char* json : {"{\"a\": 1}", "{\n    \"a\": 1\n}", "{\n\t\"a\": 1\n}", " {\n \"a\": 1\n}"}) {
+    std::ofstream(dir / "mine.json") << json;
+    msg = error_of([&] { check_output_file(dir / "mine.json", OutputKind::kJson); });
+    EXPECT_NE(msg.find("is a JSON file not laid out as toponav writes one"), std::string::npos) << json << ": " << msg;
+  }
+  std::ofstream(dir / "mine.dot") << "digraph G {\n a -> b;\n}\n";
+  msg = error_of([&] { check_output_file(dir / "mine.dot", OutputKind::kDot); });
+  EXPECT_NE(msg.find("is not a DOT graph toponav writes"), std::string::npos) << msg;
 }
 
 // Checked before any work: an output that is a FIFO, a device or a link to nothing is refused,
