@@ -58,6 +58,16 @@ keep_mapping=$(sed -n '/<!-- mapping:begin/,/<!-- mapping:end -->/p' docs/result
     paired_row 'val (1,000)' out/buildings/val "$tmp/val1k.json" "${p%%:*}" "${p#*:}" "--agent ${p%%:*}" "--agent ${p#*:}"
   done
   echo
+  echo "The same pairs on 1,000 Area-Goal episodes of the 18 default test buildings (seed 1; measured, nothing"
+  echo "was chosen on them). Their paths are longer than the 100 default episodes' (9.2 against 7.7"
+  echo "viewpoints on average), so every SR is lower:"
+  echo
+  $B episodes --buildings out/buildings/test --task area --count 1000 --seed 1 --out "$tmp/test1k.json" >/dev/null 2>&1
+  echo "$paired_header"
+  for p in baseline:G G:G,P G:G,M G,M:G,P,M baseline:G,P,M G,P,M:G*,P*,M; do
+    paired_row 'test (1,000)' out/buildings/test "$tmp/test1k.json" "${p%%:*}" "${p#*:}" "--agent ${p%%:*}" "--agent ${p#*:}"
+  done
+  echo
   echo "## Object goals, default test buildings (100 episodes, seed 0)"
   echo
   $B episodes --buildings out/buildings/test --task object --count 100 --seed 0 --out "$tmp/object.json" 2>/dev/null
