@@ -74,6 +74,7 @@ int cmd_demo(const DemoArgs& a) {
   // The demo keeps its building sets, episodes and runs in these three folders and reuses them.
   const toponav::OutputLayout layout{{"buildings", true}, {"episodes", true}, {"demo", true}};
   const fs::path root = toponav::check_output_folder(a.out, layout, a.force);
+  toponav::allow_reading_output(root);  // the demo reuses what it wrote there before
   const fs::path buildings = root / "buildings";
   for (const char* split : {"train", "val", "test"}) {
     if (has_buildings(buildings / split)) continue;

@@ -20,6 +20,7 @@ namespace toponav::app {
 int cmd_eval(const EvalArgs& a) {
   toponav::stop_gracefully_on_signal();  // Ctrl-C: stop between episodes, keep the finished ones
   const std::filesystem::path out = toponav::check_output_folder(a.out, engine::results_dir_layout(), a.force);
+  if (a.resume) toponav::allow_reading_output(out);  // the stopped run it continues
   engine::EvalConfig cfg;
   if (!a.shard.empty()) std::tie(cfg.shard, cfg.shards) = engine::parse_shard(a.shard);
   cfg.resume = a.resume;

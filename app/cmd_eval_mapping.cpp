@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
+#include "core/atomic_file.h"
 #include "core/output_path.h"
 #include "engine/episode.h"
 #include "engine/mapping_metrics.h"
@@ -20,7 +21,9 @@ namespace toponav::app {
 namespace fs = std::filesystem;
 
 int cmd_eval_mapping(const EvalMappingArgs& a) {
+  toponav::refuse_same_output({{"--out", a.out}, {"--append-md", a.append_md}});
   toponav::check_output_file(a.out, toponav::OutputKind::kJson);
+  if (!a.append_md.empty()) toponav::check_output_file(a.append_md, toponav::OutputKind::kMarkdown);
   nlohmann::json runs = nlohmann::json::array();
   std::string md = "\n| run | perception | episodes | rooms created | rooms visited | purity % | completeness % | fused room type % (rooms) | fused type % (cameras) | single-panorama type % |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const std::string& dir : a.results) {
@@ -75,11 +78,7 @@ int cmd_eval_mapping(const EvalMappingArgs& a) {
     std::printf("%s", buf);
   }
   sim::write_json_atomically(a.out, nlohmann::json{{"runs", runs}}, 2);
-  if (!a.append_md.empty()) {
-    std::ofstream f(a.append_md, std::ios::app);
-    f << md << "\nCommand: `" << a.command_line << "`\n";
-    if (!f) throw sim::Error(a.append_md, "cannot append");
-  }
+  if (!a.append_md.empty()) toponav::append_file_atomically(a.append_md, md + "\nCommand: `" + a.command_line + "`\n");
   return 0;
 }
 

@@ -14,6 +14,7 @@
 #include "app/perception_report.h"
 #include "sim/building_io.h"
 #include "app/resources.h"
+#include "core/atomic_file.h"
 #include "core/output_path.h"
 #include "engine/same_room_eval.h"
 #include "engine/learned_perception.h"
@@ -130,7 +131,9 @@ int cmd_train_localizer(const TrainArgs& a) {
 }
 
 int cmd_eval_localizer(const EvalLocalizerArgs& a) {
+  toponav::refuse_same_output({{"--out", a.out}, {"--append-md", a.append_md}});
   toponav::check_output_file(a.out, toponav::OutputKind::kJson);
+  if (!a.append_md.empty()) toponav::check_output_file(a.append_md, toponav::OutputKind::kMarkdown);
   const std::vector<fs::path> dirs = sim::list_building_folders(a.buildings);
   std::vector<fs::path> weights;
   if (a.weights.empty()) weights.push_back(resources_dir() / "models" / engine::kSameRoomFile);
@@ -188,9 +191,7 @@ int cmd_eval_localizer(const EvalLocalizerArgs& a) {
       md << buf;
     }
     md << "\nCommand: `" << a.command_line << "`\n";
-    std::ofstream f(a.append_md, std::ios::app);
-    f << md.str();
-    if (!f) throw sim::Error(a.append_md, "cannot append");
+    toponav::append_file_atomically(a.append_md, md.str());
   }
   return 0;
 }

@@ -29,6 +29,7 @@ std::filesystem::path default_reference() {
 }  // namespace
 
 int cmd_stats(const StatsArgs& a) {
+  toponav::refuse_same_output({{"--save-reference", a.save_reference}, {"--json", a.json_out}});
   if (!a.save_reference.empty()) toponav::check_output_file(a.save_reference, toponav::OutputKind::kJson);
   if (!a.json_out.empty()) toponav::check_output_file(a.json_out, toponav::OutputKind::kJson);
   const sim::LayoutStats generated = sim::stats_of_buildings(a.buildings, progress_for(a.verbose));

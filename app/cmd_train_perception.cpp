@@ -1,5 +1,6 @@
 // toponav train perception: the room classifier (models/room_classifier.h) trained on lit
 // panoramas of every included, labelled viewpoint of the train buildings (docs/perception.md).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -51,14 +52,20 @@ int cmd_train_perception(const TrainArgs& a) {
   mc.channels = parse_widths(p.width);
   mc.stem_stride = p.stem_stride;
   if (!p.classes.empty()) mc.classes = p.classes;
-  for (char c : mc.classes)
+  for (char c : mc.classes) {
     if (!sim::region_code_index(c)) throw sim::Error("--classes", std::string("not a region code: '") + c + "'");
+    if (std::count(mc.classes.begin(), mc.classes.end(), c) > 1)
+      throw sim::Error("--classes", std::string("'") + c + "' is given twice");
+  }
+  if (mc.classes.size() < 2) throw sim::Error("--classes", "needs two codes or more");
   if (p.loss != "focal" && p.loss != "ce") throw sim::Error("--loss", "focal or ce, got '" + p.loss + "'");
   if (p.threads < 1) throw sim::Error("--threads", "at least 1");
   if (a.out.empty()) throw sim::Error("--out", "missing");
   const fs::path curve = p.curve.empty() ? fs::path(a.out).replace_extension(".loss.png") : fs::path(p.curve);
+  toponav::refuse_same_output({{"--out", a.out}, {"--curve", curve}, {"--report", p.report}});
   toponav::check_output_file(curve, toponav::OutputKind::kPng);
   if (!p.report.empty()) toponav::check_output_file(p.report, toponav::OutputKind::kJson);
+  if (!p.eval_buildings.empty()) sim::list_building_folders(p.eval_buildings);  // a bad folder fails now, not after training
   models::RoomTrainConfig tc;
   tc.epochs = p.epochs;
   tc.batch = p.batch;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "core/output_path.h"
 #include "core/interrupt.h"
 #include "models/allocator.h"
 
@@ -411,6 +412,21 @@ void add_debugger_commands(CLI::App& app, SubcommandTable& table) {
 
 }  // namespace
 
+/// The first option or positional of the parsed (sub)commands given as an empty string (''): CLI11
+/// reads '' as "not given" for text and as 0 for numbers, so `--heading ''` ran at 0° and
+/// `--episode ''` rendered every episode. `--navigator ''` keeps its documented meaning (the
+/// shipped learned pair).
+std::string empty_value(const CLI::App& app) {
+  for (const CLI::Option* o : app.get_options()) {
+    if (o->count() == 0 || o->get_name() == "--navigator") continue;
+    for (const std::string& r : o->results())
+      if (r.empty()) return o->get_name();
+  }
+  for (const CLI::App* sub : app.get_subcommands())
+    if (std::string e = empty_value(*sub); !e.empty()) return e;
+  return "";
+}
+
 int main(int argc, char** argv) {
   toponav::models::keep_freed_memory();  // before any thread: training is 4-5x faster (models/allocator.h)
   toponav::install_interrupt_handlers();  // Ctrl-C: long commands stop between episodes/frames, writing nothing
@@ -444,7 +460,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "toponav: %s (--help lists the options)\n", e.what());
     return 2;  // a usage error, whichever of CLI11's codes (101 ..) it carries (docs/reliability.md)
   }
+  if (const std::string empty = empty_value(app); !empty.empty()) {
+    std::fprintf(stderr, "toponav: %s: is empty (give it a value, or leave it out for its default)\n", empty.c_str());
+    return 2;
+  }
   try {
+    const toponav::OutputClaims claims;  // no command reads what it is about to replace
     for (const Subcommand& c : table)
       if (*c.cli) return c.run();
   } catch (const toponav::Interrupted& e) {

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <regex>
 #include <system_error>
@@ -117,6 +118,20 @@ void commit_file(const fs::path& tmp, const fs::path& target_in) {
   const std::string why = ec.message();  // before remove_quietly, which may reset errno
   remove_quietly(tmp);
   throw Error(target.string(), with_reason("cannot move the written file into place", why));
+}
+
+void append_file_atomically(const fs::path& path_in, std::string_view text) {
+  const fs::path path = through_link(without_trailing_slash(path_in));
+  std::string bytes;
+  std::error_code ec;
+  if (fs::exists(path, ec)) {
+    if (!fs::is_regular_file(path, ec)) throw Error(path.string(), "is not a regular file; toponav appends only to files");
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+    if (!in && !in.eof()) throw Error(path.string(), "cannot read it to append");
+  }
+  bytes += text;
+  write_file_atomically(path, bytes);
 }
 
 void write_stream_atomically(const fs::path& path_in, const std::function<void(std::ostream&)>& write, bool durable) {

@@ -25,6 +25,12 @@ bool is_temp_name(const std::string& name);
 /// @throws Error "<path>: <problem>"
 void write_file_atomically(const std::filesystem::path& path, std::string_view bytes, bool durable = false);
 
+/// @brief `path`'s bytes (none when it does not exist) followed by `text`, written as
+/// write_file_atomically does (through a symbolic link at `path`): an append that a failure or
+/// an interrupt leaves undone rather than half done.
+/// @throws Error "<path>: <problem>"
+void append_file_atomically(const std::filesystem::path& path, std::string_view text);
+
 /// @brief write_file_atomically for writers that stream: `write` fills the temp file's stream.
 /// An exception from `write` (or a failed stream) removes the temp file and propagates.
 void write_stream_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write,

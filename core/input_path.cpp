@@ -16,6 +16,7 @@ std::string with_article(const std::string& what) {
 void check_input_file(const fs::path& path, const std::string& what) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw Error(path.string(), "is a folder, not " + with_article(what));
+  refuse_reading_an_output(path);
   const std::string kind = special_file_kind(path);
   if (kind.empty() || kind == "a symbolic link to nothing") return;  // missing: the reader's own "cannot open"
   throw Error(path.string(), "is " + kind + ", not " + with_article(what) + "; toponav reads only regular files");

@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cstdint>
 #include <fstream>
+#include <mutex>
 #include <string_view>
 #include <system_error>
 #include <vector>
@@ -105,14 +106,15 @@ bool layout_covers(const OutputLayout& layout, const fs::path& entry) {
   return false;
 }
 
-fs::path check_output_folder(const fs::path& out, const OutputLayout& layout, bool force) {
+namespace {
+fs::path check_folder(const fs::path& out, const OutputLayout& layout, bool force) {
   const fs::path dir = without_trailing_slash(out);
   if (dir.empty()) throw Error("--out", "is empty");
   const std::string name = dir.filename().string();
   if (name.empty() || name == "." || name == "..")
     throw Error(out.string(), "names no folder of its own; give the output folder a name");
   refuse_special(dir, "folder");
-  if (fs::is_symlink(fs::symlink_status(dir))) return check_output_folder(through_link(dir), layout, force);
+  if (fs::is_symlink(fs::symlink_status(dir))) return check_folder(through_link(dir), layout, force);
   check_writable_parent(dir);
   std::error_code ec;
   const fs::file_status st = fs::status(dir, ec);
@@ -135,6 +137,94 @@ fs::path check_output_folder(const fs::path& out, const OutputLayout& layout, bo
   if (foreign.empty() || force) return dir;
   throw Error(dir.string(), "exists and holds files toponav did not write (" + listing(foreign) +
                                 "); choose another --out or pass --force");
+}
+}  // namespace
+
+namespace {
+
+/// The outputs checked while an OutputClaims scope is open (main's, around one command).
+struct Claims {
+  std::mutex mu;
+  int scopes = 0;
+  std::vector<fs::path> outputs;   //!< canonical
+  std::vector<fs::path> readable;  //!< canonical: allow_reading_output
+};
+Claims& claims() {
+  static Claims c;
+  return c;
+}
+
+fs::path canonical_of(const fs::path& p) {
+  std::error_code ec;
+  const fs::path a = fs::absolute(p, ec);
+  if (ec) return p;
+  const fs::path c = fs::weakly_canonical(a, ec);
+  return ec ? a.lexically_normal() : c;
+}
+
+/// Whether `p` is `folder` or lies inside it (both canonical).
+bool within(const fs::path& p, const fs::path& folder) {
+  auto pi = p.begin();
+  for (auto fi = folder.begin(); fi != folder.end(); ++fi, ++pi) {
+    if (fi->empty()) continue;  // a trailing separator
+    if (pi == p.end() || *pi != *fi) return false;
+  }
+  return true;
+}
+
+void claim(const fs::path& out) {
+  Claims& c = claims();
+  const std::lock_guard<std::mutex> lock(c.mu);
+  if (c.scopes > 0) c.outputs.push_back(canonical_of(out));
+}
+
+}  // namespace
+
+OutputClaims::OutputClaims() {
+  const std::lock_guard<std::mutex> lock(claims().mu);
+  ++claims().scopes;
+}
+
+OutputClaims::~OutputClaims() {
+  const std::lock_guard<std::mutex> lock(claims().mu);
+  if (--claims().scopes == 0) claims().outputs.clear(), claims().readable.clear();
+}
+
+void allow_reading_output(const fs::path& out) {
+  Claims& c = claims();
+  const std::lock_guard<std::mutex> lock(c.mu);
+  if (c.scopes > 0) c.readable.push_back(canonical_of(out));
+}
+
+void refuse_reading_an_output(const fs::path& input) {
+  Claims& c = claims();
+  const std::lock_guard<std::mutex> lock(c.mu);
+  if (c.scopes == 0 || c.outputs.empty()) return;
+  const fs::path p = canonical_of(input);
+  for (const fs::path& r : c.readable)
+    if (within(p, r)) return;
+  for (const fs::path& o : c.outputs)
+    if (within(p, o))
+      throw Error(input.string(), p == o ? std::string("is also this command's output, which it replaces; give the output another path")
+                                         : "lies inside this command's output " + o.string() +
+                                               ", which it replaces; give the output another path");
+}
+
+void refuse_same_output(const std::vector<std::pair<std::string, fs::path>>& outputs) {
+  for (size_t i = 0; i < outputs.size(); ++i)
+    for (size_t j = i + 1; j < outputs.size(); ++j) {
+      if (outputs[i].second.empty() || outputs[j].second.empty()) continue;
+      const fs::path a = canonical_of(through_link(outputs[i].second)), b = canonical_of(through_link(outputs[j].second));
+      if (within(a, b) || within(b, a))
+        throw Error(outputs[j].second.string(), "is given as both " + outputs[i].first + " and " + outputs[j].first +
+                                                    " (" + outputs[i].second.string() + "); each output needs a path of its own");
+    }
+}
+
+fs::path check_output_folder(const fs::path& out, const OutputLayout& layout, bool force) {
+  const fs::path dir = check_folder(out, layout, force);
+  claim(dir);
+  return dir;
 }
 
 namespace {
@@ -190,6 +280,13 @@ std::string not_written_by_toponav(const fs::path& path, OutputKind kind) {
       return starts("graph scene {\n") ? "" : "is not a DOT graph toponav writes (those begin 'graph scene {')";
     case OutputKind::kWeights:
       return starts("TOPONAVW") ? "" : "is not a toponav weight file";  // models/weights_io.h
+    case OutputKind::kMarkdown: {
+      if (head.find('\0') != std::string::npos || starts("\x89PNG")) return "is not a text file (it holds binary bytes)";
+      const size_t first = head.find_first_not_of(" \t\r\n");
+      if (first != std::string::npos && (head[first] == '{' || head[first] == '['))
+        return "is a JSON file, not Markdown to append to";
+      return "";
+    }
   }
   return "is not a file toponav writes";
 }
@@ -205,7 +302,9 @@ void check_output_file(const fs::path& out, OutputKind kind) {
   // an empty file holds nothing to lose (e.g. one made by mktemp for the output)
   if (fs::is_regular_file(out, ec) && fs::file_size(out, ec) > 0 && !ec)
     if (const std::string why = not_written_by_toponav(out, kind); !why.empty())
-      throw Error(s, "exists and " + why + ", so toponav did not write it; remove it or choose another path");
+      throw Error(s, "exists and " + why + (kind == OutputKind::kMarkdown ? "; --append-md adds to Markdown text only"
+                                                                        : ", so toponav did not write it; remove it or choose another path"));
+  claim(through_link(out));
 }
 
 }  // namespace toponav

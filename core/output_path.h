@@ -53,7 +53,8 @@ std::filesystem::path check_output_folder(const std::filesystem::path& out, cons
 /// @brief What a command writes at an output file path. An existing file there is replaced only
 /// when it is laid out as toponav writes that kind (not_written_by_toponav): a user's notes,
 /// photo, minified or four-space JSON or own graph given as --out by mistake are refused, not lost.
-enum class OutputKind { kPng, kJson, kMp4, kDot, kWeights };
+/// kMarkdown is a file appended to (--append-md): any text but JSON will do.
+enum class OutputKind { kPng, kJson, kMp4, kDot, kWeights, kMarkdown };
 
 /// @brief Why the existing file `path` is not one toponav wrote as `kind`, as a clause ("is not
 /// a PNG image", "is a PNG image holding a 'tEXt' chunk, which toponav never writes"); "" when it
@@ -69,5 +70,31 @@ std::string not_written_by_toponav(const std::filesystem::path& path, OutputKind
 /// @throws Error "<out>: <problem>" in one line, e.g. "notes.txt: exists and is not a JSON file,
 ///   so toponav did not write it; remove it or choose another path"
 void check_output_file(const std::filesystem::path& out, OutputKind kind);
+
+/// @brief While one is alive (main opens one around each command), every output path that
+/// check_output_file and check_output_folder accept is remembered, and check_input_file refuses
+/// an input that is one of them or lies inside one: a command never reads what it is about to
+/// replace (`episodes --buildings B --out B/x/building.json`, `merge S0 S1 --out S0`, `eval
+/// --episodes E --out E --force`). Without one (library calls, tests) nothing is remembered.
+class OutputClaims {
+ public:
+  OutputClaims();
+  ~OutputClaims();
+  OutputClaims(const OutputClaims&) = delete;
+  OutputClaims& operator=(const OutputClaims&) = delete;
+};
+
+/// @brief Lets the command read what lies inside `out`, an output it continues rather than
+/// replaces (`eval --resume`'s run, `demo`'s reused folders), for as long as the scope is open.
+void allow_reading_output(const std::filesystem::path& out);
+
+/// @brief check_input_file's test: throws Error "<input>: is also this command's output, …" when
+/// `input` is, or lies inside, an output remembered by the open OutputClaims.
+void refuse_reading_an_output(const std::filesystem::path& input);
+
+/// @brief Refuses two outputs of one command at one path, or one inside the other, given as
+/// (flag, path) pairs; empty paths are skipped.
+/// @throws Error "<path>: is given as both --a and --b (…); each output needs a path of its own"
+void refuse_same_output(const std::vector<std::pair<std::string, std::filesystem::path>>& outputs);
 
 }  // namespace toponav

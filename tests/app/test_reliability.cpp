@@ -480,6 +480,48 @@ std::vector<Row> rows() {
          f.episodes_with(D / "e.json", "path_id", std::string(251, 'p'));
          return eval_cmd(f.buildings, D / "e.json", D);
        }},
+      {"`episodes --out` the building.json of its own --buildings (it was replaced)", "building.json: is also this command's output, which it replaces",
+       [=](const fs::path& D) {
+         const fs::path c = f.copy_building(D);
+         return "episodes --buildings " + s(c.parent_path()) + " --task area --count 2 --out " + s(c / "building.json");
+       }, "buildings/" + f.building.filename().string() + "/building.json"},
+      {"`eval --episodes E --out E --force` (the episodes file was replaced by results)", "e.json: is also this command's output, which it replaces",
+       [=](const fs::path& D) {
+         fs::copy_file(f.episodes, D / "e.json");
+         return "eval --buildings " + s(f.buildings) + " --episodes " + s(D / "e.json") + " --agent G*,P*,M --quiet --out " +
+                s(D / "e.json") + " --force";
+       }, "e.json"},
+      {"`merge S0 S1 --out S0` (shard 0 was replaced by the merge)", "run.json: lies inside this command's output",
+       [=](const fs::path& D) {
+         for (int i = 0; i < 2; ++i) {
+           const auto r = toponav::test::run_toponav(
+               "reliability", eval_cmd(f.buildings, f.episodes, D / ("s" + std::to_string(i))) + " --shard " + std::to_string(i) + "/2", env());
+           EXPECT_EQ(r.code, 0) << r.err;
+         }
+         return "merge " + s(D / "s0" / "out") + " " + s(D / "s1" / "out") + " --out " + s(D / "s0" / "out");
+       }, "s0/out/run.json"},
+      {"`eval-mapping --append-md` a FIFO (it waited for a reader forever)", "pipe.md: is a FIFO",
+       [=](const fs::path& D) {
+         EXPECT_EQ(::mkfifo((D / "pipe.md").c_str(), 0666), 0);
+         return "eval-mapping --results " + s(f.results) + " --append-md " + s(D / "pipe.md") + " --out " + s(D / "out" / "m.json");
+       }},
+      {"`eval-mapping --append-md` a JSON file (a table was appended to it)", "e.json: exists and is a JSON file, not Markdown to append to",
+       [=](const fs::path& D) {
+         fs::copy_file(f.episodes, D / "e.json");
+         return "eval-mapping --results " + s(f.results) + " --append-md " + s(D / "e.json") + " --out " + s(D / "out" / "m.json");
+       }, "e.json"},
+      {"`eval-mapping --out F --append-md F`", "is given as both --out and --append-md",
+       [=](const fs::path& D) {
+         return "eval-mapping --results " + s(f.results) + " --append-md " + s(D / "out" / "m.json") + " --out " + s(D / "out" / "m.json");
+       }},
+      {"`train perception --out F --curve F` (the weights were lost)", "is given as both --out and --curve",
+       [=](const fs::path& D) {
+         return "train perception --buildings " + s(f.buildings) + " --epochs 1 --quiet --out " + s(D / "out" / "w.png") + " --curve " + s(D / "out" / "w.png");
+       }},
+      {"`pano --heading ''` (it rendered at 0 degrees)", "--heading: is empty",
+       [=](const fs::path& D) { return "pano " + b + " --viewpoint " + vp + " --heading '' --out " + s(D / "out" / "p.png"); }},
+      {"`render --results R --episode ''` (it rendered every episode)", "--episode: is empty",
+       [=](const fs::path& D) { return "render --results " + s(f.results) + " --episode '' --out " + s(D / "out"); }},
       {"a type-Markov table with a negative count", "t.json: count 'hkl' is not a non-negative number",
        [=](const fs::path& D) {
          write(D / "t.json", R"({"format": "toponav-type-markov", "version": 1, "buildings": 1, "counts": {"h": {"k": {"l": -3}}}})");
