@@ -34,8 +34,7 @@ int cmd_map(const MapArgs& a) {
     return 0;
   }
   const engine::Trace t = engine::load_trace(a.trace);
-  if (t.building != b.id)
-    throw sim::Error(a.trace, "a trace of building " + t.building + ", not of " + b.id + " (" + a.building + ")");
+  engine::check_trace_of(t, b, a.trace);
   cv::Mat img;
   try {
     img = ui::draw_trace_map(b, t, cfg);

@@ -65,6 +65,7 @@ std::string special_file_kind(const fs::path& path) {
   const fs::file_status link = fs::symlink_status(path, ec);
   if (ec || !fs::exists(link)) return "";
   const fs::file_status st = fs::status(path, ec);
+  if (fs::is_symlink(link) && ec == std::errc::too_many_symbolic_link_levels) return "a loop of symbolic links";
   if (fs::is_symlink(link) && (ec || !fs::exists(st))) return "a symbolic link to nothing";
   if (fs::is_regular_file(st) || fs::is_directory(st)) return "";
   if (fs::is_block_file(st) || fs::is_character_file(st)) return "a device";

@@ -74,8 +74,13 @@ const sim::Object* target_object(const sim::Building& b, const Episode& e) {
 void check_episode(const sim::Building& b, const Episode& e, const std::vector<std::vector<int>>& visible) {
   const std::string where = "episode " + e.path_id;
   if (e.path.empty()) throw sim::Error(where, "has an empty path (no start viewpoint)");
-  // the start is what an agent needs (the rest of the path is the reference's, drawn where it is known)
   if (!b.nav.find(e.start())) throw sim::Error(where, "start viewpoint " + e.start() + " is not in building " + b.id);
+  if (!b.nav.viewpoints[static_cast<size_t>(*b.nav.find(e.start()))].included)
+    throw sim::Error(where, "start viewpoint " + e.start() + " is excluded from building " + b.id + "'s navigation graph (included: false)");
+  // the rest of the path is the reference's: traces draw it, so it is the building's too
+  for (size_t i = 1; i < e.path.size(); ++i)
+    if (!b.nav.find(e.path[i]))
+      throw sim::Error(where, "path viewpoint " + std::to_string(i) + " (" + e.path[i] + ") is not in building " + b.id);
   if (!std::isfinite(e.heading)) throw sim::Error(where, "heading is not a finite number");
   if (e.obj_id && !target_object(b, e))
     throw sim::Error(where, "target object " + std::to_string(*e.obj_id) + " is not in building " + b.id);

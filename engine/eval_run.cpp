@@ -217,6 +217,7 @@ std::vector<FinishedEntry> load_entry_files(const fs::path& dir) {
 }
 
 void check_kept_trace(const fs::path& trace, const std::string& instr_id) {
+  toponav::check_input_file(trace, "trace");
   if (!fs::is_regular_file(trace)) throw sim::Error(trace.string(), "missing (the trace of a finished entry)");
   const Trace t = load_trace(trace);
   if (t.instr_id != instr_id)

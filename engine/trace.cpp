@@ -32,12 +32,20 @@ ClassDistribution dist_from(const json& j) {
     const auto i = sim::region_code_index(code);
     if (!i) throw std::runtime_error("unknown region code '" + code + "'");
     p[*i] = v.get<double>();
+    if (!(p[*i] >= 0.0 && p[*i] <= 1.0)) throw std::runtime_error("probability of '" + code + "' is not in [0, 1]");
   }
   return p;
 }
 
+/// A length or coordinate a trace holds: finite and within 1e6 (m, radians).
+double bounded(const json& j, const char* what) {
+  const double v = j.get<double>();
+  if (!(std::abs(v) <= 1e6)) throw std::runtime_error(std::string(what) + " is not a finite number within 1e6");
+  return v;
+}
+
 json vec3(const Eigen::Vector3d& v) { return {trace_round(v.x()), trace_round(v.y()), trace_round(v.z())}; }
-Eigen::Vector3d vec3_from(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+Eigen::Vector3d vec3_from(const json& j) { return {bounded(j.at(0), "a position"), bounded(j.at(1), "a position"), bounded(j.at(2), "a position")}; }
 
 json step_json(const StepRecord& r, size_t cameras_before) {
   json rooms = json::array();
@@ -127,8 +135,8 @@ StepRecord step_from(const json& j, SceneGraph& graph) {
   r.viewpoint = j.at("viewpoint").get<std::string>();
   r.viewpoint_index = j.at("viewpoint_index").get<int>();
   r.position = vec3_from(j.at("position"));
-  r.heading = j.at("heading").get<double>();
-  r.elevation = j.at("elevation").get<double>();
+  r.heading = bounded(j.at("heading"), "the heading");
+  r.elevation = bounded(j.at("elevation"), "the elevation");
   r.perception = dist_from(j.at("perception"));
   r.new_camera = j.at("new_camera").get<bool>();
   for (const auto& s : j.at("same_room")) r.same_room.push_back({s.at(0).get<int>(), s.at(1).get<double>()});
@@ -196,15 +204,17 @@ StepRecord step_from(const json& j, SceneGraph& graph) {
     CandidateRecord cr;
     cr.viewpoint = c.at("viewpoint").get<std::string>();
     cr.index = c.at("index").get<int>();
-    cr.heading = c.at("heading").get<double>();
-    cr.rel_heading = c.at("rel_heading").get<double>();
-    cr.elevation = c.at("elevation").get<double>();
-    cr.distance = c.at("distance").get<double>();
+    if (cr.index < 0) throw std::runtime_error("a candidate's index is negative");
+    cr.heading = bounded(c.at("heading"), "a candidate's heading");
+    cr.rel_heading = bounded(c.at("rel_heading"), "a candidate's heading");
+    cr.elevation = bounded(c.at("elevation"), "a candidate's elevation");
+    cr.distance = bounded(c.at("distance"), "a candidate's distance");
     cr.view = dist_from(c.at("view"));
     cr.visited = c.at("visited").get<bool>();
     cr.progress = c.at("progress").get<double>();
     cr.logit = c.at("logit").get<double>();
     cr.prob = c.at("prob").get<double>();
+    if (!(cr.prob >= 0.0 && cr.prob <= 1.0)) throw std::runtime_error("a candidate's probability is not in [0, 1]");
     cr.masked = c.at("masked").get<bool>();
     cr.mask_rule = c.at("mask_rule").get<std::string>();
     if (c.contains("terms")) cr.terms = terms_from(c.at("terms"));  // traces before the split lack them
@@ -217,7 +227,7 @@ StepRecord step_from(const json& j, SceneGraph& graph) {
   r.stop_mask_rule = s.at("mask_rule").get<std::string>();
   if (s.contains("terms")) r.stop_terms = terms_from(s.at("terms"));
   r.chosen = j.at("chosen").get<int>();
-  if (r.chosen >= static_cast<int>(r.candidates.size())) throw std::runtime_error("chosen names no candidate");
+  if (r.chosen < -1 || r.chosen >= static_cast<int>(r.candidates.size())) throw std::runtime_error("chosen names no candidate");
   r.forced = j.at("forced").get<bool>();
   r.teacher = j.at("teacher").get<std::string>();
   for (const auto& o : j.at("objects"))
@@ -303,6 +313,22 @@ void save_trace(const Trace& t, const std::filesystem::path& file) {
   toponav::write_file_atomically(file, trace_json(t));
 }
 
+void check_trace_of(const Trace& t, const sim::Building& b, const std::string& where) {
+  if (t.building != b.id) throw sim::Error(where, "a trace of building " + t.building + ", not of " + b.id);
+  const auto known = [&](const std::string& v, const std::string& what) {
+    if (!b.nav.find(v)) throw sim::Error(where, what + " " + v + " is not a viewpoint of building " + b.id);
+  };
+  for (const std::string& v : t.trajectory) known(v, "trajectory viewpoint");
+  for (const StepRecord& r : t.steps) {
+    const std::string at = "step " + std::to_string(r.step) + ": ";
+    known(r.viewpoint, at + "viewpoint");
+    if (*b.nav.find(r.viewpoint) != r.viewpoint_index)
+      throw sim::Error(where, at + "viewpoint_index " + std::to_string(r.viewpoint_index) + " is not viewpoint " + r.viewpoint + "'s");
+    for (const CandidateRecord& c : r.candidates) known(c.viewpoint, at + "candidate");
+    for (const CameraNode& c : r.graph.cameras) known(c.viewpoint_id, at + "camera");
+  }
+}
+
 Trace load_trace(const std::filesystem::path& file) {
   const json j = sim::read_json_file(file);
   if (!j.is_object() || j.value("format", "") != "toponav-trace") throw sim::Error(file.string(), "not a toponav trace");
@@ -332,8 +358,19 @@ Trace load_trace(const std::filesystem::path& file) {
     t.seed = a.at("seed").get<uint64_t>();
     t.pano_width = j.at("render").at("width").get<int>();
     t.pano_height = j.at("render").at("height").get<int>();
+    if (t.building.empty() || t.building == "." || t.building == ".." || t.building.find_first_of("/\\") != std::string::npos)
+      throw std::runtime_error("building \"" + t.building + "\" is not a building folder's name");
+    if (!(std::abs(t.episode.heading) <= 1e6)) throw std::runtime_error("the episode's heading is not a finite number within 1e6");
+    if (t.pano_width < 1 || t.pano_width > 16384 || t.pano_height < 1 || t.pano_height > 16384)
+      throw std::runtime_error("render size " + std::to_string(t.pano_width) + "x" + std::to_string(t.pano_height) +
+                               " is outside 1..16384");
     SceneGraph graph;
-    for (const auto& s : j.at("steps")) t.steps.push_back(step_from(s, graph));
+    for (const auto& s : j.at("steps")) {
+      t.steps.push_back(step_from(s, graph));
+      if (t.steps.back().step != static_cast<int>(t.steps.size()) - 1)
+        throw std::runtime_error("step " + std::to_string(t.steps.size() - 1) + " says it is step " + std::to_string(t.steps.back().step));
+    }
+    if (t.steps.empty()) throw std::runtime_error("it holds no steps");
     t.trajectory = j.at("trajectory").get<std::vector<std::string>>();
     t.stopped = j.at("stopped").get<bool>();
     if (!j.at("grounded_object").is_null()) t.grounded_object = j.at("grounded_object").get<int>();

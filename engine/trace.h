@@ -55,6 +55,13 @@ std::string trace_json(const Trace& t);
 /// missing fields)
 Trace load_trace(const std::filesystem::path& file);
 
+/// @brief Checks that `t` is a trace of `b`: its building id, and every viewpoint it names (the
+/// trajectory, each step's viewpoint and its index, the candidates, the new cameras) are `b`'s.
+/// A trace edited, or mixed up with another building's, would otherwise draw that building's
+/// panoramas and map under its own labels.
+/// @throws sim::Error "<where>: …" naming the first viewpoint that is not the building's
+void check_trace_of(const Trace& t, const sim::Building& b, const std::string& where);
+
 /// @brief Rounds to 5 significant digits, the precision traces keep.
 double trace_round(double x);
 

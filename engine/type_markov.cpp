@@ -99,6 +99,7 @@ TypeMarkovTable load_type_markov(const std::filesystem::path& file) {
       if (!v.is_object()) throw sim::Error(file.string(), what + " is not an object");
       return v;
     };
+    bool any = false;
     for (const auto& [c, byg] : object(j.at("counts"), "\"counts\"").items())
       for (const auto& [g, byn] : object(byg, "\"counts\"." + c).items())
         for (const auto& [n, v] : object(byn, "\"counts\"." + c + "." + g).items()) {
@@ -106,8 +107,12 @@ TypeMarkovTable load_type_markov(const std::filesystem::path& file) {
           if (!ci || !gi || !ni) throw sim::Error(file.string(), "unknown region code in '" + c + g + n + "'");
           if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0)
             throw sim::Error(file.string(), "count '" + c + g + n + "' is not a non-negative number");
+          // sums of counts must stay exact enough to normalise (1.7e308 overflowed to inf)
+          if (v.get<double>() > 1e12) throw sim::Error(file.string(), "count '" + c + g + n + "' is beyond 1e12");
           t.at(*ci, *gi, *ni) = v.get<double>();
+          any = any || v.get<double>() > 0;
         }
+    if (!any) throw sim::Error(file.string(), "holds no counts (every transition would be a guess)");
   } catch (const nlohmann::json::exception& e) {
     throw sim::Error(file.string(), "malformed table: " + sim::json_problem(e));
   }

@@ -50,6 +50,12 @@ NavGraph load_nav_graph(const fs::path& dir, const std::string& building_id) {
   const fs::path conn_file = dir / "connectivity.json";
   const fs::path label_file = dir / "vp2room_label.json";
   if (!fs::is_directory(dir)) throw Error(dir.string(), "not a building directory");
+  if (!fs::exists(conn_file)) {  // a folder of buildings given where one building belongs?
+    std::error_code ec;
+    for (const fs::directory_entry& e : fs::directory_iterator(dir, ec))
+      if (e.is_directory(ec) && e.path().filename().string()[0] != '.' && fs::exists(e.path() / "connectivity.json", ec))
+        throw Error(dir.string(), "is a folder of buildings, not a building; give one of them (e.g. " + e.path().string() + ")");
+  }
   NavGraph g = parse_connectivity(read_json_file(conn_file), conn_file);
   if (fs::exists(label_file)) {
     const json labels = read_json_file(label_file);

@@ -27,9 +27,7 @@ std::shared_ptr<const sim::Building> load_trace_building(const engine::Trace& tr
   // a trace edited or mixed up to name another building would show that building's panoramas
   // under its own labels: its every viewpoint must be the building's
   const auto checked = [&](std::shared_ptr<const sim::Building> b) {
-    for (const std::string& v : trace.trajectory)
-      if (!b->nav.find(v))
-        throw sim::Error(dir.string(), "has no viewpoint " + v + " of trace " + trace.instr_id + ": the trace is not of this building");
+    engine::check_trace_of(trace, *b, "trace " + trace.instr_id + " (building " + dir.string() + ")");
     return b;
   };
   for (const auto& [k, b] : cache)

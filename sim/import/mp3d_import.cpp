@@ -1,6 +1,7 @@
 #include "sim/import/mp3d_import.h"
 
 #include <charconv>
+#include <cctype>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -54,7 +55,11 @@ void write_text(const fs::path& file, const std::string& text) {
 }
 
 bool valid_scan_id(const std::string& id) {
-  return !id.empty() && id != "." && id != ".." && id.find_first_of("/\\") == std::string::npos;
+  // MP3D's ids are 11 letters and digits; a folder name of letters, digits, '_', '-' and '.' in general
+  if (id.empty() || id == "." || id == "..") return false;
+  for (char c : id)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-' && c != '.') return false;
+  return true;
 }
 
 }  // namespace
@@ -100,6 +105,10 @@ Mp3dSource::Mp3dSource(const fs::path& connectivity_dir, const fs::path& labels_
 Mp3dSource::~Mp3dSource() = default;
 Mp3dSource::Mp3dSource(Mp3dSource&&) noexcept = default;
 Mp3dSource& Mp3dSource::operator=(Mp3dSource&&) noexcept = default;
+
+fs::path Mp3dSource::connectivity_file(const std::string& scan) const { return impl_->connectivity_file(scan); }
+
+bool Mp3dSource::has_labels(const std::string& scan) const { return impl_->labels["pano_info"].contains(scan); }
 
 std::vector<std::string> Mp3dSource::available_scans() const {
   std::vector<std::string> out;
@@ -188,6 +197,12 @@ Mp3dImportResult import_mp3d(const Mp3dImportConfig& config, const ProgressFn& p
                                                  config.connectivity_dir.string());
   const fs::path out = toponav::without_trailing_slash(config.out_dir);
   if (out.empty()) throw Error("", "--out is empty");
+  // every listed scan is checked before the first is copied: a bad one fails now, with nothing printed before it
+  for (const std::string& scan : result.scans) {
+    if (!fs::is_regular_file(source.connectivity_file(scan)))
+      throw Error(source.connectivity_file(scan).string(), "missing connectivity file for scan " + scan);
+    if (!source.has_labels(scan)) throw Error(config.labels_file.string(), "pano_info has no scan " + scan);
+  }
   toponav::StagingDir staging(out);
   const size_t total = result.scans.size();
   for (size_t k = 0; k < total; ++k) {

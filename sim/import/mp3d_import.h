@@ -30,6 +30,10 @@ class Mp3dSource {
 
   /// @brief Scans of the labels file that have a connectivity file, in the labels file's order.
   std::vector<std::string> available_scans() const;
+  /// @brief Where the connectivity file of `scan` is looked for.
+  std::filesystem::path connectivity_file(const std::string& scan) const;
+  /// @brief Whether the labels file's pano_info holds `scan`.
+  bool has_labels(const std::string& scan) const;
   /// @brief The validated navigation graph of a scan. Viewpoints labelled "-" (MP3D's "no
   /// label") or with a negative region_index belong to no region (region_index -1, code 0).
   NavGraph read_scan(const std::string& scan) const;

@@ -394,7 +394,7 @@ std::vector<Row> rows() {
          f.episodes_with(D / "e.json", "objId", 4294967296ll);
          return eval_cmd(f.buildings, D / "e.json", D);
        }},
-      {"a trace whose trajectory is not of its building (rendered another building's panoramas)", "of trace",
+      {"a trace whose trajectory is not of its building (rendered another building's panoramas)", "trajectory viewpoint nowhere is not a viewpoint of building",
        [=](const fs::path& D) {
          json t = json::parse(read(f.trace));
          t["trajectory"][0] = "nowhere";
@@ -522,6 +522,79 @@ std::vector<Row> rows() {
        [=](const fs::path& D) { return "pano " + b + " --viewpoint " + vp + " --heading '' --out " + s(D / "out" / "p.png"); }},
       {"`render --results R --episode ''` (it rendered every episode)", "--episode: is empty",
        [=](const fs::path& D) { return "render --results " + s(f.results) + " --episode '' --out " + s(D / "out"); }},
+      {"episodes file: a path viewpoint the building lacks (ran, then its trace could not be drawn)", "path viewpoint 1 (nowhere) is not in building",
+       [=](const fs::path& D) {
+         json e = json::parse(read(f.episodes));
+         e[0]["path"][1] = "nowhere";
+         write(D / "e.json", e.dump(1));
+         return eval_cmd(f.buildings, D / "e.json", D);
+       }},
+      {"episodes file: a heading of 1e300 (ran; render then failed naming no file)", "'heading' is beyond 1e6 radians",
+       [=](const fs::path& D) {
+         f.episodes_with(D / "e.json", "heading", 1e300);
+         return eval_cmd(f.buildings, D / "e.json", D);
+       }},
+      {"a trace whose step 1 stands at a viewpoint the building lacks (`map --trace` drew it)", "step 1: viewpoint nowhere is not a viewpoint of building",
+       [=](const fs::path& D) {
+         json t = json::parse(read(f.trace));
+         t["steps"][1]["viewpoint"] = "nowhere";
+         write(D / "t.json", t.dump());
+         return "map " + b + " --trace " + s(D / "t.json") + " --out " + s(D / "out" / "m.png");
+       }},
+      {"a trace whose step 1 says it is step 7", "step 1 says it is step 7",
+       [=](const fs::path& D) {
+         json t = json::parse(read(f.trace));
+         t["steps"][1]["step"] = 7;
+         write(D / "t.json", t.dump());
+         return "export --trace " + s(D / "t.json") + " --step 0 --format dot --out " + s(D / "out");
+       }},
+      {"a trace whose building is \"../x\" (render followed it out of the buildings root)", "building \"../x\" is not a building folder's name",
+       [=](const fs::path& D) {
+         json t = json::parse(read(f.trace));
+         t["building"] = "../x";
+         write(D / "t.json", t.dump());
+         return "render --trace " + s(D / "t.json") + " --step 0 --out " + s(D / "out");
+       }},
+      {"a trace whose panorama size is 100000x100000 (the error named no file)", "t.json: bad trace: render size 100000x100000 is outside 1..16384",
+       [=](const fs::path& D) {
+         json t = json::parse(read(f.trace));
+         t["render"]["width"] = 100000;
+         t["render"]["height"] = 100000;
+         write(D / "t.json", t.dump());
+         return "render --trace " + s(D / "t.json") + " --step 0 --out " + s(D / "out");
+       }},
+      {"a type-Markov table whose counts are 1.7e308 (the sums overflowed)", "t.json: count 'hkl' is beyond 1e12",
+       [=](const fs::path& D) {
+         write(D / "t.json", R"({"format": "toponav-type-markov", "version": 1, "buildings": 1, "counts": {"h": {"k": {"l": 1.7e308}}}})");
+         return eval_cmd(f.buildings, f.episodes, D, "G,P*,M") + " --predictor " + s(D / "t.json");
+       }},
+      {"a type-Markov table with no counts", "t.json: holds no counts",
+       [=](const fs::path& D) {
+         write(D / "t.json", R"({"format": "toponav-type-markov", "version": 1, "buildings": 1, "counts": {}})");
+         return eval_cmd(f.buildings, f.episodes, D, "G,P*,M") + " --predictor " + s(D / "t.json");
+       }},
+      {"`info` of a folder of buildings (\"connectivity.json: cannot open\")", "is a folder of buildings, not a building; give one of them",
+       [=](const fs::path&) { return "info " + s(f.buildings); }},
+      {"episodes file: a start viewpoint that is excluded (read as an unreachable goal)", "is excluded from building",
+       [=](const fs::path& D) {
+         const fs::path c = f.copy_building(D);
+         json conn = json::parse(read(c / "connectivity.json"));
+         conn[0]["included"] = false;
+         write(c / "connectivity.json", conn.dump());
+         f.episodes_with(D / "e.json", "path", json::array({conn[0]["image_id"]}));
+         return eval_cmd(c.parent_path(), D / "e.json", D);
+       }},
+      {"`pano --out` a loop of symbolic links", "loop.png: is a loop of symbolic links",
+       [=](const fs::path& D) {
+         fs::create_symlink(D / "loop.png", D / "loop.png");
+         return "pano " + b + " --viewpoint " + vp + " --size 8x4 --out " + s(D / "loop.png");
+       }},
+      {"`import-mp3d --scans` listing \"# comment\" (the error came after a progress line)", "\"# comment\" is not a scan id",
+       [=](const fs::path& D) {
+         write(D / "scans.txt", "# comment\n");
+         return "import-mp3d --connectivity " + s(D) + " --labels " + s(f.building / "vp2room_label.json") + " --scans " +
+                s(D / "scans.txt") + " --out " + s(D / "out");
+       }},
       {"a type-Markov table with a negative count", "t.json: count 'hkl' is not a non-negative number",
        [=](const fs::path& D) {
          write(D / "t.json", R"({"format": "toponav-type-markov", "version": 1, "buildings": 1, "counts": {"h": {"k": {"l": -3}}}})");
