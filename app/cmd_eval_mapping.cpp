@@ -26,6 +26,10 @@ int cmd_eval_mapping(const EvalMappingArgs& a) {
   if (!a.append_md.empty()) toponav::check_output_file(a.append_md, toponav::OutputKind::kMarkdown);
   nlohmann::json runs = nlohmann::json::array();
   std::string md = "\n| run | perception | episodes | rooms created | rooms visited | purity % | completeness % | fused room type % (rooms) | fused type % (cameras) | single-panorama type % |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (size_t i = 0; i < a.results.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (fs::weakly_canonical(a.results[i]) == fs::weakly_canonical(a.results[j]))
+        throw sim::Error(a.results[i], "is given twice as --results (also as " + a.results[j] + ")");
   for (const std::string& dir : a.results) {
     const fs::path traces = fs::path(dir) / "traces";
     if (!fs::is_directory(traces)) throw sim::Error(dir, "not an eval results directory (no traces/)");

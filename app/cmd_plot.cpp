@@ -105,6 +105,7 @@ int cmd_plot(const PlotArgs& a) {
   if (a.results.empty() || a.results.size() > 2) throw sim::Error("plot", "give --results once or twice (run A, run B)");
   const fs::path out = toponav::check_output_folder(a.out, plot_layout(), a.force);
   std::vector<Run> runs;
+  if (!a.buildings.empty() && !fs::is_directory(a.buildings)) throw sim::Error(a.buildings, "--buildings: not a folder of buildings");
   for (const std::string& r : a.results) runs.push_back(load_run(r, a.buildings));
   if (runs.size() == 2 && runs[0].name == runs[1].name) runs[0].name += " (A)", runs[1].name += " (B)";
 

@@ -1,6 +1,7 @@
 #include "sim/json_file.h"
 #include "engine/results_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -8,7 +9,9 @@
 #include <set>
 
 #include "engine/geodesic.h"
+#include "engine/metrics.h"
 #include "sim/error.h"
+#include "sim/region_codes.h"
 
 namespace toponav::engine {
 namespace fs = std::filesystem;
@@ -40,15 +43,28 @@ class Fields {
     return checked(key, at(key).is_number_integer(), "an integer").get<int>();
   }
   double number(const char* key) const { return checked(key, at(key).is_number(), "a number").get<double>(); }
-  /// A distance: a number, or null for unreachable.
+  /// A length in metres: a number in [0, 1e6].
+  double length(const char* key) const {
+    const double v = number(key);
+    if (!(v >= 0.0 && v <= 1e6)) fail(std::string("\"") + key + "\" is not a length in [0, 1e6] m");
+    return v;
+  }
+  /// A count of steps: an integer in [0, 100000] (eval's --max-steps range).
+  int steps(const char* key) const {
+    const int v = integer(key);
+    if (v < 0 || v > 100000) fail(std::string("\"") + key + "\" is not a step count in 0 .. 100000");
+    return v;
+  }
+  /// A distance: a length, or null for unreachable.
   double distance(const char* key) const {
     const json& j = at(key);
-    return j.is_null() ? kUnreachable : checked(key, j.is_number(), "a number or null").get<double>();
+    return j.is_null() ? kUnreachable : length(key);
   }
   /// A one-letter code; "-" means none (0).
   char code(const char* key) const {
     const std::string s = str(key);
-    if (s.size() != 1) fail(std::string("\"") + key + "\" is not a one-letter code");
+    if (s.size() != 1 || (s != "-" && !sim::region_code_index(s[0])))
+      fail(std::string("\"") + key + "\" is not a region code (or \"-\")");
     return s == "-" ? 0 : s[0];
   }
 
@@ -163,12 +179,14 @@ std::vector<Outcome> load_outcomes(const fs::path& file) {
     o.stop_region = f.integer("stop_region");
     o.stop_type = f.code("stop_type");
     o.goal = f.code("goal");
-    o.steps = f.integer("steps");
-    o.path_length = f.number("path_length");
+    o.steps = f.steps("steps");
+    o.path_length = f.length("path_length");
     const json& tags = f.at("tags");
     if (!tags.is_array()) f.fail("\"tags\" is not an array");
     for (const json& t : tags) {
       if (!t.is_string()) f.fail("a tag is not a string");
+      if (std::find(kFailureTags.begin(), kFailureTags.end(), t.get<std::string>()) == kFailureTags.end())
+        f.fail("unknown tag \"" + t.get<std::string>() + "\"");
       o.tags.push_back(t.get<std::string>());
     }
     if (f.has("oracle_success")) o.oracle_success = f.boolean("oracle_success");

@@ -39,6 +39,7 @@ Box parse_box(const json& j, const fs::path& file) {
   for (int k = 0; k < 3; ++k) {
     b.min[k] = j.at("min").at(k).get<double>();
     b.max[k] = j.at("max").at(k).get<double>();
+    if (!(std::abs(b.min[k]) <= 1e6 && std::abs(b.max[k]) <= 1e6)) throw Error(file.string(), "box corner beyond 1e6 m");
   }
   if ((b.min.array() > b.max.array()).any()) throw Error(file.string(), "box with min > max");
   return b;
@@ -199,6 +200,11 @@ void read_building_json(Building& b, const fs::path& file) {
       obj.box = parse_box(o, file);
       obj.models = o.value("models", std::vector<std::string>());
       obj.heading = o.value("heading", 0.0);
+      const std::string at = "object " + std::to_string(obj.id);
+      if (obj.cls.empty()) throw Error(file.string(), at + " has an empty class");
+      if (!(std::abs(obj.heading) <= 1e6)) throw Error(file.string(), at + ": heading is not a finite angle within 1e6");
+      if (std::any_of(b.objects.begin(), b.objects.end(), [&](const Object& x) { return x.id == obj.id; }))
+        throw Error(file.string(), at + " is listed twice (object ids are unique)");
       if (!b.find_region(obj.region))
         throw Error(file.string(), "object " + std::to_string(obj.id) + " names unknown region " +
                                        std::to_string(obj.region));
@@ -221,10 +227,17 @@ Building load_building(const fs::path& dir_in, bool load_mesh, std::shared_ptr<T
   if (fs::exists(bj)) {
     read_building_json(b, bj);
     // a viewpoint labelled with a region building.json lacks would count as a room of its own
-    for (const Viewpoint& v : b.nav.viewpoints)
-      if (v.region_index >= 0 && !b.find_region(v.region_index))
+    for (const Viewpoint& v : b.nav.viewpoints) {
+      if (v.region_index < 0) continue;
+      const Region* r = b.find_region(v.region_index);
+      if (!r)
         throw Error((dir / "vp2room_label.json").string(), "viewpoint " + v.id + ": region_index " +
                                                                std::to_string(v.region_index) + " is not a region of building.json");
+      if (r->code != v.region_code)
+        throw Error((dir / "vp2room_label.json").string(), "viewpoint " + v.id + ": region_label '" + std::string(1, v.region_code) +
+                                                               "' is not region " + std::to_string(r->index) + "'s code '" +
+                                                               std::string(1, r->code) + "' in building.json");
+    }
     const fs::path glb = dir / "mesh.glb";
     if (!fs::exists(glb)) throw Error(glb.string(), "missing mesh (building.json names a mesh building)");
     if (load_mesh) {

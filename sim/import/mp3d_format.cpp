@@ -85,7 +85,11 @@ NavGraph parse_connectivity(const json& conn, const fs::path& file) {
     if (!e.contains("included") || !e["included"].is_boolean())
       throw Error(file.string(), where + ": lacks a boolean included");
     vp.included = e["included"].get<bool>();
-    if (e.contains("height") && e["height"].is_number()) vp.height = e["height"].get<double>();
+    if (e.contains("height")) {  // the camera's height above the floor: 0.04 .. 8.05 m in the 72 real scans
+      if (!e["height"].is_number() || !(e["height"].get<double>() >= 0.0 && e["height"].get<double>() <= 100.0))
+        throw Error(file.string(), where + ": height is not a number of metres in [0, 100]");
+      vp.height = e["height"].get<double>();
+    }
     if (!e.contains("unobstructed"))
       throw Error(file.string(), where + ": lacks unobstructed");
     g.unobstructed.push_back(bool_array(e["unobstructed"], n, file, where + ": unobstructed"));

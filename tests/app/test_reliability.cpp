@@ -595,6 +595,62 @@ std::vector<Row> rows() {
          return "import-mp3d --connectivity " + s(D) + " --labels " + s(f.building / "vp2room_label.json") + " --scans " +
                 s(D / "scans.txt") + " --out " + s(D / "out");
        }},
+      {"results: an outcome of -4 steps (plot, diff, render and merge took it)", "\"steps\" is not a step count in 0 .. 100000",
+       [=](const fs::path& D) {
+         fs::copy(f.results, D / "res", fs::copy_options::recursive);
+         json o = json::parse(read(D / "res" / "outcomes.json"));
+         o[0]["steps"] = -4;
+         write(D / "res" / "outcomes.json", o.dump());
+         return "plot --results " + s(D / "res") + " --out " + s(D / "out");
+       }},
+      {"results: an outcome whose nav_error is 1e308 (merge's metrics said 2e307)", "\"nav_error\" is not a length in [0, 1e6] m",
+       [=](const fs::path& D) {
+         fs::copy(f.results, D / "res", fs::copy_options::recursive);
+         json o = json::parse(read(D / "res" / "outcomes.json"));
+         o[0]["nav_error"] = 1e308;
+         write(D / "res" / "outcomes.json", o.dump());
+         return "diff " + s(D / "res") + " " + s(f.results);
+       }},
+      {"results: an outcome tagged \"bogus\"", "unknown tag \"bogus\"",
+       [=](const fs::path& D) {
+         fs::copy(f.results, D / "res", fs::copy_options::recursive);
+         json o = json::parse(read(D / "res" / "outcomes.json"));
+         o[0]["tags"] = json::array({"bogus"});
+         write(D / "res" / "outcomes.json", o.dump());
+         return "render --results " + s(D / "res") + " --out " + s(D / "out");
+       }},
+      {"`eval-mapping` given one run twice (scored twice)", "is given twice as --results",
+       [=](const fs::path& D) {
+         return "eval-mapping --results " + s(f.results) + " --results " + s(f.results) + "/. --out " + s(D / "out" / "m.json");
+       }},
+      {"`plot --buildings` a file (exit 0 with a warning)", "--buildings: not a folder of buildings",
+       [=](const fs::path& D) { return "plot --results " + s(f.results) + " --buildings " + s(f.episodes) + " --out " + s(D / "out"); }},
+      {"building.json: an object box of 1e308", "box corner beyond 1e6 m",
+       [=](const fs::path& D) {
+         return f.info_with(D, "building.json", [](json& j) { j["objects"][0]["max"] = {1e308, 1e308, 1e308}; });
+       }},
+      {"building.json: two objects with one id (an episode's objId picked either)", "is listed twice (object ids are unique)",
+       [=](const fs::path& D) {
+         return f.info_with(D, "building.json", [](json& j) { j["objects"][1]["id"] = j["objects"][0]["id"]; });
+       }},
+      {"building.json: an object of class \"\"", "has an empty class",
+       [=](const fs::path& D) {
+         return f.info_with(D, "building.json", [](json& j) { j["objects"][0]["class"] = ""; });
+       }},
+      {"vp2room_label.json: a label that contradicts its region's code", "is not region",
+       [=](const fs::path& D) {
+         return f.info_with(D, "vp2room_label.json", [](json& j) {
+           for (auto& [scan, panos] : j["pano_info"].items())
+             for (auto& [vp, e] : panos.items()) {
+               e["region_label"] = e["region_label"] == "k" ? "b" : "k";
+               return;
+             }
+         });
+       }},
+      {"connectivity.json: a height of \"x\" (ignored)", "height is not a number of metres in [0, 100]",
+       [=](const fs::path& D) {
+         return f.info_with(D, "connectivity.json", [](json& j) { j[0]["height"] = "x"; });
+       }},
       {"a type-Markov table with a negative count", "t.json: count 'hkl' is not a non-negative number",
        [=](const fs::path& D) {
          write(D / "t.json", R"({"format": "toponav-type-markov", "version": 1, "buildings": 1, "counts": {"h": {"k": {"l": -3}}}})");
