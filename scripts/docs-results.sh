@@ -11,6 +11,13 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 work=$tmp
 . scripts/paired-row.sh  # after the cd above: the repository root
+ablation_pairs() {  # split: the ablation's pairs on 1,000 Area-Goal episodes (seed 1) of out/buildings/SPLIT
+  $B episodes --buildings "out/buildings/$1" --task area --count 1000 --seed 1 --out "$tmp/$1_1k.json" >/dev/null 2>&1
+  echo "$paired_header"
+  for p in baseline:G G:G,P G:G,M G,M:G,P,M baseline:G,P,M G,P,M:G*,P*,M; do
+    paired_row "$1 (1,000)" "out/buildings/$1" "$tmp/$1_1k.json" "${p%%:*}" "${p#*:}" "--agent ${p%%:*}" "--agent ${p#*:}"
+  done
+}
 row() {  # spec buildings episodes: one table row from the run's metrics.json (not eval's summary line)
   $B eval --buildings "$2" --episodes "$3" --agent "$1" --max-steps 15 --seed 0 --quiet --out "$tmp/r" >/dev/null
   python3 - "$tmp/r/metrics.json" "$1" <<'PY'
@@ -52,21 +59,13 @@ keep_mapping=$(sed -n '/<!-- mapping:begin/,/<!-- mapping:end -->/p' docs/result
   echo "The 100 default test episodes cannot tell a few SR points apart (intervals of about ±6 to ±11"
   echo "points); the same rows on 1,000 Area-Goal episodes of the 11 default val buildings (seed 1):"
   echo
-  $B episodes --buildings out/buildings/val --task area --count 1000 --seed 1 --out "$tmp/val1k.json" >/dev/null 2>&1
-  echo "$paired_header"
-  for p in baseline:G G:G,P G:G,M G,M:G,P,M baseline:G,P,M G,P,M:G*,P*,M; do
-    paired_row 'val (1,000)' out/buildings/val "$tmp/val1k.json" "${p%%:*}" "${p#*:}" "--agent ${p%%:*}" "--agent ${p#*:}"
-  done
+  ablation_pairs val
   echo
   echo "The same pairs on 1,000 Area-Goal episodes of the 18 default test buildings (seed 1; measured, nothing"
   echo "was chosen on them). Their paths are longer than the 100 default episodes' (9.2 against 7.7"
   echo "viewpoints on average), so every SR is lower:"
   echo
-  $B episodes --buildings out/buildings/test --task area --count 1000 --seed 1 --out "$tmp/test1k.json" >/dev/null 2>&1
-  echo "$paired_header"
-  for p in baseline:G G:G,P G:G,M G,M:G,P,M baseline:G,P,M G,P,M:G*,P*,M; do
-    paired_row 'test (1,000)' out/buildings/test "$tmp/test1k.json" "${p%%:*}" "${p#*:}" "--agent ${p%%:*}" "--agent ${p#*:}"
-  done
+  ablation_pairs test
   echo
   echo "## Object goals, default test buildings (100 episodes, seed 0)"
   echo
