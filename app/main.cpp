@@ -313,7 +313,7 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
   epr->add_option("--nodes", evr.nodes, "rooms generated (B; the weights' own)")->check(CLI::Range(1, 64));
   epr->add_option("--samples", evr.samples, "samples")->check(CLI::Range(1, 10000000));
   epr->add_option("--seed", evr.seed, "sample seed")->check(seed_value());
-  epr->add_option("--threads", evr.threads, "threads")->check(CLI::Range(1, 64));
+  epr->add_option("--threads", evr.threads, "threads (0 = the models' default)")->check(CLI::Range(0, 64));
   epr->add_option("--out", evr.out, "FILE.json")->required();
 
   auto* ep2 = app.add_subcommand("eval-perception", "score the room classifier on a building set (class-averaged top-1/top-5)");
