@@ -9,7 +9,8 @@ namespace toponav {
 /// @brief Refuses an input that exists but is not a regular file (symbolic links followed): a
 /// folder ("<path>: is a folder, not a <what>"), and a FIFO, device or socket, which would block
 /// the open or never end ("<path>: is a FIFO, not a <what>; toponav reads only regular files").
-/// A missing path passes: each reader says "cannot open" its own way.
+/// It also refuses an input that is an output of the running command (OutputClaims,
+/// core/output_path.h). A missing path passes: each reader says "cannot open" its own way.
 /// @param what the kind of file the reader expects, with its article dropped ("JSON file")
 /// @throws Error "<path>: <problem>"
 void check_input_file(const std::filesystem::path& path, const std::string& what);

@@ -230,7 +230,7 @@ fs::path check_output_folder(const fs::path& out, const OutputLayout& layout, bo
 
 namespace {
 
-/// The chunk types of a PNG file, in order ("" on a broken chunk list).
+/// The chunk types of a PNG file, in order, as far as its chunk list can be followed.
 std::vector<std::string> png_chunks(std::ifstream& in) {
   std::vector<std::string> types;
   in.seekg(8);
