@@ -34,10 +34,12 @@ int cmd_eval_mapping(const EvalMappingArgs& a) {
     const fs::path traces = fs::path(dir) / "traces";
     if (!fs::is_directory(traces)) throw sim::Error(dir, "not an eval results directory (no traces/)");
     std::vector<fs::path> files;
+    std::vector<std::string> ids;  // the entry each file must be the trace of ("" = any, no outcomes.json)
     if (fs::exists(fs::path(dir) / "outcomes.json")) {
       // every entry the run scored, in its order: a missing trace is an error, not a smaller score
       for (const engine::Outcome& o : engine::load_outcomes(fs::path(dir) / "outcomes.json")) {
         files.push_back(traces / engine::trace_file_name(o.instr_id));
+        ids.push_back(o.instr_id);
         if (!fs::exists(files.back()))
           throw sim::Error(files.back().string(), "missing: outcomes.json lists entry " + o.instr_id);
       }
@@ -50,8 +52,9 @@ int cmd_eval_mapping(const EvalMappingArgs& a) {
     std::map<std::string, sim::NavGraph> navs;
     engine::MappingTally tally;
     std::string perception, agent;
-    for (const fs::path& f : files) {
-      const engine::Trace t = engine::load_trace(f);
+    for (size_t k = 0; k < files.size(); ++k) {
+      const fs::path& f = files[k];
+      const engine::Trace t = k < ids.size() ? engine::load_entry_trace(f, ids[k]) : engine::load_trace(f);
       if (t.steps.empty()) continue;
       const fs::path root = a.buildings.empty() ? fs::path(t.buildings_root) : fs::path(a.buildings);
       auto it = navs.find(t.building);

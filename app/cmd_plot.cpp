@@ -50,7 +50,7 @@ Run load_run(const fs::path& dir, const std::string& buildings_override) {
   for (const engine::Outcome& o : run.outcomes) {
     const fs::path tf = dir / "traces" / trace_file_name(o.instr_id);
     if (!fs::exists(tf)) continue;
-    const engine::Trace t = engine::load_trace(tf);
+    const engine::Trace t = engine::load_entry_trace(tf, o.instr_id);
     const fs::path bdir = (buildings_override.empty() ? fs::path(t.buildings_root) : fs::path(buildings_override)) / t.building;
     auto it = levels.find(bdir);
     if (it == levels.end()) {

@@ -133,7 +133,7 @@ int render_episode(const RenderArgs& a, const fs::path& out, Clock::time_point t
     auto it = std::find_if(outcomes.begin(), outcomes.end(), [&](const engine::Outcome& o) { return o.instr_id == a.episode; });
     if (it == outcomes.end()) throw sim::Error((dir / "outcomes.json").string(), "no episode '" + a.episode + "'");
     Side s;
-    s.trace = engine::load_trace(dir / "traces" / trace_file_name(a.episode));
+    s.trace = engine::load_entry_trace(dir / "traces" / trace_file_name(a.episode), a.episode);
     if (s.trace.steps.empty()) throw sim::Error(dir.string(), "the trace of " + a.episode + " has no steps");
     s.outcome = *it;
     s.building = load_trace_building(s.trace, a.buildings, furniture_textures());
@@ -186,7 +186,7 @@ int render_results(const RenderArgs& a, const fs::path& out, Clock::time_point t
     PendingVideo pending;  // episode i's video finishes encoding while episode i+1 draws
     for (size_t i = 0; i < picked.size(); ++i) {
       const engine::Outcome& o = *picked[i];
-      const engine::Trace trace = engine::load_trace(dir / "traces" / trace_file_name(o.instr_id));
+      const engine::Trace trace = engine::load_entry_trace(dir / "traces" / trace_file_name(o.instr_id), o.instr_id);
       if (trace.steps.empty()) continue;
       const RenderTimings t = render_trace(r, trace, load_trace_building(trace, a.buildings, furniture_textures()), &o, 0, static_cast<int>(trace.steps.size()) - 1, {},
                                            tmp / (trace_file_name(o.instr_id).substr(0, trace_file_name(o.instr_id).size() - 5) + ".mp4"),

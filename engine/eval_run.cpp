@@ -219,9 +219,7 @@ std::vector<FinishedEntry> load_entry_files(const fs::path& dir) {
 void check_kept_trace(const fs::path& trace, const std::string& instr_id) {
   toponav::check_input_file(trace, "trace");
   if (!fs::is_regular_file(trace)) throw sim::Error(trace.string(), "missing (the trace of a finished entry)");
-  const Trace t = load_trace(trace);
-  if (t.instr_id != instr_id)
-    throw sim::Error(trace.string(), "the trace of \"" + t.instr_id + "\", not of \"" + instr_id + "\"");
+  load_entry_trace(trace, instr_id);
 }
 
 void link_or_copy(const fs::path& from, const fs::path& to) {

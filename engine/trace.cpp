@@ -313,6 +313,13 @@ void save_trace(const Trace& t, const std::filesystem::path& file) {
   toponav::write_file_atomically(file, trace_json(t));
 }
 
+Trace load_entry_trace(const std::filesystem::path& file, const std::string& instr_id) {
+  Trace t = load_trace(file);
+  if (t.instr_id != instr_id)
+    throw sim::Error(file.string(), "the trace of \"" + t.instr_id + "\", not of \"" + instr_id + "\"");
+  return t;
+}
+
 void check_trace_of(const Trace& t, const sim::Building& b, const std::string& where) {
   if (t.building != b.id) throw sim::Error(where, "a trace of building " + t.building + ", not of " + b.id);
   const auto known = [&](const std::string& v, const std::string& what) {

@@ -55,6 +55,11 @@ std::string trace_json(const Trace& t);
 /// missing fields)
 Trace load_trace(const std::filesystem::path& file);
 
+/// @brief The trace of entry `instr_id` of an eval run, from `file` (its traces/ file): load_trace,
+/// and the trace must be that entry's (a trace copied over another entry's file is refused).
+/// @throws sim::Error naming the file
+Trace load_entry_trace(const std::filesystem::path& file, const std::string& instr_id);
+
 /// @brief Checks that `t` is a trace of `b`: its building id, and every viewpoint it names (the
 /// trajectory, each step's viewpoint and its index, the candidates, the new cameras) are `b`'s.
 /// A trace edited, or mixed up with another building's, would otherwise draw that building's

@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -650,6 +651,15 @@ std::vector<Row> rows() {
       {"connectivity.json: a height of \"x\" (ignored)", "height is not a number of metres in [0, 100]",
        [=](const fs::path& D) {
          return f.info_with(D, "connectivity.json", [](json& j) { j[0]["height"] = "x"; });
+       }},
+      {"results: one entry's trace copied over another's (plot, eval-mapping and render took it)", "the trace of",
+       [=](const fs::path& D) {
+         fs::copy(f.results, D / "res", fs::copy_options::recursive);
+         std::vector<fs::path> traces;
+         for (const auto& e : fs::directory_iterator(D / "res" / "traces")) traces.push_back(e.path());
+         std::sort(traces.begin(), traces.end());
+         fs::copy_file(traces[0], traces[1], fs::copy_options::overwrite_existing);
+         return "eval-mapping --results " + s(D / "res") + " --out " + s(D / "out" / "m.json");
        }},
       {"a type-Markov table with a negative count", "t.json: count 'hkl' is not a non-negative number",
        [=](const fs::path& D) {
