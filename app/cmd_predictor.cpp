@@ -46,6 +46,7 @@ int cmd_train_predictor(const TrainArgs& a) {
   if (p.soft_share >= 0) opt.samples.soft_share = p.soft_share;
   if (p.shortest_share >= 0) opt.samples.shortest_share = p.shortest_share;
   if (p.nearest_share >= 0) opt.samples.nearest_share = p.nearest_share;
+  opt.lr_final = static_cast<float>(p.lr_final);
   const bool quiet = a.perception.quiet;
   std::fprintf(stderr, "train predictor: %zu train graphs%s, hidden %d, R %d, K %d, B %d, %d iterations of %d\n",
                train.size(), val.empty() ? "" : (", " + std::to_string(val.size()) + " validation graphs").c_str(),

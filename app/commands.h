@@ -202,6 +202,7 @@ struct TrainPredictorArgs {
   double soft_share = -1;   //!< < 0 = the default
   double shortest_share = -1;  //!< < 0 = the default
   double nearest_share = -1;   //!< < 0 = the default
+  double lr_final = 1.0;       //!< final step size as a share of the first (cosine); 1 = constant
 };
 
 struct TrainNavigatorArgs {

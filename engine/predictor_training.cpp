@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "core/error.h"
 
@@ -30,6 +31,8 @@ models::Cggn train_predictor(const std::vector<PredictorGraph>& train, const std
                              const std::function<void(int, const PredictorTrainLog&)>& progress) {
   if (opt.iterations < 1 || opt.batch < 1 || opt.val_every < 1)
     throw toponav::Error("train predictor", "iterations, batch and validation interval must be at least 1");
+  if (!(opt.lr > 0 && opt.lr_final > 0 && opt.lr_final <= 1))
+    throw toponav::Error("train predictor", "the step size must be > 0 and its final share in (0, 1]");
   models::Rng init_rng(opt.seed);
   models::Cggn net(config, init_rng);
   models::Adam adam(values_of(net.trainable()), {opt.lr});
@@ -58,7 +61,13 @@ models::Cggn train_predictor(const std::vector<PredictorGraph>& train, const std
     float node = 0, edge = 0;
     const models::Var loss = net.loss(net.forward(g), g, t, &node, &edge);
     backward(loss);
-    adam.step();
+    if (opt.lr_final == 1.0f) {
+      adam.step();  // constant: the paper's
+    } else {
+      const double phase = static_cast<double>(it - 1) / std::max(1, opt.iterations - 1);  // 0 .. 1
+      const double share = opt.lr_final + (1.0 - opt.lr_final) * 0.5 * (1.0 + std::cos(3.14159265358979323846 * phase));
+      adam.step(static_cast<float>(opt.lr * share));
+    }
     L.batch_loss.push_back(loss->value[0]);
     L.node_loss.push_back(node);
     L.edge_loss.push_back(edge);

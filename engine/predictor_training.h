@@ -14,6 +14,9 @@ struct PredictorTraining {
   int iterations = 5000;
   int batch = 60;           //!< the paper's
   float lr = 1e-3f;         //!< the paper's (Adam)
+  /// Step size at the last iteration as a share of `lr`, reached by a cosine; 1 keeps it
+  /// constant (the paper's).
+  float lr_final = 1.0f;
   uint64_t seed = 0;        //!< initialisation and every sample drawn
   SampleOptions samples;
   int val_every = 100;      //!< iterations between validation losses

@@ -20,8 +20,10 @@ struct AdamConfig {
 class Adam {
  public:
   Adam(std::vector<Var> params, AdamConfig config = {});
-  /// One update from the accumulated gradients.
-  void step();
+  /// One update from the accumulated gradients, at the configured step size.
+  void step() { step(config_.lr); }
+  /// One update at step size `lr` (a schedule's; weight decay scales with it, as AdamW's).
+  void step(float lr);
   /// Clears the gradients for the next batch.
   void zero_grad() { models::zero_grad(params_); }
   int steps() const { return t_; }

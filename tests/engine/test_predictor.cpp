@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <set>
 
+#include "core/error.h"
 #include "engine/hindsight.h"
 #include "engine/learned_prediction.h"
 #include "engine/predictor_eval.h"
@@ -184,6 +186,30 @@ TEST(PredictorTraining, SameSeedSameWeightsForOneAndTwoThreads) {
     return all;
   };
   EXPECT_EQ(weights(1), weights(2));
+}
+
+TEST(PredictorTraining, CosineDecayChangesTheWeightsAndBadRatesAreRefused) {
+  const auto train = loopy_graphs(20, 6);
+  models::CggnConfig c;
+  c.max_nodes = 12, c.new_nodes = 3, c.hidden = 8, c.layers = 2, c.mixtures = 2, c.node_hidden = 8;
+  PredictorTraining opt;
+  opt.iterations = 6, opt.batch = 20, opt.seed = 9;
+  auto weights = [&](float lr_final) {
+    PredictorTraining o = opt;
+    o.lr_final = lr_final;
+    const models::Cggn net = train_predictor(train, {}, c, o, nullptr);
+    std::vector<float> all;
+    for (const auto& [name, v] : net.trainable()) all.insert(all.end(), v->value.data.begin(), v->value.data.end());
+    return all;
+  };
+  const auto constant = weights(1.0f), decayed = weights(0.1f);
+  EXPECT_NE(constant, decayed);
+  EXPECT_EQ(decayed, weights(0.1f)) << "a schedule is as deterministic as the constant rate";
+  for (float bad : {0.0f, -0.5f, 1.5f, std::numeric_limits<float>::quiet_NaN()}) {
+    PredictorTraining o = opt;
+    o.lr_final = bad;
+    EXPECT_THROW(train_predictor(train, {}, c, o, nullptr), toponav::Error) << bad;
+  }
 }
 
 TEST(LearnedPrediction, InputFromTheSceneGraphAndOutputLayout) {

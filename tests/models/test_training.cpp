@@ -157,6 +157,27 @@ TEST(ModelsTraining, AdamWeightDecayShrinksWithoutGradient) {
   EXPECT_FLOAT_EQ(w->value[1], -2.0f * (1 - 0.1f * 0.5f));
 }
 
+TEST(ModelsTraining, AdamStepAtAGivenRateMovesByThatRate) {
+  // Adam's first step moves each weight by lr · sign(g) (m̂ / √v̂ = ±1, eps aside); weight decay
+  // scales with the step size given, as AdamW's does under a schedule.
+  const Var w = parameter(Tensor::from({2}, {1.0f, -2.0f}));
+  Adam opt({w}, {.lr = 0.1f, .weight_decay = 0.5f});
+  w->grad = Tensor::from({2}, {3.0f, -0.5f});
+  opt.step(0.01f);
+  EXPECT_NEAR(w->value[0], 1.0f - 0.01f - 0.01f * 0.5f * 1.0f, 1e-6f);
+  EXPECT_NEAR(w->value[1], -2.0f + 0.01f - 0.01f * 0.5f * -2.0f, 1e-6f);
+  // step() is step(config lr), to the bit
+  const Var a = parameter(Tensor::from({1}, {0.7f})), b = parameter(Tensor::from({1}, {0.7f}));
+  Adam oa({a}, {.lr = 0.03f}), ob({b}, {.lr = 0.03f});
+  for (int i = 0; i < 3; ++i) {
+    a->grad = Tensor::from({1}, {0.2f + static_cast<float>(i)});
+    b->grad = a->grad;
+    oa.step();
+    ob.step(0.03f);
+  }
+  EXPECT_EQ(a->value[0], b->value[0]);
+}
+
 TEST(ModelsTraining, InitialisationIsSeededAndScaled) {
   Rng a(3), b(3), c(4);
   const Tensor ta = init_tensor({256, 64}, 256, 64, Init::kHe, a);
