@@ -171,36 +171,38 @@ TEST(PredictorTraining, LearnsWhatATypeMarkovChainCannot) {
   EXPECT_GT(e.cggn.edge_recall, 80.0);
 }
 
-TEST(PredictorTraining, SameSeedSameWeightsForOneAndTwoThreads) {
+namespace {
+/// A tiny CGGN trained on small loopy graphs, its weights flattened (the determinism tests).
+std::vector<float> tiny_trained_weights(const PredictorTraining& opt, bool validate) {
   const auto train = loopy_graphs(20, 6);
   models::CggnConfig c;
   c.max_nodes = 12, c.new_nodes = 3, c.hidden = 8, c.layers = 2, c.mixtures = 2, c.node_hidden = 8;
+  const models::Cggn net = train_predictor(train, validate ? train : std::vector<PredictorGraph>{}, c, opt, nullptr);
+  std::vector<float> all;
+  for (const auto& [name, v] : net.trainable()) all.insert(all.end(), v->value.data.begin(), v->value.data.end());
+  return all;
+}
+}  // namespace
+
+TEST(PredictorTraining, SameSeedSameWeightsForOneAndTwoThreads) {
   PredictorTraining opt;
   opt.iterations = 5, opt.batch = 60, opt.seed = 9;
   auto weights = [&](int threads) {
     models::set_num_threads(threads);
-    const models::Cggn net = train_predictor(train, train, c, opt, nullptr);
+    const auto w = tiny_trained_weights(opt, true);
     models::set_num_threads(0);
-    std::vector<float> all;
-    for (const auto& [name, v] : net.trainable()) all.insert(all.end(), v->value.data.begin(), v->value.data.end());
-    return all;
+    return w;
   };
   EXPECT_EQ(weights(1), weights(2));
 }
 
 TEST(PredictorTraining, CosineDecayChangesTheWeightsAndBadRatesAreRefused) {
-  const auto train = loopy_graphs(20, 6);
-  models::CggnConfig c;
-  c.max_nodes = 12, c.new_nodes = 3, c.hidden = 8, c.layers = 2, c.mixtures = 2, c.node_hidden = 8;
   PredictorTraining opt;
   opt.iterations = 6, opt.batch = 20, opt.seed = 9;
   auto weights = [&](float lr_final) {
     PredictorTraining o = opt;
     o.lr_final = lr_final;
-    const models::Cggn net = train_predictor(train, {}, c, o, nullptr);
-    std::vector<float> all;
-    for (const auto& [name, v] : net.trainable()) all.insert(all.end(), v->value.data.begin(), v->value.data.end());
-    return all;
+    return tiny_trained_weights(o, false);
   };
   const auto constant = weights(1.0f), decayed = weights(0.1f);
   EXPECT_NE(constant, decayed);
@@ -208,7 +210,7 @@ TEST(PredictorTraining, CosineDecayChangesTheWeightsAndBadRatesAreRefused) {
   for (float bad : {0.0f, -0.5f, 1.5f, std::numeric_limits<float>::quiet_NaN()}) {
     PredictorTraining o = opt;
     o.lr_final = bad;
-    EXPECT_THROW(train_predictor(train, {}, c, o, nullptr), toponav::Error) << bad;
+    EXPECT_THROW(tiny_trained_weights(o, false), toponav::Error) << bad;
   }
 }
 
