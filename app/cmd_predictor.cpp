@@ -47,6 +47,7 @@ int cmd_train_predictor(const TrainArgs& a) {
   if (p.shortest_share >= 0) opt.samples.shortest_share = p.shortest_share;
   if (p.nearest_share >= 0) opt.samples.nearest_share = p.nearest_share;
   opt.lr_final = static_cast<float>(p.lr_final);
+  opt.weight_decay = static_cast<float>(p.weight_decay);
   const bool quiet = a.perception.quiet;
   std::fprintf(stderr, "train predictor: %zu train graphs%s, hidden %d, R %d, K %d, B %d, %d iterations of %d\n",
                train.size(), val.empty() ? "" : (", " + std::to_string(val.size()) + " validation graphs").c_str(),

@@ -203,6 +203,7 @@ struct TrainPredictorArgs {
   double shortest_share = -1;  //!< < 0 = the default
   double nearest_share = -1;   //!< < 0 = the default
   double lr_final = 1.0;       //!< final step size as a share of the first (cosine); 1 = constant
+  double weight_decay = 0.0;   //!< decoupled weight decay (AdamW); 0 = plain Adam
 };
 
 struct TrainNavigatorArgs {

@@ -302,6 +302,7 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
     t->add_option("--nodes", tp.nodes, "predictor: rooms generated per step (B, default 5)")->check(CLI::Range(1, 64));
     t->add_option("--nearest-share", tp.nearest_share, "predictor: share of samples on a shortest path to the start's nearest room of the end's type")->check(finite_in(0.0, 1.0));
     t->add_option("--shortest-share", tp.shortest_share, "predictor: share of samples on a shortest path instead of a uniform simple one")->check(finite_in(0.0, 1.0));
+    t->add_option("--weight-decay", tp.weight_decay, "predictor: decoupled weight decay per unit step (AdamW; default 0: plain Adam, the paper's)")->check(finite_in(0.0, 0.5));
     t->add_option("--lr-final", tp.lr_final, "predictor: last step size as a share of the first, by a cosine (default 1: constant, the paper's)")->check(finite_in(1e-6, 1.0));
     t->add_option("--soft-share", tp.soft_share, "predictor: share of samples with noisy room distributions (default 0.5)")->check(finite_in(0.0, 1.0));
   }

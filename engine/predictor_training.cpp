@@ -31,11 +31,11 @@ models::Cggn train_predictor(const std::vector<PredictorGraph>& train, const std
                              const std::function<void(int, const PredictorTrainLog&)>& progress) {
   if (opt.iterations < 1 || opt.batch < 1 || opt.val_every < 1)
     throw toponav::Error("train predictor", "iterations, batch and validation interval must be at least 1");
-  if (!(opt.lr > 0 && opt.lr_final > 0 && opt.lr_final <= 1))
-    throw toponav::Error("train predictor", "the step size must be > 0 and its final share in (0, 1]");
+  if (!(opt.lr > 0 && opt.lr_final > 0 && opt.lr_final <= 1 && opt.weight_decay >= 0 && opt.weight_decay < 1))
+    throw toponav::Error("train predictor", "the step size must be > 0, its final share in (0, 1] and the weight decay in [0, 1)");
   models::Rng init_rng(opt.seed);
   models::Cggn net(config, init_rng);
-  models::Adam adam(values_of(net.trainable()), {opt.lr});
+  models::Adam adam(values_of(net.trainable()), {.lr = opt.lr, .weight_decay = opt.weight_decay});
   models::Rng rng(opt.seed ^ 0x5851f42d4c957f2dull);
   SampleOptions so = opt.samples;
   so.new_nodes = config.new_nodes, so.max_nodes = config.max_nodes, so.classes = config.classes;

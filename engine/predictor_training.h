@@ -17,6 +17,7 @@ struct PredictorTraining {
   /// Step size at the last iteration as a share of `lr`, reached by a cosine; 1 keeps it
   /// constant (the paper's).
   float lr_final = 1.0f;
+  float weight_decay = 0.0f;  //!< decoupled (AdamW); 0 = plain Adam, the paper's
   uint64_t seed = 0;        //!< initialisation and every sample drawn
   SampleOptions samples;
   int val_every = 100;      //!< iterations between validation losses

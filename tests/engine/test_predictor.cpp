@@ -196,7 +196,7 @@ TEST(PredictorTraining, SameSeedSameWeightsForOneAndTwoThreads) {
   EXPECT_EQ(weights(1), weights(2));
 }
 
-TEST(PredictorTraining, CosineDecayChangesTheWeightsAndBadRatesAreRefused) {
+TEST(PredictorTraining, ScheduleAndWeightDecayChangeTheWeightsAndBadValuesAreRefused) {
   PredictorTraining opt;
   opt.iterations = 6, opt.batch = 20, opt.seed = 9;
   auto weights = [&](float lr_final) {
@@ -212,6 +212,11 @@ TEST(PredictorTraining, CosineDecayChangesTheWeightsAndBadRatesAreRefused) {
     o.lr_final = bad;
     EXPECT_THROW(tiny_trained_weights(o, false), toponav::Error) << bad;
   }
+  PredictorTraining decayed_weights = opt;
+  decayed_weights.weight_decay = 0.01f;
+  EXPECT_NE(tiny_trained_weights(decayed_weights, false), constant);
+  decayed_weights.weight_decay = -0.01f;
+  EXPECT_THROW(tiny_trained_weights(decayed_weights, false), toponav::Error);
 }
 
 TEST(LearnedPrediction, InputFromTheSceneGraphAndOutputLayout) {
