@@ -144,7 +144,7 @@ TEST(Instruction, ParsesHowPeopleWrite) {
       {"Go to the spa and sit in the hot tub", 'S', "hot tub"},
       {"Bring me the towel from the bathroom", 'a', ""},
       {"Clean the kitchen island", 'k', "kitchen island"},
-      {"Go to the hallway near the study and clean the console table", 'h', "console table"},
+      {"Walk to the hallway beside the study and dust the console table", 'h', "console table"},
       {"Go to the bathroom with the blue tiles and take down the picture", 'a', ""},
       {"Walk past the kitchen and enter the pantry", 'c', ""},
       {"Go to the room with the piano", 0, "piano"},
