@@ -49,9 +49,13 @@ int cmd_train_predictor(const TrainArgs& a) {
   opt.lr_final = static_cast<float>(p.lr_final);
   opt.weight_decay = static_cast<float>(p.weight_decay);
   const bool quiet = a.perception.quiet;
-  std::fprintf(stderr, "train predictor: %zu train graphs%s, hidden %d, R %d, K %d, B %d, %d iterations of %d\n",
+  char schedule[128] = "";  // only what differs from the paper's constant-rate plain Adam
+  if (opt.lr_final < 1.0f || opt.weight_decay > 0.0f)
+    std::snprintf(schedule, sizeof schedule, ", step size %g to %g (cosine), weight decay %g", opt.lr,
+                  opt.lr * opt.lr_final, opt.weight_decay);
+  std::fprintf(stderr, "train predictor: %zu train graphs%s, hidden %d, R %d, K %d, B %d, %d iterations of %d%s\n",
                train.size(), val.empty() ? "" : (", " + std::to_string(val.size()) + " validation graphs").c_str(),
-               cfg.hidden, cfg.layers, cfg.mixtures, cfg.new_nodes, opt.iterations, opt.batch);
+               cfg.hidden, cfg.layers, cfg.mixtures, cfg.new_nodes, opt.iterations, opt.batch, schedule);
   engine::PredictorTrainLog log;
   const models::Cggn net = engine::train_predictor(train, val, cfg, opt, &log, [&](int it, const engine::PredictorTrainLog& l) {
     if (quiet) return;
