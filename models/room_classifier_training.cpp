@@ -8,46 +8,9 @@
 #include "models/error.h"
 #include "models/init.h"
 #include "models/losses.h"
+#include "models/optim.h"
 
 namespace toponav::models {
-namespace {
-
-/// Adam with decoupled weight decay (as models::Adam) whose step size changes per step: the
-/// cosine schedule needs that and models::Adam keeps its config constant.
-class ScheduledAdam {
- public:
-  ScheduledAdam(std::vector<Var> params, float weight_decay) : params_(std::move(params)), wd_(weight_decay) {
-    for (const auto& p : params_) m_.emplace_back(p->value.size(), 0.0f), v_.emplace_back(p->value.size(), 0.0f);
-  }
-  void zero_grad() { models::zero_grad(params_); }
-  void step(float lr) {
-    constexpr float b1 = 0.9f, b2 = 0.999f, eps = 1e-8f;
-    ++t_;
-    const double c1 = 1.0 - std::pow(static_cast<double>(b1), t_);
-    const double c2 = 1.0 - std::pow(static_cast<double>(b2), t_);
-    const auto step = static_cast<float>(lr * std::sqrt(c2) / c1);
-    for (size_t i = 0; i < params_.size(); ++i) {
-      Node& p = *params_[i];
-      if (p.grad.size() != p.value.size()) continue;  // BatchNorm running estimates
-      auto& m = m_[i];
-      auto& v = v_[i];
-      for (size_t j = 0; j < p.value.size(); ++j) {
-        const float g = p.grad[j];
-        m[j] = b1 * m[j] + (1.0f - b1) * g;
-        v[j] = b2 * v[j] + (1.0f - b2) * g * g;
-        p.value[j] -= step * m[j] / (std::sqrt(v[j]) + eps) + lr * wd_ * p.value[j];
-      }
-    }
-  }
-
- private:
-  std::vector<Var> params_;
-  float wd_;
-  std::vector<std::vector<float>> m_, v_;
-  int t_ = 0;
-};
-
-}  // namespace
 
 void ImageSet::write(int i, Tensor& batch, int slot, int roll, bool flip) const {
   const int h = height, w = width;
@@ -90,7 +53,7 @@ RoomTrainLog train_room_classifier(RoomClassifier& model, const ImageSet& data, 
   }
 
   NamedParams named = model.params();
-  ScheduledAdam opt(values_of(named), cfg.weight_decay);
+  Adam opt(values_of(named), {.weight_decay = cfg.weight_decay});  // its step size per step: the cosine below
   Rng rng(cfg.seed);
   RoomTrainLog log;
   std::vector<int> order(static_cast<size_t>(data.size()));
