@@ -77,7 +77,7 @@ int cmd_train_predictor(const TrainArgs& a) {
       points.push_back(static_cast<float>(m / static_cast<double>(n)));
     }
   const std::string title = "CGGN loss (node CE + edge MoB NLL), seed " + std::to_string(a.seed) + ", " +
-                            std::to_string(opt.iterations) + " iterations of " + std::to_string(opt.batch);
+                            std::to_string(opt.iterations) + " iterations of " + std::to_string(opt.batch) + schedule;
   ui::write_png_atomically(ui::draw_loss_curve(log.batch_loss, points, title,
                                                "iterations / " + std::to_string(opt.val_every),
                                                log.val_loss.empty() ? "mean" : "validation"),
