@@ -64,6 +64,10 @@ add_executable(toponav_tests
   engine/test_room_navigation.cpp
   models/test_navigator_net.cpp
   app/test_reliability.cpp
+  app/reliability/fixture.cpp
+  app/reliability/rows_buildings.cpp
+  app/reliability/rows_runs.cpp
+  app/reliability/rows_flags.cpp
 )
 target_include_directories(toponav_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(toponav_tests PRIVATE

@@ -1,0 +1,157 @@
+// docs/reliability.md's rows on flags, and outputs onto what is already there (a user's file, a FIFO, a link, the command's own input).
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "tests/app/cli_run.h"
+#include "tests/app/reliability/fixture.h"
+
+namespace toponav::test::reliability {
+
+std::vector<Row> flag_rows() {
+  const Fixture& f = fixture();
+  const std::string vp = f.viewpoint, b = s(f.building);
+  return {
+      {"`pano --heading nan`", "--heading: not a finite angle in degrees (|value| <= 1e6): nan",
+       [=](const fs::path& D) { return "pano " + b + " --viewpoint " + vp + " --heading nan --out " + s(D / "out" / "p.png"); }},
+      {"`pano --heading inf`", "--heading: not a finite angle in degrees (|value| <= 1e6): inf",
+       [=](const fs::path& D) { return "pano " + b + " --viewpoint " + vp + " --heading inf --out " + s(D / "out" / "p.png"); }},
+      {"`pano` of a viewpoint the building lacks", "viewpoint 'nowhere' not found",
+       [=](const fs::path& D) { return "pano " + b + " --viewpoint nowhere --out " + s(D / "out" / "p.png"); }},
+      {"an unknown agent slot (`--agent G,X`)", "G,X",
+       [=](const fs::path& D) { return eval_cmd(f.buildings, f.episodes, D, "G,X"); }},
+      {"`eval --out` onto an existing file", "{D}/out",
+       [=](const fs::path& D) {
+         write(D / "out", "my notes");
+         return eval_cmd(f.buildings, f.episodes, D);
+       },
+       "out"},
+      {"`eval --out` a folder holding a user's file", "holds files toponav did not write (notes.txt)",
+       [=](const fs::path& D) {
+         write(D / "out" / "notes.txt", "mine");
+         return eval_cmd(f.buildings, f.episodes, D);
+       },
+       "out/notes.txt"},
+      {"`eval --resume` of another run", "cannot resume",
+       [=](const fs::path& D) {
+         fs::create_directories(D / "out");
+         fs::copy(f.results, D / "out", fs::copy_options::recursive);
+         json run = json::parse(read(D / "out" / "run.json"));
+         run["complete"] = false;
+         write(D / "out" / "run.json", run.dump());
+         fs::create_directories(D / "out" / "partial");
+         for (const char* n : {"results.json", "outcomes.json", "metrics.json"}) fs::rename(D / "out" / n, D / "out" / "partial" / n);
+         return eval_cmd(f.buildings, f.episodes, D, "G*,P*") + " --resume";
+       },
+       "out/run.json"},
+      {"`eval --shard 4/4`", "--shard 4/4: I counts from 0",
+       [=](const fs::path& D) { return eval_cmd(f.buildings, f.episodes, D) + " --shard 4/4"; }},
+      {"`eval --threads 100000`", "--threads",
+       [=](const fs::path& D) { return eval_cmd(f.buildings, f.episodes, D) + " --threads 100000"; }},
+      {"`episodes --count 2147483647`", "--count",
+       [=](const fs::path& D) { return "episodes --buildings " + s(f.buildings) + " --count 2147483647 --out " + s(D / "out"); }},
+      {"`train perception --lr nan`", "--lr: 'nan' is not a finite number",
+       [=](const fs::path& D) { return "train perception --buildings " + s(f.buildings) + " --lr nan --out " + s(D / "out"); }},
+      {"`train perception --lr 1e30`", "--lr",
+       [=](const fs::path& D) { return "train perception --buildings " + s(f.buildings) + " --lr 1e30 --out " + s(D / "out"); }},
+      {"`render --override` at a step past the end", "--override",
+       [=](const fs::path& D) { return "render --trace " + s(f.trace) + " --override 999:STOP --out " + s(D / "out"); }},
+      {"`merge` with a shard missing", "shard 1/2 missing",
+       [=](const fs::path& D) {
+         const auto r = toponav::test::run_toponav("reliability", eval_cmd(f.buildings, f.episodes, D / "s0") + " --shard 0/2", env());
+         EXPECT_EQ(r.code, 0) << r.err;
+         return "merge " + s(D / "s0" / "out") + " --out " + s(D / "out");
+       }},
+      {"an unknown flag", "--no-such-flag",
+       [=](const fs::path& D) { return "info " + s(D) + " --no-such-flag"; }},
+      // found by a hostile-input sweep on 2026-12-24 (session 28)
+      {"`pano --out` a FIFO (a device node was replaced by the PNG)", "pipe.png: is a FIFO, not a regular file",
+       [=](const fs::path& D) {
+         EXPECT_EQ(::mkfifo((D / "pipe.png").c_str(), 0666), 0);
+         return "pano " + b + " --viewpoint " + vp + " --size 8x4 --out " + s(D / "pipe.png");
+       }},
+      {"`pano --out` a symbolic link to nothing", "link.png: is a symbolic link to nothing",
+       [=](const fs::path& D) {
+         fs::create_symlink(D / "out" / "none.png", D / "link.png");
+         return "pano " + b + " --viewpoint " + vp + " --size 8x4 --out " + s(D / "link.png");
+       }},
+      {"`eval --max-steps 0`", "--max-steps: Value 0 not in range 1 to 100000",
+       [=](const fs::path& D) { return eval_cmd(f.buildings, f.episodes, D) + " --max-steps 0"; }},
+      {"`episodes --out` onto a user's notes (they were replaced)", "notes.txt: exists and is not a JSON file",
+       [=](const fs::path& D) {
+         write(D / "notes.txt", "my notes");
+         return "episodes --buildings " + s(f.buildings) + " --count 2 --out " + s(D / "notes.txt");
+       },
+       "notes.txt"},
+      {"`pano --out` onto a user's text file", "a.png: exists and is not a PNG image",
+       [=](const fs::path& D) {
+         write(D / "a.png", "not a picture");
+         return "pano " + b + " --viewpoint " + vp + " --size 8x4 --out " + s(D / "a.png");
+       },
+       "a.png"},
+      {"`eval --shard ''` (it ran unsharded)", "--shard: is empty",
+       [=](const fs::path& D) { return eval_cmd(f.buildings, f.episodes, D) + " --shard ''"; }},
+      {"`map --floor -5` (drew every floor, exit 0)", "--floor -5: no such floor (floors: 0",
+       [=](const fs::path& D) { return "map " + b + " --floor -5 --out " + s(D / "out" / "m.png"); }},
+      {"`episodes --out` the building.json of its own --buildings (it was replaced)", "building.json: is also this command's output, which it replaces",
+       [=](const fs::path& D) {
+         const fs::path c = f.copy_building(D);
+         return "episodes --buildings " + s(c.parent_path()) + " --task area --count 2 --out " + s(c / "building.json");
+       }, "buildings/" + f.building.filename().string() + "/building.json"},
+      {"`eval --episodes E --out E --force` (the episodes file was replaced by results)", "e.json: is also this command's output, which it replaces",
+       [=](const fs::path& D) {
+         fs::copy_file(f.episodes, D / "e.json");
+         return "eval --buildings " + s(f.buildings) + " --episodes " + s(D / "e.json") + " --agent G*,P*,M --quiet --out " +
+                s(D / "e.json") + " --force";
+       }, "e.json"},
+      {"`merge S0 S1 --out S0` (shard 0 was replaced by the merge)", "run.json: lies inside this command's output",
+       [=](const fs::path& D) {
+         for (int i = 0; i < 2; ++i) {
+           const auto r = toponav::test::run_toponav(
+               "reliability", eval_cmd(f.buildings, f.episodes, D / (i == 0 ? "s0" : "s1")) + (i == 0 ? " --shard 0/2" : " --shard 1/2"), env());
+           EXPECT_EQ(r.code, 0) << r.err;
+         }
+         return "merge " + s(D / "s0" / "out") + " " + s(D / "s1" / "out") + " --out " + s(D / "s0" / "out");
+       }, "s0/out/run.json"},
+      {"`eval-mapping --append-md` a FIFO (it waited for a reader forever)", "pipe.md: is a FIFO",
+       [=](const fs::path& D) {
+         EXPECT_EQ(::mkfifo((D / "pipe.md").c_str(), 0666), 0);
+         return "eval-mapping --results " + s(f.results) + " --append-md " + s(D / "pipe.md") + " --out " + s(D / "out" / "m.json");
+       }},
+      {"`eval-mapping --append-md` a JSON file (a table was appended to it)", "e.json: exists and is a JSON file, not Markdown to append to",
+       [=](const fs::path& D) {
+         fs::copy_file(f.episodes, D / "e.json");
+         return "eval-mapping --results " + s(f.results) + " --append-md " + s(D / "e.json") + " --out " + s(D / "out" / "m.json");
+       }, "e.json"},
+      {"`eval-mapping --out F --append-md F`", "is given as both --out and --append-md",
+       [=](const fs::path& D) {
+         return "eval-mapping --results " + s(f.results) + " --append-md " + s(D / "out" / "m.json") + " --out " + s(D / "out" / "m.json");
+       }},
+      {"`train perception --out F --curve F` (the weights were lost)", "is given as both --out and --curve",
+       [=](const fs::path& D) {
+         return "train perception --buildings " + s(f.buildings) + " --epochs 1 --quiet --out " + s(D / "out" / "w.png") + " --curve " + s(D / "out" / "w.png");
+       }},
+      {"`pano --heading ''` (it rendered at 0 degrees)", "--heading: is empty",
+       [=](const fs::path& D) { return "pano " + b + " --viewpoint " + vp + " --heading '' --out " + s(D / "out" / "p.png"); }},
+      {"`render --results R --episode ''` (it rendered every episode)", "--episode: is empty",
+       [=](const fs::path& D) { return "render --results " + s(f.results) + " --episode '' --out " + s(D / "out"); }},
+      {"`pano --out` a loop of symbolic links", "loop.png: is a loop of symbolic links",
+       [=](const fs::path& D) {
+         fs::create_symlink(D / "loop.png", D / "loop.png");
+         return "pano " + b + " --viewpoint " + vp + " --size 8x4 --out " + s(D / "loop.png");
+       }},
+      {"`eval-mapping` given one run twice (scored twice)", "is given twice as --results",
+       [=](const fs::path& D) {
+         return "eval-mapping --results " + s(f.results) + " --results " + s(f.results) + "/. --out " + s(D / "out" / "m.json");
+       }},
+      {"`plot --buildings` a file (exit 0 with a warning)", "--buildings: not a folder of buildings",
+       [=](const fs::path& D) { return "plot --results " + s(f.results) + " --buildings " + s(f.episodes) + " --out " + s(D / "out"); }},
+  };
+}
+
+}  // namespace toponav::test::reliability
