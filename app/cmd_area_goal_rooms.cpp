@@ -68,7 +68,11 @@ int experiment_area_goal_rooms(const ExperimentArgs& a) {
   if (std::set<std::string>(order.begin(), order.end()).size() != order.size()) throw sim::Error("--rows", "a row is named twice");
   const bool trains = std::any_of(order.begin(), order.end(), [&](const std::string& r) { return row_spec(r, a.map_rule).kind == RowSpec::kLearned; });
   if (trains && a.epochs + a.improve < 1) throw sim::Error("--epochs", "0 imitation epochs need --improve");
-  static const toponav::OutputLayout layout{{"table.json"}, {"table.md"}, {"models", true}};
+  using toponav::OutputEntry;
+  static const toponav::OutputLayout layout{
+      {"table.json"}, {"table.md"},
+      OutputEntry::folder_of("models", {OutputEntry::file("*.tnw", toponav::OutputKind::kWeights),
+                                        OutputEntry::file("*.png", toponav::OutputKind::kPng)})};
   const fs::path out = toponav::check_output_folder(a.out, layout, a.force);
   const auto t_all = std::chrono::steady_clock::now();
   const std::vector<engine::PredictorGraph> train = engine::load_predictor_graphs(a.train);

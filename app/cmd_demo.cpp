@@ -72,7 +72,17 @@ bool test_set_is_current(const fs::path& test_dir, const sim::FurnitureLibrary& 
 
 int cmd_demo(const DemoArgs& a) {
   // The demo keeps its building sets, episodes and runs in these three folders and reuses them.
-  const toponav::OutputLayout layout{{"buildings", true}, {"episodes", true}, {"demo", true}};
+  using toponav::OutputEntry;
+  using toponav::OutputKind;
+  const toponav::OutputLayout layout{
+      OutputEntry::folder_of("buildings", {OutputEntry::folder_of("*", {sim::kBuildingFolderEntry})}),  // train/, val/, test/
+      OutputEntry::folder_of("episodes", {OutputEntry::file("*.json", OutputKind::kJson)}),
+      // demo/<instr_id>/: what the demo writes, and what the README's main job renders beside it
+      OutputEntry::folder_of("demo", {OutputEntry::folder_of(
+                                         "*", {OutputEntry::file("trace.json", OutputKind::kTrace),
+                                               OutputEntry::file("*.png", OutputKind::kPng),
+                                               OutputEntry::folder_of("frames", {OutputEntry::file("frame_+([0-9]).png", OutputKind::kPng)}),
+                                               OutputEntry::file("episode.mp4", OutputKind::kMp4)})})};
   const fs::path root = toponav::check_output_folder(a.out, layout, a.force);
   toponav::allow_reading_output(root);  // the demo reuses what it wrote there before
   const fs::path buildings = root / "buildings";

@@ -65,7 +65,11 @@ int cmd_experiment(const ExperimentArgs& a) {
   if (a.what == "area-goal-rooms") return experiment_area_goal_rooms(a);
   if (a.what != "ablation") throw sim::Error("experiment", "unknown experiment '" + a.what + "' (ablation, area-goal-rooms)");
   if (a.buildings.empty() || a.episodes.empty()) throw sim::Error("experiment ablation", "--buildings and --episodes are required");
-  static const toponav::OutputLayout layout{{"table.json"}, {"table.md"}, {"runs", true}, {"stop_confusion", true}};
+  using toponav::OutputEntry;
+  static const toponav::OutputLayout layout{
+      {"table.json"}, {"table.md"},
+      OutputEntry::folder_of("runs", {OutputEntry::folder_of("*", engine::results_dir_layout())}),  // one eval run per row
+      OutputEntry::folder_of("stop_confusion", {OutputEntry::file("*.png", toponav::OutputKind::kPng)})};
   const fs::path out = toponav::check_output_folder(a.out, layout, a.force);
   toponav::StagingDir staging(out);
   fs::create_directories(staging.path() / "runs");

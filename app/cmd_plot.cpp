@@ -95,9 +95,13 @@ ui::BarSeries series_of(const Run& run, const std::vector<std::string>& categori
 }  // namespace
 
 const toponav::OutputLayout& plot_layout() {
-  static const toponav::OutputLayout layout{{"sr_by_goal.png"},   {"spl_by_goal.png"},   {"sr_by_length.png"},
-                                            {"spl_by_length.png"}, {"sr_by_floors.png"}, {"spl_by_floors.png"},
-                                            {"tags.png"}};
+  static const toponav::OutputLayout layout = [] {
+    toponav::OutputLayout l;
+    for (const char* name : {"sr_by_goal.png", "spl_by_goal.png", "sr_by_length.png", "spl_by_length.png",
+                             "sr_by_floors.png", "spl_by_floors.png", "tags.png"})
+      l.push_back(toponav::OutputEntry::file(name, toponav::OutputKind::kPng));
+    return l;
+  }();
   return layout;
 }
 

@@ -23,9 +23,10 @@ namespace {
 
 constexpr size_t kNamesShown = 5;  //!< foreign entries named in the refusal; the rest counted
 
-/// A name against a shell pattern (fnmatch: *, ?, [0-9]); a wildcard never matches a hidden name.
+/// A name against a shell pattern (fnmatch: *, ?, [0-9], and extglob's +([0-9])); a wildcard
+/// never matches a hidden name.
 bool matches(const std::string& pattern, const std::string& name) {
-  return ::fnmatch(pattern.c_str(), name.c_str(), FNM_PERIOD) == 0;
+  return ::fnmatch(pattern.c_str(), name.c_str(), FNM_PERIOD | FNM_EXTMATCH) == 0;
 }
 
 /// The folder `out` goes into, or its nearest existing ancestor when that folder is still to be
@@ -95,16 +96,53 @@ fs::path without_trailing_slash(const fs::path& path) {
   return s;
 }
 
-bool layout_covers(const OutputLayout& layout, const fs::path& entry) {
-  const std::string name = entry.filename().string();
+namespace {
+
+/// The declaration in `layout` that the existing entry `path` answers to, or nullptr: its name,
+/// file or folder, the file a folder must hold, and a file's bytes when its kind is checked (an
+/// empty file holds nothing to lose).
+const OutputEntry* declaration_of(const OutputLayout& layout, const fs::path& path, bool folder) {
+  const std::string name = path.filename().string();
   std::error_code ec;
-  const bool folder = fs::is_directory(entry, ec);
   for (const OutputEntry& e : layout) {
     if (e.folder != folder || !matches(e.name, name)) continue;
-    if (e.folder && !e.holds.empty() && !fs::exists(entry / e.holds, ec)) continue;
-    return true;
+    if (e.folder && !e.holds.empty() && !fs::exists(path / e.holds, ec)) continue;
+    if (!e.folder && e.checks_kind && fs::file_size(path, ec) > 0 && !ec && !not_written_by_toponav(path, e.kind).empty())
+      continue;
+    return &e;
   }
-  return false;
+  return nullptr;
+}
+
+/// Appends the entries under `dir` that `layout` does not declare, recursively through the
+/// folders it declares, as "prefix/name" ("traces/notes.txt", "runs/mine/").
+void collect_foreign(const fs::path& dir, const OutputLayout& layout, const std::string& prefix,
+                     std::vector<std::string>& foreign, std::error_code& ec) {
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    const std::string n = e.path().filename().string();
+    if (is_temp_name(n)) continue;
+    std::error_code ignored;
+    const bool folder = e.is_directory(ignored);
+    const OutputEntry* d = declaration_of(layout, e.path(), folder);
+    if (d == nullptr) {
+      foreign.push_back(prefix + n + (folder ? "/" : ""));
+    } else if (folder && d->checks_inside) {
+      collect_foreign(e.path(), d->inside, prefix + n + "/", foreign, ec);
+    }
+  }
+}
+
+}  // namespace
+
+bool layout_covers(const OutputLayout& layout, const fs::path& entry) {
+  std::error_code ec;
+  const bool folder = fs::is_directory(entry, ec);
+  const OutputEntry* d = declaration_of(layout, entry, folder);
+  if (d == nullptr) return false;
+  if (!folder || !d->checks_inside) return true;
+  std::vector<std::string> foreign;
+  collect_foreign(entry, d->inside, "", foreign, ec);
+  return foreign.empty() && !ec;
 }
 
 namespace {
@@ -129,11 +167,7 @@ fs::path check_folder(const fs::path& out, const OutputLayout& layout, bool forc
     throw Error(dir.string(), "cannot write in it (" + std::generic_category().message(err) + ")");
   }
   std::vector<std::string> foreign;
-  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
-    const std::string n = e.path().filename().string();
-    if (is_temp_name(n) || layout_covers(layout, e.path())) continue;
-    foreign.push_back(n + (e.is_directory(ec) ? "/" : ""));
-  }
+  collect_foreign(dir, layout, "", foreign, ec);
   if (ec) throw Error(dir.string(), "cannot list it (" + ec.message() + ")");
   if (foreign.empty() || force) return dir;
   throw Error(dir.string(), "exists and holds files toponav did not write (" + listing(foreign) +
@@ -274,11 +308,21 @@ std::string not_written_by_toponav(const fs::path& path, OutputKind kind) {
       if (first == 0 && (empty || indented)) return "";
       return "is a JSON file not laid out as toponav writes one (indents of one or two spaces)";
     }
-    case OutputKind::kMp4:
-      return head.size() >= 8 && head.compare(4, 4, "ftyp") == 0 ? "" : "is not an MP4 video";
+    case OutputKind::kMp4: {
+      if (head.size() < 8 || head.compare(4, 4, "ftyp") != 0) return "is not an MP4 video";
+      // toponav's muxer (libavformat's mp4) writes this 32-byte 'ftyp' box; a camera's or a
+      // phone's video names other brands ("mp42", "qt  ", "3gp4", …)
+      static constexpr std::string_view kFtyp("\0\0\0\x20" "ftypisom\0\0\x02\0" "isomiso2avc1mp41", 32);
+      if (head.size() < kFtyp.size() || std::string_view(head).substr(0, kFtyp.size()) != kFtyp)
+        return "is an MP4 video whose 'ftyp' box is not the one toponav's encoder writes";
+      return "";
+    }
     case OutputKind::kDot:
       // the one DOT toponav writes: export --format dot's scene graph
       return starts("graph scene {\n") ? "" : "is not a DOT graph toponav writes (those begin 'graph scene {')";
+    case OutputKind::kTrace:
+      // engine::trace_json's one line of sorted keys: "agent" comes first
+      return starts("{\"agent\":{") ? "" : "is not a trace toponav writes (those begin '{\"agent\":{')";
     case OutputKind::kWeights:
       return starts("TOPONAVW") ? "" : "is not a toponav weight file";  // models/weights_io.h
     case OutputKind::kMarkdown: {

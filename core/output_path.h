@@ -13,14 +13,38 @@
 
 namespace toponav {
 
-/// @brief One kind of entry a command writes into its output folder.
+/// @brief What a command writes at an output file path. An existing file there is replaced only
+/// when it is laid out as toponav writes that kind (not_written_by_toponav): a user's notes,
+/// photo, minified or four-space JSON or own graph given as --out by mistake are refused, not lost.
+/// kMarkdown is a file appended to (--append-md): any text but JSON will do.
+/// kTrace is an episode trace (compact JSON; inside results folders only).
+enum class OutputKind { kPng, kJson, kMp4, kDot, kWeights, kMarkdown, kTrace };
+
+/// @brief One kind of entry a command writes into its output folder, and for a folder what it
+/// holds in turn: an existing entry counts as toponav's only when everything in it does too.
 struct OutputEntry {
   OutputEntry(std::string name, bool folder = false, std::string holds = "")
       : name(std::move(name)), folder(folder), holds(std::move(holds)) {}
+  /// A file whose bytes must also be laid out as toponav writes `kind` (not_written_by_toponav).
+  static OutputEntry file(std::string name, OutputKind kind) {
+    OutputEntry e(std::move(name));
+    e.kind = kind, e.checks_kind = true;
+    return e;
+  }
+  /// A folder holding only entries of `inside` (recursively); `holds` as below.
+  static OutputEntry folder_of(std::string name, std::vector<OutputEntry> inside, std::string holds = "") {
+    OutputEntry e(std::move(name), true, std::move(holds));
+    e.inside = std::move(inside), e.checks_inside = true;
+    return e;
+  }
 
-  std::string name;   //!< exact name, or a shell pattern ("frame_[0-9]*.png", "*")
+  std::string name;   //!< exact name, or a shell pattern with extglob ("frame_+([0-9]).png", "*")
   bool folder;        //!< a folder (shown with a trailing '/') rather than a file
   std::string holds;  //!< folders only: a file it must hold to count ("connectivity.json"); "" = any
+  OutputKind kind = OutputKind::kJson;
+  bool checks_kind = false;          //!< files: the bytes must be toponav's `kind`
+  std::vector<OutputEntry> inside;   //!< folders: what they may hold
+  bool checks_inside = false;        //!< folders: false = anything (a cache's own folders only)
 };
 
 /// @brief Everything a command may write into its output folder.
@@ -39,7 +63,8 @@ std::string special_file_kind(const std::filesystem::path& path);
 /// output replaces the linked file or folder and the link stays); any other path unchanged.
 std::filesystem::path through_link(const std::filesystem::path& path);
 
-/// @brief Whether the entry `entry` (a path inside an output folder) is one `layout` declares.
+/// @brief Whether the entry `entry` (a path inside an output folder) is one `layout` declares,
+/// and, for a folder, everything in it is one its declaration holds.
 bool layout_covers(const OutputLayout& layout, const std::filesystem::path& entry);
 
 /// @brief Checks an output folder before any work: its parent exists and is writable or can be
@@ -50,11 +75,6 @@ bool layout_covers(const OutputLayout& layout, const std::filesystem::path& entr
 ///   not write (gpm/, oracle/); choose another --out or pass --force"
 std::filesystem::path check_output_folder(const std::filesystem::path& out, const OutputLayout& layout, bool force);
 
-/// @brief What a command writes at an output file path. An existing file there is replaced only
-/// when it is laid out as toponav writes that kind (not_written_by_toponav): a user's notes,
-/// photo, minified or four-space JSON or own graph given as --out by mistake are refused, not lost.
-/// kMarkdown is a file appended to (--append-md): any text but JSON will do.
-enum class OutputKind { kPng, kJson, kMp4, kDot, kWeights, kMarkdown };
 
 /// @brief Why the existing file `path` is not one toponav wrote as `kind`, as a clause ("is not
 /// a PNG image", "is a PNG image holding a 'tEXt' chunk, which toponav never writes"); "" when it

@@ -169,6 +169,11 @@ std::vector<Episode> load_episodes(const fs::path& file) {
       if (e.instr_id(k).size() > kMaxInstrIdBytes)
         throw sim::Error(file.string(), "episode " + std::to_string(i) + ": instr_id is " + std::to_string(e.instr_id(k).size()) + " bytes; files are named after it, so at most " +
                                             std::to_string(kMaxInstrIdBytes));
+      // a hidden file name ("._0.json") is what toponav's staging names look like, and no output
+      // layout's pattern matches it, so a rerun would take the run's own files for a user's
+      if (e.instr_id(k).front() == '.')
+        throw sim::Error(file.string(), "episode " + std::to_string(i) + ": instr_id \"" + e.instr_id(k) +
+                                            "\" starts with '.'; files are named after it, and would be hidden");
       const auto [at, added] = trace_of.emplace(trace_file_name(e.instr_id(k)), e.instr_id(k));
       if (!added)
         throw sim::Error(file.string(), "episode " + std::to_string(i) + ": instr_id \"" + e.instr_id(k) +

@@ -197,9 +197,16 @@ std::map<std::string, EpisodeWorld> load_episode_worlds(const fs::path& building
 }
 
 const toponav::OutputLayout& results_dir_layout() {
-  static const toponav::OutputLayout layout{
-      {"results.json"}, {"outcomes.json"}, {"metrics.json"}, {"outcomes.csv"}, {"metrics.csv"},
-      {"run.json"},     {"traces", /*folder=*/true}, {"partial", /*folder=*/true}};
+  using toponav::OutputEntry;
+  static const toponav::OutputLayout files{{"results.json"}, {"outcomes.json"}, {"metrics.json"}, {"outcomes.csv"},
+                                           {"metrics.csv"}};
+  static const toponav::OutputLayout layout = [] {
+    toponav::OutputLayout l = files;
+    l.push_back({"run.json"});
+    l.push_back(OutputEntry::folder_of("traces", {OutputEntry::file("*.json", toponav::OutputKind::kTrace)}));
+    l.push_back(OutputEntry::folder_of("partial", files));  // a stopped run's finished entries
+    return l;
+  }();
   return layout;
 }
 

@@ -46,11 +46,13 @@ std::filesystem::path make_temp_dir_for(const std::filesystem::path& final_dir);
 /// @throws Error "<dir>: not a folder of buildings" or "<dir>: holds no building folders"
 std::vector<std::filesystem::path> list_building_folders(const std::filesystem::path& dir);
 
-/// @brief What `gen` and `import-mp3d` write into their --out: building folders only.
-inline const toponav::OutputEntry kBuildingFolderEntry{"*", true, "connectivity.json"};
-
 /// @brief What write_building puts in a building directory (import-mesh's --out).
 inline const toponav::OutputLayout kBuildingDirLayout{
     {"connectivity.json"}, {"vp2room_label.json"}, {"building.json"}, {"mesh.glb"}};
+
+/// @brief What `gen` and `import-mp3d` write into their --out: building folders only, each
+/// holding only what write_building writes.
+inline const toponav::OutputEntry kBuildingFolderEntry =
+    toponav::OutputEntry::folder_of("*", kBuildingDirLayout, "connectivity.json");
 
 }  // namespace toponav::sim

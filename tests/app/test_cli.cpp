@@ -145,6 +145,10 @@ TEST(Cli, DemoRunsAndWarnsWhenItsSetsComeFromAnotherGenerator) {
   for (const auto& e : fs::directory_iterator(dir / "buildings" / "test"))
     if (fs::exists(e.path() / "connectivity.json")) std::ofstream(e.path() / "connectivity.json", std::ios::app) << "\n", ++altered;
   ASSERT_GT(altered, 0);
+  // what the README's main job renders beside the trace is the demo's too (a rerun takes it)
+  const CliRun frames = run("render --trace " + (dir / "demo" / "0_0" / "trace.json").string() + " --step 0 --out " +
+                            (dir / "demo" / "0_0" / "frames").string() + " --video " + (dir / "demo" / "0_0" / "episode.mp4").string());
+  ASSERT_EQ(frames.code, 0) << frames.err;
   const CliRun second = run("demo --out " + dir.string());
   EXPECT_EQ(second.code, 0) << second.err;
   EXPECT_NE(second.err.find("another version of the generator"), std::string::npos) << second.err;

@@ -135,6 +135,49 @@ TEST(OutputLayout, PatternsAndRequiredFiles) {
   EXPECT_FALSE(layout_covers(frames, dir / "b1"));
 }
 
+// A user's file inside a folder toponav writes (traces/, runs/<row>/, a building folder) was
+// deleted with the folder: only the top level was looked at (found by a hostile-input sweep).
+TEST(OutputLayout, FoldersAreCheckedAllTheWayDown) {
+  const OutputLayout runs{{"table.json"},
+                          OutputEntry::folder_of("runs", {OutputEntry::folder_of("*", {{"results.json"}, OutputEntry::folder_of("traces", {OutputEntry::file("*.json", OutputKind::kTrace)})})})};
+  const fs::path dir = fresh("nested");
+  touch(dir / "out" / "table.json");
+  fs::create_directories(dir / "out" / "runs" / "G" / "traces");
+  std::ofstream(dir / "out" / "runs" / "G" / "traces" / "0_0.json") << "{\"agent\":{\"seed\":0},\"steps\":[]}\n";
+  touch(dir / "out" / "runs" / "G" / "results.json");
+  EXPECT_EQ(check_output_folder(dir / "out", runs, false), dir / "out");  // all of it toponav's
+  std::ofstream(dir / "out" / "runs" / "G" / "traces" / "notes.txt") << "mine";
+  fs::create_directories(dir / "out" / "runs" / "G" / "traces" / "mine");
+  std::ofstream(dir / "out" / "runs" / "G" / "traces" / "1_0.json") << "{\"my\": \"own json\"}";
+  const std::string msg = error_of([&] { check_output_folder(dir / "out", runs, false); });
+  EXPECT_NE(msg.find("holds files toponav did not write (runs/G/traces/1_0.json, runs/G/traces/mine/, runs/G/traces/notes.txt)"),
+            std::string::npos) << msg;
+  expect_one_line(msg);
+  EXPECT_FALSE(layout_covers(runs, dir / "out" / "runs"));
+  EXPECT_EQ(check_output_folder(dir / "out", runs, true), dir / "out");  // --force takes them
+  // a folder declared without checks_inside (a cache's own folders) holds anything
+  const OutputLayout cache{{"textures", true}};
+  touch(dir / "cache" / "textures" / "anything.bin");
+  EXPECT_EQ(check_output_folder(dir / "cache", cache, false), dir / "cache");
+}
+
+// Frames are frame_<digits>.png and PNGs of toponav's encoder: "frame_1_notes.png", or a text
+// file named like a frame, was deleted with the frames folder.
+TEST(OutputLayout, PatternsOfDigitsAndTheBytesOfAKind) {
+  const OutputLayout frames{OutputEntry::file("frame_+([0-9]).png", OutputKind::kPng)};
+  const fs::path dir = fresh("frames");
+  std::ofstream(dir / "frame_0001.png") << "\x89PNG\r\n\x1a\n";
+  std::ofstream(dir / "frame_12345.png") << "\x89PNG\r\n\x1a\n";
+  std::ofstream(dir / "frame_0002.png").close();  // empty: nothing to lose
+  EXPECT_TRUE(layout_covers(frames, dir / "frame_0001.png"));
+  EXPECT_TRUE(layout_covers(frames, dir / "frame_12345.png"));
+  EXPECT_TRUE(layout_covers(frames, dir / "frame_0002.png"));
+  std::ofstream(dir / "frame_1_notes.png") << "\x89PNG\r\n\x1a\n";
+  std::ofstream(dir / "frame_0003.png") << "not a picture";
+  EXPECT_FALSE(layout_covers(frames, dir / "frame_1_notes.png"));
+  EXPECT_FALSE(layout_covers(frames, dir / "frame_0003.png"));
+}
+
 TEST(OutputFile, FolderOrTrailingSlashIsRefused) {
   const fs::path dir = fresh("file");
   fs::create_directories(dir / "map.png");
@@ -168,7 +211,7 @@ TEST(OutputFile, AnExistingFileOfAnotherKindIsRefused) {
     expect_one_line(msg);
   }
   std::ofstream(dir / "p.png") << "\x89PNG\r\n\x1a\n....";
-  std::ofstream(dir / "v.mp4") << std::string("\0\0\0\x20", 4) << "ftypisom";
+  std::ofstream(dir / "v.mp4") << std::string("\0\0\0\x20" "ftypisom\0\0\x02\0" "isomiso2avc1mp41", 32) << "....";
   std::ofstream(dir / "g.dot") << "graph scene {\n}";
   std::ofstream(dir / "w.tnw") << "TOPONAVW....";
   std::ofstream(dir / "e.json") << "[\n {\n  \"scan\": \"b\"\n }\n]\n";
@@ -212,6 +255,10 @@ TEST(OutputFile, AFileOfTheSameKindThatToponavDidNotWriteIsRefused) {
   std::ofstream(dir / "mine.dot") << "digraph G {\n a -> b;\n}\n";
   msg = error_of([&] { check_output_file(dir / "mine.dot", OutputKind::kDot); });
   EXPECT_NE(msg.find("is not a DOT graph toponav writes"), std::string::npos) << msg;
+  // a phone's video: an MP4, but not of toponav's muxer
+  std::ofstream(dir / "holiday.mp4") << std::string("\0\0\0\x18" "ftypmp42\0\0\0\0" "mp42isom", 24) << "....";
+  msg = error_of([&] { check_output_file(dir / "holiday.mp4", OutputKind::kMp4); });
+  EXPECT_NE(msg.find("is an MP4 video whose 'ftyp' box is not the one toponav's encoder writes"), std::string::npos) << msg;
 }
 
 // Checked before any work: an output that is a FIFO, a device or a link to nothing is refused,

@@ -37,6 +37,31 @@ std::vector<Row> flag_rows() {
          return eval_cmd(f.buildings, f.episodes, D);
        },
        "out/notes.txt"},
+      {"`eval --out` a run whose traces/ holds a user's notes (deleted with the run)", "holds files toponav did not write (traces/notes.txt)",
+       [=](const fs::path& D) {
+         fs::copy(f.results, D / "out", fs::copy_options::recursive);
+         write(D / "out" / "traces" / "notes.txt", "mine");
+         return eval_cmd(f.buildings, f.episodes, D);
+       },
+       "out/traces/notes.txt"},
+      {"`gen --out` whose building folder holds a user's notes (deleted with the building)", "holds files toponav did not write (" + f.building.filename().string() + "/notes.txt)",
+       [=](const fs::path& D) {
+         write(f.copy_building(D) / "notes.txt", "mine");
+         return "gen --split test --count 1 --seed 3 --out " + s(D / "buildings");
+       },
+       "buildings/" + f.building.filename().string() + "/notes.txt"},
+      {"`render --results --out` a folder holding a text file named like a video, holiday_2023.mp4 (deleted)", "holds files toponav did not write (holiday_2023.mp4)",
+       [=](const fs::path& D) {
+         write(D / "out" / "holiday_2023.mp4", "not a video");
+         return "render --results " + s(f.results) + " --out " + s(D / "out");
+       },
+       "out/holiday_2023.mp4"},
+      {"`render --trace --out` a folder holding frame_1_notes.png (deleted)", "holds files toponav did not write (frame_1_notes.png)",
+       [=](const fs::path& D) {
+         write(D / "out" / "frame_1_notes.png", "mine");
+         return "render --trace " + s(f.trace) + " --out " + s(D / "out");
+       },
+       "out/frame_1_notes.png"},
       {"`eval --resume` of another run", "cannot resume",
        [=](const fs::path& D) {
          fs::create_directories(D / "out");

@@ -181,6 +181,12 @@ std::vector<Row> run_rows() {
          f.episodes_with(D / "e.json", "path_id", std::string(251, 'p'));
          return eval_cmd(f.buildings, D / "e.json", D);
        }},
+      {"episodes file: a path_id of \".\" (its trace and video were hidden files, which a rerun took for a user's)",
+       "episode 0: instr_id \"._0\" starts with '.'",
+       [=](const fs::path& D) {
+         f.episodes_with(D / "e.json", "path_id", ".");
+         return eval_cmd(f.buildings, D / "e.json", D);
+       }},
       {"episodes file: a path viewpoint the building lacks (ran, then its trace could not be drawn)", "path viewpoint 1 (nowhere) is not in building",
        [=](const fs::path& D) {
          json e = json::parse(read(f.episodes));
