@@ -1,5 +1,7 @@
 #include "sim/building.h"
 
+#include <cstdio>
+
 namespace toponav::sim {
 
 std::vector<int> NavGraph::neighbours(int i) const {
@@ -124,6 +126,17 @@ char Building::region_code(int index) const {
   for (const auto& v : nav.viewpoints)
     if (v.region_index == index && v.region_code) return v.region_code;
   return 0;
+}
+
+std::string TriangleMesh::coordinate_problem() const {
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    const Eigen::Vector3f& v = vertices[i];
+    if (v.allFinite() && v.cwiseAbs().maxCoeff() <= 1e6f) continue;
+    char xyz[96];
+    std::snprintf(xyz, sizeof xyz, "(%g, %g, %g)", v.x(), v.y(), v.z());
+    return std::string("a vertex ") + xyz + (v.allFinite() ? " lies beyond 1e6 m" : " is not finite");
+  }
+  return "";
 }
 
 }  // namespace toponav::sim

@@ -164,6 +164,10 @@ struct TriangleMesh {
                    uint8_t flags = 0);
   /// @brief Index of the instance whose triangles include `triangle`, or -1 (structure).
   int instance_of(size_t triangle) const;
+  /// @brief Why the mesh cannot be traced ("a vertex (1e+20, 1e+20, 1e+20) lies beyond 1e6 m"; a
+  /// far or non-finite vertex aborts Embree's ray queries), or "" when every vertex is finite and
+  /// within 1e6 m. Every reader of a mesh file checks this once.
+  std::string coordinate_problem() const;
 };
 
 /// @brief Everything known about one building.

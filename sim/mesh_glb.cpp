@@ -399,6 +399,7 @@ TriangleMesh read_mesh_glb(const fs::path& file) {
     out.add_instance(it->second, world_T_model, pi.region, pi.object, static_cast<uint8_t>(pi.flags));
   }
   if (out.triangles.empty()) throw Error(file.string(), "mesh has no triangles");
+  if (const std::string why = out.coordinate_problem(); !why.empty()) throw Error(file.string(), why);
   return out;
 }
 

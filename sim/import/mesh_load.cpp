@@ -161,6 +161,7 @@ LoadedMesh load_mesh_file(const fs::path& file, char up) {
   c.material_map = read_materials(scene, c.out.mesh);
   c.walk(scene->mRootNode, aiMatrix4x4(), Role{});
   if (c.out.mesh.triangles.empty()) throw Error(file.string(), "mesh has no triangles");
+  if (const std::string why = c.out.mesh.coordinate_problem(); !why.empty()) throw Error(file.string(), why);
   return std::move(c.out);
 }
 

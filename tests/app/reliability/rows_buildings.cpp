@@ -102,6 +102,16 @@ std::vector<Row> building_rows() {
          return "import-mesh " + s(D / "m.glb") + " --regions " + s(fs::path(TOPONAV_SOURCE_DIR) / "resources/samples/house_regions.json") +
                 " --out " + s(D / "out");
        }},
+      {"`import-mesh`: a mesh with a vertex at 1e20 (imported; `pano` then aborted inside Embree)", "far.obj: a vertex (1e+20, 1e+20, 1e+20) lies beyond 1e6 m",
+       [=](const fs::path& D) {
+         // a 6 m room, and one far triangle
+         write(D / "far.obj",
+               "v 0 0 0\nv 6 0 0\nv 6 6 0\nv 0 6 0\nv 0 0 2.7\nv 0 6 2.7\nv 6 6 2.7\nv 6 0 2.7\n"
+               "v 1e20 1e20 1e20\nv 1e20 1.1e20 1e20\nv 1e20 1e20 1.1e20\n"
+               "f 1 2 3\nf 1 3 4\nf 5 6 7\nf 5 7 8\nf 1 5 8\nf 1 8 2\nf 4 3 7\nf 4 7 6\nf 1 4 6\nf 1 6 5\nf 2 8 7\nf 2 7 3\nf 9 10 11\n");
+         write(D / "r.json", R"({"version": 1, "up": "z", "regions": [{"name": "living", "code": "l", "min": [0.1, 0.1, -0.1], "max": [5.9, 5.9, 2.6]}]})");
+         return "import-mesh " + s(D / "far.obj") + " --regions " + s(D / "r.json") + " --out " + s(D / "out");
+       }},
       {"vp2room: a viewpoint in region 999, which building.json lacks (a phantom room)", "is not a region of building.json",
        [=](const fs::path& D) {
          return f.info_with(D, "vp2room_label.json", [](json& j) {
