@@ -10,6 +10,7 @@
 
 #include "app/commands.h"
 #include "engine/outcome_diff.h"
+#include "engine/eval_run.h"
 #include "engine/results_io.h"
 
 namespace toponav::app {
@@ -25,6 +26,7 @@ std::string describe(const engine::Outcome& o) {
 
 int cmd_diff(const DiffArgs& args) {
   namespace fs = std::filesystem;
+  engine::check_comparable_runs(args.a, args.b);
   const std::vector<engine::Outcome> a = engine::load_outcomes(fs::path(args.a) / "outcomes.json");
   const std::vector<engine::Outcome> b = engine::load_outcomes(fs::path(args.b) / "outcomes.json");
   // Lines in A's order (the results order), then B's extra episodes in B's order.

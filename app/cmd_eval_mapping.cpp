@@ -35,7 +35,9 @@ int cmd_eval_mapping(const EvalMappingArgs& a) {
     if (!fs::is_directory(traces)) throw sim::Error(dir, "not an eval results directory (no traces/)");
     std::vector<fs::path> files;
     std::vector<std::string> ids;  // the entry each file must be the trace of ("" = any, no outcomes.json)
-    if (fs::exists(fs::path(dir) / "outcomes.json")) {
+    // a folder with run.json is an eval run: its outcomes.json says which traces to score (and a
+    // stopped run's absence of one says so, rather than its finished traces being scored)
+    if (fs::exists(fs::path(dir) / "outcomes.json") || fs::exists(fs::path(dir) / "run.json")) {
       // every entry the run scored, in its order: a missing trace is an error, not a smaller score
       for (const engine::Outcome& o : engine::load_outcomes(fs::path(dir) / "outcomes.json")) {
         files.push_back(traces / engine::trace_file_name(o.instr_id));

@@ -127,6 +127,7 @@ int render_episode(const RenderArgs& a, const fs::path& out, Clock::time_point t
     std::string label;
   };
   std::vector<Side> sides;
+  if (a.results.size() == 2) engine::check_comparable_runs(a.results[0], a.results[1]);
   for (size_t i = 0; i < a.results.size(); ++i) {
     const fs::path dir = a.results[i];
     const std::vector<engine::Outcome> outcomes = engine::load_outcomes(dir / "outcomes.json");

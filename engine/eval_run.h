@@ -65,6 +65,12 @@ EvalRun load_eval_run(const std::filesystem::path& file);
 /// difference as "agent G,P,M in A_NAME, G in B_NAME" (empty when the same).
 std::string run_difference(const EvalRun& a, const EvalRun& b, const std::string& a_name, const std::string& b_name);
 
+/// @brief Refuses to pair the entries of two results folders (diff, render and gui side by side)
+/// when their run.json files say they ran different episodes files: one instr_id is then two
+/// different episodes. Folders without run.json (older runs) are not compared.
+/// @throws sim::Error "B: is a run of other episodes than A (…)" in one line
+void check_comparable_runs(const std::filesystem::path& a, const std::filesystem::path& b);
+
 /// @brief One finished entry: what results.json, outcomes.json and metrics.json hold of it.
 struct FinishedEntry {
   ResultEntry result;

@@ -12,6 +12,7 @@ ResultsSession::ResultsSession(const std::filesystem::path& dir, std::string bui
   list_.outcomes = engine::load_outcomes(dir / "outcomes.json");
   list_.metrics = engine::load_metrics(dir / "metrics.json").metrics;
   if (compare_dir_.empty()) return;
+  engine::check_comparable_runs(dir, compare_dir_);
   const std::vector<engine::Outcome> b = engine::load_outcomes(compare_dir_ / "outcomes.json");
   list_.metrics_b = engine::load_metrics(compare_dir_ / "metrics.json").metrics;
   const std::vector<engine::OutcomeDiffEntry> diff = engine::diff_outcomes(list_.outcomes, b);

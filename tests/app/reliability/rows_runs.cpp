@@ -187,6 +187,26 @@ std::vector<Row> run_rows() {
          f.episodes_with(D / "e.json", "path_id", ".");
          return eval_cmd(f.buildings, D / "e.json", D);
        }},
+      {"`diff A B` of runs of two different episodes files (it paired unrelated episodes by instr_id, exit 0)", "their entries of one instr_id are different episodes",
+       [=](const fs::path& D) {
+         const auto r = toponav::test::run_toponav("reliability", "episodes --buildings " + s(f.buildings) + " --task area --count 4 --seed 2 --out " + s(D / "e2.json"), env());
+         EXPECT_EQ(r.code, 0) << r.err;
+         const auto e = toponav::test::run_toponav("reliability", eval_cmd(f.buildings, D / "e2.json", D / "b"), env());
+         EXPECT_EQ(e.code, 0) << e.err;
+         return "diff " + s(f.results) + " " + s(D / "b" / "out");
+       }},
+      {"`eval-mapping` of a stopped run (it scored the entries finished so far, exit 0)", "a stopped eval run (its finished entries are under partial/)",
+       [=](const fs::path& D) {
+         // a run stopped after its entries finished, as eval leaves one: entries under partial/
+         fs::copy(f.results, D / "res", fs::copy_options::recursive);
+         fs::create_directories(D / "res" / "partial");
+         for (const char* n : {"results.json", "outcomes.json", "metrics.json", "outcomes.csv", "metrics.csv"})
+           fs::rename(D / "res" / n, D / "res" / "partial" / n);
+         json run = json::parse(read(D / "res" / "run.json"));
+         run["complete"] = false;
+         write(D / "res" / "run.json", run.dump(1));
+         return "eval-mapping --results " + s(D / "res") + " --out " + s(D / "out" / "m.json");
+       }},
       {"episodes file: a path viewpoint the building lacks (ran, then its trace could not be drawn)", "path viewpoint 1 (nowhere) is not in building",
        [=](const fs::path& D) {
          json e = json::parse(read(f.episodes));
