@@ -21,8 +21,8 @@ int cmd_export(const ExportArgs& a) {
     throw sim::Error(a.trace, e.what());
   }
   if (a.out.empty()) {
-    std::fwrite(text.data(), 1, text.size(), stdout);
-    return std::fflush(stdout) == 0 ? 0 : 1;
+    std::fwrite(text.data(), 1, text.size(), stdout);  // main checks that it reached standard output
+    return 0;
   }
   toponav::write_file_atomically(a.out, text);
   return 0;

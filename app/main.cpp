@@ -1,13 +1,16 @@
 // toponav: one executable, subcommands wired to app/commands.h. CLI11 is included only here.
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
 #include <cmath>
-#include <filesystem>
-#include <limits>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
+#include <filesystem>
 #include <functional>
+#include <iostream>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -429,6 +432,19 @@ std::string empty_value(const CLI::App& app) {
   return "";
 }
 
+/// A command's exit status once what it printed has reached standard output: a full disk or a
+/// closed pipe there is an error like any other (`toponav parse … > /dev/full` exited 0 with its
+/// output lost).
+int flush_standard_output(int rc) {
+  std::cout.flush();
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0;
+  const int err = errno;
+  if (flushed && !std::ferror(stdout) && std::cout.good()) return rc;
+  std::fprintf(stderr, "toponav: standard output: %s\n", err != 0 ? std::strerror(err) : "cannot write what the command printed (is the disk full?)");
+  return rc != 0 ? rc : 1;
+}
+
 int main(int argc, char** argv) {
   toponav::models::keep_freed_memory();  // before any thread: training is 4-5x faster (models/allocator.h)
   toponav::install_interrupt_handlers();  // Ctrl-C: long commands stop between episodes/frames, writing nothing
@@ -469,7 +485,7 @@ int main(int argc, char** argv) {
   try {
     const toponav::OutputClaims claims;  // no command reads what it is about to replace
     for (const Subcommand& c : table)
-      if (*c.cli) return c.run();
+      if (*c.cli) return flush_standard_output(c.run());
   } catch (const toponav::Interrupted& e) {
     std::fprintf(stderr, "toponav: %s\n", e.what());
     return 130;

@@ -55,6 +55,22 @@ TEST(Cli, WrongFlag) {
   EXPECT_NE(r.err.find("bogus"), std::string::npos) << r.err;
 }
 
+// What a command prints must reach standard output: `parse … > /dev/full` exited 0 with its
+// output lost (found by a hostile-input sweep); now one line naming standard output, exit 1.
+TEST(Cli, AFullStandardOutputIsAnError) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full here";
+  const fs::path err = scratch("full_stdout") / "err.txt";
+  fs::create_directories(err.parent_path());
+  const std::string cmd = std::string(TOPONAV_BINARY) + " parse 'go to the kitchen' >/dev/full 2>" + err.string();
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  std::ifstream in(err);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(lines(text), 1) << text;
+  EXPECT_EQ(text.rfind("toponav: standard output: ", 0), 0u) << text;
+}
+
 TEST(Cli, GenOntoAFileFailsAndWritesNothing) {
   const fs::path file = scratch("a_file");
   std::ofstream(file) << "keep me";
