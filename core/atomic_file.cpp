@@ -12,6 +12,7 @@
 #include <system_error>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "core/output_path.h"
 
 namespace toponav {
@@ -66,6 +67,7 @@ void sync_path(const fs::path& p, const fs::path& target) {
 void remove_quietly(const fs::path& p) {
   std::error_code ignored;
   fs::remove_all(p, ignored);
+  forget_temp_path(p);
 }
 
 }  // namespace
@@ -86,6 +88,7 @@ fs::path make_temp_file_beside(const fs::path& target_in, const std::string& suf
     const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd >= 0) {
       ::close(fd);
+      register_temp_path(tmp);  // removed should a signal end the process before it is committed
       return tmp;
     }
     const int err = errno;
@@ -100,7 +103,10 @@ fs::path make_temp_dir_beside(const fs::path& target_in) {
   for (int attempt = 0; attempt < 100; ++attempt) {
     const fs::path tmp = temp_name_beside(target, "");
     std::error_code ec;
-    if (fs::create_directory(tmp, ec)) return tmp;
+    if (fs::create_directory(tmp, ec)) {
+      register_temp_path(tmp);
+      return tmp;
+    }
     if (ec) throw Error(target.string(), with_reason("cannot create a staging folder in " + folder_of(target).string(), ec.message()));
   }
   throw Error(target.string(), "cannot find a free staging folder name in " + folder_of(target).string());
@@ -114,7 +120,10 @@ void commit_file(const fs::path& tmp, const fs::path& target_in) {
   }
   std::error_code ec;
   fs::rename(tmp, target, ec);
-  if (!ec) return;
+  if (!ec) {
+    forget_temp_path(tmp);
+    return;
+  }
   const std::string why = ec.message();  // before remove_quietly, which may reset errno
   remove_quietly(tmp);
   throw Error(target.string(), with_reason("cannot move the written file into place", why));
@@ -167,7 +176,10 @@ void replace_atomically(const fs::path& source, const fs::path& target_in) {
   std::error_code ec;
   if (!fs::exists(fs::symlink_status(target))) {
     fs::rename(source, target, ec);
-    if (!ec) return;
+    if (!ec) {
+      forget_temp_path(source);
+      return;
+    }
     // Another process may have made `target` meanwhile: then replace it like an old output.
     if (ec != std::errc::file_exists && ec != std::errc::directory_not_empty)
       throw Error(target.string(), with_reason("cannot move the new output into place", ec.message()));
@@ -183,6 +195,7 @@ void replace_atomically(const fs::path& source, const fs::path& target_in) {
     throw Error(target.string(), with_reason("cannot replace the old output", errno_text(err)));
   // Two steps: the old output aside, the new one in, and the old one back should that fail.
   const fs::path old = temp_name_beside(target, ".old");
+  register_temp_path(old);
   fs::rename(target, old, ec);
   if (ec) throw Error(target.string(), with_reason("cannot move the old output aside", ec.message()));
   fs::rename(source, target, ec);
@@ -190,8 +203,10 @@ void replace_atomically(const fs::path& source, const fs::path& target_in) {
     const std::string why = ec.message();
     std::error_code ignored;
     fs::rename(old, target, ignored);
+    forget_temp_path(old);
     throw Error(target.string(), with_reason("cannot move the new output into place", why));
   }
+  forget_temp_path(source);
   remove_quietly(old);
 }
 

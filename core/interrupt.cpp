@@ -1,9 +1,13 @@
 #include "core/interrupt.h"
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <csignal>
+#include <cstring>
+#include <mutex>
 
 namespace toponav {
 namespace {
@@ -12,9 +16,51 @@ std::atomic<int> g_signals{0};     // lock-free: safe to touch in a signal handl
 std::atomic<bool> g_graceful{false};
 static_assert(std::atomic<int>::is_always_lock_free && std::atomic<bool>::is_always_lock_free);
 
+/// The temp paths to remove on an immediate exit: slots the handler reads without a lock (a
+/// slot's path is written before its state turns to kReady).
+constexpr int kFree = 0, kReady = 2;
+struct TempSlot {
+  std::atomic<int> state{kFree};
+  char path[4096];
+};
+TempSlot g_temps[256];
+std::mutex g_temps_mutex;  // registering and forgetting (never taken in the handler)
+
+/// In the handler: `rm -rf -- PATH…` of every registered path (fork, execve and waitpid are
+/// async-signal-safe; the child runs nothing else).
+void remove_registered_temps() {
+  const char* argv[sizeof g_temps / sizeof g_temps[0] + 4];
+  int n = 0;
+  argv[n++] = "rm", argv[n++] = "-rf", argv[n++] = "--";
+  for (TempSlot& s : g_temps)
+    if (s.state.load() == kReady) argv[n++] = s.path;
+  if (n == 3) return;
+  argv[n] = nullptr;
+  const pid_t pid = fork();
+  if (pid == 0) {
+    char* const envp[] = {nullptr};
+    execve("/bin/rm", const_cast<char* const*>(argv), envp);
+    _exit(127);
+  }
+  int status = 0;
+  while (pid > 0 && waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+}
+
 extern "C" void on_signal(int) {
   // a command that never looks at the flag ends at once; the second signal always does
-  if (!g_graceful.load() || g_signals.fetch_add(1) > 0) _exit(130);
+  if (!g_graceful.load() || g_signals.fetch_add(1) > 0) {
+    remove_registered_temps();
+    static const char msg[] = "toponav: interrupted (SIGINT or SIGTERM): stopped at once, nothing written\n";
+    [[maybe_unused]] const ssize_t w = write(2, msg, sizeof msg - 1);
+    _exit(130);
+  }
+}
+
+std::string absolute_text(const std::filesystem::path& p) {
+  std::error_code ec;
+  const std::filesystem::path a = std::filesystem::absolute(p, ec);
+  return (ec ? p : a).lexically_normal().string();
 }
 
 }  // namespace
@@ -34,6 +80,25 @@ bool interrupted() { return g_signals.load() > 0; }
 
 void throw_if_interrupted(const std::string& what) {
   if (interrupted()) throw Interrupted(what);
+}
+
+void register_temp_path(const std::filesystem::path& path) {
+  const std::string p = absolute_text(path);
+  if (p.size() >= sizeof(TempSlot::path)) return;
+  const std::lock_guard<std::mutex> lock(g_temps_mutex);
+  for (TempSlot& s : g_temps)
+    if (s.state.load() == kFree) {
+      std::memcpy(s.path, p.c_str(), p.size() + 1);
+      s.state.store(kReady);
+      return;
+    }
+}
+
+void forget_temp_path(const std::filesystem::path& path) {
+  const std::string p = absolute_text(path);
+  const std::lock_guard<std::mutex> lock(g_temps_mutex);
+  for (TempSlot& s : g_temps)
+    if (s.state.load() == kReady && p == s.path) s.state.store(kFree);
 }
 
 }  // namespace toponav

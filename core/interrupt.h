@@ -4,6 +4,7 @@
 /// at the next safe point — between episodes, between frames — and unwind, so no file is left
 /// half-written and staging folders are removed by their destructors; a second signal exits at
 /// once (exit status 130).
+#include <filesystem>
 #include <string>
 
 #include "core/error.h"
@@ -29,5 +30,12 @@ void stop_gracefully_on_signal();
 bool interrupted();
 /// @throws Interrupted naming `what` when a signal came
 void throw_if_interrupted(const std::string& what);
+
+/// @brief While registered, a temp file or staging folder is removed (with everything in it) when
+/// a signal ends the process at once, so an interrupted `gen`, `pano` or `experiment` leaves no
+/// staging folder or half-written temp file. core/atomic_file registers what it makes and forgets
+/// it once renamed into place or removed. Best effort: up to 256 paths at a time.
+void register_temp_path(const std::filesystem::path& path);
+void forget_temp_path(const std::filesystem::path& path);
 
 }  // namespace toponav

@@ -2,12 +2,14 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -69,6 +71,31 @@ TEST(Cli, AFullStandardOutputIsAnError) {
   const std::string text((std::istreambuf_iterator<char>(in)), {});
   EXPECT_EQ(lines(text), 1) << text;
   EXPECT_EQ(text.rfind("toponav: standard output: ", 0), 0u) << text;
+}
+
+// Ctrl-C in a command that stops at once (gen, pano, experiment: not eval or render, which stop
+// between episodes or frames) left its staging folder or temp file behind, with no message.
+TEST(Cli, AnInterruptedGenLeavesNoStagingFolder) {
+  const fs::path dir = scratch("interrupted_gen");
+  fs::create_directories(dir);
+  // start gen, wait until its staging folder exists, then SIGINT it
+  const std::string cmd = "cd " + dir.string() + " && (" + TOPONAV_BINARY +
+                          " gen --split test --count 300 --seed 50 --out g 2>err.txt & p=$!; "
+                          "for i in $(seq 300); do ls -a | grep -q '^\\.g\\.tmp' && echo seen > seen.txt && break; sleep 0.1; done; "
+                          "kill -INT $p; wait $p; echo $? > rc.txt)";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  auto text = [&](const char* name) {
+    std::ifstream in(dir / name);
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+  };
+  ASSERT_EQ(text("seen.txt"), "seen\n") << "gen made no staging folder to interrupt";
+  EXPECT_EQ(text("rc.txt"), "130\n");
+  EXPECT_EQ(lines(text("err.txt")), 1) << text("err.txt");
+  EXPECT_EQ(text("err.txt").rfind("toponav: interrupted", 0), 0u) << text("err.txt");
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(dir)) left.push_back(e.path().filename().string());
+  std::sort(left.begin(), left.end());
+  EXPECT_EQ(left, (std::vector<std::string>{"err.txt", "rc.txt", "seen.txt"}));
 }
 
 TEST(Cli, GenOntoAFileFailsAndWritesNothing) {
