@@ -22,7 +22,7 @@ sim::ProgressFn progress_for(bool verbose) {
 /// The real MP3D data is never in the repository: by default it is read where the project's
 /// shared data lives (TOPONAV_MP3D, else ../shared/mp3d beside the source tree).
 std::filesystem::path default_reference() {
-  if (const char* env = std::getenv("TOPONAV_MP3D")) return env;
+  if (const char* env = std::getenv("TOPONAV_MP3D"); env && *env) return env;  // empty: unset, as every TOPONAV_ variable
   return (resources_dir() / ".." / ".." / "shared" / "mp3d").lexically_normal();
 }
 

@@ -1,6 +1,6 @@
 #include "core/interrupt.h"
 
-#include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -26,8 +26,9 @@ struct TempSlot {
 TempSlot g_temps[256];
 std::mutex g_temps_mutex;  // registering and forgetting (never taken in the handler)
 
-/// In the handler: `rm -rf -- PATH…` of every registered path (fork, execve and waitpid are
-/// async-signal-safe; the child runs nothing else).
+/// In the handler: `rm -rf -- PATH…` of every registered path, run by a child once this process
+/// has exited — its other threads may still be writing into those folders until then (fork,
+/// getppid, nanosleep and execve are async-signal-safe; the child runs nothing else).
 void remove_registered_temps() {
   const char* argv[sizeof g_temps / sizeof g_temps[0] + 4];
   int n = 0;
@@ -36,14 +37,15 @@ void remove_registered_temps() {
     if (s.state.load() == kReady) argv[n++] = s.path;
   if (n == 3) return;
   argv[n] = nullptr;
-  const pid_t pid = fork();
-  if (pid == 0) {
+  const pid_t parent = getpid();
+  if (fork() == 0) {
+    while (getppid() == parent) {
+      const timespec pause{0, 2'000'000};
+      nanosleep(&pause, nullptr);
+    }
     char* const envp[] = {nullptr};
     execve("/bin/rm", const_cast<char* const*>(argv), envp);
     _exit(127);
-  }
-  int status = 0;
-  while (pid > 0 && waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
 }
 

@@ -33,7 +33,8 @@ void throw_if_interrupted(const std::string& what);
 
 /// @brief While registered, a temp file or staging folder is removed (with everything in it) when
 /// a signal ends the process at once, so an interrupted `gen`, `pano` or `experiment` leaves no
-/// staging folder or half-written temp file. core/atomic_file registers what it makes and forgets
+/// staging folder or half-written temp file (removed a moment after the process has ended, when its
+/// threads can no longer write into them). core/atomic_file registers what it makes and forgets
 /// it once renamed into place or removed. Best effort: up to 256 paths at a time.
 void register_temp_path(const std::filesystem::path& path);
 void forget_temp_path(const std::filesystem::path& path);

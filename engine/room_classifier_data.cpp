@@ -168,6 +168,16 @@ void write_cache(const fs::path& file, const std::string& key, const PanoramaSet
 PanoramaSet cached_panorama_set(const fs::path& cache_dir, const std::vector<fs::path>& buildings,
                                 const PanoramaSetConfig& config, const PanoramaSetProgress& progress) {
   if (cache_dir.empty()) return render_panorama_set(buildings, config, progress);
+  {  // before any rendering: a cache that can never be written is an error now, not after the work
+    std::error_code ec;
+    if (fs::exists(cache_dir, ec) && !fs::is_directory(cache_dir, ec))
+      throw sim::Error(cache_dir.string(), "--cache: is a file, not a folder for cached panorama sets");
+    for (fs::path p = cache_dir.parent_path(); !p.empty(); p = p.parent_path()) {
+      if (!fs::exists(p, ec)) continue;
+      if (!fs::is_directory(p, ec)) throw sim::Error(cache_dir.string(), "--cache: " + p.string() + " is a file, not a folder");
+      break;
+    }
+  }
   std::string key = "v1 ";
   key += std::to_string(config.render_width) + "x" + std::to_string(config.render_height) + " " + config.classes + " sizes";
   for (const auto& [w, h] : config.sizes) key += " " + std::to_string(w) + "x" + std::to_string(h);

@@ -65,24 +65,21 @@ inline cv::Mat id_image(const std::vector<int>& ids, int width, int height) {
 }
 
 /// @brief Writes `image` as a PNG at `out` atomically (core/atomic_file.h: a temp file in the
-/// same folder, then rename). Creates missing parent folders.
+/// same folder, then rename). Creates missing parent folders. Encoded in memory first (the same
+/// bytes cv::imwrite writes), so a full disk is reported by the file writer in one line naming
+/// `out` and the reason, not by libpng's own "libpng error: Write Error" on stderr.
 /// @throws Error naming `out` on failure; no temp file is left behind
 inline void write_png_atomically(const cv::Mat& image, const std::filesystem::path& out) {
-  // cv::imwrite picks the encoder from the extension, so the temp name ends in .png too.
-  const std::filesystem::path tmp = toponav::make_temp_file_beside(out, ".png");
+  std::vector<uchar> png;
   bool ok = false;
   std::string why;
   try {
-    ok = cv::imwrite(tmp.string(), image);
+    ok = cv::imencode(".png", image, png);
   } catch (const cv::Exception& e) {
     why = std::string(": ") + e.what();
   }
-  if (!ok) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw sim::Error(out.string(), "cannot write PNG" + why);
-  }
-  toponav::commit_file(tmp, out);
+  if (!ok) throw sim::Error(out.string(), "cannot encode PNG" + why);
+  toponav::write_file_atomically(out, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
 }
 
 }  // namespace toponav::ui

@@ -82,7 +82,9 @@ TEST(Cli, AnInterruptedGenLeavesNoStagingFolder) {
   const std::string cmd = "cd " + dir.string() + " && (" + TOPONAV_BINARY +
                           " gen --split test --count 300 --seed 50 --out g 2>err.txt & p=$!; "
                           "for i in $(seq 300); do ls -a | grep -q '^\\.g\\.tmp' && echo seen > seen.txt && break; sleep 0.1; done; "
-                          "kill -INT $p; wait $p; echo $? > rc.txt)";
+                          "kill -INT $p; wait $p; echo $? > rc.txt; "
+                          // the folders go a moment after the process (its threads stop with it)
+                          "for i in $(seq 100); do ls -a | grep -q '^\\.g\\.tmp' || break; sleep 0.05; done)";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   auto text = [&](const char* name) {
     std::ifstream in(dir / name);

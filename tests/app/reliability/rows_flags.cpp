@@ -70,6 +70,12 @@ std::vector<Row> flag_rows() {
          return "bench --benchmark_filter=nothing --benchmark_out=" + s(D / "notes.txt");
        },
        "notes.txt"},
+      {"`eval-localizer --cache` a file (it rendered every panorama first)", "afile.txt: --cache: is a file, not a folder for cached panorama sets",
+       [=](const fs::path& D) {
+         write(D / "afile.txt", "notes");
+         return "eval-localizer --buildings " + s(f.buildings) + " --out " + s(D / "out" / "el.json") + " --cache " + s(D / "afile.txt");
+       },
+       "afile.txt"},
       {"`eval --resume` of another run", "cannot resume",
        [=](const fs::path& D) {
          fs::create_directories(D / "out");
