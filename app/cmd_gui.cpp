@@ -22,7 +22,7 @@ int cmd_gui(const GuiArgs& a) {
     throw sim::Error("gui", "live mode needs both --buildings DIR and --episodes FILE");
   const char* display = std::getenv("DISPLAY");
   if ((!display || !*display) && !std::getenv("WAYLAND_DISPLAY")) {
-    std::fprintf(stderr, "toponav gui: no display (DISPLAY is not set); use `toponav render --trace FILE --out DIR` for headless frames\n");
+    std::fprintf(stderr, "toponav: gui: no display (DISPLAY is not set); use `toponav render --trace FILE --out DIR` for headless frames\n");
     return 1;
   }
   // Data first: a bad input fails before a window opens.

@@ -16,7 +16,17 @@ std::shared_ptr<const engine::Perception> learned_perception_for(const engine::A
 }
 
 std::shared_ptr<const engine::Predictor> predictor_for(const engine::AgentSpec& spec, const std::string& predictor) {
-  if (!spec.subgoal || spec.subgoal_oracle) return nullptr;
+  if (!spec.subgoal || spec.subgoal_oracle) {
+    // not used by this agent, but read all the same: a wrong --predictor fails now, not in the
+    // next run that uses it (`eval --agent random --predictor /no/such.tnw` exited 0)
+    if (!predictor.empty() && predictor != kMarkovPredictor) {
+      if (std::filesystem::path(predictor).extension() == ".json")
+        engine::load_type_markov(predictor);
+      else
+        engine::load_cggn_predictor(predictor);
+    }
+    return nullptr;
+  }
   if (predictor == kMarkovPredictor)
     return engine::make_type_markov_predictor(engine::load_type_markov(resources_dir() / "type_markov.json"));
   if (std::filesystem::path(predictor).extension() == ".json")  // a table of `train markov`
@@ -26,7 +36,11 @@ std::shared_ptr<const engine::Predictor> predictor_for(const engine::AgentSpec& 
 }
 
 engine::LearnedNavigator navigator_for(const engine::AgentSpec& spec, const std::string& navigator) {
-  if (spec.random || navigator == kHeuristicNavigator) return {};
+  if (navigator == kHeuristicNavigator) return {};
+  if (spec.random) {
+    if (!navigator.empty()) engine::load_learned_navigator(navigator);  // unused, but checked (as --predictor)
+    return {};
+  }
   if (!navigator.empty()) return engine::load_learned_navigator(navigator);
   return engine::load_learned_navigator(resources_dir() / "models" / (spec.subgoal ? engine::kNavigatorFile : engine::kBaselineNavigatorFile));
 }

@@ -12,6 +12,7 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -492,6 +493,9 @@ int main(int argc, char** argv) {
   } catch (const std::filesystem::filesystem_error& e) {  // "PATH: problem", as every other error
     const std::string where = e.path1().empty() ? std::string("filesystem") : e.path1().string();
     std::fprintf(stderr, "toponav: %s: %s\n", where.c_str(), e.code().message().c_str());
+    return 1;
+  } catch (const std::bad_alloc&) {  // "std::bad_alloc" says nothing a user can act on
+    std::fprintf(stderr, "toponav: out of memory: the command needs more than this machine gives it (a size option such as --hidden, --size or --count may be too large)\n");
     return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "toponav: %s\n", e.what());

@@ -125,7 +125,7 @@ void GuiSession::carry_out(ui::UiState& ui) {
       }
     }
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "toponav gui: %s\n", e.what());
+    std::fprintf(stderr, "toponav: gui: %s\n", e.what());
   }
   ui.clear_intents();
 }

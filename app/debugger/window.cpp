@@ -77,7 +77,7 @@ void draw_one_frame(GuiSession& session, GlRenderer& gl, ShownImages& cache, ui:
 int run_window(GuiSession& session, const WindowOptions& options) {
   const char* display = std::getenv("DISPLAY");
   if (!glfwInit()) {
-    std::fprintf(stderr, "toponav gui: cannot open the display %s; use `toponav render` for headless frames\n",
+    std::fprintf(stderr, "toponav: gui: cannot open the display %s; use `toponav render` for headless frames\n",
                  display ? display : "");
     return 1;
   }
@@ -88,7 +88,7 @@ int run_window(GuiSession& session, const WindowOptions& options) {
   std::unique_ptr<GLFWwindow, GlfwWindowDeleter> window(glfwCreateWindow(kWidth, kHeight, "toponav", nullptr, nullptr));
   if (!window) {
     glfwTerminate();
-    std::fprintf(stderr, "toponav gui: cannot create a GL 3.3 window; use `toponav render` for headless frames\n");
+    std::fprintf(stderr, "toponav: gui: cannot create a GL 3.3 window; use `toponav render` for headless frames\n");
     return 1;
   }
   glfwMakeContextCurrent(window.get());

@@ -76,6 +76,8 @@ std::vector<Row> flag_rows() {
          return "eval-localizer --buildings " + s(f.buildings) + " --out " + s(D / "out" / "el.json") + " --cache " + s(D / "afile.txt");
        },
        "afile.txt"},
+      {"`eval --agent random --predictor` a file that does not exist (never read, exit 0)", "no.tnw",
+       [=](const fs::path& D) { return eval_cmd(f.buildings, f.episodes, D, "random") + " --predictor " + s(D / "no.tnw"); }},
       {"`eval --resume` of another run", "cannot resume",
        [=](const fs::path& D) {
          fs::create_directories(D / "out");
