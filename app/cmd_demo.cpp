@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "core/interrupt.h"
 #include "app/commands.h"
 #include "ui/image_output.h"
 #include "app/learned_models.h"
@@ -65,6 +66,7 @@ bool test_set_is_current(const fs::path& test_dir, const sim::FurnitureLibrary& 
   for (const char* f : {"building.json", "connectivity.json"})
     same = same && file_text(tmp / f) == file_text(test_dir / b.id / f);
   fs::remove_all(tmp);
+  toponav::forget_temp_path(tmp);
   return same;
 }
 

@@ -451,7 +451,7 @@ int main(int argc, char** argv) {
   toponav::install_interrupt_handlers();  // Ctrl-C: long commands stop between episodes/frames, writing nothing
   if (argc >= 2 && std::string(argv[1]) == "bench") {
 #ifdef TOPONAV_HAVE_BENCH
-    return cmd_bench(argc - 1, argv + 1);
+    return flush_standard_output(cmd_bench(argc - 1, argv + 1));
 #else
     std::fprintf(stderr, "toponav: bench: this build has no benchmarks (configured with TOPONAV_BUILD_BENCHMARKS=OFF)\n");
     return 2;

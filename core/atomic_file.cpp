@@ -195,7 +195,6 @@ void replace_atomically(const fs::path& source, const fs::path& target_in) {
     throw Error(target.string(), with_reason("cannot replace the old output", errno_text(err)));
   // Two steps: the old output aside, the new one in, and the old one back should that fail.
   const fs::path old = temp_name_beside(target, ".old");
-  register_temp_path(old);
   fs::rename(target, old, ec);
   if (ec) throw Error(target.string(), with_reason("cannot move the old output aside", ec.message()));
   fs::rename(source, target, ec);
@@ -203,10 +202,11 @@ void replace_atomically(const fs::path& source, const fs::path& target_in) {
     const std::string why = ec.message();
     std::error_code ignored;
     fs::rename(old, target, ignored);
-    forget_temp_path(old);
     throw Error(target.string(), with_reason("cannot move the new output into place", why));
   }
   forget_temp_path(source);
+  // only now may a signal's cleanup take the old output (before, it was the only one there is)
+  register_temp_path(old);
   remove_quietly(old);
 }
 

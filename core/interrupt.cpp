@@ -1,5 +1,6 @@
 #include "core/interrupt.h"
 
+#include <fcntl.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -27,8 +28,11 @@ TempSlot g_temps[256];
 std::mutex g_temps_mutex;  // registering and forgetting (never taken in the handler)
 
 /// In the handler: `rm -rf -- PATH…` of every registered path, run by a child once this process
-/// has exited — its other threads may still be writing into those folders until then (fork,
-/// getppid, nanosleep and execve are async-signal-safe; the child runs nothing else).
+/// has exited — its other threads may still be writing into those folders until then. _Fork
+/// (unlike fork, which takes malloc's locks and runs atfork handlers), open, dup2, getppid,
+/// nanosleep and execve are async-signal-safe; the child runs nothing else, with standard input
+/// and output on /dev/null so that `out=$(toponav …)` does not wait for it. Best effort: a
+/// scheduler that kills the whole process group at once (Slurm, systemd) may kill the child too.
 void remove_registered_temps() {
   const char* argv[sizeof g_temps / sizeof g_temps[0] + 4];
   int n = 0;
@@ -38,7 +42,9 @@ void remove_registered_temps() {
   if (n == 3) return;
   argv[n] = nullptr;
   const pid_t parent = getpid();
-  if (fork() == 0) {
+  if (_Fork() == 0) {
+    const int null = open("/dev/null", O_RDWR);
+    if (null >= 0) dup2(null, 0), dup2(null, 1), dup2(null, 2);
     while (getppid() == parent) {
       const timespec pause{0, 2'000'000};
       nanosleep(&pause, nullptr);

@@ -127,7 +127,10 @@ void collect_foreign(const fs::path& dir, const OutputLayout& layout, const std:
     if (d == nullptr) {
       foreign.push_back(prefix + n + (folder ? "/" : ""));
     } else if (folder && d->checks_inside) {
-      collect_foreign(e.path(), d->inside, prefix + n + "/", foreign, ec);
+      // a folder that cannot be listed cannot be shown to hold only toponav's files
+      std::error_code sub;
+      collect_foreign(e.path(), d->inside, prefix + n + "/", foreign, sub);
+      if (sub) foreign.push_back(prefix + n + "/ (cannot list it: " + sub.message() + ")");
     }
   }
 }

@@ -172,7 +172,7 @@ PanoramaSet cached_panorama_set(const fs::path& cache_dir, const std::vector<fs:
     std::error_code ec;
     if (fs::exists(cache_dir, ec) && !fs::is_directory(cache_dir, ec))
       throw sim::Error(cache_dir.string(), "--cache: is a file, not a folder for cached panorama sets");
-    for (fs::path p = cache_dir.parent_path(); !p.empty(); p = p.parent_path()) {
+    for (fs::path p = cache_dir.parent_path(); !p.empty() && p != p.parent_path(); p = p.parent_path()) {
       if (!fs::exists(p, ec)) continue;
       if (!fs::is_directory(p, ec)) throw sim::Error(cache_dir.string(), "--cache: " + p.string() + " is a file, not a folder");
       break;

@@ -52,7 +52,7 @@ std::string flag_problem(const std::string& arg) {
   const std::string v = has_value ? arg.substr(eq + 1) : "";
   if (one_of(name, {"benchmark_list_tests", "benchmark_enable_random_interleaving", "benchmark_report_aggregates_only",
                     "benchmark_display_aggregates_only", "benchmark_counters_tabular"}))
-    return !has_value || one_of(v, {"true", "false"}) ? "" : "takes true or false";
+    return !has_value || one_of(v, {"true", "false", "yes", "no", "on", "off", "1", "0"}) ? "" : "takes true or false";
   if (!has_value || v.empty()) return "needs a value (--" + name + "=VALUE)";
   if (name == "benchmark_filter" || name == "benchmark_out") return "";
   if (name == "benchmark_min_time") return number_in(v, 1e-9, 1e6, false) ? "" : "is not a number of seconds in (0, 1e6]";
@@ -60,7 +60,9 @@ std::string flag_problem(const std::string& arg) {
   if (name == "benchmark_repetitions") return number_in(v, 1, 1e6, true) ? "" : "is not a whole number in 1 .. 1000000";
   if (name == "benchmark_format") return one_of(v, {"console", "json", "csv"}) ? "" : "takes console, json or csv";
   if (name == "benchmark_out_format") return one_of(v, {"json", "console", "csv"}) ? "" : "takes json, console or csv";
-  if (name == "benchmark_color") return one_of(v, {"auto", "true", "false"}) ? "" : "takes auto, true or false";
+  if (name == "benchmark_color")
+    return one_of(v, {"auto", "true", "false", "yes", "no", "on", "off", "1", "0"}) ? "" : "takes auto, true or false";
+  if (name == "benchmark_perf_counters") return "";  // the library checks the counter names
   if (name == "benchmark_time_unit") return one_of(v, {"ns", "us", "ms", "s"}) ? "" : "takes ns, us, ms or s";
   if (name == "benchmark_context") return v.find('=') != std::string::npos ? "" : "takes KEY=VALUE[,KEY=VALUE…]";
   if (name == "v") return number_in(v, 0, 100, true) ? "" : "is not a verbosity in 0 .. 100";

@@ -27,6 +27,7 @@ VideoFile::VideoFile(const fs::path& out, int width, int height, double fps) : o
   } catch (...) {
     std::error_code ec;
     fs::remove(tmp_, ec);  // the destructor does not run for a constructor that throws
+    toponav::forget_temp_path(tmp_);
     throw;
   }
   free_.resize(kQueue);
@@ -44,6 +45,7 @@ VideoFile::~VideoFile() {
     writer_.reset();
     std::error_code ec;
     fs::remove(tmp_, ec);
+    toponav::forget_temp_path(tmp_);
   }
 }
 
