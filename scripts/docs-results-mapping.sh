@@ -11,20 +11,23 @@ B=${TOPONAV:-build/app/toponav}
 T=${1:-out/buildings/test7}
 N=${2:-40}
 M=resources/models
-mkdir -p out/mapping
-sec=out/mapping/section.md
+# its runs and cache live beside the build, not in out/ (which is `demo --out out`'s, and holds
+# only what the demo writes)
+W=${WORK:-build/docs-mapping}
+mkdir -p "$W"
+sec=$W/section.md
 {
   echo "<!-- mapping:begin (written by scripts/docs-results-mapping.sh) -->"
   echo "## Same-room classifier and mapping (issue 6; written by \`scripts/docs-results-mapping.sh\`)"
 } > $sec
 $B eval-localizer --buildings "$T" --weights $M/same_room.tnw --weights $M/same_room.raw.tnw \
-  --weights $M/same_room.none.tnw --cache out/cache --out out/mapping/localizer.json --append-md $sec
-$B episodes --buildings "$T" --task area --count "$N" --seed 0 --out out/mapping/episodes.json
+  --weights $M/same_room.none.tnw --cache "$W/cache" --out $W/localizer.json --append-md $sec
+$B episodes --buildings "$T" --task area --count "$N" --seed 0 --out $W/episodes.json
 runs=()
 for spec in "G,P,M" "G,P~,M" "G,P*,M"; do
-  d="out/mapping/$(echo "$spec" | tr ',*~' '_SN')"
+  d="$W/$(echo "$spec" | tr ',*~' '_SN')"
   rm -rf "$d"
-  $B eval --buildings "$T" --episodes out/mapping/episodes.json --agent "$spec" --max-steps 15 --seed 0 --quiet --out "$d"
+  $B eval --buildings "$T" --episodes $W/episodes.json --agent "$spec" --max-steps 15 --seed 0 --quiet --out "$d"
   runs+=(--results "$d")
 done
 {
@@ -36,7 +39,7 @@ done
   echo "cameras), fused room-type accuracy (% of room nodes; % of cameras) and the single-panorama"
   echo "accuracy without fusion."
 } >> $sec
-$B eval-mapping "${runs[@]}" --out out/mapping/mapping.json --append-md $sec
+$B eval-mapping "${runs[@]}" --out $W/mapping.json --append-md $sec
 echo "<!-- mapping:end -->" >> $sec
 # docs/results.md: replace the section between the markers (or append it).
 scripts/replace-doc-section.py mapping "$sec" docs/results.md
