@@ -442,6 +442,31 @@ TEST(BenchCli, EveryBenchmarkRunsOnceWithTheShippedModels) {
   EXPECT_EQ(r.code, 0) << r.err;
 }
 
+// bench checks Google Benchmark's flags first (found by a hostile-input sweep: a negative
+// repetition count aborted inside the library, a bad choice printed its usage and exited 0,
+// "maybe" read as true, and --benchmark_out replaced a user's file or waited on a FIFO forever).
+// Not a row of docs/reliability.md: builds without benchmarks (the sanitizer build) have no bench.
+TEST(BenchCli, BadFlagsAreOneLineAndAUsersFileIsKept) {
+  if (run("bench --benchmark_list_tests=true").err.find("this build has no benchmarks") != std::string::npos)
+    GTEST_SKIP() << "built without benchmarks";
+  for (const char* flag : {"--benchmark_repetitions=-3", "--benchmark_repetitions=0", "--benchmark_format=xml",
+                           "--benchmark_time_unit=parsec", "--benchmark_list_tests=maybe", "--bogus",
+                           "--benchmark_min_time=0.05s"}) {
+    const CliRun r = run(std::string("bench ") + flag);
+    EXPECT_EQ(r.code, 2) << flag << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_EQ(r.err.rfind(std::string("toponav: ") + flag + ": ", 0), 0u) << r.err;
+  }
+  const fs::path dir = scratch("bench_out");
+  fs::create_directories(dir);
+  std::ofstream(dir / "notes.txt") << "mine";
+  const CliRun r = run("bench --benchmark_filter=nothing --benchmark_out=" + (dir / "notes.txt").string());
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("notes.txt: exists and is not a JSON file"), std::string::npos) << r.err;
+  std::ifstream in(dir / "notes.txt");
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(in)), {}), "mine");
+}
+
 // A flag the parser refuses exits 2 (docs/reliability.md), in one line that names the flag and
 // gives a readable range (CLI::PositiveNumber printed "0.000000 to 17976931348623157…"), and a
 // NaN share is refused rather than read as "use the default".

@@ -62,14 +62,6 @@ std::vector<Row> flag_rows() {
          return "render --trace " + s(f.trace) + " --out " + s(D / "out");
        },
        "out/frame_1_notes.png"},
-      {"`bench --benchmark_repetitions=-3` (aborted in Google Benchmark)", "--benchmark_repetitions=-3: is not a whole number in 1 .. 1000000",
-       [=](const fs::path& D) { return std::string("bench --benchmark_repetitions=-3"); }},
-      {"`bench --benchmark_out` onto a user's notes (they were replaced by the report)", "notes.txt: exists and is not a JSON file",
-       [=](const fs::path& D) {
-         write(D / "notes.txt", "mine");
-         return "bench --benchmark_filter=nothing --benchmark_out=" + s(D / "notes.txt");
-       },
-       "notes.txt"},
       {"`eval-localizer --cache` a file (it rendered every panorama first)", "afile.txt: --cache: is a file, not a folder for cached panorama sets",
        [=](const fs::path& D) {
          write(D / "afile.txt", "notes");
