@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "app/debugger/episode_video.h"
 #include "core/interrupt.h"
 #include "app/commands.h"
 #include "ui/image_output.h"
@@ -83,7 +84,7 @@ int cmd_demo(const DemoArgs& a) {
       OutputEntry::folder_of("demo", {OutputEntry::folder_of(
                                          "*", {OutputEntry::file("trace.json", OutputKind::kTrace),
                                                OutputEntry::file("*.png", OutputKind::kPng),
-                                               OutputEntry::folder_of("frames", {OutputEntry::file("frame_+([0-9]).png", OutputKind::kPng)}),
+                                               OutputEntry::folder_of("frames", {kFrameFile}),
                                                OutputEntry::file("episode.mp4", OutputKind::kMp4)})})};
   const fs::path root = toponav::check_output_folder(a.out, layout, a.force);
   toponav::allow_reading_output(root);  // the demo reuses what it wrote there before

@@ -30,7 +30,7 @@ constexpr double kVideoFps = 2.0;  //!< one frame per step, two steps per second
 
 /// What each form writes into its --out: frames of one trace, or one video per episode.
 /// Narrow on purpose: a folder of the user's own videos (any "*.mp4") is not toponav's to replace.
-const toponav::OutputLayout kFramesLayout{toponav::OutputEntry::file("frame_+([0-9]).png", toponav::OutputKind::kPng)};
+const toponav::OutputLayout kFramesLayout{kFrameFile};
 const toponav::OutputLayout kVideosLayout{toponav::OutputEntry::file("*_+([0-9]).mp4", toponav::OutputKind::kMp4)};  //!< <path_id>_<k>.mp4
 
 /// Whether `file` lies inside `folder` (after resolving symlinks and "..").

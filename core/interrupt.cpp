@@ -33,26 +33,42 @@ std::mutex g_temps_mutex;  // registering and forgetting (never taken in the han
 /// nanosleep and execve are async-signal-safe; the child runs nothing else, with standard input
 /// and output on /dev/null so that `out=$(toponav …)` does not wait for it. Best effort: a
 /// scheduler that kills the whole process group at once (Slurm, systemd) may kill the child too.
+/// Whether `path` (a slot's bytes, as the child sees them) names a toponav temp: an absolute path
+/// whose last part is hidden and holds ".tmp" — so a slot torn by a concurrent reuse never hands
+/// `rm` anything else (plain loops: the string functions are not all async-signal-safe).
+bool looks_like_temp(const char* path) {
+  if (path[0] != '/') return false;
+  const char* name = path;
+  for (const char* c = path; *c; ++c)
+    if (*c == '/') name = c + 1;
+  if (name[0] != '.') return false;
+  for (const char* c = name; c[0] && c[1] && c[2] && c[3]; ++c)
+    if (c[0] == '.' && c[1] == 't' && c[2] == 'm' && c[3] == 'p') return true;
+  return false;
+}
+
 void remove_registered_temps() {
+  const pid_t parent = getpid();
+  if (_Fork() != 0) return;
+  // the child: its copy of the slots is the parent's at the moment of the fork
   const char* argv[sizeof g_temps / sizeof g_temps[0] + 4];
   int n = 0;
   argv[n++] = "rm", argv[n++] = "-rf", argv[n++] = "--";
-  for (TempSlot& s : g_temps)
-    if (s.state.load() == kReady) argv[n++] = s.path;
-  if (n == 3) return;
-  argv[n] = nullptr;
-  const pid_t parent = getpid();
-  if (_Fork() == 0) {
-    const int null = open("/dev/null", O_RDWR);
-    if (null >= 0) dup2(null, 0), dup2(null, 1), dup2(null, 2);
-    while (getppid() == parent) {
-      const timespec pause{0, 2'000'000};
-      nanosleep(&pause, nullptr);
-    }
-    char* const envp[] = {nullptr};
-    execve("/bin/rm", const_cast<char* const*>(argv), envp);
-    _exit(127);
+  for (TempSlot& s : g_temps) {
+    s.path[sizeof s.path - 1] = '\0';
+    if (s.state.load() == kReady && looks_like_temp(s.path)) argv[n++] = s.path;
   }
+  if (n == 3) _exit(0);
+  argv[n] = nullptr;
+  const int null = open("/dev/null", O_RDWR);
+  if (null >= 0) dup2(null, 0), dup2(null, 1), dup2(null, 2);
+  while (getppid() == parent) {
+    const timespec pause{0, 2'000'000};
+    nanosleep(&pause, nullptr);
+  }
+  char* const envp[] = {nullptr};
+  execve("/bin/rm", const_cast<char* const*>(argv), envp);
+  _exit(127);
 }
 
 extern "C" void on_signal(int) {

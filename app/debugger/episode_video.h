@@ -14,8 +14,13 @@
 #include <vector>
 
 #include "app/debugger/trace_frames.h"
+#include "core/output_path.h"
 
 namespace toponav::app {
+
+/// @brief A frame as render writes it into its folder ("frame_%04d.png", more digits past 9999):
+/// what an existing frames folder may hold to count as toponav's (core/output_path.h).
+inline const toponav::OutputEntry kFrameFile = toponav::OutputEntry::file("frame_+([0-9]).png", toponav::OutputKind::kPng);
 
 class H264Encoder;
 
