@@ -1,6 +1,7 @@
 // toponav: one executable, subcommands wired to app/commands.h. CLI11 is included only here.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "core/atomic_file.h"
 #include "core/output_path.h"
 #include "core/interrupt.h"
 #include "models/allocator.h"
@@ -59,6 +61,48 @@ CLI::Validator finite_in(double lo, double hi) {
         return {};
       },
       "FINITE in [" + CLI::detail::to_string(lo) + " - " + CLI::detail::to_string(hi) + "]");
+}
+
+/// Options of a subcommand that only some of its variants (its positional `what`: `train
+/// perception`, `experiment ablation`) read. CLI11 declares one option set per subcommand, so
+/// `train markov --lr 0.1` and `experiment ablation --max-steps 3` were accepted and ignored; an
+/// option given to a variant that does not read it is a usage error now.
+struct VariantOptions {
+  CLI::App* cli = nullptr;
+  const std::string* what = nullptr;  //!< the variant the parse chose
+  std::vector<std::pair<std::string, std::vector<std::string>>> only;  //!< option → the variants that read it
+};
+std::vector<VariantOptions>& variant_options() {
+  static std::vector<VariantOptions> v;
+  return v;
+}
+/// Registers, for subcommand `cli` whose variant lands in `what`: each group's options are read by
+/// the group's variants only. Options not named are read by every variant.
+void only_for(CLI::App* cli, const std::string& what,
+              const std::vector<std::pair<std::vector<std::string>, std::vector<std::string>>>& groups) {
+  VariantOptions v{cli, &what, {}};
+  for (const auto& [variants, options] : groups)
+    for (const std::string& o : options) {
+      cli->get_option(o);  // throws at start-up for a name that is not an option: a typo here fails every run
+      v.only.emplace_back(o, variants);
+    }
+  variant_options().push_back(std::move(v));
+}
+/// "train markov: --lr is an option of train perception only", or "" when every option given is read.
+std::string misused_variant_option() {
+  for (const VariantOptions& v : variant_options()) {
+    if (!*v.cli) continue;
+    for (const auto& [name, variants] : v.only) {
+      if (v.cli->get_option(name)->count() == 0 || std::find(variants.begin(), variants.end(), *v.what) != variants.end())
+        continue;
+      std::string list;
+      for (size_t i = 0; i < variants.size(); ++i)
+        list += (i == 0 ? "" : i + 1 == variants.size() ? " and " : ", ") + variants[i];
+      return v.cli->get_name() + " " + *v.what + ": " + name + " is an option of " + v.cli->get_name() + " " + list +
+             " only";
+    }
+  }
+  return "";
 }
 
 /// A subcommand: the CLI11 node its flags hang on and what runs it.
@@ -205,7 +249,7 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
   di->add_option("results_a", df.a, "RESULTS_A")->required();
   di->add_option("results_b", df.b, "RESULTS_B")->required();
 
-  auto* ex = app.add_subcommand("experiment", "the paper's experiments as one command each: ablation (DIR/table.json, table.md, runs/, stop_confusion/)");
+  auto* ex = app.add_subcommand("experiment", "the paper's experiments as one command each: ablation (DIR/table.json, table.md, runs/, stop_confusion/), area-goal-rooms (DIR/table.json, table.md, models/)");
   ExperimentArgs& xa = command<ExperimentArgs>(table, ex, cmd_experiment);
   ex->add_option("what", xa.what, "ablation | area-goal-rooms")->required()->check(CLI::IsMember({"ablation", "area-goal-rooms"}));
   ex->add_option("--buildings", xa.buildings, "ablation: folder of building folders");
@@ -226,12 +270,17 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
   ex->add_flag("--residual", xa.residual,
                "area-goal-rooms: each learned row's net corrects rule_dfs_prior's scores (logits = a * rule + net)");
   ex->add_option("--navigator", xa.navigator, "ablation: navigator weights for every row, '' for the shipped pair, or 'heuristic' (default)");
-  ex->add_option("--predictor", xa.predictor, "G's weights for every row (as eval); area-goal-rooms: instead of training one");
+  ex->add_option("--predictor", xa.predictor, "G for every row: ablation as eval (weights, markov or a FILE.json table); area-goal-rooms: CGGN weights instead of training one (read only when a row has G)");
   ex->add_option("--seed", xa.seed, "seed")->check(seed_value());
   ex->add_option("--threads", xa.threads, "threads (0 = all cores)")->check(CLI::Range(0, 64));
   ex->add_option("--out", xa.out, "DIR")->required();
   ex->add_flag("--force", xa.force, "replace --out even when it holds files toponav did not write");
   ex->add_flag("--quiet", xa.quiet, "no progress");
+  only_for(ex, xa.what,
+           {{{"ablation"}, {"--buildings", "--episodes", "--navigator"}},
+            {{"area-goal-rooms"},
+             {"--train", "--eval", "--max-steps", "--rows", "--epochs", "--improve", "--improve-lr", "--improve-temperature",
+              "--train-episodes", "--residual", "--map-rule", "--predictor-iterations"}}});
 
   auto* pa = app.add_subcommand("parse", "the goal an instruction names (room code and object class) as JSON");
   ParseArgs& pr = command<ParseArgs>(table, pa, cmd_parse);
@@ -249,7 +298,7 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
   t->add_option("--seed", tr.seed, "seed")->check(seed_value());
   {  // perception (the room classifier); docs/perception.md
     auto& tp = tr.perception;
-    t->add_option("--epochs", tp.epochs, "perception, view: epochs (default 14, view 30)")->check(CLI::Range(1, std::numeric_limits<int>::max()))->each([&tp](const std::string&) { tp.epochs_given = true; });
+    t->add_option("--epochs", tp.epochs, "perception, view, navigator: epochs (default 14, view 30, navigator 4)")->check(CLI::Range(1, std::numeric_limits<int>::max()))->each([&tp](const std::string&) { tp.epochs_given = true; });
     t->add_option("--size", tp.size, "perception: input WIDTHxHEIGHT dividing --render-size (default 128x64)");
     t->add_option("--render-size", tp.render_size,
                   "perception: panoramas rendered at WIDTHxHEIGHT, then box-filtered to --size; every user of the weights renders so "
@@ -267,8 +316,8 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
     t->add_option("--eval-buildings", tp.eval_buildings, "perception: score on these buildings after training");
     t->add_option("--report", tp.report, "perception: JSON with settings, times and scores");
     t->add_option("--cache", tp.cache, "perception, localizer, view: folder caching rendered panorama sets");
-    t->add_option("--threads", tp.threads, "perception, view, predictor: threads for rendering and training")->check(CLI::Range(1, 64));
-    t->add_flag("--quiet", tp.quiet, "perception, view, predictor: no progress");
+    t->add_option("--threads", tp.threads, "perception, view, predictor, navigator: threads for rendering, training and rollouts")->check(CLI::Range(1, 64));
+    t->add_flag("--quiet", tp.quiet, "perception, view, predictor, navigator: no progress");
   }
 
   t->add_option("--pose", tr.pose, "localizer: pose input none | raw | fourier (default fourier, L = 5)")
@@ -294,7 +343,7 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
     t->add_option("--level", tn.level, "navigator: viewpoint (default) | room")->check(CLI::IsMember({"viewpoint", "room"}));
     t->add_option("--count", tn.count, "navigator, viewpoint level: area episodes generated on --buildings (default 1000)")->check(CLI::Range(1, 1000000));
     t->add_option("--max-steps", tn.max_steps, "navigator: steps per training episode (default 15)")->check(CLI::Range(1, 1000));
-    t->add_option("--predictor", tn.predictor, "navigator: G's CGGN weights (default resources/models/predictor.tnw)");
+    t->add_option("--predictor", tn.predictor, "navigator: G as eval's --predictor (weights, markov or a FILE.json table; default resources/models/predictor.tnw)");
   }
   {  // predictor (the CGGN); docs/prediction.md
     auto& tp = tr.predictor;
@@ -310,6 +359,21 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
     t->add_option("--lr-final", tp.lr_final, "predictor: last step size as a share of the first, by a cosine (default 1: constant, the paper's)")->check(finite_in(1e-6, 1.0));
     t->add_option("--soft-share", tp.soft_share, "predictor: share of samples with noisy room distributions (default 0.5)")->check(finite_in(0.0, 1.0));
   }
+  only_for(t, tr.what,  // audited against what each variant's code reads (app/cmd_train*.cpp and the rest)
+           {{{"perception", "localizer", "view", "predictor", "navigator"}, {"--seed"}},
+            {{"perception", "view", "navigator"}, {"--epochs"}},
+            {{"perception"},
+             {"--size", "--render-size", "--loss", "--gamma", "--width", "--stem-stride", "--batch", "--lr",
+              "--class-weight-power", "--classes", "--curve", "--eval-buildings", "--report"}},
+            {{"perception", "localizer", "view"}, {"--cache"}},
+            {{"perception", "view", "predictor", "navigator"}, {"--threads", "--quiet"}},
+            {{"localizer"}, {"--pose", "--appearance", "--variants"}},
+            {{"localizer", "view"}, {"--classifier"}},
+            {{"view"}, {"--calibrate", "--fine", "--target"}},
+            {{"navigator"}, {"--agent", "--level", "--residual", "--max-steps", "--count", "--predictor"}},
+            {{"predictor"},
+             {"--val", "--iterations", "--hidden", "--layers", "--mixtures", "--nodes", "--nearest-share",
+              "--shortest-share", "--soft-share", "--weight-decay", "--lr-final"}}});
 
   auto* epr = app.add_subcommand("eval-predictor", "graph prediction scores of the CGGN and the type-Markov chain on the same samples");
   EvalPredictorArgs& evr = command<EvalPredictorArgs>(table, epr, cmd_eval_predictor);
@@ -479,6 +543,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "toponav: %s (--help lists the options)\n", e.what());
     return 2;  // a usage error, whichever of CLI11's codes (101 ..) it carries (docs/reliability.md)
   }
+  if (const std::string misused = misused_variant_option(); !misused.empty()) {
+    std::fprintf(stderr, "toponav: %s (--help lists the options)\n", misused.c_str());
+    return 2;
+  }
   if (const std::string empty = empty_value(app); !empty.empty()) {
     std::fprintf(stderr, "toponav: %s: is empty (give it a value, or leave it out for its default)\n", empty.c_str());
     return 2;
@@ -491,14 +559,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "toponav: %s\n", e.what());
     return 130;
   } catch (const std::filesystem::filesystem_error& e) {  // "PATH: problem", as every other error
-    const std::string where = e.path1().empty() ? std::string("filesystem") : e.path1().string();
+    const std::string where = e.path1().empty() ? std::string("filesystem") : toponav::with_final_paths(e.path1().string());
     std::fprintf(stderr, "toponav: %s: %s\n", where.c_str(), e.code().message().c_str());
     return 1;
   } catch (const std::bad_alloc&) {  // "std::bad_alloc" says nothing a user can act on
     std::fprintf(stderr, "toponav: out of memory: the command needs more than this machine gives it (a size option such as --hidden, --size or --count may be too large)\n");
     return 1;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "toponav: %s\n", e.what());
+  } catch (const std::exception& e) {  // an error inside a staging folder names the output it stood for
+    std::fprintf(stderr, "toponav: %s\n", toponav::with_final_paths(e.what()).c_str());
     return 1;
   }
   return 0;

@@ -184,6 +184,12 @@ std::vector<Row> flag_rows() {
        }},
       {"`plot --buildings` a file (exit 0 with a warning)", "--buildings: not a folder of buildings",
        [=](const fs::path& D) { return "plot --results " + s(f.results) + " --buildings " + s(f.episodes) + " --out " + s(D / "out"); }},
+      {"`train markov --lr 0.1` (an option of another variant, accepted and ignored)", "train markov: --lr is an option of train perception only",
+       [=](const fs::path& D) { return "train markov --buildings " + s(f.buildings) + " --lr 0.1 --out " + s(D / "out" / "t.json"); }},
+      {"`experiment ablation --max-steps 3` (ignored: a row's steps are 15 or 50)", "experiment ablation: --max-steps is an option of experiment area-goal-rooms only",
+       [=](const fs::path& D) {
+         return "experiment ablation --buildings " + s(f.buildings) + " --episodes " + s(f.episodes) + " --max-steps 3 --out " + s(D / "out");
+       }},
   };
 }
 
