@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <streambuf>
+#include <vector>
+#include <zlib.h>
 
 #include "core/atomic_file.h"
 #include "engine/room_classifier_input.h"
@@ -103,7 +106,49 @@ bool get_string(std::ifstream& f, std::string& s) {
 
 constexpr uint32_t kCacheMagic = 0x54455350;  // "PSET"
 
+/// Passes writes on to `out` and keeps the CRC-32 (zlib) of every byte written.
+class CrcWriter final : public std::streambuf {
+ public:
+  explicit CrcWriter(std::streambuf* out) : out_(out) {}
+  uint32_t crc() const { return static_cast<uint32_t>(crc_); }
+
+ protected:
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    crc_ = crc32(crc_, reinterpret_cast<const Bytef*>(s), static_cast<uInt>(n));
+    return out_->sputn(s, n);
+  }
+  int_type overflow(int_type c) override {
+    if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
+    const char ch = traits_type::to_char_type(c);
+    return xsputn(&ch, 1) == 1 ? c : traits_type::eof();
+  }
+
+ private:
+  std::streambuf* out_;
+  uLong crc_ = crc32(0L, Z_NULL, 0);
+};
+
+/// The file ends with the CRC-32 of every byte before it: true when it matches (a flipped byte
+/// anywhere in the set is caught, not only a truncation). One pass in 1 MiB blocks.
+bool crc_matches(const fs::path& file) {
+  std::ifstream f(file, std::ios::binary);
+  std::error_code ec;
+  const auto size = fs::file_size(file, ec);
+  if (!f || ec || size < 4) return false;
+  uLong crc = crc32(0L, Z_NULL, 0);
+  std::vector<char> block(1 << 20);
+  for (uintmax_t left = size - 4; left > 0;) {
+    const auto n = static_cast<std::streamsize>(std::min<uintmax_t>(left, block.size()));
+    if (!f.read(block.data(), n)) return false;
+    crc = crc32(crc, reinterpret_cast<const Bytef*>(block.data()), static_cast<uInt>(n));
+    left -= static_cast<uintmax_t>(n);
+  }
+  uint32_t stored = 0;
+  return get(f, stored) && stored == static_cast<uint32_t>(crc);
+}
+
 bool read_cache(const fs::path& file, const std::string& key, PanoramaSet& set) {
+  if (!crc_matches(file)) return false;
   std::ifstream f(file, std::ios::binary);
   uint32_t magic = 0, n_sets = 0, n = 0, n_b = 0, n_drop = 0;
   std::string k;
@@ -139,7 +184,9 @@ bool read_cache(const fs::path& file, const std::string& key, PanoramaSet& set) 
 }
 
 void write_cache(const fs::path& file, const std::string& key, const PanoramaSet& set) {
-  const auto write = [&](std::ostream& f) {
+  const auto write = [&](std::ostream& file_stream) {
+    CrcWriter crc(file_stream.rdbuf());
+    std::ostream f(&crc);
     put(f, kCacheMagic);
     put_string(f, key);
     put(f, static_cast<uint32_t>(set.building_ids.size()));
@@ -155,6 +202,9 @@ void write_cache(const fs::path& file, const std::string& key, const PanoramaSet
       f.write(reinterpret_cast<const char*>(s.sums.data()), static_cast<std::streamsize>(s.sums.size() * sizeof(uint16_t)));
     }
     put(f, kCacheMagic);
+    f.flush();
+    if (!f) file_stream.setstate(std::ios::badbit);  // a failed write through the CRC is the file's failure
+    put(file_stream, crc.crc());
   };
   try {
     toponav::write_stream_atomically(file, write);
@@ -178,7 +228,7 @@ PanoramaSet cached_panorama_set(const fs::path& cache_dir, const std::vector<fs:
       break;
     }
   }
-  std::string key = "v1 ";
+  std::string key = "v2 ";  // v2: the file ends with a CRC-32
   key += std::to_string(config.render_width) + "x" + std::to_string(config.render_height) + " " + config.classes + " sizes";
   for (const auto& [w, h] : config.sizes) key += " " + std::to_string(w) + "x" + std::to_string(h);
   for (const fs::path& b : buildings) {

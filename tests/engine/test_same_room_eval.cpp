@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include "engine/perception.h"
+#include "engine/room_classifier_data.h"
 #include "engine/same_room_eval.h"
 #include "engine/view_data.h"
 #include "engine/view_features.h"
@@ -168,4 +170,36 @@ TEST(ViewData, FineRowsAndConeTargets) {
     total += w;
   }
   for (size_t k = 0; k < want.size(); ++k) EXPECT_NEAR(v.set.targets.mat()(0, static_cast<int>(k)), want[k] / total, 1e-5) << k;
+}
+
+// engine/room_classifier_data: a cached panorama set is trusted only when its CRC-32 matches. A
+// byte flipped in the middle of the image sums (same size, same key) used to be read as data.
+TEST(PanoramaSetCache, AFlippedByteIsRenderedAgainNotRead) {
+  const fs::path dir = fs::path(TOPONAV_TEST_OUTPUT) / "panorama_set_cache";
+  fs::remove_all(dir);
+  ASSERT_EQ(test::run_toponav("panorama_set_cache", "gen --split train --count 1 --seed 0 --quiet --out " + (dir / "b").string()).code, 0);
+  const std::vector<fs::path> dirs = sim::list_building_folders(dir / "b");
+  const engine::PanoramaSetConfig pc = tiny_set_config();
+  const engine::PanoramaSet fresh = engine::cached_panorama_set(dir / "cache", dirs, pc);
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir / "cache")) files.push_back(e.path());
+  ASSERT_EQ(files.size(), 1u);
+  const auto size = fs::file_size(files[0]);
+  ASSERT_GT(size, 1000u);
+  EXPECT_EQ(engine::cached_panorama_set(dir / "cache", dirs, pc).images[0].sums, fresh.images[0].sums);  // read back
+  {  // flip one byte of the image sums, three quarters into the file
+    std::fstream f(files[0], std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(static_cast<std::streamoff>(size * 3 / 4));
+    char c = 0;
+    f.read(&c, 1);
+    f.seekp(static_cast<std::streamoff>(size * 3 / 4));
+    c = static_cast<char>(c ^ 0x5a);
+    f.write(&c, 1);
+  }
+  testing::internal::CaptureStderr();
+  const engine::PanoramaSet again = engine::cached_panorama_set(dir / "cache", dirs, pc);
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("unreadable; rendering again"), std::string::npos) << err;
+  EXPECT_EQ(again.images[0].sums, fresh.images[0].sums);  // rendered again, not the flipped byte
+  EXPECT_EQ(again.images[0].labels, fresh.images[0].labels);
 }
