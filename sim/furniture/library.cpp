@@ -33,6 +33,18 @@ FurnitureLibrary FurnitureLibrary::from_cache(FurnitureTable table, const fs::pa
   if (fs::exists(dir / "index.json")) {
     index = read_furniture_cache_index(dir);
   } else {
+    // Before the progress line: a root that can never hold the cache is the error, not a late
+    // "cannot create" after it.
+    std::error_code ec;
+    for (fs::path p = dir; !p.empty(); p = p.parent_path()) {
+      if (fs::exists(p, ec)) {
+        if (!fs::is_directory(p, ec))
+          throw Error(cache_root.string(), "furniture cache root (TOPONAV_FURNITURE_CACHE): " + p.string() +
+                                               " is a file, not a folder");
+        break;
+      }
+      if (p == p.parent_path()) break;
+    }
     std::fprintf(stderr, "toponav: building the furniture cache %s (once) ...\n", dir.string().c_str());
     const auto t0 = std::chrono::steady_clock::now();
     index = build_furniture_cache(cfg);

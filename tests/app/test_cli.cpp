@@ -100,6 +100,23 @@ TEST(Cli, AnInterruptedGenLeavesNoStagingFolder) {
   EXPECT_EQ(left, (std::vector<std::string>{"err.txt", "rc.txt", "seen.txt"}));
 }
 
+// TOPONAV_FURNITURE_CACHE naming a file: gen printed "building the furniture cache … (once) ..."
+// and then failed on "…/textures: cannot create"; now the one line is the reason, before any work.
+TEST(Cli, AFurnitureCacheRootThatIsAFileIsOneLineBeforeAnyProgress) {
+  const fs::path dir = scratch("furniture_cache_file");
+  fs::create_directories(dir);
+  std::ofstream(dir / "cache") << "keep me";
+  const CliRun r = toponav::test::run_toponav("cli", "gen --split val --count 1 --out " + (dir / "b").string(),
+                                              "TOPONAV_FURNITURE_CACHE=" + (dir / "cache").string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find((dir / "cache").string() + ": furniture cache root (TOPONAV_FURNITURE_CACHE): "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("is a file, not a folder"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "b"));
+  std::ifstream in(dir / "cache");
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(in)), {}), "keep me");
+}
+
 TEST(Cli, GenOntoAFileFailsAndWritesNothing) {
   const fs::path file = scratch("a_file");
   std::ofstream(file) << "keep me";
