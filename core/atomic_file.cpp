@@ -7,9 +7,12 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <mutex>
 #include <random>
 #include <regex>
 #include <system_error>
+#include <utility>
+#include <vector>
 
 #include "core/error.h"
 #include "core/interrupt.h"
@@ -210,8 +213,32 @@ void replace_atomically(const fs::path& source, const fs::path& target_in) {
   remove_quietly(old);
 }
 
+namespace {
+struct StagingNames {
+  std::mutex lock;
+  std::vector<std::pair<std::string, std::string>> staging_to_final;  // never shrinks: a few per run
+};
+StagingNames& staging_names() {
+  static StagingNames n;
+  return n;
+}
+}  // namespace
+
 StagingDir::StagingDir(const fs::path& final_dir)
-    : final_(through_link(without_trailing_slash(final_dir))), path_(make_temp_dir_beside(final_)) {}
+    : final_(through_link(without_trailing_slash(final_dir))), path_(make_temp_dir_beside(final_)) {
+  StagingNames& n = staging_names();
+  const std::lock_guard<std::mutex> hold(n.lock);
+  n.staging_to_final.emplace_back(path_.string(), without_trailing_slash(final_dir).string());
+}
+
+std::string with_final_paths(std::string message) {
+  StagingNames& n = staging_names();
+  const std::lock_guard<std::mutex> hold(n.lock);
+  for (const auto& [staging, final_path] : n.staging_to_final)
+    for (size_t at = message.find(staging); at != std::string::npos; at = message.find(staging, at + final_path.size()))
+      message.replace(at, staging.size(), final_path);
+  return message;
+}
 
 StagingDir::~StagingDir() {
   if (!committed_) remove_quietly(path_);

@@ -79,4 +79,10 @@ class StagingDir {
   bool committed_ = false;
 };
 
+/// @brief `message` with every staging folder this process made (StagingDir) named by the output it
+/// stood for: an error deep inside a command — a full disk under one frame of `render --out DIR` —
+/// names DIR/frame_0003.png, the path the user gave, not a hidden staging folder that is gone by the
+/// time the message prints. main applies it to every error it prints.
+std::string with_final_paths(std::string message);
+
 }  // namespace toponav

@@ -5,12 +5,15 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
 #include <opencv2/videoio.hpp>
+#include <string>
 #include <sys/wait.h>
+#include <vector>
 
 #include "app/debugger/live_session.h"
 #include "app/resources.h"
@@ -177,6 +180,30 @@ TEST(RenderCli, OnePngPerStepAndAVideoOfOneFramePerStep) {
   // a step past the end is a one-line error and writes nothing
   EXPECT_NE(run("render --trace " + w.trace_of(0).string() + " --step 99 --out " + (one / "x").string()), 0);
   EXPECT_FALSE(fs::exists(one / "x"));
+}
+
+// A write that fails under the staging folder (a full disk; here the file-size limit, with
+// SIGXFSZ ignored so the write returns EFBIG as a full disk returns ENOSPC) used to name the hidden
+// staging folder, gone by the time the message printed; it names the --out the user gave.
+TEST(RenderCli, AWriteThatFailsNamesTheOutputNotTheStagingFolder) {
+  const World& w = world();
+  const fs::path dir = test::test_output_dir() / "full_disk";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string cmd = "bash -c \"trap '' XFSZ; ulimit -f 50; exec " + std::string(TOPONAV_BINARY) + " render --trace " +
+                          w.trace_of(0).string() + " --out " + (dir / "frames").string() + "\" > /dev/null 2> " +
+                          (dir / "err.txt").string();
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  std::ifstream f(dir / "err.txt");
+  const std::string err((std::istreambuf_iterator<char>(f)), {});
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_EQ(err.rfind("toponav: " + (dir / "frames" / "frame_0000.png").string() + ": ", 0), 0u) << err;
+  EXPECT_EQ(err.find(".tmp"), std::string::npos) << err;
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(dir)) left.push_back(e.path().filename().string());
+  EXPECT_EQ(left, std::vector<std::string>{"err.txt"});  // no frames folder, no staging folder
 }
 
 TEST(RenderCli, ResultsFilterRendersOneVideoPerTaggedEpisode) {
