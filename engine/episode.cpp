@@ -154,6 +154,7 @@ std::vector<Episode> load_episodes(const fs::path& file) {
     throw sim::Error(file.string(), "malformed JSON: " + sim::json_problem(ex));
   }
   if (!j.is_array()) throw sim::Error(file.string(), "is not a JSON array of episodes");
+  if (j.empty()) throw sim::Error(file.string(), "holds no episodes (an empty array)");  // it scored "SR 0.0" over nothing
   std::vector<Episode> out;
   out.reserve(j.size());
   std::set<std::string> seen_ids, seen_path_ids;

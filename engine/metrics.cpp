@@ -1,6 +1,7 @@
 #include "engine/metrics.h"
 
 #include <algorithm>
+#include <limits>
 #include <set>
 #include <stdexcept>
 
@@ -200,6 +201,8 @@ Metrics aggregate(const std::vector<Outcome>& outcomes) {
     m.rgs *= 100.0 / n;
     m.rgspl *= 100.0 / n;
     m.nav_error /= n;
+  } else {  // an empty shard: nothing was scored, and 0 would read as "every entry failed"
+    m.sr = m.osr = m.spl = m.spl_nearest = m.rgs = m.rgspl = m.nav_error = std::numeric_limits<double>::quiet_NaN();
   }
   if (failed > 0) {
     m.wrong_room_rate = 100.0 * wrong_room / failed;

@@ -116,7 +116,8 @@ struct Metrics {
 };
 
 /// @brief SR, OSR, SPL, spl_nearest, RGS, RGSPL, nav error (means over the entries), the
-/// wrong-room rates (over the failed entries), stop confusion and tag counts.
+/// wrong-room rates (over the failed entries), stop confusion and tag counts. Without entries (an
+/// empty shard) the means are NaN — a mean of nothing, written null — not 0.
 Metrics aggregate(const std::vector<Outcome>& outcomes);
 
 /// @brief One SPL term S·ℓ/max(ℓ, p): 0 on failure, 1 when ℓ = p = 0.

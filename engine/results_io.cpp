@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -207,14 +208,15 @@ void save_metrics(const Metrics& m, const std::map<std::string, std::string>& sl
   json confusion = json::object();
   for (const auto& [goal, row] : m.stop_confusion)
     for (const auto& [stop, count] : row) confusion[code_string(goal)][code_string(stop)] = count;
+  auto mean_json = [](double v) { return std::isnan(v) ? json() : json(v); };  // null: a mean over no entries
   const json j = {
       {"episodes", m.episodes},
-      {"sr", m.sr},
-      {"osr", m.osr},
-      {"spl", m.spl},
-      {"spl_nearest", m.spl_nearest},
-      {"rgs", m.rgs},
-      {"rgspl", m.rgspl},
+      {"sr", mean_json(m.sr)},
+      {"osr", mean_json(m.osr)},
+      {"spl", mean_json(m.spl)},
+      {"spl_nearest", mean_json(m.spl_nearest)},
+      {"rgs", mean_json(m.rgs)},
+      {"rgspl", mean_json(m.rgspl)},
       {"nav_error", distance_json(m.nav_error)},
       {"wrong_room_rate", m.wrong_room_rate},
       {"wrong_room_stop_rate", m.wrong_room_stop_rate},
@@ -233,12 +235,15 @@ MetricsFile load_metrics(const fs::path& file) {
   MetricsFile out;
   Metrics& m = out.metrics;
   m.episodes = f.integer("episodes");
-  m.sr = f.number("sr");
-  m.osr = f.number("osr");
-  m.spl = f.number("spl");
-  m.spl_nearest = f.number("spl_nearest");
-  m.rgs = f.number("rgs");
-  m.rgspl = f.number("rgspl");
+  auto mean = [&](const char* key) {  // null only for a run of no entries (an empty shard)
+    return m.episodes == 0 && f.at(key).is_null() ? std::numeric_limits<double>::quiet_NaN() : f.number(key);
+  };
+  m.sr = mean("sr");
+  m.osr = mean("osr");
+  m.spl = mean("spl");
+  m.spl_nearest = mean("spl_nearest");
+  m.rgs = mean("rgs");
+  m.rgspl = mean("rgspl");
   m.nav_error = f.distance("nav_error");
   m.wrong_room_rate = f.number("wrong_room_rate");
   m.wrong_room_stop_rate = f.number("wrong_room_stop_rate");

@@ -119,6 +119,8 @@ void draw_episode_browser_panel(const EpisodeList& list, UiState& ui, const Pane
     const engine::Metrics& b = *list.metrics_b;
     ImGui::Text("A: %d  SR %.1f  SPL %.1f  wrong-stop %.1f%%", m.episodes, m.sr, m.spl, m.wrong_room_stop_rate);
     ImGui::Text("B: %d  SR %.1f  SPL %.1f  wrong-stop %.1f%%", b.episodes, b.sr, b.spl, b.wrong_room_stop_rate);
+  } else if (m.episodes == 0) {  // an empty shard: no means to show
+    ImGui::TextUnformatted("0 episodes (an empty shard): nothing scored");
   } else {
     ImGui::Text("%d episodes  SR %.1f  OSR %.1f  SPL %.1f", m.episodes, m.sr, m.osr, m.spl);
     ImGui::Text("wrong-room stops: %.1f%% of failures", m.wrong_room_stop_rate);

@@ -174,6 +174,7 @@ TEST(Episodes, BadFilesGiveOneLineErrorsNamingTheFile) {
   const std::string ok_tail = R"("path": ["v0"], "heading": 0.5, "instructions": ["Go to the kitchen"])";
   expect_one_line_error(f, "[{\"scan\": \"b\", ", "malformed JSON");
   expect_one_line_error(f, "{}", "not a JSON array");
+  expect_one_line_error(f, "[]", "holds no episodes");  // eval ran it and printed "SR 0.0"
   expect_one_line_error(f, "[3]", "not an object");
   expect_one_line_error(f, "[{\"path_id\": 1, " + ok_tail + "}]", "lacks 'scan'");
   expect_one_line_error(f, "[{\"scan\": \"b\", " + ok_tail + "}]", "lacks 'path_id'");

@@ -2,12 +2,14 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <atomic>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <set>
 
 #include "app/commands.h"
@@ -283,6 +285,43 @@ TEST(EvalShards, ShardsParseAndCoverTheEntriesOnce) {
       }
       EXPECT_EQ(expect, entries);
     }
+}
+
+// More shards than entries: the empty ones scored "SR 0.0" over 0 episodes, which reads as every
+// entry failed. A mean over no entries is null in metrics.json (NaN in memory), and the shards
+// still merge into exactly the whole run.
+TEST(EvalShards, AnEmptyShardScoresNothingAndStillMerges) {
+  const fs::path root = fixture().parent_path() / "empty_shards";
+  fs::remove_all(root);
+  const EvalSummary whole = run_eval(config("G*,P*,M", 1, root / "whole"));
+  const int n = whole.entries + 2;
+  std::vector<fs::path> shards;
+  int empty = 0;
+  for (int i = 0; i < n; ++i) {
+    EvalConfig c = config("G*,P*,M", 1, root / ("s" + std::to_string(i)));
+    c.shard = i;
+    c.shards = n;
+    const EvalSummary s = run_eval(c);
+    shards.push_back(c.out);
+    if (s.entries > 0) continue;
+    ++empty;
+    EXPECT_TRUE(std::isnan(s.metrics.sr)) << s.metrics.sr;
+    std::ifstream in(c.out / "metrics.json");
+    const nlohmann::json j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["episodes"], 0);
+    for (const char* k : {"sr", "osr", "spl", "spl_nearest", "rgs", "rgspl", "nav_error"}) EXPECT_TRUE(j[k].is_null()) << k;
+    EXPECT_TRUE(std::isnan(load_metrics(c.out / "metrics.json").metrics.spl));  // read back as no mean
+  }
+  EXPECT_EQ(empty, 2);
+  const Metrics m = merge_results(shards, root / "merged", false);
+  EXPECT_EQ(m.sr, whole.metrics.sr);
+  EXPECT_TRUE(tree(root / "whole") == tree(root / "merged")) << "merged shards differ from the whole run";
+  // a run of entries keeps numbers: null is refused there
+  std::ifstream in(root / "whole" / "metrics.json");
+  nlohmann::json j = nlohmann::json::parse(in);
+  j["sr"] = nullptr;
+  std::ofstream(root / "bad_metrics.json") << j.dump(1);
+  EXPECT_NE(toponav::test::error_of([&] { load_metrics(root / "bad_metrics.json"); }).find("\"sr\""), std::string::npos);
 }
 
 TEST(EvalShards, ShardsMergeIntoExactlyTheFilesOfTheWholeRun) {

@@ -194,7 +194,9 @@ TEST(Metrics, AggregateOnHandComputedRuns) {
 TEST(Metrics, EmptyAndBadInput) {
   const Metrics m = aggregate({});
   EXPECT_EQ(m.episodes, 0);
-  EXPECT_EQ(m.sr, 0.0);
+  EXPECT_TRUE(std::isnan(m.sr));  // a mean over no entries, not "every entry failed"
+  EXPECT_TRUE(std::isnan(m.spl));
+  EXPECT_EQ(m.wrong_room_stop_rate, 0.0);  // a share of no failures stays 0
   EXPECT_EQ(m.tags.size(), kFailureTags.size());
   EXPECT_THROW(score(rooms(), kitchen_episode(), {}, true), std::invalid_argument);
   EXPECT_THROW(score(rooms(), kitchen_episode(), {0, 99}, true), std::invalid_argument);
