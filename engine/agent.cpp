@@ -92,6 +92,15 @@ void check_episode(const sim::Building& b, const Episode& e, const std::vector<s
   if (shortest_path(b.nav, *b.nav.find(e.start()), success).empty())
     throw sim::Error(where, std::string("goal '") + goal + "' cannot be reached from start viewpoint " + e.start() +
                                 " in building " + b.id);
+  // the path is a walk, as DESIGN's trajectories: each hop repeats a viewpoint or follows a navigable
+  // edge (the debugger draws the path as the reference route; a jump through a wall was drawn as walked)
+  for (size_t i = 1; i < e.path.size(); ++i) {
+    const int u = *b.nav.find(e.path[i - 1]), v = *b.nav.find(e.path[i]);
+    const std::vector<int> nb = b.nav.neighbours(u);
+    if (v != u && std::find(nb.begin(), nb.end(), v) == nb.end())
+      throw sim::Error(where, "path viewpoints " + std::to_string(i - 1) + " and " + std::to_string(i) + " (" + e.path[i - 1] +
+                                  ", " + e.path[i] + ") are not joined by a navigable edge of building " + b.id);
+  }
 }
 
 sim::SimulatorConfig agent_simulator_config(const AgentSpec& spec, const AgentModules& modules) {

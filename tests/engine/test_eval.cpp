@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -230,6 +231,34 @@ TEST(Eval, ABadEntryAnywhereFailsBeforeAnyEpisodeRuns) {
     EXPECT_NE(m.find("episode " + eps.back().path_id + ": start viewpoint no_such_viewpoint is not in building"), std::string::npos) << m;
   }
   EXPECT_EQ(ran, 0) << "episodes ran before the bad entry was found";
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// An episode's path is a walk: each hop repeats a viewpoint or follows a navigable edge (as DESIGN's
+// trajectories). A path jumping between two viewpoints that share no edge was accepted and drawn
+// as the reference route. Real REVERIE val-seen paths (2,621 hops) all are walks.
+TEST(Eval, APathThatJumpsBetweenViewpointsIsRefusedBeforeAnyEpisodeRuns) {
+  std::vector<Episode> eps = load_episodes(episodes_file());
+  Episode& e = eps.back();
+  const sim::NavGraph g = sim::load_nav_graph(fixture() / e.scan, e.scan);
+  const int start = *g.find(e.start());
+  const std::vector<int> nb = g.neighbours(start);
+  int far = -1;
+  for (int v = 0; v < static_cast<int>(g.viewpoints.size()) && far < 0; ++v)
+    if (v != start && g.viewpoints[static_cast<size_t>(v)].included && std::find(nb.begin(), nb.end(), v) == nb.end()) far = v;
+  ASSERT_GE(far, 0);
+  e.path = {e.start(), e.start(), g.viewpoints[static_cast<size_t>(far)].id};  // a repeat is fine; the jump is not
+  const fs::path bad = fixture().parent_path() / "jump.json";
+  save_episodes(eps, bad);
+  const fs::path out = fixture().parent_path() / "never_jump";
+  fs::remove_all(out);
+  EvalConfig c = config("G*,P*,M", 1, out);
+  c.episodes = bad;
+  const std::string m = toponav::test::error_of([&] { run_eval(c); });
+  EXPECT_NE(m.find("episode " + e.path_id + ": path viewpoints 1 and 2 (" + e.start() + ", " +
+                   g.viewpoints[static_cast<size_t>(far)].id + ") are not joined by a navigable edge of building " + e.scan),
+            std::string::npos)
+      << m;
   EXPECT_FALSE(fs::exists(out));
 }
 
