@@ -88,11 +88,10 @@ int experiment_area_goal_rooms(const ExperimentArgs& a) {
   std::shared_ptr<const engine::Predictor> predictor;
   std::string predictor_source;
   const bool needs_g = std::any_of(order.begin(), order.end(), [&](const std::string& r) { return row_spec(r, a.map_rule).predictor; });
-  if (!needs_g) {
-  } else if (!a.predictor.empty()) {
-    predictor = engine::load_cggn_predictor(a.predictor);
-    predictor_source = fs::absolute(a.predictor).string();
-  } else {
+  if (!a.predictor.empty()) {  // read even when no row uses it: a wrong file fails now, as eval's --predictor
+    auto given = engine::load_cggn_predictor(a.predictor);
+    if (needs_g) predictor = std::move(given), predictor_source = fs::absolute(a.predictor).string();
+  } else if (needs_g) {
     engine::PredictorTraining opt;
     opt.seed = a.seed;
     opt.iterations = a.predictor_iterations;

@@ -77,8 +77,9 @@ int train_room(const TrainArgs& a, const engine::AgentSpec& spec, int epochs, co
   const TrainNavigatorArgs& n = a.navigator;
   if (spec.subgoal_oracle) throw sim::Error("--agent", "G* is not built at room level (use G: the CGGN)");
   const std::vector<engine::PredictorGraph> graphs = engine::load_predictor_graphs(a.buildings);
-  std::shared_ptr<const engine::Predictor> predictor;
-  if (spec.subgoal) predictor = predictor_for(spec, n.predictor);
+  // without G, predictor_for only reads --predictor (a wrong file fails now, as at viewpoint level)
+  const std::shared_ptr<const engine::Predictor> predictor = predictor_for(spec, n.predictor);
+  if (a.perception.threads > 0) models::set_num_threads(a.perception.threads);  // the rollouts' threads
   engine::RoomRunConfig rc;
   rc.max_steps = n.max_steps;
   rc.perfect = spec.perception_oracle;

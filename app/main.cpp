@@ -69,18 +69,19 @@ CLI::Validator finite_in(double lo, double hi) {
 /// option given to a variant that does not read it is a usage error now.
 struct VariantOptions {
   CLI::App* cli = nullptr;
-  const std::string* what = nullptr;  //!< the variant the parse chose
+  std::function<std::string()> variant;  //!< the variant the parse chose ("navigator --level room": a variant of one)
   std::vector<std::pair<std::string, std::vector<std::string>>> only;  //!< option → the variants that read it
 };
 std::vector<VariantOptions>& variant_options() {
   static std::vector<VariantOptions> v;
   return v;
 }
-/// Registers, for subcommand `cli` whose variant lands in `what`: each group's options are read by
-/// the group's variants only. Options not named are read by every variant.
-void only_for(CLI::App* cli, const std::string& what,
+/// Registers, for subcommand `cli` whose chosen variant `variant()` names after the parse: each
+/// group's options are read by the group's variants only ("navigator" covers "navigator --level
+/// room"). Options not named are read by every variant.
+void only_for(CLI::App* cli, std::function<std::string()> variant,
               const std::vector<std::pair<std::vector<std::string>, std::vector<std::string>>>& groups) {
-  VariantOptions v{cli, &what, {}};
+  VariantOptions v{cli, std::move(variant), {}};
   for (const auto& [variants, options] : groups)
     for (const std::string& o : options) {
       cli->get_option(o);  // throws at start-up for a name that is not an option: a typo here fails every run
@@ -92,13 +93,15 @@ void only_for(CLI::App* cli, const std::string& what,
 std::string misused_variant_option() {
   for (const VariantOptions& v : variant_options()) {
     if (!*v.cli) continue;
+    const std::string chosen = v.variant();
     for (const auto& [name, variants] : v.only) {
-      if (v.cli->get_option(name)->count() == 0 || std::find(variants.begin(), variants.end(), *v.what) != variants.end())
-        continue;
+      const bool reads = std::any_of(variants.begin(), variants.end(),
+                                     [&](const std::string& r) { return chosen == r || chosen.rfind(r + " ", 0) == 0; });
+      if (v.cli->get_option(name)->count() == 0 || reads) continue;
       std::string list;
       for (size_t i = 0; i < variants.size(); ++i)
         list += (i == 0 ? "" : i + 1 == variants.size() ? " and " : ", ") + variants[i];
-      return v.cli->get_name() + " " + *v.what + ": " + name + " is an option of " + v.cli->get_name() + " " + list +
+      return v.cli->get_name() + " " + chosen + ": " + name + " is an option of " + v.cli->get_name() + " " + list +
              " only";
     }
   }
@@ -276,7 +279,7 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
   ex->add_option("--out", xa.out, "DIR")->required();
   ex->add_flag("--force", xa.force, "replace --out even when it holds files toponav did not write");
   ex->add_flag("--quiet", xa.quiet, "no progress");
-  only_for(ex, xa.what,
+  only_for(ex, [&xa] { return xa.what; },
            {{{"ablation"}, {"--buildings", "--episodes", "--navigator"}},
             {{"area-goal-rooms"},
              {"--train", "--eval", "--max-steps", "--rows", "--epochs", "--improve", "--improve-lr", "--improve-temperature",
@@ -359,7 +362,8 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
     t->add_option("--lr-final", tp.lr_final, "predictor: last step size as a share of the first, by a cosine (default 1: constant, the paper's)")->check(finite_in(1e-6, 1.0));
     t->add_option("--soft-share", tp.soft_share, "predictor: share of samples with noisy room distributions (default 0.5)")->check(finite_in(0.0, 1.0));
   }
-  only_for(t, tr.what,  // audited against what each variant's code reads (app/cmd_train*.cpp and the rest)
+  // audited against what each variant's code reads (app/cmd_train*.cpp and the rest)
+  only_for(t, [&tr] { return tr.what == "navigator" ? "navigator --level " + tr.navigator.level : tr.what; },
            {{{"perception", "localizer", "view", "predictor", "navigator"}, {"--seed"}},
             {{"perception", "view", "navigator"}, {"--epochs"}},
             {{"perception"},
@@ -370,7 +374,8 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
             {{"localizer"}, {"--pose", "--appearance", "--variants"}},
             {{"localizer", "view"}, {"--classifier"}},
             {{"view"}, {"--calibrate", "--fine", "--target"}},
-            {{"navigator"}, {"--agent", "--level", "--residual", "--max-steps", "--count", "--predictor"}},
+            {{"navigator"}, {"--agent", "--level", "--residual", "--max-steps", "--predictor"}},
+            {{"navigator --level viewpoint"}, {"--count"}},
             {{"predictor"},
              {"--val", "--iterations", "--hidden", "--layers", "--mixtures", "--nodes", "--nearest-share",
               "--shortest-share", "--soft-share", "--weight-decay", "--lr-final"}}});

@@ -190,6 +190,14 @@ std::vector<Row> flag_rows() {
        [=](const fs::path& D) {
          return "experiment ablation --buildings " + s(f.buildings) + " --episodes " + s(f.episodes) + " --max-steps 3 --out " + s(D / "out");
        }},
+      {"`train navigator --level room --count 5` (episodes are generated at viewpoint level only)",
+       "train navigator --level room: --count is an option of train navigator --level viewpoint only",
+       [=](const fs::path& D) { return "train navigator --level room --buildings " + s(f.buildings) + " --count 5 --out " + s(D / "out" / "n.tnw"); }},
+      {"`experiment area-goal-rooms --rows random --predictor` a file that does not exist (no row has G; exit 0)", "no.tnw: cannot open weight file",
+       [=](const fs::path& D) {
+         return "experiment area-goal-rooms --train " + s(f.buildings) + " --eval " + s(f.buildings) + " --rows random --predictor " +
+                s(D / "no.tnw") + " --quiet --out " + s(D / "out");
+       }},
   };
 }
 
