@@ -8,6 +8,7 @@
 #include "app/resources.h"
 #include "core/output_path.h"
 #include "ui/image_output.h"
+#include "sim/bounds.h"
 #include "sim/building_io.h"
 #include "sim/error.h"
 #include "sim/render/panorama_renderer.h"
@@ -45,7 +46,7 @@ int cmd_pano(const PanoArgs& a) {
     std::snprintf(buf, sizeof buf, "%g", v);
     return std::string(buf);
   };
-  if (!std::isfinite(a.heading_deg) || std::abs(a.heading_deg) > 1e6)
+  if (!std::isfinite(a.heading_deg) || std::abs(a.heading_deg) > sim::kMaxAngle)
     throw sim::Error("--heading", "not a finite angle in degrees (|value| <= 1e6): " + shown(a.heading_deg));
   if (!std::isfinite(a.elevation_deg) || std::abs(a.elevation_deg) > 90.0)
     throw sim::Error("--elevation", "not an angle in [-90, 90] degrees: " + shown(a.elevation_deg));

@@ -13,6 +13,7 @@
 #include "core/atomic_file.h"
 #include "core/input_path.h"
 #include "engine/instruction.h"
+#include "sim/bounds.h"
 #include "sim/error.h"
 #include "sim/json_file.h"
 #include "sim/region_codes.h"
@@ -96,7 +97,7 @@ Episode read_episode(const fs::path& file, size_t index, const json& j) {
     if (v.empty()) r.fail("'path' holds an empty viewpoint id");
   const json& heading = r.field("heading");
   if (!heading.is_number() || !std::isfinite(heading.get<double>())) r.fail("'heading' is not a finite number");
-  if (std::abs(heading.get<double>()) > 1e6) r.fail("'heading' is beyond 1e6 radians");
+  if (std::abs(heading.get<double>()) > sim::kMaxAngle) r.fail("'heading' is beyond 1e6 radians");
   e.heading = heading.get<double>();
   e.instructions = r.strings("instructions");
   if (e.instructions.empty()) r.fail("'instructions' is empty");

@@ -11,6 +11,7 @@
 
 #include "engine/geodesic.h"
 #include "engine/metrics.h"
+#include "sim/bounds.h"
 #include "sim/error.h"
 #include "sim/region_codes.h"
 
@@ -47,7 +48,7 @@ class Fields {
   /// A length in metres: a number in [0, 1e6].
   double length(const char* key) const {
     const double v = number(key);
-    if (!(v >= 0.0 && v <= 1e6)) fail(std::string("\"") + key + "\" is not a length in [0, 1e6] m");
+    if (!(v >= 0.0 && v <= sim::kMaxCoordinate)) fail(std::string("\"") + key + "\" is not a length in [0, 1e6] m");
     return v;
   }
   /// A count of steps: an integer in [0, 100000] (eval's --max-steps range).

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
+#include "sim/bounds.h"
 #include "sim/error.h"
 #include "sim/region_codes.h"
 
@@ -40,7 +41,7 @@ ClassDistribution dist_from(const json& j) {
 /// A length or coordinate a trace holds: finite and within 1e6 (m, radians).
 double bounded(const json& j, const char* what) {
   const double v = j.get<double>();
-  if (!(std::abs(v) <= 1e6)) throw std::runtime_error(std::string(what) + " is not a finite number within 1e6");
+  if (!(std::abs(v) <= sim::kMaxCoordinate)) throw std::runtime_error(std::string(what) + " is not a finite number within 1e6");
   return v;
 }
 
@@ -367,7 +368,7 @@ Trace load_trace(const std::filesystem::path& file) {
     t.pano_height = j.at("render").at("height").get<int>();
     if (t.building.empty() || t.building == "." || t.building == ".." || t.building.find_first_of("/\\") != std::string::npos)
       throw std::runtime_error("building \"" + t.building + "\" is not a building folder's name");
-    if (!(std::abs(t.episode.heading) <= 1e6)) throw std::runtime_error("the episode's heading is not a finite number within 1e6");
+    if (!(std::abs(t.episode.heading) <= sim::kMaxAngle)) throw std::runtime_error("the episode's heading is not a finite number within 1e6");
     if (t.pano_width < 1 || t.pano_width > 16384 || t.pano_height < 1 || t.pano_height > 16384)
       throw std::runtime_error("render size " + std::to_string(t.pano_width) + "x" + std::to_string(t.pano_height) +
                                " is outside 1..16384");

@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "sim/bounds.h"
+
 namespace toponav::sim {
 
 std::vector<int> NavGraph::neighbours(int i) const {
@@ -131,7 +133,7 @@ char Building::region_code(int index) const {
 std::string TriangleMesh::coordinate_problem() const {
   for (size_t i = 0; i < vertices.size(); ++i) {
     const Eigen::Vector3f& v = vertices[i];
-    if (v.allFinite() && v.cwiseAbs().maxCoeff() <= 1e6f) continue;
+    if (v.allFinite() && v.cwiseAbs().maxCoeff() <= static_cast<float>(kMaxCoordinate)) continue;
     char xyz[96];
     std::snprintf(xyz, sizeof xyz, "(%g, %g, %g)", v.x(), v.y(), v.z());
     return std::string("a vertex ") + xyz + (v.allFinite() ? " lies beyond 1e6 m" : " is not finite");

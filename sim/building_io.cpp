@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "sim/bounds.h"
 #include "sim/error.h"
 #include "sim/region_codes.h"
 
@@ -39,7 +40,7 @@ Box parse_box(const json& j, const fs::path& file) {
   for (int k = 0; k < 3; ++k) {
     b.min[k] = j.at("min").at(k).get<double>();
     b.max[k] = j.at("max").at(k).get<double>();
-    if (!(std::abs(b.min[k]) <= 1e6 && std::abs(b.max[k]) <= 1e6)) throw Error(file.string(), "box corner beyond 1e6 m");
+    if (!(std::abs(b.min[k]) <= kMaxCoordinate && std::abs(b.max[k]) <= kMaxCoordinate)) throw Error(file.string(), "box corner beyond 1e6 m");
   }
   if ((b.min.array() > b.max.array()).any()) throw Error(file.string(), "box with min > max");
   return b;
@@ -202,7 +203,7 @@ void read_building_json(Building& b, const fs::path& file) {
       obj.heading = o.value("heading", 0.0);
       const std::string at = "object " + std::to_string(obj.id);
       if (obj.cls.empty()) throw Error(file.string(), at + " has an empty class");
-      if (!(std::abs(obj.heading) <= 1e6)) throw Error(file.string(), at + ": heading is not a finite angle within 1e6");
+      if (!(std::abs(obj.heading) <= kMaxAngle)) throw Error(file.string(), at + ": heading is not a finite angle within 1e6");
       if (std::any_of(b.objects.begin(), b.objects.end(), [&](const Object& x) { return x.id == obj.id; }))
         throw Error(file.string(), at + " is listed twice (object ids are unique)");
       if (!b.find_region(obj.region))

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "sim/bounds.h"
 #include "sim/json_file.h"
 #include "sim/error.h"
 #include "sim/import/mesh_import.h"
@@ -65,7 +66,7 @@ std::string polygon_problem(const std::vector<Vector2d>& poly) {
 double finite_number(const json& j, const std::string& what, const fs::path& file) {
   if (!j.is_number() || !std::isfinite(j.get<double>()))
     throw Error(file.string(), what + " must be a finite number");
-  if (std::abs(j.get<double>()) > 1e6) throw Error(file.string(), what + " lies beyond 1e6 m");
+  if (std::abs(j.get<double>()) > kMaxCoordinate) throw Error(file.string(), what + " lies beyond 1e6 m");
   return j.get<double>();
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include "sim/bounds.h"
 #include "sim/error.h"
 #include "sim/region_codes.h"
 
@@ -31,7 +32,7 @@ const char* not_rigid(const json& p) {
     if (!std::isfinite(m[k])) return "a non-finite entry";
   }
   for (int k = 0; k < 3; ++k)
-    if (std::abs(m[4 * k + 3]) > 1e6) return "translation beyond 1e6 m";
+    if (std::abs(m[4 * k + 3]) > kMaxCoordinate) return "translation beyond 1e6 m";
   if (std::abs(m[12]) > 1e-6 || std::abs(m[13]) > 1e-6 || std::abs(m[14]) > 1e-6 || std::abs(m[15] - 1.0) > 1e-6)
     return "last row is not 0 0 0 1";
   for (int a = 0; a < 3; ++a)

@@ -10,6 +10,7 @@
 #include <xmmintrin.h>
 #endif
 
+#include "sim/bounds.h"
 #include "sim/error.h"
 #include "sim/ray_scene.h"
 #include "sim/render/room_lights.h"
@@ -270,9 +271,9 @@ namespace {
 /// Rays from a non-finite or float-overflowing pose abort inside Embree: refuse them here, where
 /// every render starts.
 void check_pose(const Eigen::Vector3f& position, double heading, double elevation) {
-  if (!position.allFinite() || position.cwiseAbs().maxCoeff() > 1e6f)
+  if (!position.allFinite() || position.cwiseAbs().maxCoeff() > static_cast<float>(kMaxCoordinate))
     throw Error("camera", "position is not finite or beyond 1e6 m");
-  if (!std::isfinite(heading) || std::abs(heading) > 1e6 || !std::isfinite(elevation) || std::abs(elevation) > 1e6)
+  if (!std::isfinite(heading) || std::abs(heading) > kMaxAngle || !std::isfinite(elevation) || std::abs(elevation) > kMaxAngle)
     throw Error("camera", "heading or elevation is not a finite angle");
 }
 
