@@ -50,7 +50,7 @@ int cmd_eval(const EvalArgs& a) {
   const engine::Metrics& m = s.metrics;
   if (m.episodes == 0) {  // an empty shard (more shards than entries): "SR 0.0" would read as all failed
     std::printf("episodes 0: shard %s holds none of the entries, so nothing is scored (merge the shards for the run's figures)\n",
-                a.shard.c_str());
+                a.shard.empty() ? "-" : a.shard.c_str());
     return 0;
   }
   std::printf("episodes %d  SR %.1f  OSR %.1f  SPL %.1f  SPL-nearest %.1f  nav-error %.2f m", m.episodes, m.sr, m.osr, m.spl,

@@ -64,6 +64,7 @@ int cmd_eval_colour(const EvalColourArgs& a) {
   if (cfg.width < 1 || cfg.height < 1 || cfg.width > 4096 || cfg.height > 4096)
     throw sim::Error("--size", "each side must be in 1..4096");
 
+  sim::refuse_shared_buildings(sim::list_building_folders(a.train), "--train", sim::list_building_folders(a.test), "--test");
   const auto train = samples_of(a.train, cfg, "train", a.quiet);
   const auto test = samples_of(a.test, cfg, "test", a.quiet);
   const sim::ColourBaselineResult r = sim::colour_baseline(train, test);

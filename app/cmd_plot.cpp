@@ -107,6 +107,8 @@ const toponav::OutputLayout& plot_layout() {
 
 int cmd_plot(const PlotArgs& a) {
   if (a.results.empty() || a.results.size() > 2) throw sim::Error("plot", "give --results once or twice (run A, run B)");
+  if (a.results.size() == 2 && fs::weakly_canonical(a.results[0]) == fs::weakly_canonical(a.results[1]))
+    throw sim::Error(a.results[1], "is given twice as --results (also as " + a.results[0] + "): a run against itself compares nothing");
   const fs::path out = toponav::check_output_folder(a.out, plot_layout(), a.force);
   std::vector<Run> runs;
   if (!a.buildings.empty() && !fs::is_directory(a.buildings)) throw sim::Error(a.buildings, "--buildings: not a folder of buildings");

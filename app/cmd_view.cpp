@@ -63,6 +63,7 @@ int cmd_train_view(const TrainArgs& a) {
   const fs::path cnn_file = a.classifier.empty() ? resources_dir() / "models" / engine::kRoomClassifierFile : fs::path(a.classifier);
   const models::RoomClassifier cnn = models::RoomClassifier::load(cnn_file);
   const std::vector<fs::path> dirs = sim::list_building_folders(a.buildings);
+  if (!a.calibrate.empty()) sim::refuse_shared_buildings(dirs, "--buildings", sim::list_building_folders(a.calibrate), "--calibrate");
   const auto t0 = std::chrono::steady_clock::now();
   auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   const engine::PanoramaSet ps = panorama_set_for(cnn, dirs, tp.cache, tp.threads, tp.quiet, "train view");

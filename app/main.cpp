@@ -273,7 +273,7 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
   ex->add_flag("--residual", xa.residual,
                "area-goal-rooms: each learned row's net corrects rule_dfs_prior's scores (logits = a * rule + net)");
   ex->add_option("--navigator", xa.navigator, "ablation: navigator weights for every row, '' for the shipped pair, or 'heuristic' (default)");
-  ex->add_option("--predictor", xa.predictor, "G for every row: ablation as eval (weights, markov or a FILE.json table); area-goal-rooms: CGGN weights instead of training one (read only when a row has G)");
+  ex->add_option("--predictor", xa.predictor, "G for every row: ablation as eval (weights, markov or a FILE.json table); area-goal-rooms: CGGN weights instead of training one");
   ex->add_option("--seed", xa.seed, "seed")->check(seed_value());
   ex->add_option("--threads", xa.threads, "threads (0 = all cores)")->check(CLI::Range(0, 64));
   ex->add_option("--out", xa.out, "DIR")->required();

@@ -36,14 +36,20 @@ fs::path folder_of(const fs::path& target) {
 }
 
 /// ".<name>.tmp-<16 hex><suffix>" beside `target`: hidden, recognisable by is_temp_name, and
-/// unique across concurrent processes.
+/// unique across concurrent processes (<name> cut short when the whole would pass 255 bytes).
 fs::path temp_name_beside(const fs::path& target, const std::string& suffix) {
   static thread_local std::mt19937_64 rng{(static_cast<uint64_t>(std::random_device{}()) << 32) ^
                                           std::random_device{}() ^ static_cast<uint64_t>(::getpid())};
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(rng()));
+  // a target name near the 255-byte limit of a file name (legal) must still get a temp name: the
+  // part of it the temp name repeats is cut, the random hex keeps it unique
+  constexpr size_t kNameMax = 255;
+  const size_t extra = 1 + 5 + 16 + suffix.size();
+  std::string base = target.filename().string();
+  if (base.size() + extra > kNameMax) base.resize(kNameMax > extra + 1 ? kNameMax - extra : 1);
   std::string name = ".";
-  name += target.filename().string();
+  name += base;
   name += ".tmp-";
   name += hex;
   name += suffix;

@@ -3,8 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <set>
@@ -197,6 +197,15 @@ std::vector<Outcome> load_outcomes(const fs::path& file) {
     if (f.has("shortest_to_stop_region")) o.shortest_to_stop_region = f.distance("shortest_to_stop_region");
     if (f.has("shortest_to_goal")) o.shortest_to_goal = f.distance("shortest_to_goal");
     if (f.has("goal_object") && !f.at("goal_object").is_null()) o.goal_object = f.integer("goal_object");
+    // the fields say one thing: scoring derives them from one trajectory (engine/metrics.cpp), so a
+    // hand edit that contradicts another field would merge into an SR above the OSR
+    const auto tagged = [&](const char* t) { return std::find(o.tags.begin(), o.tags.end(), t) != o.tags.end(); };
+    if (o.success && f.has("oracle_success") && !o.oracle_success)
+      f.fail("\"success\" is true but \"oracle_success\" is false (the final viewpoint is on the trajectory)");
+    if (o.grounded && !o.success) f.fail("\"grounded\" is true but \"success\" is false");
+    if (tagged("timeout") == o.stopped)
+      f.fail(o.stopped ? "\"stopped\" is true but it is tagged \"timeout\"" : "\"stopped\" is false but it is not tagged \"timeout\"");
+    if (tagged("wrong_room_stop") && (!o.stopped || o.success)) f.fail("tagged \"wrong_room_stop\" but it did not stop in a wrong room");
     out.push_back(std::move(o));
   }
   return out;

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
+#include "core/output_path.h"
 #include "sim/bounds.h"
 #include "sim/error.h"
 #include "sim/region_codes.h"
@@ -288,7 +289,8 @@ std::string trace_json(const Trace& t) {
 Trace trace_header(const std::filesystem::path& buildings_root, const Episode& episode, size_t instruction,
                    const AgentConfig& config, std::map<std::string, std::string> slots) {
   Trace t;
-  t.buildings_root = std::filesystem::absolute(buildings_root).lexically_normal().string();
+  // "val/" and "val" are one folder: the same string, so a --resume given either writes the same traces
+  t.buildings_root = toponav::without_trailing_slash(std::filesystem::absolute(buildings_root).lexically_normal()).string();
   t.building = episode.scan;
   t.instr_id = episode.instr_id(instruction);
   t.instruction = instruction < episode.instructions.size() ? episode.instructions[instruction] : "";

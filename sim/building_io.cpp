@@ -265,6 +265,15 @@ std::vector<fs::path> list_building_folders(const fs::path& dir) {
   return out;
 }
 
+void refuse_shared_buildings(const std::vector<fs::path>& a, const std::string& a_flag, const std::vector<fs::path>& b,
+                             const std::string& b_flag) {
+  for (const fs::path& x : b)
+    for (const fs::path& y : a)
+      if (x.filename() == y.filename())
+        throw Error(b_flag, "building " + x.filename().string() + " is also in " + a_flag + " (" + y.string() +
+                                "); the held-out buildings must be others");
+}
+
 void write_building(const Building& b, const fs::path& dir) {
   toponav::StagingDir staging(dir);
   write_nav_files(b, staging.path());

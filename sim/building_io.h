@@ -46,6 +46,13 @@ std::filesystem::path make_temp_dir_for(const std::filesystem::path& final_dir);
 /// @throws Error "<dir>: not a folder of buildings" or "<dir>: holds no building folders"
 std::vector<std::filesystem::path> list_building_folders(const std::filesystem::path& dir);
 
+/// @brief Refuses two building sets that share a building (by id, the folder's name), for inputs
+/// meant to be disjoint — training against held-out buildings (`train view --calibrate`,
+/// `eval-colour --train/--test`), where a shared building scores the training data as held out.
+/// @throws Error "<b_flag>: building ID is also in <a_flag> (A); ..." naming the first shared one
+void refuse_shared_buildings(const std::vector<std::filesystem::path>& a, const std::string& a_flag,
+                             const std::vector<std::filesystem::path>& b, const std::string& b_flag);
+
 /// @brief What write_building puts in a building directory (import-mesh's --out).
 inline const toponav::OutputLayout kBuildingDirLayout{
     {"connectivity.json"}, {"vp2room_label.json"}, {"building.json"}, {"mesh.glb"}};

@@ -83,6 +83,9 @@ RegionSpec parse_region(const json& r, size_t i, char up, const fs::path& file) 
     throw Error(file.string(), at + " lacks a string \"name\"");
   RegionSpec s;
   s.name = r["name"].get<std::string>();
+  // a newline in a name split every message that quotes it over two lines
+  if (std::any_of(s.name.begin(), s.name.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
+    throw Error(file.string(), at + ": \"name\" holds a control character (a newline, tab, ...)");
   at += " ('" + s.name + "')";
   if (!r.contains("code") || !r["code"].is_string())
     throw Error(file.string(), at + " lacks a string \"code\"");

@@ -60,6 +60,27 @@ TEST(AtomicFile, WritesTheBytesAndReplacesAnOldFile) {
   EXPECT_EQ(leftovers(dir), 0);
 }
 
+// A name of 234..255 bytes is legal, but its temp name (".<name>.tmp-<16 hex>", 22 bytes more)
+// was not: "cannot create a temp file in .: File name too long". The temp name cuts the part it
+// repeats; files and staging folders of 255-byte names are written, and nothing is left.
+TEST(AtomicFile, NamesUpToTheFileNameLimitAreWritten) {
+  const fs::path dir = fresh("long_names");
+  for (size_t n : {200, 234, 250, 255}) {
+    const fs::path f = dir / (std::string(n - 4, 'a') + ".bin");
+    ASSERT_NO_THROW(write_file_atomically(f, "x")) << n;
+    EXPECT_EQ(read(f), "x");
+    const fs::path d = dir / std::string(n, 'd');
+    {
+      StagingDir s(d);
+      EXPECT_TRUE(is_temp_name(s.path().filename().string())) << s.path();
+      write_file_atomically(s.path() / "inside", "y");
+      s.commit();
+    }
+    EXPECT_EQ(read(d / "inside"), "y");
+  }
+  EXPECT_EQ(leftovers(dir), 0);
+}
+
 TEST(AtomicFile, CreatesMissingFolders) {
   const fs::path dir = fresh("parents");
   write_file_atomically(dir / "a" / "b" / "f.txt", "x");

@@ -463,6 +463,7 @@ TEST(EvalResume, AStoppedRunKeepsItsFinishedEntriesAndResumesToTheWholeRunsBytes
   EXPECT_GT(load_results(out / "partial" / "results.json").size(), kept);
   EvalConfig rest = config("G,P~,M", 1, out);
   rest.resume = true;
+  rest.buildings = fixture().string() + "/";  // the same folder: the resumed traces' buildings_root had the slash
   {  // a kept trace cut short is refused before any work, naming it; the folder stays as it was
     const fs::path t = fs::directory_iterator(out / "traces")->path();
     const std::string bytes = read_file(t);

@@ -465,6 +465,23 @@ TEST(ResultsIo, BadFilesNameTheFileAndTheProblem) {
   EXPECT_NE(message(dir / "object.json").find("not a JSON array"), std::string::npos);
   spit(dir / "no_success.json", R"([{"instr_id": "1_0"}])");
   EXPECT_NE(message(dir / "no_success.json").find("entry 0: missing \"success\""), std::string::npos);
+  // fields that contradict each other (scoring derives them all from one trajectory): a hand edit
+  // merged into an SR above the OSR
+  const std::string base = R"("instr_id": "1_0", "stop_viewpoint": "v1", "stop_region": 1, "stop_type": "k", "goal": "k",
+      "steps": 2, "path_length": 3.5)";
+  const std::vector<std::pair<std::string, std::string>> contradictions = {
+      {R"("success": true, "stopped": true, "oracle_success": false, "tags": [])", "\"success\" is true but \"oracle_success\" is false"},
+      {R"("success": false, "stopped": true, "grounded": true, "tags": [])", "\"grounded\" is true but \"success\" is false"},
+      {R"("success": true, "stopped": true, "tags": ["timeout"])", "\"stopped\" is true but it is tagged \"timeout\""},
+      {R"("success": false, "stopped": false, "tags": [])", "\"stopped\" is false but it is not tagged \"timeout\""},
+      {R"("success": true, "stopped": true, "tags": ["wrong_room_stop"])", "tagged \"wrong_room_stop\" but it did not stop in a wrong room"},
+  };
+  for (const auto& [fields, problem] : contradictions) {
+    spit(dir / "contradicts.json", "[{" + base + ", " + fields + "}]");
+    EXPECT_NE(message(dir / "contradicts.json").find("contradicts.json: entry 0: " + problem), std::string::npos) << fields;
+  }
+  spit(dir / "consistent.json", "[{" + base + R"(, "success": true, "stopped": true, "oracle_success": true, "grounded": true, "tags": []}])");
+  EXPECT_EQ(message(dir / "consistent.json"), "no error");
   spit(dir / "results.json", R"([{"instr_id": "1_0", "trajectory": [["v0", 0]]}])");
   EXPECT_THROW(load_results(dir / "results.json"), sim::Error);
   spit(dir / "metrics.json", R"({"sr": 1})");
@@ -476,7 +493,8 @@ namespace {
 std::string outcome_json(const std::string& id, bool success, const std::string& tags) {
   std::ostringstream s;
   s << R"({"instr_id": ")" << id << R"(", "success": )" << (success ? "true" : "false")
-    << R"(, "stopped": true, "stop_viewpoint": "v1", "stop_region": 0, "stop_type": "h", "goal": "k",)"
+    << R"(, "stopped": )" << (tags.find("timeout") == std::string::npos ? "true" : "false")  // as scoring tags it
+    << R"(, "stop_viewpoint": "v1", "stop_region": 0, "stop_type": "h", "goal": "k",)"
     << R"( "steps": 1, "path_length": 2.0, "tags": [)" << tags << "]}";
   return s.str();
 }

@@ -198,6 +198,41 @@ std::vector<Row> flag_rows() {
          return "experiment area-goal-rooms --train " + s(f.buildings) + " --eval " + s(f.buildings) + " --rows random --predictor " +
                 s(D / "no.tnw") + " --quiet --out " + s(D / "out");
        }},
+      {"`plot --results R --results R/` (a run compared with itself)", "is given twice as --results",
+       [=](const fs::path& D) { return "plot --results " + s(f.results) + " --results " + s(f.results) + "/ --out " + s(D / "out"); }},
+      {"`import-mp3d --out` its own `--connectivity` folder, `--force` (a progress line came first)", "is also this command's output",
+       [=](const fs::path& D) {
+         const std::string scan = f.building.filename().string();
+         fs::create_directories(D / "conn");
+         fs::copy_file(f.building / "connectivity.json", D / "conn" / (scan + "_connectivity.json"));
+         return "import-mp3d --connectivity " + s(D / "conn") + " --labels " + s(f.building / "vp2room_label.json") + " --force --out " +
+                s(D / "conn");
+       },
+       "conn/" + f.building.filename().string() + "_connectivity.json"},
+      {"`import-mesh`: a region name holding a newline (the message split over two lines)", "region 0: \"name\" holds a control character",
+       [=](const fs::path& D) {
+         json j = json::parse(read(fs::path(TOPONAV_SOURCE_DIR) / "resources/samples/house_regions.json"));
+         j["regions"][0]["name"] = "living\nroom";
+         write(D / "regions.json", j.dump());
+         return "import-mesh " + s(fs::path(TOPONAV_SOURCE_DIR) / "resources/samples/house.glb") + " --regions " + s(D / "regions.json") +
+                " --out " + s(D / "out");
+       }},
+      {"`train view --calibrate` the `--buildings` folder (its fit was reported as on held-out views)", "--calibrate: building " + f.building.filename().string() + " is also in --buildings",
+       [=](const fs::path& D) {
+         return "train view --buildings " + s(f.buildings) + " --calibrate " + s(f.buildings) + " --epochs 1 --quiet --out " + s(D / "out" / "v.tnw");
+       }},
+      {"`eval-colour --train B --test B/` (the training set scored as the test set)", "--test: building " + f.building.filename().string() + " is also in --train",
+       [=](const fs::path& D) { return "eval-colour --train " + s(f.buildings) + " --test " + s(f.buildings) + "/ --quiet --out " + s(D / "out" / "c.json"); }},
+      {"`diff` (or `merge`, `plot`) of a run whose outcomes.json was edited to success without oracle_success (a merge scored SR above OSR)", "\"success\" is true but \"oracle_success\" is false",
+       [=](const fs::path& D) {
+         fs::copy(f.results, D / "edited", fs::copy_options::recursive);
+         json o = json::parse(read(D / "edited" / "outcomes.json"));
+         o[0]["success"] = true;
+         o[0]["oracle_success"] = false;
+         o[0]["grounded"] = false;
+         write(D / "edited" / "outcomes.json", o.dump(1));
+         return "diff " + s(f.results) + " " + s(D / "edited");
+       }},
   };
 }
 
