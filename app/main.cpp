@@ -209,7 +209,7 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
   EpisodesArgs& eps = command<EpisodesArgs>(table, ep, cmd_episodes);
   ep->add_option("--buildings", eps.buildings, "folder of building folders");
   ep->add_option("--task", eps.task, "area | object")->check(CLI::IsMember({"area", "object"}));
-  ep->add_option("--count", eps.count, "number of episodes")->check(CLI::Range(1, 10000000));
+  ep->add_option("--count", eps.count, "number of episodes (at most 1,000,000: each holds a few KB while the file is written)")->check(CLI::Range(1, 1000000));
   ep->add_option("--seed", eps.seed, "seed")->check(seed_value());
   ep->add_option("--out", eps.out, "episodes.json");
   ep->add_option("--evaluate-parser", eps.evaluate_parser,
