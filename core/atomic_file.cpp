@@ -222,7 +222,7 @@ void replace_atomically(const fs::path& source, const fs::path& target_in) {
 namespace {
 struct StagingNames {
   std::mutex lock;
-  std::vector<std::pair<std::string, std::string>> staging_to_final;  // never shrinks: a few per run
+  std::vector<std::pair<std::string, std::string>> staging_to_final;  // never shrinks: one per staging folder made
 };
 StagingNames& staging_names() {
   static StagingNames n;
@@ -240,9 +240,13 @@ StagingDir::StagingDir(const fs::path& final_dir)
 std::string with_final_paths(std::string message) {
   StagingNames& n = staging_names();
   const std::lock_guard<std::mutex> hold(n.lock);
-  for (const auto& [staging, final_path] : n.staging_to_final)
+  // newest first: a staging folder made inside another (gen's per building) is named by its own
+  // final path before the outer one is
+  for (auto it = n.staging_to_final.rbegin(); it != n.staging_to_final.rend(); ++it) {
+    const auto& [staging, final_path] = *it;
     for (size_t at = message.find(staging); at != std::string::npos; at = message.find(staging, at + final_path.size()))
       message.replace(at, staging.size(), final_path);
+  }
   return message;
 }
 

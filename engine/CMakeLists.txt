@@ -42,7 +42,8 @@ add_library(toponav_engine
 )
 add_library(toponav::engine ALIAS toponav_engine)
 target_include_directories(toponav_engine PUBLIC ${PROJECT_SOURCE_DIR})
+find_package(ZLIB REQUIRED)  # the panorama-set cache's CRC-32
 target_link_libraries(toponav_engine
   PUBLIC toponav::sim toponav::models
-  PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE nlohmann_json::nlohmann_json Threads::Threads ZLIB::ZLIB)
 toponav_warnings(toponav_engine)

@@ -225,8 +225,8 @@ MetricsFile load_metrics_csv(const fs::path& file) {
     if (key == "episodes") {
       m.episodes = integer();
     } else if (auto it = numbers.find(key); it != numbers.end()) {
-      if (key == "nav_error" && rows[r][1].empty()) *it->second = kUnreachable;
-      else if (m.episodes == 0 && rows[r][1].empty()) *it->second = std::numeric_limits<double>::quiet_NaN();  // no entries: no mean
+      if (m.episodes == 0 && rows[r][1].empty()) *it->second = std::numeric_limits<double>::quiet_NaN();  // no entries: no mean
+      else if (key == "nav_error" && rows[r][1].empty()) *it->second = kUnreachable;
       else *it->second = v.num(0);
     } else if (key == "prediction_next_room_accuracy") {
       if (!rows[r][1].empty()) m.prediction_next_room_accuracy = v.num(0);

@@ -205,7 +205,8 @@ std::vector<Outcome> load_outcomes(const fs::path& file) {
     if (o.grounded && !o.success) f.fail("\"grounded\" is true but \"success\" is false");
     if (tagged("timeout") == o.stopped)
       f.fail(o.stopped ? "\"stopped\" is true but it is tagged \"timeout\"" : "\"stopped\" is false but it is not tagged \"timeout\"");
-    if (tagged("wrong_room_stop") && (!o.stopped || o.success)) f.fail("tagged \"wrong_room_stop\" but it did not stop in a wrong room");
+    // (an object goal can succeed with a wrong-room stop: success is 3 m from a view of the target)
+    if (tagged("wrong_room_stop") && !o.stopped) f.fail("tagged \"wrong_room_stop\" but it did not stop");
     out.push_back(std::move(o));
   }
   return out;
@@ -254,7 +255,7 @@ MetricsFile load_metrics(const fs::path& file) {
   m.spl_nearest = mean("spl_nearest");
   m.rgs = mean("rgs");
   m.rgspl = mean("rgspl");
-  m.nav_error = f.distance("nav_error");
+  m.nav_error = m.episodes == 0 && f.at("nav_error").is_null() ? std::numeric_limits<double>::quiet_NaN() : f.distance("nav_error");
   m.wrong_room_rate = f.number("wrong_room_rate");
   m.wrong_room_stop_rate = f.number("wrong_room_stop_rate");
   const json& confusion = f.at("stop_confusion");

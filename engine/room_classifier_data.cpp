@@ -114,7 +114,7 @@ class CrcWriter final : public std::streambuf {
 
  protected:
   std::streamsize xsputn(const char* s, std::streamsize n) override {
-    crc_ = crc32(crc_, reinterpret_cast<const Bytef*>(s), static_cast<uInt>(n));
+    crc_ = crc32_z(crc_, reinterpret_cast<const Bytef*>(s), static_cast<z_size_t>(n));  // 64-bit lengths: a set may pass 4 GiB
     return out_->sputn(s, n);
   }
   int_type overflow(int_type c) override {
@@ -140,7 +140,7 @@ bool crc_matches(const fs::path& file) {
   for (uintmax_t left = size - 4; left > 0;) {
     const auto n = static_cast<std::streamsize>(std::min<uintmax_t>(left, block.size()));
     if (!f.read(block.data(), n)) return false;
-    crc = crc32(crc, reinterpret_cast<const Bytef*>(block.data()), static_cast<uInt>(n));
+    crc = crc32_z(crc, reinterpret_cast<const Bytef*>(block.data()), static_cast<z_size_t>(n));
     left -= static_cast<uintmax_t>(n);
   }
   uint32_t stored = 0;

@@ -117,8 +117,10 @@ void draw_episode_browser_panel(const EpisodeList& list, UiState& ui, const Pane
   const bool comparing = !list.compare.empty();
   if (comparing && list.metrics_b) {  // both runs' metrics, A over B
     const engine::Metrics& b = *list.metrics_b;
-    ImGui::Text("A: %d  SR %.1f  SPL %.1f  wrong-stop %.1f%%", m.episodes, m.sr, m.spl, m.wrong_room_stop_rate);
-    ImGui::Text("B: %d  SR %.1f  SPL %.1f  wrong-stop %.1f%%", b.episodes, b.sr, b.spl, b.wrong_room_stop_rate);
+    for (const auto& [side, r] : {std::pair<const char*, const engine::Metrics*>{"A", &m}, {"B", &b}}) {
+      if (r->episodes == 0) ImGui::Text("%s: 0 episodes (an empty shard): nothing scored", side);
+      else ImGui::Text("%s: %d  SR %.1f  SPL %.1f  wrong-stop %.1f%%", side, r->episodes, r->sr, r->spl, r->wrong_room_stop_rate);
+    }
   } else if (m.episodes == 0) {  // an empty shard: no means to show
     ImGui::TextUnformatted("0 episodes (an empty shard): nothing scored");
   } else {

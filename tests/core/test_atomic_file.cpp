@@ -137,6 +137,18 @@ TEST(AtomicFile, TempNames) {
   EXPECT_FALSE(is_temp_name(".draft.tmp-notes"));
 }
 
+// An error inside a staging folder names the output it stands for, a staging folder made inside
+// another (gen's building inside gen's --out) by both: no hidden staging name is left in it.
+TEST(StagingDir, MessagesNameTheFinalPathsOfNestedStagingFolders) {
+  const fs::path dir = fresh("final_names");
+  StagingDir outer(dir / "out");
+  StagingDir inner(outer.path() / "b1");
+  const std::string msg = with_final_paths((inner.path() / "mesh.glb").string() + ": cannot write: No space left on device; " +
+                                           (outer.path() / "x").string());
+  EXPECT_EQ(msg, (dir / "out" / "b1" / "mesh.glb").string() + ": cannot write: No space left on device; " + (dir / "out" / "x").string());
+  EXPECT_EQ(with_final_paths("nothing staged here"), "nothing staged here");
+}
+
 TEST(StagingDir, RemovedWhenNotCommitted) {
   const fs::path dir = fresh("staging_dropped");
   fs::path staged;

@@ -339,7 +339,9 @@ TEST(EvalShards, AnEmptyShardScoresNothingAndStillMerges) {
     const nlohmann::json j = nlohmann::json::parse(in);
     EXPECT_EQ(j["episodes"], 0);
     for (const char* k : {"sr", "osr", "spl", "spl_nearest", "rgs", "rgspl", "nav_error"}) EXPECT_TRUE(j[k].is_null()) << k;
-    EXPECT_TRUE(std::isnan(load_metrics(c.out / "metrics.json").metrics.spl));  // read back as no mean
+    const Metrics back = load_metrics(c.out / "metrics.json").metrics;  // read back as no mean, not as 0 or unreachable
+    EXPECT_TRUE(std::isnan(back.spl));
+    EXPECT_TRUE(std::isnan(back.nav_error)) << back.nav_error;
   }
   EXPECT_EQ(empty, 2);
   const Metrics m = merge_results(shards, root / "merged", false);

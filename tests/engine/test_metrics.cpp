@@ -474,7 +474,7 @@ TEST(ResultsIo, BadFilesNameTheFileAndTheProblem) {
       {R"("success": false, "stopped": true, "grounded": true, "tags": [])", "\"grounded\" is true but \"success\" is false"},
       {R"("success": true, "stopped": true, "tags": ["timeout"])", "\"stopped\" is true but it is tagged \"timeout\""},
       {R"("success": false, "stopped": false, "tags": [])", "\"stopped\" is false but it is not tagged \"timeout\""},
-      {R"("success": true, "stopped": true, "tags": ["wrong_room_stop"])", "tagged \"wrong_room_stop\" but it did not stop in a wrong room"},
+      {R"("success": false, "stopped": false, "tags": ["timeout", "wrong_room_stop"])", "tagged \"wrong_room_stop\" but it did not stop"},
   };
   for (const auto& [fields, problem] : contradictions) {
     spit(dir / "contradicts.json", "[{" + base + ", " + fields + "}]");
@@ -482,6 +482,9 @@ TEST(ResultsIo, BadFilesNameTheFileAndTheProblem) {
   }
   spit(dir / "consistent.json", "[{" + base + R"(, "success": true, "stopped": true, "oracle_success": true, "grounded": true, "tags": []}])");
   EXPECT_EQ(message(dir / "consistent.json"), "no error");
+  // an object goal reached from across a doorway: a success that stopped in a room of another type
+  spit(dir / "doorway.json", "[{" + base + R"(, "success": true, "stopped": true, "oracle_success": true, "goal_object": 7, "tags": ["wrong_room_stop"]}])");
+  EXPECT_EQ(message(dir / "doorway.json"), "no error");
   spit(dir / "results.json", R"([{"instr_id": "1_0", "trajectory": [["v0", 0]]}])");
   EXPECT_THROW(load_results(dir / "results.json"), sim::Error);
   spit(dir / "metrics.json", R"({"sr": 1})");

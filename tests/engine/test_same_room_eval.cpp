@@ -186,7 +186,10 @@ TEST(PanoramaSetCache, AFlippedByteIsRenderedAgainNotRead) {
   ASSERT_EQ(files.size(), 1u);
   const auto size = fs::file_size(files[0]);
   ASSERT_GT(size, 1000u);
-  EXPECT_EQ(engine::cached_panorama_set(dir / "cache", dirs, pc).images[0].sums, fresh.images[0].sums);  // read back
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(engine::cached_panorama_set(dir / "cache", dirs, pc).images[0].sums, fresh.images[0].sums);  // read back ...
+  const std::string hit = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(hit.find("unreadable"), std::string::npos) << hit;  // ... from the file, its CRC matching
   {  // flip one byte of the image sums, three quarters into the file
     std::fstream f(files[0], std::ios::in | std::ios::out | std::ios::binary);
     f.seekg(static_cast<std::streamoff>(size * 3 / 4));
