@@ -129,7 +129,8 @@ class CrcWriter final : public std::streambuf {
 };
 
 /// The file ends with the CRC-32 of every byte before it: true when it matches (a flipped byte
-/// anywhere in the set is caught, not only a truncation). One pass in 1 MiB blocks.
+/// anywhere in the set is caught, not only a truncation). A pass of its own, in 1 MiB blocks, before
+/// the parse: no size the file declares is trusted (and allocated) until the whole file checks out.
 bool crc_matches(const fs::path& file) {
   std::ifstream f(file, std::ios::binary);
   std::error_code ec;

@@ -209,29 +209,33 @@ TEST(Eval, BadEpisodesFileIsAOneLineErrorAndWritesNothing) {
   EXPECT_NE(std::system(cmd2.c_str()), 0);
 }
 
-TEST(Eval, ABadEntryAnywhereFailsBeforeAnyEpisodeRuns) {
-  // the last entry names a viewpoint the building lacks: the run fails before the first episode
-  std::vector<Episode> eps = load_episodes(episodes_file());
-  ASSERT_GT(eps.size(), 5u);
-  eps.back().path.front() = "no_such_viewpoint";
-  const fs::path bad = fixture().parent_path() / "late_bad.json";
+namespace {
+/// Runs `eps` (saved as NAME.json) and returns the error: it must come before any episode runs,
+/// name the file and leave no output.
+std::string refused_before_any_run(const std::vector<Episode>& eps, const std::string& name) {
+  const fs::path bad = fixture().parent_path() / (name + ".json");
   save_episodes(eps, bad);
-  const fs::path out = fixture().parent_path() / "never_late";
+  const fs::path out = fixture().parent_path() / ("never_" + name);
   fs::remove_all(out);
   EvalConfig c = config("G*,P*,M", 1, out);
   c.episodes = bad;
   int ran = 0;
   c.progress = [&](int, int) { ++ran; };
-  try {
-    run_eval(c);
-    ADD_FAILURE() << "a bad entry passed";
-  } catch (const sim::Error& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find(bad.string()), std::string::npos) << m;
-    EXPECT_NE(m.find("episode " + eps.back().path_id + ": start viewpoint no_such_viewpoint is not in building"), std::string::npos) << m;
-  }
+  const std::string m = toponav::test::error_of([&] { run_eval(c); });
+  EXPECT_NE(m.find(bad.string()), std::string::npos) << m;
   EXPECT_EQ(ran, 0) << "episodes ran before the bad entry was found";
   EXPECT_FALSE(fs::exists(out));
+  return m;
+}
+}  // namespace
+
+TEST(Eval, ABadEntryAnywhereFailsBeforeAnyEpisodeRuns) {
+  // the last entry names a viewpoint the building lacks: the run fails before the first episode
+  std::vector<Episode> eps = load_episodes(episodes_file());
+  ASSERT_GT(eps.size(), 5u);
+  eps.back().path.front() = "no_such_viewpoint";
+  const std::string m = refused_before_any_run(eps, "late_bad");
+  EXPECT_NE(m.find("episode " + eps.back().path_id + ": start viewpoint no_such_viewpoint is not in building"), std::string::npos) << m;
 }
 
 // An episode's path is a walk: each hop repeats a viewpoint or follows a navigable edge (as DESIGN's
@@ -248,18 +252,11 @@ TEST(Eval, APathThatJumpsBetweenViewpointsIsRefusedBeforeAnyEpisodeRuns) {
     if (v != start && g.viewpoints[static_cast<size_t>(v)].included && std::find(nb.begin(), nb.end(), v) == nb.end()) far = v;
   ASSERT_GE(far, 0);
   e.path = {e.start(), e.start(), g.viewpoints[static_cast<size_t>(far)].id};  // a repeat is fine; the jump is not
-  const fs::path bad = fixture().parent_path() / "jump.json";
-  save_episodes(eps, bad);
-  const fs::path out = fixture().parent_path() / "never_jump";
-  fs::remove_all(out);
-  EvalConfig c = config("G*,P*,M", 1, out);
-  c.episodes = bad;
-  const std::string m = toponav::test::error_of([&] { run_eval(c); });
+  const std::string m = refused_before_any_run(eps, "jump");
   EXPECT_NE(m.find("episode " + e.path_id + ": path viewpoints 1 and 2 (" + e.start() + ", " +
                    g.viewpoints[static_cast<size_t>(far)].id + ") are not joined by a navigable edge of building " + e.scan),
             std::string::npos)
       << m;
-  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(Eval, FilesAUserPutIntoTheResultsFolderDuringARunAreNeverReplaced) {

@@ -29,6 +29,15 @@ models::RoomClassifier tiny_classifier() {
   return models::RoomClassifier(rc, 0);
 }
 
+/// `count` generated train buildings (seed `seed`) in a fresh TOPONAV_TEST_OUTPUT/<name>/b.
+std::vector<fs::path> generated(const std::string& name, int count, int seed) {
+  const fs::path dir = fs::path(TOPONAV_TEST_OUTPUT) / name;
+  fs::remove_all(dir);
+  const std::string gen = "gen --split train --count " + std::to_string(count) + " --seed " + std::to_string(seed) + " --quiet --out ";
+  EXPECT_EQ(test::run_toponav(name, gen + (dir / "b").string()).code, 0);
+  return sim::list_building_folders(dir / "b");
+}
+
 engine::PanoramaSetConfig tiny_set_config() {  // renders at 64x32, filtered to the classifier's 32x16
   engine::PanoramaSetConfig pc;
   pc.sizes = {{32, 16}};
@@ -39,10 +48,7 @@ engine::PanoramaSetConfig tiny_set_config() {  // renders at 64x32, filtered to 
 }  // namespace
 
 TEST(SameRoomEval, PairsComeFromEachSetBuildingsOwnFolder) {
-  const fs::path dir = fs::path(TOPONAV_TEST_OUTPUT) / "same_room_eval";
-  fs::remove_all(dir);
-  ASSERT_EQ(test::run_toponav("same_room_eval", "gen --split train --count 2 --seed 0 --quiet --out " + (dir / "b").string()).code, 0);
-  const std::vector<fs::path> dirs = sim::list_building_folders(dir / "b");
+  const std::vector<fs::path> dirs = generated("same_room_eval", 2, 0);
   ASSERT_EQ(dirs.size(), 2u);
   const models::RoomClassifier cnn = tiny_classifier();
   const engine::PanoramaSetConfig pc = tiny_set_config();
@@ -60,10 +66,8 @@ TEST(SameRoomEval, PairsComeFromEachSetBuildingsOwnFolder) {
 // class, labelled with that neighbour's type, flagged when it lies in another region — counted
 // here independently from the building's graph.
 TEST(ViewData, EveryLabelledNeighbourIsARowWithItsOwnType) {
-  const fs::path dir = fs::path(TOPONAV_TEST_OUTPUT) / "view_data";
-  fs::remove_all(dir);
-  ASSERT_EQ(test::run_toponav("view_data", "gen --split train --count 1 --seed 2 --quiet --out " + (dir / "b").string()).code, 0);
-  const std::vector<fs::path> dirs = sim::list_building_folders(dir / "b");
+  const std::vector<fs::path> dirs = generated("view_data", 1, 2);
+  ASSERT_EQ(dirs.size(), 1u);
   const models::RoomClassifier cnn = tiny_classifier();
   const engine::PanoramaSetConfig pc = tiny_set_config();
   const engine::PanoramaSet ps = engine::render_panorama_set(dirs, pc);
@@ -110,10 +114,8 @@ TEST(ViewData, EveryLabelledNeighbourIsARowWithItsOwnType) {
 // Fine rows are the coarse row followed by the fine map's pools, and cone targets are the
 // oracles' view cone over the classes (engine::view_cone), counted here from the graph.
 TEST(ViewData, FineRowsAndConeTargets) {
-  const fs::path dir = fs::path(TOPONAV_TEST_OUTPUT) / "view_data_fine";
-  fs::remove_all(dir);
-  ASSERT_EQ(test::run_toponav("view_data_fine", "gen --split train --count 1 --seed 2 --quiet --out " + (dir / "b").string()).code, 0);
-  const std::vector<fs::path> dirs = sim::list_building_folders(dir / "b");
+  const std::vector<fs::path> dirs = generated("view_data_fine", 1, 2);
+  ASSERT_EQ(dirs.size(), 1u);
   const models::RoomClassifier cnn = tiny_classifier();
   ASSERT_GT(cnn.config().fine_dim(), 0);
   const engine::PanoramaSet ps = engine::render_panorama_set(dirs, tiny_set_config());
@@ -176,9 +178,8 @@ TEST(ViewData, FineRowsAndConeTargets) {
 // byte flipped in the middle of the image sums (same size, same key) used to be read as data.
 TEST(PanoramaSetCache, AFlippedByteIsRenderedAgainNotRead) {
   const fs::path dir = fs::path(TOPONAV_TEST_OUTPUT) / "panorama_set_cache";
-  fs::remove_all(dir);
-  ASSERT_EQ(test::run_toponav("panorama_set_cache", "gen --split train --count 1 --seed 0 --quiet --out " + (dir / "b").string()).code, 0);
-  const std::vector<fs::path> dirs = sim::list_building_folders(dir / "b");
+  const std::vector<fs::path> dirs = generated("panorama_set_cache", 1, 0);
+  ASSERT_EQ(dirs.size(), 1u);
   const engine::PanoramaSetConfig pc = tiny_set_config();
   const engine::PanoramaSet fresh = engine::cached_panorama_set(dir / "cache", dirs, pc);
   std::vector<fs::path> files;
