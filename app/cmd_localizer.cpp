@@ -35,18 +35,19 @@ fs::path classifier_path(const std::string& given) {
 /// the same renders, and with `cache` the same cache, as `train perception`), and balanced pairs
 /// of each building.
 models::PairSet extract(const models::RoomClassifier& cnn, const std::vector<fs::path>& dirs, const std::string& cache,
-                        const engine::PairSampling& sampling, uint64_t seed, const char* what, int* buildings_used) {
+                        const engine::PairSampling& sampling, uint64_t seed, const char* what, int* buildings_used,
+                        bool quiet = false) {
   engine::PanoramaSetConfig pc = engine::panorama_set_config(cnn.config());
   pc.textures = furniture_textures();
   const auto t0 = std::chrono::steady_clock::now();
   auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   auto progress = [&](int done, int total) {
-    std::fprintf(stderr, "%s: panoramas of building %d/%d (%.0f s)\n", what, done, total, seconds());
+    if (!quiet) std::fprintf(stderr, "%s: panoramas of building %d/%d (%.0f s)\n", what, done, total, seconds());
   };
   const engine::PanoramaSet ps =
       cache.empty() ? engine::render_panorama_set(dirs, pc, progress) : engine::cached_panorama_set(cache, dirs, pc, progress);
   models::PairSet set = engine::camera_pairs(cnn, ps, dirs, sampling, seed, buildings_used);
-  std::fprintf(stderr, "%s: features of %d panoramas (%.0f s)\n", what, ps.images.front().size(), seconds());
+  if (!quiet) std::fprintf(stderr, "%s: features of %d panoramas (%.0f s)\n", what, ps.images.front().size(), seconds());
   return set;
 }
 
@@ -101,8 +102,10 @@ int cmd_train_localizer(const TrainArgs& a) {
   engine::PairSampling sampling;
   sampling.per_class = 300;
   sampling.far_share = 0.25;  // some far negatives, so pairs beyond 10 m are scored as different
-  const models::PairSet data = extract(cnn, dirs, a.perception.cache, sampling, a.seed, "train localizer", nullptr);
-  std::fprintf(stderr, "train localizer: %zu cameras, %zu balanced pairs from %zu buildings; features of %s\n",
+  const bool quiet = a.perception.quiet;
+  const models::PairSet data = extract(cnn, dirs, a.perception.cache, sampling, a.seed, "train localizer", nullptr, quiet);
+  if (!quiet)
+    std::fprintf(stderr, "train localizer: %zu cameras, %zu balanced pairs from %zu buildings; features of %s\n",
                data.positions.size(), data.pairs.size(), dirs.size(), cnn_file.filename().string().c_str());
   for (const PoseInputRun& run : runs) {
     models::SameRoomConfig c;
@@ -114,8 +117,9 @@ int cmd_train_localizer(const TrainArgs& a) {
     std::vector<float> curve;
     const auto t0 = std::chrono::steady_clock::now();
     models::SameRoomNet net = models::train_same_room(data, c, opt, &curve, [&](int epoch, float loss) {
-      std::fprintf(stderr, "train localizer [%s pose]: epoch %d/%d  BCE %.4f\n", models::pose_input_name(run.pose).c_str(),
-                   epoch + 1, opt.epochs, loss);
+      if (!quiet)
+        std::fprintf(stderr, "train localizer [%s pose]: epoch %d/%d  BCE %.4f\n", models::pose_input_name(run.pose).c_str(),
+                     epoch + 1, opt.epochs, loss);
     });
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     net.set_feature_source(source);

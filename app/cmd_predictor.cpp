@@ -3,6 +3,7 @@
 // type-Markov chain (engine/predictor_eval.h). docs/prediction.md.
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
@@ -32,14 +33,26 @@ int cmd_train_predictor(const TrainArgs& a) {
   const TrainPredictorArgs& p = a.predictor;
   const fs::path out = a.out, curve = curve_path(out);
   toponav::check_output_file(curve, toponav::OutputKind::kPng);
+  std::optional<models::Cggn> init;
+  if (!p.init.empty()) {
+    init.emplace(models::Cggn::load(p.init));
+    engine::check_predictor_classes(*init, p.init);
+  }
+  models::CggnConfig cfg = init ? init->config() : models::CggnConfig{};
+  auto size = [&](const char* flag, int given, int& field) {
+    if (!given) return;
+    if (init && given != field)
+      throw toponav::Error(p.init, std::string("has ") + flag + " " + std::to_string(field) + ", not " +
+                                       std::to_string(given) + " (a net started from it keeps its sizes)");
+    field = given;
+  };
+  size("--hidden", p.hidden, cfg.hidden);
+  size("--layers", p.layers, cfg.layers);
+  size("--mixtures", p.mixtures, cfg.mixtures);
+  size("--nodes", p.nodes, cfg.new_nodes);
   const auto train = engine::load_predictor_graphs(a.buildings);
   const auto val = p.val.empty() ? std::vector<engine::PredictorGraph>{} : engine::load_predictor_graphs(p.val);
   models::set_num_threads(a.perception.threads);
-  models::CggnConfig cfg;
-  if (p.hidden) cfg.hidden = p.hidden;
-  if (p.layers) cfg.layers = p.layers;
-  if (p.mixtures) cfg.mixtures = p.mixtures;
-  if (p.nodes) cfg.new_nodes = p.nodes;
   engine::PredictorTraining opt;
   opt.seed = a.seed;
   if (p.iterations) opt.iterations = p.iterations;
@@ -53,11 +66,12 @@ int cmd_train_predictor(const TrainArgs& a) {
   if (opt.lr_final < 1.0f || opt.weight_decay > 0.0f)
     std::snprintf(schedule, sizeof schedule, ", step size %g to %g (cosine), weight decay %g", opt.lr,
                   opt.lr * opt.lr_final, opt.weight_decay);
-  std::fprintf(stderr, "train predictor: %zu train graphs%s, hidden %d, R %d, K %d, B %d, %d iterations of %d%s\n",
+  std::fprintf(stderr, "train predictor: %zu train graphs%s, hidden %d, R %d, K %d, B %d, %d iterations of %d%s%s\n",
                train.size(), val.empty() ? "" : (", " + std::to_string(val.size()) + " validation graphs").c_str(),
-               cfg.hidden, cfg.layers, cfg.mixtures, cfg.new_nodes, opt.iterations, opt.batch, schedule);
+               cfg.hidden, cfg.layers, cfg.mixtures, cfg.new_nodes, opt.iterations, opt.batch, schedule,
+               init ? (", from " + p.init).c_str() : "");
   engine::PredictorTrainLog log;
-  const models::Cggn net = engine::train_predictor(train, val, cfg, opt, &log, [&](int it, const engine::PredictorTrainLog& l) {
+  const auto progress = [&](int it, const engine::PredictorTrainLog& l) {
     if (quiet) return;
     double mean = 0.0;
     const size_t n = std::min<size_t>(l.batch_loss.size(), static_cast<size_t>(opt.val_every));
@@ -66,7 +80,9 @@ int cmd_train_predictor(const TrainArgs& a) {
                  opt.iterations, mean / std::max<size_t>(n, 1), n,
                  l.val_loss.empty() ? "" : (", validation " + std::to_string(l.val_loss.back())).c_str(),
                  l.samples_per_second, l.seconds);
-  });
+  };
+  const models::Cggn net = init ? engine::train_predictor(train, val, std::move(*init), opt, &log, progress)
+                                : engine::train_predictor(train, val, cfg, opt, &log, progress);
   net.save(out);
   std::vector<float> points = log.val_loss;
   if (points.empty())  // no validation set: the training loss's mean per val_every iterations

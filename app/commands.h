@@ -204,6 +204,7 @@ struct TrainPredictorArgs {
   double nearest_share = -1;   //!< < 0 = the default
   double lr_final = 1.0;       //!< final step size as a share of the first (cosine); 1 = constant
   double weight_decay = 0.0;   //!< decoupled weight decay (AdamW); 0 = plain Adam
+  std::string init;            //!< "" = a random net; else the weights training starts from
 };
 
 struct TrainNavigatorArgs {

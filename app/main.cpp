@@ -284,6 +284,8 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
             {{"area-goal-rooms"},
              {"--train", "--eval", "--max-steps", "--rows", "--epochs", "--improve", "--improve-lr", "--improve-temperature",
               "--train-episodes", "--residual", "--map-rule", "--predictor-iterations"}}});
+  // steps of a CGGN that is trained only when --predictor does not name one
+  ex->get_option("--predictor-iterations")->excludes(ex->get_option("--predictor"));
 
   auto* pa = app.add_subcommand("parse", "the goal an instruction names (room code and object class) as JSON");
   ParseArgs& pr = command<ParseArgs>(table, pa, cmd_parse);
@@ -320,7 +322,7 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
     t->add_option("--report", tp.report, "perception: JSON with settings, times and scores");
     t->add_option("--cache", tp.cache, "perception, localizer, view: folder caching rendered panorama sets");
     t->add_option("--threads", tp.threads, "perception, view, predictor, navigator: threads for rendering, training and rollouts")->check(CLI::Range(1, 64));
-    t->add_flag("--quiet", tp.quiet, "perception, view, predictor, navigator: no progress");
+    t->add_flag("--quiet", tp.quiet, "perception, localizer, view, predictor, navigator: no progress");
   }
 
   t->add_option("--pose", tr.pose, "localizer: pose input none | raw | fourier (default fourier, L = 5)")
@@ -361,6 +363,7 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
     t->add_option("--weight-decay", tp.weight_decay, "predictor: decoupled weight decay per unit step (AdamW; default 0: plain Adam, the paper's)")->check(finite_in(0.0, 0.5));
     t->add_option("--lr-final", tp.lr_final, "predictor: last step size as a share of the first, by a cosine (default 1: constant, the paper's)")->check(finite_in(1e-6, 1.0));
     t->add_option("--soft-share", tp.soft_share, "predictor: share of samples with noisy room distributions (default 0.5)")->check(finite_in(0.0, 1.0));
+    t->add_option("--init", tp.init, "predictor: start from these CGGN weights (their size, R, K and B) instead of a random net, e.g. to fine-tune the shipped net on other buildings");
   }
   // audited against what each variant's code reads (app/cmd_train*.cpp and the rest)
   only_for(t, [&tr] { return tr.what == "navigator" ? "navigator --level " + tr.navigator.level : tr.what; },
@@ -370,7 +373,8 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
              {"--size", "--render-size", "--loss", "--gamma", "--width", "--stem-stride", "--batch", "--lr",
               "--class-weight-power", "--classes", "--curve", "--eval-buildings", "--report"}},
             {{"perception", "localizer", "view"}, {"--cache"}},
-            {{"perception", "view", "predictor", "navigator"}, {"--threads", "--quiet"}},
+            {{"perception", "view", "predictor", "navigator"}, {"--threads"}},
+            {{"perception", "localizer", "view", "predictor", "navigator"}, {"--quiet"}},
             {{"localizer"}, {"--pose", "--appearance", "--variants"}},
             {{"localizer", "view"}, {"--classifier"}},
             {{"view"}, {"--calibrate", "--fine", "--target"}},
@@ -378,7 +382,7 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
             {{"navigator --level viewpoint"}, {"--count"}},
             {{"predictor"},
              {"--val", "--iterations", "--hidden", "--layers", "--mixtures", "--nodes", "--nearest-share",
-              "--shortest-share", "--soft-share", "--weight-decay", "--lr-final"}}});
+              "--shortest-share", "--soft-share", "--weight-decay", "--lr-final", "--init"}}});
 
   auto* epr = app.add_subcommand("eval-predictor", "graph prediction scores of the CGGN and the type-Markov chain on the same samples");
   EvalPredictorArgs& evr = command<EvalPredictorArgs>(table, epr, cmd_eval_predictor);

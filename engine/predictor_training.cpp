@@ -26,15 +26,29 @@ float predictor_loss(const models::Cggn& net, const std::vector<PredictorSample>
   return n ? static_cast<float>(sum / n) : 0.0f;
 }
 
-models::Cggn train_predictor(const std::vector<PredictorGraph>& train, const std::vector<PredictorGraph>& val,
-                             const models::CggnConfig& config, const PredictorTraining& opt, PredictorTrainLog* log,
-                             const std::function<void(int, const PredictorTrainLog&)>& progress) {
+namespace {
+void check_options(const PredictorTraining& opt) {
   if (opt.iterations < 1 || opt.batch < 1 || opt.val_every < 1)
     throw toponav::Error("train predictor", "iterations, batch and validation interval must be at least 1");
   if (!(opt.lr > 0 && opt.lr_final > 0 && opt.lr_final <= 1 && opt.weight_decay >= 0 && opt.weight_decay < 1))
     throw toponav::Error("train predictor", "the step size must be > 0, its final share in (0, 1] and the weight decay in [0, 1)");
+}
+}  // namespace
+
+models::Cggn train_predictor(const std::vector<PredictorGraph>& train, const std::vector<PredictorGraph>& val,
+                             const models::CggnConfig& config, const PredictorTraining& opt, PredictorTrainLog* log,
+                             const std::function<void(int, const PredictorTrainLog&)>& progress) {
+  check_options(opt);
   models::Rng init_rng(opt.seed);
-  models::Cggn net(config, init_rng);
+  return train_predictor(train, val, models::Cggn(config, init_rng), opt, log, progress);
+}
+
+models::Cggn train_predictor(const std::vector<PredictorGraph>& train, const std::vector<PredictorGraph>& val,
+                             models::Cggn&& init, const PredictorTraining& opt, PredictorTrainLog* log,
+                             const std::function<void(int, const PredictorTrainLog&)>& progress) {
+  check_options(opt);
+  models::Cggn net = std::move(init);  // its parameters are this training's from here on
+  const models::CggnConfig& config = net.config();
   models::Adam adam(values_of(net.trainable()), {.lr = opt.lr, .weight_decay = opt.weight_decay});
   models::Rng rng(opt.seed ^ 0x5851f42d4c957f2dull);
   SampleOptions so = opt.samples;

@@ -38,6 +38,13 @@ models::Cggn train_predictor(const std::vector<PredictorGraph>& train, const std
                              const models::CggnConfig& config, const PredictorTraining& opt, PredictorTrainLog* log,
                              const std::function<void(int, const PredictorTrainLog&)>& progress = {});
 
+/// @brief The same training, started from `init` (e.g. weights trained on other buildings: a
+/// fine-tuning) instead of a random net of `init`'s config; a fresh Adam, the samples drawn as
+/// above from `opt.seed`. `init` is moved from (a copied Cggn would share its parameters).
+models::Cggn train_predictor(const std::vector<PredictorGraph>& train, const std::vector<PredictorGraph>& val,
+                             models::Cggn&& init, const PredictorTraining& opt, PredictorTrainLog* log,
+                             const std::function<void(int, const PredictorTrainLog&)>& progress = {});
+
 /// @brief Mean loss of `net` over samples (the tape of each batch is dropped at once).
 float predictor_loss(const models::Cggn& net, const std::vector<PredictorSample>& samples, int batch = 60);
 

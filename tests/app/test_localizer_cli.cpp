@@ -47,6 +47,12 @@ TEST(LocalizerCli, TrainsDeterministicallyDrawsTheCurveAndEvaluates) {
   EXPECT_EQ(bytes(dir / "a.tnw"), bytes(dir / "b.tnw"));
   EXPECT_TRUE(fs::exists(dir / "a_loss.png"));
   EXPECT_NE(a.err.find("epoch 12/12"), std::string::npos) << a.err;  // progress
+  // --quiet: the same weights, and only the last line (what was written where)
+  const CliRun q = run(train + (dir / "q.tnw").string() + " --quiet");
+  ASSERT_EQ(q.code, 0) << q.err;
+  EXPECT_EQ(bytes(dir / "a.tnw"), bytes(dir / "q.tnw"));
+  EXPECT_EQ(std::count(q.err.begin(), q.err.end(), '\n'), 1) << q.err;
+  EXPECT_NE(q.err.find("q.tnw"), std::string::npos) << q.err;
   const CliRun e = run("eval-localizer --buildings " + (dir / "b").string() + " --classifier " + (dir / "rc.tnw").string() +
                        " --weights " + (dir / "a.tnw").string() + " --out " + (dir / "m.json").string());
   ASSERT_EQ(e.code, 0) << e.err;

@@ -219,6 +219,32 @@ TEST(PredictorTraining, ScheduleAndWeightDecayChangeTheWeightsAndBadValuesAreRef
   EXPECT_THROW(tiny_trained_weights(decayed_weights, false), toponav::Error);
 }
 
+TEST(PredictorTraining, StartsFromGivenWeights) {
+  PredictorTraining opt;
+  opt.iterations = 5, opt.batch = 20, opt.seed = 9;
+  const auto train = loopy_graphs(20, 6);
+  models::CggnConfig c;
+  c.max_nodes = 12, c.new_nodes = 3, c.hidden = 8, c.layers = 2, c.mixtures = 2, c.node_hidden = 8;
+  auto flat = [](const models::Cggn& net) {
+    std::vector<float> all;
+    for (const auto& [name, v] : net.trainable()) all.insert(all.end(), v->value.data.begin(), v->value.data.end());
+    return all;
+  };
+  // a random net of the same seed as the start is exactly the training from scratch
+  models::Rng rng(opt.seed);
+  EXPECT_EQ(flat(train_predictor(train, {}, models::Cggn(c, rng), opt, nullptr)), flat(train_predictor(train, {}, c, opt, nullptr)));
+  // started from a trained net, the first batch (the same samples: same seed) already scores better
+  PredictorTraining longer = opt;
+  longer.iterations = 300, longer.seed = 3;
+  models::Cggn trained = train_predictor(train, {}, c, longer, nullptr);
+  PredictorTrainLog fresh, tuned;
+  train_predictor(train, {}, c, opt, &fresh);
+  const models::Cggn fine = train_predictor(train, {}, std::move(trained), opt, &tuned);
+  ASSERT_FALSE(fresh.batch_loss.empty());
+  EXPECT_LT(tuned.batch_loss.front(), 0.8f * fresh.batch_loss.front()) << tuned.batch_loss.front() << " vs " << fresh.batch_loss.front();
+  EXPECT_EQ(fine.config().hidden, 8);
+}
+
 TEST(LearnedPrediction, InputFromTheSceneGraphAndOutputLayout) {
   SceneGraph sg;
   for (int r = 0; r < 4; ++r) {

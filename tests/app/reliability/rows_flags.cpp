@@ -233,6 +233,21 @@ std::vector<Row> flag_rows() {
          write(D / "edited" / "outcomes.json", o.dump(1));
          return "diff " + s(f.results) + " " + s(D / "edited");
        }},
+      {"`experiment area-goal-rooms --predictor F --predictor-iterations N` (N was ignored: no CGGN is trained when one is given)", "--predictor-iterations excludes --predictor",
+       [=](const fs::path& D) {
+         return "experiment area-goal-rooms --train " + s(f.buildings) + " --eval " + s(f.buildings) + " --predictor " +
+                s(fs::path(TOPONAV_SOURCE_DIR) / "resources/models/predictor.tnw") + " --predictor-iterations 10 --out " + s(D / "out");
+       }},
+      {"`train predictor --init F --hidden 32` where F's nodes have 64 numbers (the net it starts from keeps its sizes)", "has --hidden 64, not 32",
+       [=](const fs::path& D) {
+         return "train predictor --buildings " + s(f.buildings) + " --init " + s(fs::path(TOPONAV_SOURCE_DIR) / "resources/models/predictor.tnw") +
+                " --hidden 32 --iterations 1 --out " + s(D / "out" / "p.tnw");
+       }},
+      {"`train predictor --init` the view model's weight file (not a CGGN)", "view.tnw",
+       [=](const fs::path& D) {
+         return "train predictor --buildings " + s(f.buildings) + " --init " + s(fs::path(TOPONAV_SOURCE_DIR) / "resources/models/view.tnw") +
+                " --iterations 1 --out " + s(D / "out" / "p.tnw");
+       }},
   };
 }
 
