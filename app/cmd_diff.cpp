@@ -14,6 +14,7 @@
 #include "engine/results_io.h"
 
 namespace toponav::app {
+namespace fs = std::filesystem;
 namespace {
 
 std::string describe(const engine::Outcome& o) {
@@ -25,8 +26,15 @@ std::string describe(const engine::Outcome& o) {
 }  // namespace
 
 int cmd_diff(const DiffArgs& args) {
-  namespace fs = std::filesystem;
-  engine::check_comparable_runs(args.a, args.b);
+  if (!args.other_episodes) {
+    engine::check_comparable_runs(args.a, args.b, "diff --other-episodes pairs them all the same");
+  } else if (fs::exists(fs::path(args.a) / "run.json") && fs::exists(fs::path(args.b) / "run.json") &&
+             engine::load_eval_run(fs::path(args.a) / "run.json").episodes_digest !=
+                 engine::load_eval_run(fs::path(args.b) / "run.json").episodes_digest) {
+    // said once, so a reader of the output knows what was paired
+    std::fprintf(stderr, "diff: %s and %s are runs of different episodes files; entries are paired by instr_id (--other-episodes)\n",
+                 args.a.c_str(), args.b.c_str());
+  }
   const std::vector<engine::Outcome> a = engine::load_outcomes(fs::path(args.a) / "outcomes.json");
   const std::vector<engine::Outcome> b = engine::load_outcomes(fs::path(args.b) / "outcomes.json");
   // Lines in A's order (the results order), then B's extra episodes in B's order.

@@ -131,6 +131,7 @@ int cmd_merge(const MergeArgs& a);
 
 struct DiffArgs {
   std::string a, b;
+  bool other_episodes = false;  //!< pair by instr_id although the runs read different episodes files
 };
 int cmd_diff(const DiffArgs& a);
 

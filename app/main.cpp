@@ -251,6 +251,8 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
   DiffArgs& df = command<DiffArgs>(table, di, cmd_diff);
   di->add_option("results_a", df.a, "RESULTS_A")->required();
   di->add_option("results_b", df.b, "RESULTS_B")->required();
+  di->add_flag("--other-episodes", df.other_episodes,
+               "pair entries by instr_id although the two runs read different episodes files (e.g. one a subset of the other): an instr_id must name the same episode in both");
 
   auto* ex = app.add_subcommand("experiment", "the paper's experiments as one command each: ablation (DIR/table.json, table.md, runs/, stop_confusion/), area-goal-rooms (DIR/table.json, table.md, models/)");
   ExperimentArgs& xa = command<ExperimentArgs>(table, ex, cmd_experiment);

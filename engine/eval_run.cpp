@@ -134,13 +134,14 @@ EvalRun load_eval_run(const fs::path& file) {
   return r;
 }
 
-void check_comparable_runs(const fs::path& a, const fs::path& b) {
+void check_comparable_runs(const fs::path& a, const fs::path& b, const std::string& hint) {
   std::error_code ec;
   if (!fs::exists(a / "run.json", ec) || !fs::exists(b / "run.json", ec)) return;
   const EvalRun ra = load_eval_run(a / "run.json"), rb = load_eval_run(b / "run.json");
   if (ra.episodes_digest != rb.episodes_digest)
     throw sim::Error(b.string(), "is a run of other episodes than " + a.string() + " (episodes digest " + rb.episodes_digest +
-                                     ", not " + ra.episodes_digest + "): their entries of one instr_id are different episodes");
+                                     ", not " + ra.episodes_digest + "): their entries of one instr_id are different episodes" +
+                                     (hint.empty() ? "" : " (" + hint + ")"));
 }
 
 std::string run_difference(const EvalRun& a, const EvalRun& b, const std::string& a_name, const std::string& b_name) {

@@ -69,7 +69,7 @@ std::string run_difference(const EvalRun& a, const EvalRun& b, const std::string
 /// when their run.json files say they ran different episodes files: one instr_id is then two
 /// different episodes. Folders without run.json (older runs) are not compared.
 /// @throws sim::Error "B: is a run of other episodes than A (…)" in one line
-void check_comparable_runs(const std::filesystem::path& a, const std::filesystem::path& b);
+void check_comparable_runs(const std::filesystem::path& a, const std::filesystem::path& b, const std::string& hint = "");
 
 /// @brief One finished entry: what results.json, outcomes.json and metrics.json hold of it.
 struct FinishedEntry {

@@ -11,6 +11,7 @@
 #include <memory>
 #include <sstream>
 
+#include "engine/eval_run.h"
 #include "engine/geodesic.h"
 #include "engine/metrics.h"
 #include "engine/results_io.h"
@@ -540,6 +541,38 @@ TEST(Diff, ListsFlipsAndTagChanges) {
                        "0 only in A, 1 only in B\n"),
             std::string::npos)
       << r.out;
+}
+
+TEST(Diff, RunsOfDifferentEpisodesFilesArePairedOnlyWhenAsked) {
+  // b ran a subset of a's episodes file (another file, so another digest): its entries are a's
+  const fs::path dir = scratch("diff_other_episodes");
+  fs::create_directories(dir / "a");
+  fs::create_directories(dir / "b");
+  spit(dir / "a" / "outcomes.json", "[" + outcome_json("1_0", false, R"("timeout")") + "," + outcome_json("2_0", true, "") + "]");
+  spit(dir / "b" / "outcomes.json", "[" + outcome_json("1_0", true, "") + "]");
+  toponav::engine::EvalRun run;
+  run.complete = true, run.entries = 2, run.first = 0, run.end = 2, run.max_steps = 15, run.top_k = 3;
+  run.episodes_digest = "00000000000000aa";
+  run.slots = {{"agent", "G,P,M"}};
+  toponav::engine::save_eval_run(run, dir / "a" / "run.json");
+  run.entries = 1, run.end = 1, run.episodes_digest = "00000000000000bb";
+  toponav::engine::save_eval_run(run, dir / "b" / "run.json");
+  const std::string both = (dir / "a").string() + " " + (dir / "b").string();
+  CliResult r = run_toponav("diff " + both, dir);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("their entries of one instr_id are different episodes (diff --other-episodes pairs them all the same)"),
+            std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  r = run_toponav("diff --other-episodes " + both, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("flip    1_0  A: fail [timeout]  B: success []\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1 episodes in both, 1 only in A, 0 only in B"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("are runs of different episodes files; entries are paired by instr_id"), std::string::npos) << r.err;
+  // the same file on both sides: nothing to say
+  fs::copy_file(dir / "a" / "run.json", dir / "b" / "run.json", fs::copy_options::overwrite_existing);
+  r = run_toponav("diff --other-episodes " + both, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
 }
 
 TEST(Diff, MissingOrBadFileIsOneLineAndNonZero) {
