@@ -30,7 +30,7 @@ using RoomLabels = std::map<std::string, std::map<std::string, char>>;  // scan 
 RoomLabels load_room_labels(const fs::path& file) {
   toponav::check_input_file(file, "JSON file");
   std::ifstream in(file);
-  if (!in) throw sim::Error(file.string(), "cannot be read");
+  if (!in) throw sim::Error(file.string(), "cannot be read (" + toponav::open_failure(file) + ")");
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);

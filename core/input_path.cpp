@@ -1,5 +1,10 @@
 #include "core/input_path.h"
 
+#include <unistd.h>
+
+#include <cerrno>
+#include <system_error>
+
 #include "core/error.h"
 #include "core/output_path.h"
 
@@ -20,6 +25,11 @@ void check_input_file(const fs::path& path, const std::string& what) {
   const std::string kind = special_file_kind(path);
   if (kind.empty() || kind == "a symbolic link to nothing") return;  // missing: the reader's own "cannot open"
   throw Error(path.string(), "is " + kind + ", not " + with_article(what) + "; toponav reads only regular files");
+}
+
+std::string open_failure(const fs::path& path) {
+  if (::access(path.c_str(), R_OK) == 0) return "it could not be opened";  // readable again by now
+  return std::generic_category().message(errno);
 }
 
 }  // namespace toponav

@@ -15,4 +15,9 @@ namespace toponav {
 /// @throws Error "<path>: <problem>"
 void check_input_file(const std::filesystem::path& path, const std::string& what);
 
+/// @brief Why an input could not be opened for reading, for the reader's one-line error: the
+/// system's words ("No such file or directory", "Permission denied"), asked of the path itself,
+/// so it holds whatever the stream's open left in errno.
+std::string open_failure(const std::filesystem::path& path);
+
 }  // namespace toponav

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <mutex>
 #include <string_view>
@@ -280,6 +281,40 @@ std::vector<std::string> png_chunks(std::ifstream& in) {
   return types;
 }
 
+/// Whether the top-level 'moov' box of the MP4 `path` holds `text` (a box of at most 64 MB: the
+/// index and metadata of a video, not its frames, which are in 'mdat').
+bool moov_holds(const fs::path& path, std::string_view text) {
+  std::ifstream in(path, std::ios::binary);
+  std::error_code ec;
+  const uint64_t length = fs::file_size(path, ec);
+  if (ec) return false;
+  uint64_t at = 0;
+  for (int boxes = 0; at + 8 <= length && boxes < 4096; ++boxes) {
+    unsigned char h[16];
+    in.seekg(static_cast<std::streamoff>(at));
+    if (!in.read(reinterpret_cast<char*>(h), 8)) return false;
+    uint64_t size = (uint64_t{h[0]} << 24) | (uint64_t{h[1]} << 16) | (uint64_t{h[2]} << 8) | h[3];
+    uint64_t header = 8;
+    if (size == 1) {  // a 64-bit size follows the type
+      if (!in.read(reinterpret_cast<char*>(h + 8), 8)) return false;
+      size = 0;
+      for (int i = 8; i < 16; ++i) size = (size << 8) | h[i];
+      header = 16;
+    } else if (size == 0) {
+      size = length - at;  // the box runs to the end of the file
+    }
+    if (size < header || size > length - at) return false;
+    if (std::memcmp(h + 4, "moov", 4) == 0) {
+      if (size - header > (64u << 20)) return false;
+      std::string body(static_cast<size_t>(size - header), '\0');
+      if (!in.read(body.data(), static_cast<std::streamsize>(body.size()))) return false;
+      return body.find(text) != std::string::npos;
+    }
+    at += size;
+  }
+  return false;
+}
+
 }  // namespace
 
 std::string not_written_by_toponav(const fs::path& path, OutputKind kind) {
@@ -313,11 +348,12 @@ std::string not_written_by_toponav(const fs::path& path, OutputKind kind) {
     }
     case OutputKind::kMp4: {
       if (head.size() < 8 || head.compare(4, 4, "ftyp") != 0) return "is not an MP4 video";
-      // toponav's muxer (libavformat's mp4) writes this 32-byte 'ftyp' box; a camera's or a
-      // phone's video names other brands ("mp42", "qt  ", "3gp4", …)
+      if (moov_holds(path, kVideoComment)) return "";
+      // toponav's videos before the comment: the 32-byte 'ftyp' box of FFmpeg 5.1's mp4 muxer (a
+      // camera's or a phone's video names other brands: "mp42", "qt  ", "3gp4", …)
       static constexpr std::string_view kFtyp("\0\0\0\x20" "ftypisom\0\0\x02\0" "isomiso2avc1mp41", 32);
       if (head.size() < kFtyp.size() || std::string_view(head).substr(0, kFtyp.size()) != kFtyp)
-        return "is an MP4 video whose 'ftyp' box is not the one toponav's encoder writes";
+        return "is an MP4 video that toponav's encoder did not write (no \"" + std::string(kVideoComment) + "\" comment)";
       return "";
     }
     case OutputKind::kDot:

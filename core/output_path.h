@@ -76,12 +76,18 @@ bool layout_covers(const OutputLayout& layout, const std::filesystem::path& entr
 std::filesystem::path check_output_folder(const std::filesystem::path& out, const OutputLayout& layout, bool force);
 
 
+/// @brief The comment every MP4 toponav writes carries in its 'moov' box (app/debugger's encoder
+/// sets it; not_written_by_toponav looks for it).
+inline constexpr char kVideoComment[] = "written by toponav";
+
 /// @brief Why the existing file `path` is not one toponav wrote as `kind`, as a clause ("is not
 /// a PNG image", "is a PNG image holding a 'tEXt' chunk, which toponav never writes"); "" when it
 /// may be. By the bytes toponav writes: a PNG of image chunks only (OpenCV's encoder; other
 /// programs add metadata chunks), JSON indented by one or two spaces (nlohmann's dump), an MP4
-/// ('ftyp' box first), a DOT beginning "graph scene {" (export's), a weight file's magic. A file
-/// another program wrote in exactly that layout cannot be told apart and is replaced.
+/// ('ftyp' box first, kVideoComment in its 'moov' box, or, for videos of toponav before that
+/// comment, the 'ftyp' box FFmpeg 5.1 writes), a DOT beginning "graph scene {" (export's), a
+/// weight file's magic. A file another program wrote in exactly that layout cannot be told apart
+/// and is replaced.
 std::string not_written_by_toponav(const std::filesystem::path& path, OutputKind kind);
 
 /// @brief Checks an output file before any work: not an existing folder, no trailing slash, its

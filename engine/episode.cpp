@@ -131,7 +131,7 @@ Episode read_episode(const fs::path& file, size_t index, const json& j) {
 std::string read_text(const fs::path& file) {
   toponav::check_input_file(file, "episodes file");
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw sim::Error(file.string(), "cannot be read");
+  if (!in) throw sim::Error(file.string(), "cannot be read (" + toponav::open_failure(file) + ")");
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();

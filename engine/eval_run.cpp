@@ -45,7 +45,7 @@ std::pair<int, int> parse_shard(const std::string& text) {
 std::string file_digest(const fs::path& file) {
   toponav::check_input_file(file, "file");
   std::ifstream in(file, std::ios::binary);
-  if (!in || fs::is_directory(file)) throw sim::Error(file.string(), "cannot open");
+  if (!in) throw sim::Error(file.string(), "cannot open (" + toponav::open_failure(file) + ")");
   uint64_t h = 1469598103934665603ull;
   char buf[1 << 16];
   while (in.read(buf, sizeof buf) || in.gcount() > 0) {

@@ -86,7 +86,7 @@ struct Row {
 std::string read_text(const fs::path& file) {
   toponav::check_input_file(file, "CSV file");
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw sim::Error(file.string(), "cannot be read");
+  if (!in) throw sim::Error(file.string(), "cannot be read (" + toponav::open_failure(file) + ")");
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();

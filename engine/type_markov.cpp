@@ -87,7 +87,7 @@ void save_type_markov(const TypeMarkovTable& t, const std::filesystem::path& fil
 TypeMarkovTable load_type_markov(const std::filesystem::path& file) {
   toponav::check_input_file(file, "type-Markov table");
   std::ifstream in(file);
-  if (!in) throw sim::Error(file.string(), "cannot open");
+  if (!in) throw sim::Error(file.string(), "cannot open (" + toponav::open_failure(file) + ")");
   TypeMarkovTable t;
   try {
     const nlohmann::json j = nlohmann::json::parse(in);

@@ -63,7 +63,7 @@ NamedTensors read_weights(const std::filesystem::path& path) {
   const std::string where = path.string();
   toponav::check_input_file(path, "weight file");
   std::ifstream f(path, std::ios::binary);
-  if (!f) throw Error(where, "cannot open weight file");
+  if (!f) throw Error(where, "cannot open weight file (" + toponav::open_failure(path) + ")");
   const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   if (bytes.compare(0, std::min<size_t>(8, bytes.size()), kWeightMagic, std::min<size_t>(8, bytes.size())) != 0)
     throw Error(where, "wrong magic (not a toponav weight file: expected \"" + std::string(kWeightMagic) + "\")");

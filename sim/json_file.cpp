@@ -20,7 +20,7 @@ nlohmann::json read_json_file(const fs::path& file) {
   // a folder opens as a stream on Linux and fails inside the first read ("basic_filebuf::underflow")
   toponav::check_input_file(file, "JSON file");
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error(file.string(), "cannot open");
+  if (!in) throw Error(file.string(), "cannot open (" + toponav::open_failure(file) + ")");
   try {
     return nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception& e) {  // parse errors, and numbers out of range (1e400)

@@ -8,6 +8,7 @@ extern "C" {
 #include <libswscale/swscale.h>
 }
 
+#include "core/output_path.h"
 #include "sim/error.h"
 
 namespace toponav::app {
@@ -76,6 +77,8 @@ H264Encoder::H264Encoder(const std::filesystem::path& file, int width, int heigh
   s_->stream->time_base = c->time_base;
   s_->stream->avg_frame_rate = c->framerate;  // players and OpenCV read the rate from the stream
   s_->stream->r_frame_rate = c->framerate;
+  // the mark by which a later run knows the file is toponav's to replace (core/output_path.h)
+  av_dict_set(&s_->format->metadata, "comment", toponav::kVideoComment, 0);
   if ((rc = avio_open(&s_->format->pb, file.c_str(), AVIO_FLAG_WRITE)) < 0) throw fail("cannot write: " + av_error(rc));
   if ((rc = avformat_write_header(s_->format, nullptr)) < 0) throw fail("cannot write the MP4 header: " + av_error(rc));
   s_->header = true;

@@ -14,6 +14,7 @@
 #include <set>
 
 #include "core/atomic_file.h"
+#include "core/input_path.h"
 #include "sim/error.h"
 #include "sim/furniture/catalogue.h"
 #include "sim/furniture/simplify.h"
@@ -37,7 +38,7 @@ std::string hex16(uint64_t h) {
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
-  if (!in) throw Error(p.string(), "cannot open");
+  if (!in) throw Error(p.string(), "cannot open (" + toponav::open_failure(p) + ")");
   return {std::istreambuf_iterator<char>(in), {}};
 }
 

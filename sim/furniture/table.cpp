@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "core/input_path.h"
 #include "sim/error.h"
 #include "sim/json_file.h"
 #include "sim/region_codes.h"
@@ -33,7 +34,7 @@ std::vector<std::string> FurnitureTable::model_ids() const {
 
 FurnitureTable load_furniture_table(const std::filesystem::path& file) {
   std::ifstream in(file);
-  if (!in) throw Error(file.string(), "cannot open");
+  if (!in) throw Error(file.string(), "cannot open (" + toponav::open_failure(file) + ")");
   FurnitureTable t;
   try {
     const json root = json::parse(in);

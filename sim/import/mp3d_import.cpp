@@ -32,7 +32,7 @@ std::string one_line(std::string s) {
 std::string read_text(const fs::path& file) {
   toponav::check_input_file(file, "JSON file");
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error(file.string(), "cannot open");
+  if (!in) throw Error(file.string(), "cannot open (" + toponav::open_failure(file) + ")");
   std::ostringstream text;
   text << in.rdbuf();
   if (!in) throw Error(file.string(), "read failed");
@@ -138,7 +138,7 @@ NavGraph Mp3dSource::copy_scan(const std::string& scan, const fs::path& dir) con
 std::vector<std::string> read_scan_list(const fs::path& file) {
   toponav::check_input_file(file, "scan list");
   std::ifstream in(file);
-  if (!in) throw Error(file.string(), "cannot open");
+  if (!in) throw Error(file.string(), "cannot open (" + toponav::open_failure(file) + ")");
   std::vector<std::string> out;
   std::set<std::string> seen;
   std::string line;

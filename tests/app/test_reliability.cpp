@@ -7,7 +7,9 @@
 // rewrites that table from the messages actually printed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
+#include <functional>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -121,4 +123,142 @@ TEST(Reliability, EvalMappingScoresEveryEntryOfARun) {
   const json j = json::parse(read(out));
   const size_t entries = json::parse(read(f.results / "outcomes.json")).size();
   EXPECT_EQ(j["runs"][0]["episodes"].get<size_t>(), entries) << j.dump();
+}
+
+// Unreadable inputs and read-only outputs. Root reads and writes whatever the modes say, so as
+// root the commands run as `nobody` (setpriv); the test is skipped when that user cannot reach
+// the fixture (a checkout under a private home folder). Each input gets one line naming the file
+// and the system's reason, and nothing is written. The rows are listed in docs/reliability.md's
+// second table, written as the first one is.
+TEST(Reliability, UnreadableInputsAndReadOnlyOutputsNameTheFileAndTheReason) {
+  const Fixture& f = fixture();
+  const std::string as_user = ::geteuid() == 0 ? "setpriv --reuid=nobody --regid=nogroup --clear-groups " : "";
+  const fs::path base = f.root / "unprivileged";
+  fs::remove_all(base);
+  fs::create_directories(base);
+  fs::permissions(base, fs::perms::all);
+  {
+    const auto probe = toponav::test::run_toponav("reliability", "info " + s(f.building), env() + " " + as_user);
+    if (probe.code != 0) GTEST_SKIP() << "an unprivileged user cannot run toponav on the fixture here: " << probe.err;
+  }
+  const auto unreadable = [](const fs::path& p) { fs::permissions(p, fs::perms::none); };
+  const auto read_only = [](const fs::path& d) {
+    fs::create_directories(d);
+    fs::permissions(d, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read | fs::perms::group_exec |
+                           fs::perms::others_read | fs::perms::others_exec);
+  };
+  struct Case {
+    std::string input, file;  // file: the path the line must name (relative to D)
+    std::function<std::string(const fs::path& D)> setup;
+  };
+  const std::vector<Case> cases = {
+      {"an episodes file without read permission", "e.json",
+       [&](const fs::path& D) {
+         fs::copy_file(f.episodes, D / "e.json");
+         unreadable(D / "e.json");
+         return eval_cmd(f.buildings, D / "e.json", D);
+       }},
+      {"a building.json without read permission", "building.json",
+       [&](const fs::path& D) {
+         const fs::path b = f.copy_building(D);
+         unreadable(b / "building.json");
+         return eval_cmd(D / "buildings", f.episodes, D);
+       }},
+      {"a building folder that cannot be listed or entered", "buildings",
+       [&](const fs::path& D) {
+         const fs::path b = f.copy_building(D);
+         unreadable(b);
+         return eval_cmd(D / "buildings", f.episodes, D);
+       }},
+      {"`eval --predictor` a weight file without read permission", "p.tnw",
+       [&](const fs::path& D) {
+         fs::copy_file(fs::path(TOPONAV_SOURCE_DIR) / "resources/models/predictor.tnw", D / "p.tnw");
+         unreadable(D / "p.tnw");
+         return eval_cmd(f.buildings, f.episodes, D, "G,P*,M") + " --predictor " + s(D / "p.tnw");
+       }},
+      {"`diff` of a run whose outcomes.json has no read permission", "outcomes.json",
+       [&](const fs::path& D) {
+         fs::copy(f.results, D / "res", fs::copy_options::recursive);
+         unreadable(D / "res" / "outcomes.json");
+         return "diff " + s(f.results) + " " + s(D / "res");
+       }},
+      {"`render --trace` a trace without read permission", "t.json",
+       [&](const fs::path& D) {
+         fs::copy_file(f.trace, D / "t.json");
+         unreadable(D / "t.json");
+         return "render --trace " + s(D / "t.json") + " --out " + s(D / "out");
+       }},
+      {"`eval --out` inside a read-only folder", "ro",
+       [&](const fs::path& D) {
+         read_only(D / "ro");
+         return "eval --buildings " + s(f.buildings) + " --episodes " + s(f.episodes) + " --agent G*,P*,M --quiet --out " + s(D / "ro" / "out");
+       }},
+      {"`eval --resume` of a stopped run in a read-only folder", "res",
+       [&](const fs::path& D) {
+         fs::copy(f.results, D / "res", fs::copy_options::recursive);
+         json run = json::parse(read(D / "res" / "run.json"));
+         run["complete"] = false;
+         write(D / "res" / "run.json", run.dump());
+         fs::create_directories(D / "res" / "partial");
+         for (const char* n : {"results.json", "outcomes.json", "metrics.json"}) fs::rename(D / "res" / n, D / "res" / "partial" / n);
+         read_only(D / "res");
+         return "eval --buildings " + s(f.buildings) + " --episodes " + s(f.episodes) + " --agent G*,P*,M --quiet --resume --out " + s(D / "res");
+       }},
+      {"`gen --out` inside a read-only folder", "ro",
+       [&](const fs::path& D) {
+         read_only(D / "ro");
+         return "gen --split test --count 1 --seed 5 --quiet --out " + s(D / "ro" / "g");
+       }},
+      {"`train predictor --out` inside a read-only folder", "ro",
+       [&](const fs::path& D) {
+         read_only(D / "ro");
+         return "train predictor --buildings " + s(f.buildings) + " --iterations 1 --quiet --out " + s(D / "ro" / "p.tnw");
+       }},
+  };
+  std::string table = "| input | the one line it gets |\n|---|---|\n";
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const fs::path D = base / ("case" + std::to_string(i + 1));
+    fs::create_directories(D);
+    fs::permissions(D, fs::perms::all);  // the unprivileged user writes D/out, if anything
+    const std::string args = cases[i].setup(D);
+    // every file and folder the row made is the fixture's: readable where not made unreadable
+    const auto listing = [&] {
+      std::vector<std::string> names;
+      for (auto it = fs::recursive_directory_iterator(D, fs::directory_options::skip_permission_denied);
+           it != fs::recursive_directory_iterator(); ++it)
+        names.push_back(it->path().string());
+      std::sort(names.begin(), names.end());
+      return names;
+    };
+    const auto before = listing();
+    const auto r = toponav::test::run_toponav("reliability", args, env() + " " + as_user);
+    SCOPED_TRACE("case " + std::to_string(i + 1) + ": " + cases[i].input + "\n  toponav " + args);
+    EXPECT_GT(r.code, 0) << r.err;
+    EXPECT_LT(r.code, 128) << "crashed: " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.err.rfind("toponav: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(cases[i].file), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("Permission denied"), std::string::npos) << r.err;
+    EXPECT_EQ(listing(), before) << "something was written";
+    std::string line = shown(r.err, D);
+    table += "| " + cases[i].input + " | `" + line + "` |\n";
+    // let the next run (and the next test process) remove what this case made
+    for (auto it = fs::recursive_directory_iterator(D, fs::directory_options::skip_permission_denied);
+         it != fs::recursive_directory_iterator(); ++it)
+      fs::permissions(it->path(), fs::perms::owner_all, fs::perm_options::add);
+    fs::permissions(D, fs::perms::owner_all, fs::perm_options::add);
+  }
+  const fs::path page = fs::path(TOPONAV_SOURCE_DIR) / "docs" / "reliability.md";
+  const std::string begin = "<!-- unprivileged table: tests/app/test_reliability.cpp -->\n", end = "<!-- end of unprivileged table -->";
+  std::string doc = read(page);
+  const size_t a = doc.find(begin), b = doc.find(end);
+  ASSERT_NE(a, std::string::npos) << page;
+  ASSERT_NE(b, std::string::npos) << page;
+  if (std::getenv("TOPONAV_UPDATE_DOCS")) {
+    doc.replace(a + begin.size(), b - a - begin.size(), table);
+    std::ofstream(page, std::ios::binary) << doc;
+    return;
+  }
+  EXPECT_EQ(doc.substr(a + begin.size(), b - a - begin.size()), table)
+      << "docs/reliability.md's unprivileged table is not what the commands print (TOPONAV_UPDATE_DOCS=1 rewrites it)";
 }

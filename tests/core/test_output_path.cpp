@@ -258,7 +258,31 @@ TEST(OutputFile, AFileOfTheSameKindThatToponavDidNotWriteIsRefused) {
   // a phone's video: an MP4, but not of toponav's muxer
   std::ofstream(dir / "holiday.mp4") << std::string("\0\0\0\x18" "ftypmp42\0\0\0\0" "mp42isom", 24) << "....";
   msg = error_of([&] { check_output_file(dir / "holiday.mp4", OutputKind::kMp4); });
-  EXPECT_NE(msg.find("is an MP4 video whose 'ftyp' box is not the one toponav's encoder writes"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("holiday.mp4: exists and is an MP4 video that toponav's encoder did not write (no \"written by toponav\" comment)"),
+            std::string::npos) << msg;
+  expect_one_line(msg);
+  // another muxer's 'ftyp' (a later FFmpeg's, say) with toponav's comment in 'moov', after an
+  // 'mdat' of 64-bit size: toponav's; the same 'moov' without the comment, or the comment in
+  // 'mdat' (a frame's bytes): not
+  auto box = [](const std::string& type, const std::string& body) {
+    const uint32_t n = static_cast<uint32_t>(8 + body.size());
+    return std::string{static_cast<char>(n >> 24), static_cast<char>(n >> 16), static_cast<char>(n >> 8), static_cast<char>(n)} +
+           type + body;
+  };
+  auto large_mdat = [](const std::string& body) {
+    const uint64_t n = 16 + body.size();
+    std::string b = std::string("\0\0\0\x01", 4) + "mdat";
+    for (int i = 7; i >= 0; --i) b += static_cast<char>(n >> (8 * i));
+    return b + body;
+  };
+  const std::string ftyp = box("ftyp", std::string("isom\0\0\x03\0" "isomiso2avc1mp41iso6", 28));
+  const std::string udta = box("udta", box("meta", std::string(4, '\0') + box("ilst", box("\xa9" "cmt", "written by toponav"))));
+  std::ofstream(dir / "later.mp4", std::ios::binary) << ftyp << large_mdat(std::string(1000, 'x')) << box("moov", box("mvhd", std::string(100, '\0')) + udta);
+  EXPECT_NO_THROW(check_output_file(dir / "later.mp4", OutputKind::kMp4));
+  std::ofstream(dir / "other.mp4", std::ios::binary) << ftyp << large_mdat("written by toponav") << box("moov", box("mvhd", std::string(100, '\0')));
+  EXPECT_ANY_THROW(check_output_file(dir / "other.mp4", OutputKind::kMp4));
+  std::ofstream(dir / "cut.mp4", std::ios::binary) << ftyp << box("moov", udta).substr(0, 20);  // truncated
+  EXPECT_ANY_THROW(check_output_file(dir / "cut.mp4", OutputKind::kMp4));
 }
 
 // Checked before any work: an output that is a FIFO, a device or a link to nothing is refused,

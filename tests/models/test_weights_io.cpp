@@ -127,7 +127,7 @@ TEST(ModelsWeightsIo, CorruptFilesNameWhatDiffers) {
   write_bytes(p, good);
   EXPECT_EQ(load_error(p, model(2)), "");
   EXPECT_EQ(load_error(fs::path(out_dir() / "absent.tpw"), model(2)),
-            (out_dir() / "absent.tpw").string() + ": cannot open weight file");
+            (out_dir() / "absent.tpw").string() + ": cannot open weight file (No such file or directory)");
 }
 
 TEST(ModelsWeightsIo, MismatchedModelsNameTheTensor) {

@@ -19,6 +19,7 @@
 #include "app/resources.h"
 #include "app/debugger/results_session.h"
 #include "app/debugger/trace_frames.h"
+#include "core/output_path.h"
 #include "engine/evaluation.h"
 #include "engine/geodesic.h"
 #include "engine/outcome_diff.h"
@@ -163,6 +164,13 @@ TEST(RenderCli, OnePngPerStepAndAVideoOfOneFramePerStep) {
       << stderr_text();
   EXPECT_EQ(files_in(out).size(), t.steps.size());  // the folder holds only the frames
   EXPECT_EQ(decoded_frames(video), static_cast<int>(t.steps.size()));
+  // the comment by which a later run knows the video is toponav's to replace, whatever the muxer's 'ftyp'
+  {
+    std::ifstream v(video, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(v)), {});
+    EXPECT_NE(bytes.find(toponav::kVideoComment), std::string::npos);
+  }
+  EXPECT_EQ(toponav::not_written_by_toponav(video, toponav::OutputKind::kMp4), "");
   const cv::Mat f0 = cv::imread((out / "frame_0000.png").string());
   EXPECT_EQ(f0.cols, 1280);
   EXPECT_EQ(f0.rows, 720);
