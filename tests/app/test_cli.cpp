@@ -303,7 +303,8 @@ TEST(CliOutputs, EvalReplacesOnlyItsOwnResults) {
 
 TEST(CliOutputs, ReadOnlyParentIsRefusedBeforeAnyWork) {
   if (::geteuid() == 0)
-    GTEST_SKIP() << "running as root: folder permissions are not enforced (EvalReplacesOnlyItsOwnResults covers a parent that is a file)";
+    GTEST_SKIP() << "running as root: folder permissions are not enforced (Reliability.UnreadableInputsAndReadOnlyOutputsNameTheFileAndTheReason "
+                    "runs gen into a read-only folder as nobody; EvalReplacesOnlyItsOwnResults covers a parent that is a file)";
   const fs::path dir = scratch("read_only");
   fs::create_directories(dir / "locked");
   fs::permissions(dir / "locked", fs::perms::owner_read | fs::perms::owner_exec);
