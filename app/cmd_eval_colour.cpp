@@ -14,6 +14,7 @@
 
 #include "app/commands.h"
 #include "app/resources.h"
+#include "app/size_option.h"
 #include "core/output_path.h"
 #include "sim/building_io.h"
 #include "sim/render/colour_baseline.h"
@@ -53,16 +54,7 @@ std::vector<sim::ColourSample> samples_of(const std::string& dir, const sim::Col
 int cmd_eval_colour(const EvalColourArgs& a) {
   if (!a.out.empty()) toponav::check_output_file(a.out, toponav::OutputKind::kJson);
   sim::ColourSampleConfig cfg;
-  const auto x = a.size.find('x');
-  try {
-    if (x == std::string::npos) throw std::invalid_argument("no x");
-    cfg.width = std::stoi(a.size.substr(0, x));
-    cfg.height = std::stoi(a.size.substr(x + 1));
-  } catch (const std::exception&) {
-    throw sim::Error("--size", "expected WIDTHxHEIGHT, got '" + a.size + "'");
-  }
-  if (cfg.width < 1 || cfg.height < 1 || cfg.width > 4096 || cfg.height > 4096)
-    throw sim::Error("--size", "each side must be in 1..4096");
+  std::tie(cfg.width, cfg.height) = parse_size_option(a.size, "--size", 4096);
 
   sim::refuse_shared_buildings(sim::list_building_folders(a.train), "--train", sim::list_building_folders(a.test), "--test");
   const auto train = samples_of(a.train, cfg, "train", a.quiet);

@@ -6,6 +6,7 @@
 
 #include "app/commands.h"
 #include "app/resources.h"
+#include "app/size_option.h"
 #include "core/output_path.h"
 #include "ui/image_output.h"
 #include "sim/bounds.h"
@@ -19,28 +20,13 @@ namespace {
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 constexpr int kMaxSide = 16384;  // px, as PanoramaRenderer accepts
 
-/// Parses one side of "WIDTHxHEIGHT": decimal digits only, no sign, no spaces.
-bool parse_side(const std::string& s, int& v) {
-  if (s.empty() || s.size() > 5 || s[0] == '0') return false;
-  for (char c : s)
-    if (c < '0' || c > '9') return false;
-  v = std::stoi(s);
-  return v <= kMaxSide;
-}
-
-void parse_size(const std::string& s, int& width, int& height) {
-  const auto x = s.find('x');
-  if (x == std::string::npos || !parse_side(s.substr(0, x), width) || !parse_side(s.substr(x + 1), height))
-    throw sim::Error("--size", "expected WIDTHxHEIGHT, got '" + s + "' (each side 1.." +
-                                   std::to_string(kMaxSide) + ")");
-}
 
 }  // namespace
 
 int cmd_pano(const PanoArgs& a) {
   toponav::check_output_file(a.out, toponav::OutputKind::kPng);
   int width = 0, height = 0;
-  parse_size(a.size, width, height);
+  std::tie(width, height) = parse_size_option(a.size, "--size", kMaxSide);
   auto shown = [](double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%g", v);

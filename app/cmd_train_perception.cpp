@@ -10,6 +10,7 @@
 #include "app/resources.h"
 #include "core/output_path.h"
 #include "app/perception_report.h"
+#include "app/size_option.h"
 #include "sim/building_io.h"
 #include "models/parallel.h"
 
@@ -45,8 +46,9 @@ int cmd_train_perception(const TrainArgs& a) {
   const auto t_start = std::chrono::steady_clock::now();
   const TrainPerceptionArgs& p = a.perception;
   models::RoomClassifierConfig mc;
-  std::tie(mc.width, mc.height) = parse_size(p.size, "--size");
-  std::tie(mc.render_width, mc.render_height) = parse_size(p.render_size, "--render-size");
+  std::tie(mc.width, mc.height) = parse_size_option(p.size, "--size", 4096);
+  if (mc.width < 4 || mc.height < 2) throw sim::Error("--size", "the room classifier needs at least 4x2, got '" + p.size + "'");
+  std::tie(mc.render_width, mc.render_height) = parse_size_option(p.render_size, "--render-size", 4096);
   if (mc.render_width % mc.width || mc.render_height % mc.height)
     throw sim::Error("--render-size", p.render_size + " is not a multiple of --size " + p.size);
   mc.channels = parse_widths(p.width);

@@ -27,6 +27,27 @@ using namespace toponav::app;
 
 namespace {
 
+/// What main prints of an error: the outputs a staging folder stood for instead of the folder,
+/// and control characters (a newline in a file name or a value) escaped, so the error stays one
+/// line whatever the user gave.
+std::string error_line(const std::string& what) {
+  std::string out;
+  for (const char c : toponav::with_final_paths(what)) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n') out += "\\n";
+    else if (c == '\t') out += "\\t";
+    else if (u < 0x20 || u == 0x7f) {
+      static const char hex[] = "0123456789abcdef";
+      out += "\\x";
+      out += hex[u >> 4];
+      out += hex[u & 15];
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 /// A seed: decimal digits only, at most 2^64 - 1 (CLI11 read "-1" as 2^64 - 1 and "" as 0).
 CLI::Validator seed_value() {
   return CLI::Validator(
@@ -551,15 +572,15 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);  // --help
     // a bad flag is one line, as every other error (CLI11's own adds a second: "Run with --help …")
-    std::fprintf(stderr, "toponav: %s (--help lists the options)\n", e.what());
+    std::fprintf(stderr, "toponav: %s (--help lists the options)\n", error_line(e.what()).c_str());
     return 2;  // a usage error, whichever of CLI11's codes (101 ..) it carries (docs/reliability.md)
   }
   if (const std::string misused = misused_variant_option(); !misused.empty()) {
-    std::fprintf(stderr, "toponav: %s (--help lists the options)\n", misused.c_str());
+    std::fprintf(stderr, "toponav: %s (--help lists the options)\n", error_line(misused).c_str());
     return 2;
   }
   if (const std::string empty = empty_value(app); !empty.empty()) {
-    std::fprintf(stderr, "toponav: %s: is empty (give it a value, or leave it out for its default)\n", empty.c_str());
+    std::fprintf(stderr, "toponav: %s: is empty (give it a value, or leave it out for its default)\n", error_line(empty).c_str());
     return 2;
   }
   try {
@@ -567,17 +588,17 @@ int main(int argc, char** argv) {
     for (const Subcommand& c : table)
       if (*c.cli) return flush_standard_output(c.run());
   } catch (const toponav::Interrupted& e) {
-    std::fprintf(stderr, "toponav: %s\n", e.what());
+    std::fprintf(stderr, "toponav: %s\n", error_line(e.what()).c_str());
     return 130;
   } catch (const std::filesystem::filesystem_error& e) {  // "PATH: problem", as every other error
-    const std::string where = e.path1().empty() ? std::string("filesystem") : toponav::with_final_paths(e.path1().string());
-    std::fprintf(stderr, "toponav: %s: %s\n", where.c_str(), e.code().message().c_str());
+    const std::string where = e.path1().empty() ? std::string("filesystem") : e.path1().string();
+    std::fprintf(stderr, "toponav: %s\n", error_line(where + ": " + e.code().message()).c_str());
     return 1;
   } catch (const std::bad_alloc&) {  // "std::bad_alloc" says nothing a user can act on
     std::fprintf(stderr, "toponav: out of memory: the command needs more than this machine gives it (a size option such as --hidden, --size or --count may be too large)\n");
     return 1;
   } catch (const std::exception& e) {  // an error inside a staging folder names the output it stood for
-    std::fprintf(stderr, "toponav: %s\n", toponav::with_final_paths(e.what()).c_str());
+    std::fprintf(stderr, "toponav: %s\n", error_line(e.what()).c_str());
     return 1;
   }
   return 0;

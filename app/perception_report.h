@@ -16,21 +16,6 @@
 
 namespace toponav::app {
 
-/// "128x64" → {128, 64}; @throws sim::Error naming `flag`.
-inline std::pair<int, int> parse_size(const std::string& s, const std::string& flag) {
-  const auto x = s.find('x');
-  try {
-    if (x == std::string::npos) throw std::invalid_argument("no x");
-    size_t used = 0;
-    const int w = std::stoi(s.substr(0, x), &used);
-    const int h = std::stoi(s.substr(x + 1));
-    if (w < 1 || h < 1 || w > 4096 || h > 4096) throw std::invalid_argument("range");
-    return {w, h};
-  } catch (const std::exception&) {
-    throw sim::Error(flag, "expected WIDTHxHEIGHT, got '" + s + "'");
-  }
-}
-
 /// Atomic JSON with indent 2 (sim/json_file.h), creating the folder.
 inline void write_json_file_atomically(const nlohmann::json& j, const std::filesystem::path& out) {
   sim::write_json_atomically(out, j, 2);  // creates the folder

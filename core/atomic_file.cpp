@@ -82,9 +82,10 @@ void remove_quietly(const fs::path& p) {
 }  // namespace
 
 bool is_temp_name(const std::string& name) {
-  // Exactly the shapes toponav makes — temp_name_beside's, and older builds' ".<name>.tmp<digits>",
-  // ".<name>.tmp-<pid>[-<n>][.png|.mp4]" — so a user's ".tmp/" or ".notes.tmp" is never taken for ours.
-  static const std::regex shape(R"(\..+\.tmp(-[0-9a-f]{16}.*|[0-9]+(_[0-9]+)?|-[0-9]+(-[0-9]+)?(\.png|\.mp4)?))");
+  // Exactly the shapes toponav makes — temp_name_beside's, an output's lock ".<name>.tmp-lock"
+  // (core/output_path.h), and older builds' ".<name>.tmp<digits>", ".<name>.tmp-<pid>[-<n>][.png|.mp4]"
+  // — so a user's ".tmp/" or ".notes.tmp" is never taken for ours.
+  static const std::regex shape(R"(\..+\.tmp(-lock|-[0-9a-f]{16}.*|[0-9]+(_[0-9]+)?|-[0-9]+(-[0-9]+)?(\.png|\.mp4)?))");
   return std::regex_match(name, shape);
 }
 

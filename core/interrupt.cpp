@@ -15,6 +15,7 @@ namespace {
 
 std::atomic<int> g_signals{0};     // lock-free: safe to touch in a signal handler
 std::atomic<bool> g_graceful{false};
+std::atomic<const char*> g_kept{"nothing written"};  // what an immediate exit says it leaves
 static_assert(std::atomic<int>::is_always_lock_free && std::atomic<bool>::is_always_lock_free);
 
 /// The temp paths to remove on an immediate exit: slots the handler reads without a lock (a
@@ -75,8 +76,11 @@ extern "C" void on_signal(int) {
   // a command that never looks at the flag ends at once; the second signal always does
   if (!g_graceful.load() || g_signals.fetch_add(1) > 0) {
     remove_registered_temps();
-    static const char msg[] = "toponav: interrupted (SIGINT or SIGTERM): stopped at once, nothing written\n";
-    [[maybe_unused]] const ssize_t w = write(2, msg, sizeof msg - 1);
+    static const char msg[] = "toponav: interrupted (SIGINT or SIGTERM): stopped at once, ";
+    const char* kept = g_kept.load();
+    [[maybe_unused]] ssize_t w = write(2, msg, sizeof msg - 1);
+    w = write(2, kept, strlen(kept));  // strlen and write are async-signal-safe
+    w = write(2, "\n", 1);
     _exit(130);
   }
 }
@@ -99,6 +103,9 @@ void install_interrupt_handlers() {
 }
 
 void stop_gracefully_on_signal() { g_graceful = true; }
+
+InterruptNote::InterruptNote(const char* kept) : previous_(g_kept.exchange(kept)) {}
+InterruptNote::~InterruptNote() { g_kept.store(previous_); }
 
 bool interrupted() { return g_signals.load() > 0; }
 

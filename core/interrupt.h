@@ -31,6 +31,20 @@ bool interrupted();
 /// @throws Interrupted naming `what` when a signal came
 void throw_if_interrupted(const std::string& what);
 
+/// @brief While one is alive, a signal that ends the process at once says `kept` instead of
+/// "nothing written" (e.g. the furniture cache, whose shared textures stay for the next run).
+/// `kept` must outlive the guard (a string literal).
+class InterruptNote {
+ public:
+  explicit InterruptNote(const char* kept);
+  ~InterruptNote();
+  InterruptNote(const InterruptNote&) = delete;
+  InterruptNote& operator=(const InterruptNote&) = delete;
+
+ private:
+  const char* previous_;
+};
+
 /// @brief While registered, a temp file or staging folder is removed (with everything in it) when
 /// a signal ends the process at once, so an interrupted `gen`, `pano` or `experiment` leaves no
 /// staging folder or half-written temp file (removed a moment after the process has ended, when its

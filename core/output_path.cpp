@@ -1,6 +1,9 @@
 #include "core/output_path.h"
 
+#include <fcntl.h>
 #include <fnmatch.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 
 #include <unistd.h>
 
@@ -16,6 +19,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/interrupt.h"
 
 namespace toponav {
 namespace fs = std::filesystem;
@@ -181,12 +185,19 @@ fs::path check_folder(const fs::path& out, const OutputLayout& layout, bool forc
 
 namespace {
 
+/// An output's lock, held from its check to the end of the command.
+struct OutputLock {
+  int fd;
+  fs::path file;
+};
+
 /// The outputs checked while an OutputClaims scope is open (main's, around one command).
 struct Claims {
   std::mutex mu;
   int scopes = 0;
   std::vector<fs::path> outputs;   //!< canonical
   std::vector<fs::path> readable;  //!< canonical: allow_reading_output
+  std::vector<OutputLock> locks;
 };
 Claims& claims() {
   static Claims c;
@@ -211,10 +222,92 @@ bool within(const fs::path& p, const fs::path& folder) {
   return true;
 }
 
+/// The lock file of an output: ".NAME.tmp-lock" beside it (a temp's name, so the cleanup of an
+/// immediate exit removes it, and no building lister or folder check takes it for data).
+fs::path lock_file_of(const fs::path& out) {
+  std::string name = ".";  // appended piecewise: GCC 12 flags "literal" + string with -Wrestrict
+  name += out.filename().string();
+  name += ".tmp-lock";
+  return out.parent_path() / name;
+}
+
+/// The pid a lock file names ("?" when it holds none yet).
+std::string holder_of(int fd) {
+  char buf[24] = {};
+  const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
+  std::string pid(buf, n > 0 ? static_cast<size_t>(n) : 0);
+  return pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos ? "?" : pid;
+}
+
+/// Takes `out`'s lock for the command (c.mu held): another toponav writing or about to write the
+/// same path is refused, so two runs never interleave in one output. flock is released by the
+/// kernel when a process dies however it dies, so a lock file left by a killed run binds nothing.
+void take_lock(Claims& c, const fs::path& out, const fs::path& shown) {
+  const fs::path file = lock_file_of(out);
+  for (const OutputLock& l : c.locks)
+    if (l.file == file) return;  // claimed twice by this command
+  for (const fs::path& part : out.parent_path())
+    if (is_temp_name(part.string())) return;  // inside a staging folder: this process's alone
+  std::error_code ec;
+  if (!fs::is_directory(file.parent_path(), ec)) return;  // a folder still to be made: nothing there to collide with
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) return;  // a folder this user cannot write in: the command's own write says so
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      const std::string pid = holder_of(fd);
+      ::close(fd);
+      throw Error(shown.string(), "another toponav (pid " + pid +
+                                    ") is writing it now; wait for that run to end, or choose another output");
+    }
+    // the holder before us may have removed the file between our open and our lock: ours must be
+    // the file at the path, or a third run would lock another one
+    struct stat held {}, at_path {};
+    if (::fstat(fd, &held) == 0 && ::stat(file.c_str(), &at_path) == 0 && held.st_ino == at_path.st_ino &&
+        held.st_dev == at_path.st_dev) {
+      const std::string pid = std::to_string(::getpid());
+      if (::ftruncate(fd, 0) == 0) [[maybe_unused]] const ssize_t w = ::pwrite(fd, pid.data(), pid.size(), 0);
+      register_temp_path(file);
+      c.locks.push_back({fd, file});
+      return;
+    }
+    ::close(fd);
+  }
+}
+
+void release_locks(Claims& c) {
+  for (const OutputLock& l : c.locks) {
+    ::unlink(l.file.c_str());  // before the lock goes: a run waiting on this file sees it gone and retries
+    ::close(l.fd);
+    forget_temp_path(l.file);
+  }
+  c.locks.clear();
+}
+
+/// Refuses to read `input` while another toponav holds the lock of it or of a folder it lies in
+/// (an eval replacing the results a render is about to read).
+void refuse_reading_while_written(const Claims& c, const fs::path& input, const fs::path& shown) {
+  for (fs::path p = input; p.has_relative_path() && p.has_filename(); p = p.parent_path()) {
+    const fs::path file = lock_file_of(p);
+    if (std::any_of(c.locks.begin(), c.locks.end(), [&](const OutputLock& l) { return l.file == file; })) continue;
+    const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) continue;
+    const bool busy = ::flock(fd, LOCK_SH | LOCK_NB) != 0;
+    const std::string pid = busy ? holder_of(fd) : "";
+    ::close(fd);
+    if (busy)
+      throw Error(shown.string(), (p == input ? std::string("is") : "lies in " + p.string() + ", which is") +
+                                      " being written by another toponav (pid " +
+                                      pid + ") now; wait for that run to end");
+  }
+}
+
 void claim(const fs::path& out) {
   Claims& c = claims();
   const std::lock_guard<std::mutex> lock(c.mu);
-  if (c.scopes > 0) c.outputs.push_back(canonical_of(out));
+  if (c.scopes == 0) return;
+  const fs::path canonical = canonical_of(out);
+  c.outputs.push_back(canonical);
+  take_lock(c, canonical, out);
 }
 
 }  // namespace
@@ -226,7 +319,7 @@ OutputClaims::OutputClaims() {
 
 OutputClaims::~OutputClaims() {
   const std::lock_guard<std::mutex> lock(claims().mu);
-  if (--claims().scopes == 0) claims().outputs.clear(), claims().readable.clear();
+  if (--claims().scopes == 0) claims().outputs.clear(), claims().readable.clear(), release_locks(claims());
 }
 
 void allow_reading_output(const fs::path& out) {
@@ -238,8 +331,9 @@ void allow_reading_output(const fs::path& out) {
 void refuse_reading_an_output(const fs::path& input) {
   Claims& c = claims();
   const std::lock_guard<std::mutex> lock(c.mu);
-  if (c.scopes == 0 || c.outputs.empty()) return;
+  if (c.scopes == 0) return;
   const fs::path p = canonical_of(input);
+  refuse_reading_while_written(c, p, input);
   for (const fs::path& r : c.readable)
     if (within(p, r)) return;
   for (const fs::path& o : c.outputs)

@@ -102,6 +102,10 @@ void check_output_file(const std::filesystem::path& out, OutputKind kind);
 /// an input that is one of them or lies inside one: a command never reads what it is about to
 /// replace (`episodes --buildings B --out B/x/building.json`, `merge S0 S1 --out S0`, `eval
 /// --episodes E --out E --force`). Without one (library calls, tests) nothing is remembered.
+/// Each output is also locked for the command (flock on ".NAME.tmp-lock" beside it, removed at
+/// the end): a second toponav that checks the same output, or reads a file in it, is refused
+/// while the first runs ("another toponav (pid N) is writing it now"), so two runs never mix in
+/// one output. Not covered: a run that starts replacing an output after a reader has opened it.
 class OutputClaims {
  public:
   OutputClaims();

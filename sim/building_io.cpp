@@ -25,10 +25,7 @@ using nlohmann::json;
 namespace {
 
 void write_text(const fs::path& file, const std::string& text) {
-  std::ofstream out(file, std::ios::binary);
-  if (!out) throw Error(file.string(), "cannot write");
-  out << text;
-  if (!out) throw Error(file.string(), "write failed");
+  toponav::write_file_atomically(file, text);  // its errors carry the system's reason (a full disk)
 }
 
 json box_json(const Box& b) {

@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 #include <tuple>
 
+#include "core/atomic_file.h"
 #include "core/input_path.h"
 #include "sim/mesh_glb.h"
 #include "sim/building_io.h"
@@ -111,10 +112,7 @@ void write_glb(const fs::path& file, const json& doc, std::string bin) {
   u32(out, static_cast<uint32_t>(bin.size()));
   u32(out, 0x004E4942u);  // "BIN"
   out += bin;
-  std::ofstream f(file, std::ios::binary);
-  if (!f) throw Error(file.string(), "cannot write");
-  f << out;
-  if (!f) throw Error(file.string(), "write failed");
+  toponav::write_file_atomically(file, out);  // its errors carry the system's reason (a full disk)
 }
 
 void check_mesh(const TriangleMesh& mesh, const fs::path& file) {

@@ -15,6 +15,7 @@
 
 #include "core/atomic_file.h"
 #include "core/input_path.h"
+#include "core/interrupt.h"
 #include "sim/error.h"
 #include "sim/furniture/catalogue.h"
 #include "sim/furniture/simplify.h"
@@ -116,13 +117,20 @@ FurnitureCacheIndex build_furniture_cache(const FurnitureCacheConfig& cfg,
   const std::set<std::string> ids(cfg.model_ids.begin(), cfg.model_ids.end());
   toponav::StagingDir staging(final_dir);
   const fs::path& tmp = staging.path();
+  const toponav::InterruptNote note("nothing written but the textures of the models finished so far (kept for the next run)");
   FurnitureCacheIndex index;
   index.dir = final_dir;
   {
     std::map<fs::path, std::unique_ptr<ZipArchive>> zips;
     int done = 0;
+    bool write_failed = false;  // a full disk is not a broken model: the cache must not be finished without it
     const TextureSink sink = [&](const std::string& bytes, const std::string& name) {
-      return store_texture(cfg.root, cfg.max_texture_px, bytes, name);
+      try {
+        return store_texture(cfg.root, cfg.max_texture_px, bytes, name);
+      } catch (const toponav::Error&) {  // only the write throws one (OpenCV throws its own)
+        write_failed = true;
+        throw;
+      }
     };
     for (const std::string& id : ids) {
       const auto it = sources.find(id);
@@ -136,6 +144,7 @@ FurnitureCacheIndex build_furniture_cache(const FurnitureCacheConfig& cfg,
         try {
           m = load_sh3f_model(*zip, e, sink);
         } catch (const Error& err) {  // one broken model must not cost the whole catalogue
+          if (write_failed) throw;
           std::fprintf(stderr, "toponav: furniture cache: skipping %s: %s\n", id.c_str(), err.what());
           index.missing.push_back(id);
           if (progress) progress(++done, static_cast<int>(ids.size()));

@@ -48,10 +48,7 @@ json parse_json(const std::string& text, const fs::path& file) {
 }
 
 void write_text(const fs::path& file, const std::string& text) {
-  std::ofstream out(file, std::ios::binary);
-  if (!out) throw Error(file.string(), "cannot write");
-  out << text;
-  if (!out) throw Error(file.string(), "write failed");
+  toponav::write_file_atomically(file, text);  // its errors carry the system's reason (a full disk)
 }
 
 bool valid_scan_id(const std::string& id) {

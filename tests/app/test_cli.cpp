@@ -117,6 +117,30 @@ TEST(Cli, AFurnitureCacheRootThatIsAFileIsOneLineBeforeAnyProgress) {
   EXPECT_EQ(std::string((std::istreambuf_iterator<char>(in)), {}), "keep me");
 }
 
+// A full disk while the cache stored a texture was taken for a broken model: the model was
+// skipped with a warning, the cache finished without it (exit 0, "134 models" where there are 140)
+// and every later gen built other buildings from it. A failed write now fails the command and
+// nothing is marked finished (here the file-size limit stands in for the full disk).
+TEST(Cli, AFullDiskWhileTheFurnitureCacheIsBuiltFinishesNothing) {
+  if (toponav::test::real_furniture_catalogue().empty())
+    GTEST_SKIP() << "Debian's furniture catalogue missing (its textures are what the limit catches)";
+  const fs::path dir = scratch("furniture_cache_full_disk");
+  fs::create_directories(dir);
+  const std::string cmd = "bash -c \"trap '' XFSZ; ulimit -f 100; exec " + std::string(TOPONAV_BINARY) +
+                          " furniture-cache --catalogue " + toponav::test::real_furniture_catalogue().string() + " --out " +
+                          (dir / "cache").string() + "\" > /dev/null 2> " + (dir / "err.txt").string();
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  std::ifstream f(dir / "err.txt");
+  const std::string err((std::istreambuf_iterator<char>(f)), {});
+  EXPECT_EQ(lines(err), 1) << err;
+  EXPECT_NE(err.find("cannot write: File too large"), std::string::npos) << err;
+  EXPECT_EQ(err.find("skipping"), std::string::npos) << err;
+  for (const auto& e : fs::recursive_directory_iterator(dir / "cache"))
+    EXPECT_NE(e.path().filename(), "index.json") << "a cache marked finished: " << e.path();
+}
+
 TEST(Cli, GenOntoAFileFailsAndWritesNothing) {
   const fs::path file = scratch("a_file");
   std::ofstream(file) << "keep me";

@@ -129,6 +129,8 @@ TEST(AtomicFile, CommitFailureKeepsTheReasonAndRemovesTheTempFile) {
 TEST(AtomicFile, TempNames) {
   EXPECT_TRUE(is_temp_name(".results.tmp-0123456789abcdef"));
   EXPECT_TRUE(is_temp_name(".bldg_c.tmp123"));  // older builds' staging folders
+  EXPECT_TRUE(is_temp_name(".results.tmp-lock"));  // an output's lock (core/output_path.h)
+  EXPECT_FALSE(is_temp_name(".results.tmp-locks"));
   EXPECT_FALSE(is_temp_name("results.json"));
   EXPECT_FALSE(is_temp_name(".hidden"));
   EXPECT_FALSE(is_temp_name("notes.tmp"));  // a user's file, not hidden

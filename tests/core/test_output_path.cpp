@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "tests/core/error_of.h"
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -306,4 +308,46 @@ TEST(OutputFile, SpecialFilesAreRefusedAndLinksFollowed) {
   EXPECT_EQ(check_output_folder(dir / "out", kEvalLayout, true), fs::canonical(dir / "real"));
   for (bool force : {false, true})
     EXPECT_NE(error_of([&] { check_output_folder(dir / "pipe", kEvalLayout, force); }).find("FIFO"), std::string::npos);
+}
+
+// Two runs never mix in one output: while a command holds an output's lock (taken when it checks
+// the output, inside main's OutputClaims), another process checking the same output or reading a
+// file in it is refused. Here "another process" is this test holding the lock file itself, as a
+// running toponav would; the lock file is gone when the claims end.
+TEST(OutputClaims, AnOutputLockedByAnotherRunIsRefusedToWritersAndReaders) {
+  const fs::path dir = fresh("locks");
+  fs::create_directories(dir / "busy");
+  std::ofstream(dir / "busy" / "outcomes.json") << "[]";
+  const fs::path lock_file = dir / ".busy.tmp-lock";
+  const int held = ::open(lock_file.c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(held, 0);
+  ASSERT_EQ(::flock(held, LOCK_EX | LOCK_NB), 0);
+  ASSERT_EQ(::write(held, "4242", 4), 4);
+  {
+    const OutputClaims claims;
+    std::string msg = error_of([&] { check_output_folder(dir / "busy", OutputLayout{}, true); });
+    EXPECT_NE(msg.find((dir / "busy").string() + ": another toponav (pid 4242) is writing it now"), std::string::npos) << msg;
+    expect_one_line(msg);
+    msg = error_of([&] { refuse_reading_an_output(dir / "busy" / "outcomes.json"); });
+    EXPECT_NE(msg.find("outcomes.json: lies in " + fs::weakly_canonical(dir / "busy").string() +
+                       ", which is being written by another toponav (pid 4242) now"),
+              std::string::npos) << msg;
+    // an output of its own: locked by this command, so another run is refused in turn
+    check_output_folder(dir / "mine", OutputLayout{}, false);
+    const int other = ::open((dir / ".mine.tmp-lock").c_str(), O_RDWR);
+    ASSERT_GE(other, 0);
+    EXPECT_NE(::flock(other, LOCK_EX | LOCK_NB), 0);
+    ::close(other);
+    EXPECT_NO_THROW(check_output_folder(dir / "mine", OutputLayout{}, false)) << "claimed twice by one command";
+  }
+  EXPECT_FALSE(fs::exists(dir / ".mine.tmp-lock")) << "released and removed at the end of the command";
+  ::close(held);  // the other run ends (a killed one's lock is released by the kernel alike)
+  {
+    const OutputClaims claims;
+    EXPECT_NO_THROW(refuse_reading_an_output(dir / "busy" / "outcomes.json"));
+    EXPECT_NO_THROW(check_output_folder(dir / "busy", OutputLayout{}, true));
+    allow_reading_output(dir / "busy");  // as eval --resume reads the run it continues
+    EXPECT_NO_THROW(refuse_reading_an_output(dir / "busy" / "outcomes.json")) << "its own output's lock is not another run's";
+  }
+  EXPECT_FALSE(fs::exists(lock_file));
 }

@@ -323,5 +323,15 @@ TEST(Interrupt, SigintDuringEvalKeepsTheFinishedEntriesAndResumeRunsTheRest) {
     for (const auto& ep : nlohmann::json::parse(text_of(dir / "e.json"))) entries += ep.at("instructions").size();
     EXPECT_EQ(toponav::engine::load_results(dir / "res" / "results.json").size(), entries);
     EXPECT_FALSE(fs::exists(dir / "res" / "partial"));
+    // render's interrupt names the output the user gave, not its hidden staging folder (it did)
+    const fs::path render_err = dir / "render.stderr";
+    const int rc = run_and_interrupt("render --results " + (dir / "res").string() + " --out " + (dir / "videos").string(),
+                                     render_err, 1000);
+    const std::string r = text_of(render_err);
+    if (rc == 130) {
+      EXPECT_NE(r.find((dir / "videos").string()), std::string::npos) << r;
+      EXPECT_EQ(r.find(".tmp"), std::string::npos) << r;
+    }
+    EXPECT_EQ(toponav::test::leftovers(dir), 0);
   }
 }

@@ -248,6 +248,11 @@ std::vector<Row> flag_rows() {
          return "train predictor --buildings " + s(f.buildings) + " --init " + s(fs::path(TOPONAV_SOURCE_DIR) / "resources/models/view.tnw") +
                 " --iterations 1 --out " + s(D / "out" / "p.tnw");
        }},
+      {"a path holding a newline (`--episodes 'no<newline>such.json'`: the message split over two lines)", "no\\nsuch.json: cannot be read",
+       [=](const fs::path& D) {
+         return "eval --buildings " + s(f.buildings) + " --episodes '" + s(D) + "/no\nsuch.json' --agent G*,P*,M --quiet --out " +
+                s(D / "out");
+       }},
   };
 }
 
