@@ -233,6 +233,12 @@ StagingNames& staging_names() {
 
 StagingDir::StagingDir(const fs::path& final_dir)
     : final_(through_link(without_trailing_slash(final_dir))), path_(make_temp_dir_beside(final_)) {
+  try {
+    lock_claimed_output(final_);  // an output whose folder was only made now (core/output_path.h)
+  } catch (...) {
+    remove_quietly(path_);
+    throw;
+  }
   StagingNames& n = staging_names();
   const std::lock_guard<std::mutex> hold(n.lock);
   n.staging_to_final.emplace_back(path_.string(), without_trailing_slash(final_dir).string());

@@ -16,8 +16,9 @@ namespace toponav {
 void check_input_file(const std::filesystem::path& path, const std::string& what);
 
 /// @brief Why an input could not be opened for reading, for the reader's one-line error: the
-/// system's words ("No such file or directory", "Permission denied"), asked of the path itself,
-/// so it holds whatever the stream's open left in errno.
+/// system's words ("No such file or directory", "Permission denied") for the path, asked anew
+/// with access(2) after the stream's open failed (streams do not keep errno); "it could not be
+/// opened" when the path has become readable since.
 std::string open_failure(const std::filesystem::path& path);
 
 }  // namespace toponav

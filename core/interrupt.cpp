@@ -16,11 +16,12 @@ namespace {
 std::atomic<int> g_signals{0};     // lock-free: safe to touch in a signal handler
 std::atomic<bool> g_graceful{false};
 std::atomic<const char*> g_kept{"nothing written"};  // what an immediate exit says it leaves
+static_assert(std::atomic<const char*>::is_always_lock_free);
 static_assert(std::atomic<int>::is_always_lock_free && std::atomic<bool>::is_always_lock_free);
 
 /// The temp paths to remove on an immediate exit: slots the handler reads without a lock (a
 /// slot's path is written before its state turns to kReady).
-constexpr int kFree = 0, kReady = 2;
+constexpr int kFree = 0, kReady = 2, kLock = 3;  // kLock: an output's lock file, unlinked by the handler itself
 struct TempSlot {
   std::atomic<int> state{kFree};
   char path[4096];
@@ -75,6 +76,10 @@ void remove_registered_temps() {
 extern "C" void on_signal(int) {
   // a command that never looks at the flag ends at once; the second signal always does
   if (!g_graceful.load() || g_signals.fetch_add(1) > 0) {
+    // lock files first, while this process still holds their locks: a run that locks one after we
+    // are gone must never lose it to a cleanup of ours
+    for (TempSlot& s : g_temps)
+      if (s.state.load() == kLock) unlink(s.path);
     remove_registered_temps();
     static const char msg[] = "toponav: interrupted (SIGINT or SIGTERM): stopped at once, ";
     const char* kept = g_kept.load();
@@ -113,23 +118,28 @@ void throw_if_interrupted(const std::string& what) {
   if (interrupted()) throw Interrupted(what);
 }
 
-void register_temp_path(const std::filesystem::path& path) {
+namespace {
+void register_path(const std::filesystem::path& path, int state) {
   const std::string p = absolute_text(path);
   if (p.size() >= sizeof(TempSlot::path)) return;
   const std::lock_guard<std::mutex> lock(g_temps_mutex);
   for (TempSlot& s : g_temps)
     if (s.state.load() == kFree) {
       std::memcpy(s.path, p.c_str(), p.size() + 1);
-      s.state.store(kReady);
+      s.state.store(state);
       return;
     }
 }
+}  // namespace
+
+void register_temp_path(const std::filesystem::path& path) { register_path(path, kReady); }
+void register_lock_path(const std::filesystem::path& path) { register_path(path, kLock); }
 
 void forget_temp_path(const std::filesystem::path& path) {
   const std::string p = absolute_text(path);
   const std::lock_guard<std::mutex> lock(g_temps_mutex);
   for (TempSlot& s : g_temps)
-    if (s.state.load() == kReady && p == s.path) s.state.store(kFree);
+    if ((s.state.load() == kReady || s.state.load() == kLock) && p == s.path) s.state.store(kFree);
 }
 
 }  // namespace toponav

@@ -51,6 +51,11 @@ class InterruptNote {
 /// threads can no longer write into them). core/atomic_file registers what it makes and forgets
 /// it once renamed into place or removed. Best effort: up to 256 paths at a time.
 void register_temp_path(const std::filesystem::path& path);
+/// @brief The same for an output's lock file (core/output_path.h), which the handler unlinks
+/// itself, before the process ends and its lock is released (a removal after that could delete
+/// the lock file of a run that took it in between).
+void register_lock_path(const std::filesystem::path& path);
+/// @brief Forgets a path of either kind.
 void forget_temp_path(const std::filesystem::path& path);
 
 }  // namespace toponav

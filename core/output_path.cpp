@@ -198,6 +198,7 @@ struct Claims {
   std::vector<fs::path> outputs;   //!< canonical
   std::vector<fs::path> readable;  //!< canonical: allow_reading_output
   std::vector<OutputLock> locks;
+  std::vector<std::pair<fs::path, fs::path>> pending;  //!< (canonical, as given): claimed before their folder existed
 };
 Claims& claims() {
   static Claims c;
@@ -239,34 +240,79 @@ std::string holder_of(int fd) {
   return pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos ? "?" : pid;
 }
 
+/// Opens a lock file, never through a link nor blocking on a FIFO: -1 when there is none (or it
+/// is not a regular file). `create` makes it, or opens another user's for reading (flock needs no
+/// write permission).
+int open_lock_file(const fs::path& file, bool create) {
+  constexpr int kSafe = O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK;
+  int fd = ::open(file.c_str(), (create ? O_RDWR | O_CREAT : O_RDONLY) | kSafe, 0644);
+  if (fd < 0 && create && errno == EACCES) fd = ::open(file.c_str(), O_RDONLY | kSafe);
+  if (fd < 0) return -1;
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+/// The pid of another process holding `file`'s lock, "" when none does. A filesystem without
+/// flock (some network and FUSE mounts) holds no lock either: only EWOULDBLOCK means busy.
+std::string busy_holder(const Claims& c, const fs::path& file) {
+  if (std::any_of(c.locks.begin(), c.locks.end(), [&](const OutputLock& l) { return l.file == file; })) return "";
+  const int fd = open_lock_file(file, false);
+  if (fd < 0) return "";
+  const bool busy = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  const std::string pid = busy ? holder_of(fd) : "";
+  ::close(fd);
+  return pid;
+}
+
+/// Refuses `path` (to read, or to write inside) while another toponav holds the lock of a folder
+/// it lies in — or, `self` true, of `path` itself.
+void refuse_inside_written(const Claims& c, const fs::path& path, const fs::path& shown, bool self, const std::string& doing) {
+  for (fs::path p = self ? path : path.parent_path(); p.has_relative_path() && p.has_filename(); p = p.parent_path())
+    if (const std::string pid = busy_holder(c, lock_file_of(p)); !pid.empty())
+      throw Error(shown.string(), (p == path ? std::string("is") : "lies in " + p.string() + ", which is") +
+                                      " being written by another toponav (pid " + pid + ") now; wait for that run to end" + doing);
+}
+
 /// Takes `out`'s lock for the command (c.mu held): another toponav writing or about to write the
-/// same path is refused, so two runs never interleave in one output. flock is released by the
-/// kernel when a process dies however it dies, so a lock file left by a killed run binds nothing.
+/// same path, or a folder it lies in, is refused, so two runs never interleave in one output.
+/// flock is released by the kernel when a process dies however it dies, so a lock file left by a
+/// killed run binds nothing. An output whose folder is still to be made is locked once it is
+/// (StagingDir, lock_claimed_output).
 void take_lock(Claims& c, const fs::path& out, const fs::path& shown) {
   const fs::path file = lock_file_of(out);
   for (const OutputLock& l : c.locks)
     if (l.file == file) return;  // claimed twice by this command
   for (const fs::path& part : out.parent_path())
     if (is_temp_name(part.string())) return;  // inside a staging folder: this process's alone
+  refuse_inside_written(c, out, shown, false, ", or choose another output");
   std::error_code ec;
-  if (!fs::is_directory(file.parent_path(), ec)) return;  // a folder still to be made: nothing there to collide with
+  if (!fs::is_directory(file.parent_path(), ec)) {
+    c.pending.push_back({out, shown});
+    return;
+  }
   for (int attempt = 0; attempt < 20; ++attempt) {
-    const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    const int fd = open_lock_file(file, true);
     if (fd < 0) return;  // a folder this user cannot write in: the command's own write says so
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
-      const std::string pid = holder_of(fd);
+      const bool busy = errno == EWOULDBLOCK;
+      const std::string pid = busy ? holder_of(fd) : "";
       ::close(fd);
+      if (!busy) return;  // no flock on this filesystem: nothing to lock with
       throw Error(shown.string(), "another toponav (pid " + pid +
-                                    ") is writing it now; wait for that run to end, or choose another output");
+                                      ") is writing it now; wait for that run to end, or choose another output");
     }
     // the holder before us may have removed the file between our open and our lock: ours must be
     // the file at the path, or a third run would lock another one
     struct stat held {}, at_path {};
-    if (::fstat(fd, &held) == 0 && ::stat(file.c_str(), &at_path) == 0 && held.st_ino == at_path.st_ino &&
+    if (::fstat(fd, &held) == 0 && ::lstat(file.c_str(), &at_path) == 0 && held.st_ino == at_path.st_ino &&
         held.st_dev == at_path.st_dev) {
       const std::string pid = std::to_string(::getpid());
       if (::ftruncate(fd, 0) == 0) [[maybe_unused]] const ssize_t w = ::pwrite(fd, pid.data(), pid.size(), 0);
-      register_temp_path(file);
+      register_lock_path(file);
       c.locks.push_back({fd, file});
       return;
     }
@@ -276,29 +322,18 @@ void take_lock(Claims& c, const fs::path& out, const fs::path& shown) {
 
 void release_locks(Claims& c) {
   for (const OutputLock& l : c.locks) {
+    forget_temp_path(l.file);  // first: a signal from here on leaves the file rather than remove another's
     ::unlink(l.file.c_str());  // before the lock goes: a run waiting on this file sees it gone and retries
     ::close(l.fd);
-    forget_temp_path(l.file);
   }
   c.locks.clear();
+  c.pending.clear();
 }
 
 /// Refuses to read `input` while another toponav holds the lock of it or of a folder it lies in
 /// (an eval replacing the results a render is about to read).
 void refuse_reading_while_written(const Claims& c, const fs::path& input, const fs::path& shown) {
-  for (fs::path p = input; p.has_relative_path() && p.has_filename(); p = p.parent_path()) {
-    const fs::path file = lock_file_of(p);
-    if (std::any_of(c.locks.begin(), c.locks.end(), [&](const OutputLock& l) { return l.file == file; })) continue;
-    const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) continue;
-    const bool busy = ::flock(fd, LOCK_SH | LOCK_NB) != 0;
-    const std::string pid = busy ? holder_of(fd) : "";
-    ::close(fd);
-    if (busy)
-      throw Error(shown.string(), (p == input ? std::string("is") : "lies in " + p.string() + ", which is") +
-                                      " being written by another toponav (pid " +
-                                      pid + ") now; wait for that run to end");
-  }
+  refuse_inside_written(c, input, shown, true, "");
 }
 
 void claim(const fs::path& out) {
@@ -320,6 +355,20 @@ OutputClaims::OutputClaims() {
 OutputClaims::~OutputClaims() {
   const std::lock_guard<std::mutex> lock(claims().mu);
   if (--claims().scopes == 0) claims().outputs.clear(), claims().readable.clear(), release_locks(claims());
+}
+
+void lock_claimed_output(const fs::path& out) {
+  Claims& c = claims();
+  const std::lock_guard<std::mutex> lock(c.mu);
+  if (c.scopes == 0 || c.pending.empty()) return;
+  const fs::path canonical = canonical_of(out);
+  for (size_t i = 0; i < c.pending.size(); ++i)
+    if (c.pending[i].first == canonical) {
+      const fs::path shown = c.pending[i].second;
+      c.pending.erase(c.pending.begin() + static_cast<std::ptrdiff_t>(i));
+      take_lock(c, canonical, shown);
+      return;
+    }
 }
 
 void allow_reading_output(const fs::path& out) {

@@ -114,6 +114,11 @@ class OutputClaims {
   OutputClaims& operator=(const OutputClaims&) = delete;
 };
 
+/// @brief Takes the lock of an output claimed while its folder did not exist yet (StagingDir calls
+/// it once it has made that folder): a no-op for any other path.
+/// @throws Error "<out>: another toponav (pid N) is writing it now; …"
+void lock_claimed_output(const std::filesystem::path& out);
+
 /// @brief Lets the command read what lies inside `out`, an output it continues rather than
 /// replaces (`eval --resume`'s run, `demo`'s reused folders), for as long as the scope is open.
 void allow_reading_output(const std::filesystem::path& out);

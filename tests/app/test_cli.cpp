@@ -81,7 +81,7 @@ TEST(Cli, AnInterruptedGenLeavesNoStagingFolder) {
   // start gen, wait until its staging folder exists, then SIGINT it
   const std::string cmd = "cd " + dir.string() + " && (" + TOPONAV_BINARY +
                           " gen --split test --count 300 --seed 50 --out g 2>err.txt & p=$!; "
-                          "for i in $(seq 300); do ls -a | grep -q '^\\.g\\.tmp' && echo seen > seen.txt && break; sleep 0.1; done; "
+                          "for i in $(seq 300); do ls -a | grep -q '^\\.g\\.tmp-[0-9a-f]' && echo seen > seen.txt && break; sleep 0.1; done; "
                           "kill -INT $p; wait $p; echo $? > rc.txt; "
                           // the folders go a moment after the process (its threads stop with it)
                           "for i in $(seq 100); do ls -a | grep -q '^\\.g\\.tmp' || break; sleep 0.05; done)";

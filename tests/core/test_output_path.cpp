@@ -16,6 +16,7 @@
 #include <iterator>
 #include <string>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 
 namespace fs = std::filesystem;
@@ -350,4 +351,43 @@ TEST(OutputClaims, AnOutputLockedByAnotherRunIsRefusedToWritersAndReaders) {
     EXPECT_NO_THROW(refuse_reading_an_output(dir / "busy" / "outcomes.json")) << "its own output's lock is not another run's";
   }
   EXPECT_FALSE(fs::exists(lock_file));
+}
+
+// The lock's edges: an output inside one another run writes is refused too; an output whose folder
+// is still to be made is locked once it is made (StagingDir); a link or a FIFO at the lock's path
+// is neither followed nor waited on.
+TEST(OutputClaims, NestedOutputsLaterFoldersLinksAndFifos) {
+  const fs::path dir = fresh("lock_edges");
+  fs::create_directories(dir / "busy");
+  const int held = ::open((dir / ".busy.tmp-lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(held, 0);
+  ASSERT_EQ(::flock(held, LOCK_EX | LOCK_NB), 0);
+  {
+    const OutputClaims claims;
+    const std::string msg = error_of([&] { check_output_folder(dir / "busy" / "sub", OutputLayout{}, false); });
+    EXPECT_NE(msg.find("sub: lies in " + fs::weakly_canonical(dir / "busy").string() + ", which is being written by another toponav"),
+              std::string::npos) << msg;
+    // a folder still to be made: no lock file yet, then the lock once StagingDir makes the folder
+    check_output_folder(dir / "new" / "out", OutputLayout{}, false);
+    EXPECT_FALSE(fs::exists(dir / "new"));
+    {
+      StagingDir staging(dir / "new" / "out");
+      ASSERT_TRUE(fs::exists(dir / "new" / ".out.tmp-lock"));
+      const int other = ::open((dir / "new" / ".out.tmp-lock").c_str(), O_RDONLY);
+      EXPECT_NE(::flock(other, LOCK_EX | LOCK_NB), 0) << "locked by this command";
+      ::close(other);
+    }
+    // a link and a FIFO where a lock file would be: the link's target is left alone, the FIFO not waited on
+    std::ofstream(dir / "target.txt") << "keep";
+    fs::create_symlink(dir / "target.txt", dir / ".linked.tmp-lock");
+    ASSERT_EQ(::mkfifo((dir / ".piped.tmp-lock").c_str(), 0644), 0);
+    fs::create_directories(dir / "piped");
+    std::ofstream(dir / "piped" / "in.json") << "[]";
+    EXPECT_NO_THROW(check_output_folder(dir / "linked", OutputLayout{}, false));
+    EXPECT_NO_THROW(refuse_reading_an_output(dir / "piped" / "in.json"));
+  }
+  std::ifstream target(dir / "target.txt");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(target), {}), "keep");
+  EXPECT_FALSE(fs::exists(dir / "new" / ".out.tmp-lock"));
+  ::close(held);
 }

@@ -328,10 +328,9 @@ TEST(Interrupt, SigintDuringEvalKeepsTheFinishedEntriesAndResumeRunsTheRest) {
     const int rc = run_and_interrupt("render --results " + (dir / "res").string() + " --out " + (dir / "videos").string(),
                                      render_err, 1000);
     const std::string r = text_of(render_err);
-    if (rc == 130) {
-      EXPECT_NE(r.find((dir / "videos").string()), std::string::npos) << r;
-      EXPECT_EQ(r.find(".tmp"), std::string::npos) << r;
-    }
     EXPECT_EQ(toponav::test::leftovers(dir), 0);
+    if (rc != 130) GTEST_SKIP() << "render finished before the signal: its interrupt message was not seen on this machine";
+    EXPECT_NE(r.find((dir / "videos").string()), std::string::npos) << r;
+    EXPECT_EQ(r.find(".tmp"), std::string::npos) << r;
   }
 }
