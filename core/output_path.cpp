@@ -297,6 +297,10 @@ void take_lock(Claims& c, const fs::path& out, const fs::path& shown) {
   for (int attempt = 0; attempt < 20; ++attempt) {
     const int fd = open_lock_file(file, true);
     if (fd < 0) return;  // a folder this user cannot write in: the command's own write says so
+    if (struct stat st {}; ::fstat(fd, &st) != 0 || st.st_size > 20 || (st.st_size > 0 && holder_of(fd) == "?")) {
+      ::close(fd);  // a file of that name toponav did not write (a lock holds a pid or nothing): left alone, no lock
+      return;
+    }
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
       const bool busy = errno == EWOULDBLOCK;
       const std::string pid = busy ? holder_of(fd) : "";

@@ -47,6 +47,23 @@ std::string shown(std::string m, const fs::path& D) {
   return m;
 }
 
+/// docs/reliability.md's table between `begin` and `end` must be `table` (the messages the
+/// commands printed); TOPONAV_UPDATE_DOCS=1 rewrites it instead.
+void check_page_table(const std::string& begin, const std::string& end, const std::string& table) {
+  const fs::path page = fs::path(TOPONAV_SOURCE_DIR) / "docs" / "reliability.md";
+  std::string doc = read(page);
+  const size_t a = doc.find(begin), b = doc.find(end);
+  ASSERT_NE(a, std::string::npos) << page << ": no " << begin;
+  ASSERT_NE(b, std::string::npos) << page << ": no " << end;
+  if (std::getenv("TOPONAV_UPDATE_DOCS")) {
+    doc.replace(a + begin.size(), b - a - begin.size(), table);
+    std::ofstream(page, std::ios::binary) << doc;
+    return;
+  }
+  EXPECT_EQ(doc.substr(a + begin.size(), b - a - begin.size()), table)
+      << "docs/reliability.md's table after " << begin << " is not what the commands print (TOPONAV_UPDATE_DOCS=1 rewrites it)";
+}
+
 }  // namespace
 
 TEST(Reliability, EveryHostileInputOfTheTableIsOneLineNonZeroAndWritesNothing) {
@@ -96,20 +113,7 @@ TEST(Reliability, EveryHostileInputOfTheTableIsOneLineNonZeroAndWritesNothing) {
     table += "| " + std::to_string(i + 1) + " | " + row.input + " | `" + shown(error_line, D) + "` |\n";
   }
   // the page shows exactly the messages printed here
-  const fs::path page = fs::path(TOPONAV_SOURCE_DIR) / "docs" / "reliability.md";
-  const std::string begin = "<!-- table: tests/app/test_reliability.cpp -->\n", end = "<!-- end of table -->";
-  std::string doc = read(page);
-  const size_t a = doc.find(begin), b = doc.find(end);
-  ASSERT_NE(a, std::string::npos) << page;
-  ASSERT_NE(b, std::string::npos) << page;
-  if (std::getenv("TOPONAV_UPDATE_DOCS")) {
-    doc.replace(a + begin.size(), b - a - begin.size(), table);
-    std::ofstream(page, std::ios::binary) << doc;
-    return;
-  }
-  const bool same = doc.substr(a + begin.size(), b - a - begin.size()) == table;
-  EXPECT_TRUE(same) << "docs/reliability.md's table is not what the commands print (TOPONAV_UPDATE_DOCS=1 rewrites it); "
-                       "the table printed:\n" << table;
+  check_page_table("<!-- table: tests/app/test_reliability.cpp -->\n", "<!-- end of table -->", table);
 }
 
 // eval-mapping scores every entry of a run, in outcomes.json's order (the table's row checks the
@@ -195,12 +199,7 @@ TEST(Reliability, UnreadableInputsAndReadOnlyOutputsNameTheFileAndTheReason) {
        }},
       {"`eval --resume` of a stopped run in a read-only folder", "res",
        [&](const fs::path& D) {
-         fs::copy(f.results, D / "res", fs::copy_options::recursive);
-         json run = json::parse(read(D / "res" / "run.json"));
-         run["complete"] = false;
-         write(D / "res" / "run.json", run.dump());
-         fs::create_directories(D / "res" / "partial");
-         for (const char* n : {"results.json", "outcomes.json", "metrics.json"}) fs::rename(D / "res" / n, D / "res" / "partial" / n);
+         f.stopped_run(D / "res");
          read_only(D / "res");
          return "eval --buildings " + s(f.buildings) + " --episodes " + s(f.episodes) + " --agent G*,P*,M --quiet --resume --out " + s(D / "res");
        }},
@@ -248,17 +247,5 @@ TEST(Reliability, UnreadableInputsAndReadOnlyOutputsNameTheFileAndTheReason) {
       fs::permissions(it->path(), fs::perms::owner_all, fs::perm_options::add);
     fs::permissions(D, fs::perms::owner_all, fs::perm_options::add);
   }
-  const fs::path page = fs::path(TOPONAV_SOURCE_DIR) / "docs" / "reliability.md";
-  const std::string begin = "<!-- unprivileged table: tests/app/test_reliability.cpp -->\n", end = "<!-- end of unprivileged table -->";
-  std::string doc = read(page);
-  const size_t a = doc.find(begin), b = doc.find(end);
-  ASSERT_NE(a, std::string::npos) << page;
-  ASSERT_NE(b, std::string::npos) << page;
-  if (std::getenv("TOPONAV_UPDATE_DOCS")) {
-    doc.replace(a + begin.size(), b - a - begin.size(), table);
-    std::ofstream(page, std::ios::binary) << doc;
-    return;
-  }
-  EXPECT_EQ(doc.substr(a + begin.size(), b - a - begin.size()), table)
-      << "docs/reliability.md's unprivileged table is not what the commands print (TOPONAV_UPDATE_DOCS=1 rewrites it)";
+  check_page_table("<!-- unprivileged table: tests/app/test_reliability.cpp -->\n", "<!-- end of unprivileged table -->", table);
 }

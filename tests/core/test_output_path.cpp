@@ -384,10 +384,15 @@ TEST(OutputClaims, NestedOutputsLaterFoldersLinksAndFifos) {
     fs::create_directories(dir / "piped");
     std::ofstream(dir / "piped" / "in.json") << "[]";
     EXPECT_NO_THROW(check_output_folder(dir / "linked", OutputLayout{}, false));
+    // a file of the lock's name that toponav did not write (it holds no pid) is neither truncated nor removed
+    std::ofstream(dir / ".notes.tmp-lock") << "my notes";
+    EXPECT_NO_THROW(check_output_folder(dir / "notes", OutputLayout{}, false));
     EXPECT_NO_THROW(refuse_reading_an_output(dir / "piped" / "in.json"));
   }
   std::ifstream target(dir / "target.txt");
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(target), {}), "keep");
   EXPECT_FALSE(fs::exists(dir / "new" / ".out.tmp-lock"));
+  std::ifstream notes(dir / ".notes.tmp-lock");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(notes), {}), "my notes");
   ::close(held);
 }

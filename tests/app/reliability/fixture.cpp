@@ -54,6 +54,16 @@ std::string Fixture::info_with(const fs::path& D, const std::string& name, const
   return "info " + s(c);
 }
 
+void Fixture::stopped_run(const fs::path& dir) const {
+  fs::create_directories(dir);
+  fs::copy(results, dir, fs::copy_options::recursive);
+  json run = json::parse(read(dir / "run.json"));
+  run["complete"] = false;
+  write(dir / "run.json", run.dump());
+  fs::create_directories(dir / "partial");
+  for (const char* n : {"results.json", "outcomes.json", "metrics.json"}) fs::rename(dir / n, dir / "partial" / n);
+}
+
 void Fixture::episodes_with(const fs::path& file, const std::string& key, const json& value, size_t entry) const {
   json e = json::parse(read(episodes));
   e[entry][key] = value;

@@ -37,6 +37,9 @@ struct Fixture {
   fs::path copy_building(const fs::path& dir) const;
   /// A copy of the building under D whose JSON file `name` `edit` changed; returns `info` of it.
   std::string info_with(const fs::path& D, const std::string& name, const std::function<void(json&)>& edit) const;
+  /// A copy of `results` at `dir` as eval leaves a stopped run: run.json not complete, the
+  /// finished entries under partial/.
+  void stopped_run(const fs::path& dir) const;
   /// `episodes` with entry 0's field `key` set to `value`, written to `file`.
   void episodes_with(const fs::path& file, const std::string& key, const json& value, size_t entry = 0) const;
 };

@@ -72,13 +72,7 @@ std::vector<Row> flag_rows() {
        [=](const fs::path& D) { return eval_cmd(f.buildings, f.episodes, D, "random") + " --predictor " + s(D / "no.tnw"); }},
       {"`eval --resume` of another run", "cannot resume",
        [=](const fs::path& D) {
-         fs::create_directories(D / "out");
-         fs::copy(f.results, D / "out", fs::copy_options::recursive);
-         json run = json::parse(read(D / "out" / "run.json"));
-         run["complete"] = false;
-         write(D / "out" / "run.json", run.dump());
-         fs::create_directories(D / "out" / "partial");
-         for (const char* n : {"results.json", "outcomes.json", "metrics.json"}) fs::rename(D / "out" / n, D / "out" / "partial" / n);
+         f.stopped_run(D / "out");
          return eval_cmd(f.buildings, f.episodes, D, "G*,P*") + " --resume";
        },
        "out/run.json"},
