@@ -65,6 +65,30 @@ CLI::Validator non_empty() {
   return CLI::Validator([](std::string& v) -> std::string { return v.empty() ? "is empty" : ""; }, "");
 }
 
+/// Every whole-number option reads decimal digits only. CLI11 converts with base 0, so "0x10"
+/// read as 16 and "010" as 8 (octal: `--seed 010` ran seed 8); an empty value read "Value  not in
+/// range". Added to every option whose type is INT or UINT, in front of its own checks: the value
+/// is refused unless it is an optional sign and digits, and leading zeros are dropped ("010" is 10).
+void decimal_integers(CLI::App& app) {
+  for (CLI::Option* o : app.get_options({})) {
+    const std::string type = o->get_type_name();
+    const std::string base = type.substr(0, type.find(':'));
+    if (base != "INT" && base != "UINT") continue;
+    o->transform(CLI::Validator(
+        [](std::string& v) -> std::string {
+          if (v.empty()) return "is empty (give it a value, or leave the option out)";
+          const size_t sign = v[0] == '-' || v[0] == '+' ? 1 : 0;
+          if (v.size() == sign || v.find_first_not_of("0123456789", sign) != std::string::npos)
+            return "'" + v + "' is not a whole number in decimal digits";
+          const size_t first = std::min(v.find_first_not_of('0', sign), v.size() - 1);
+          v = v.substr(0, sign) + v.substr(first);
+          return {};
+        },
+        ""));
+  }
+  for (CLI::App* sub : app.get_subcommands({})) decimal_integers(*sub);
+}
+
 /// --force of the subcommands whose --out is a folder ("Outputs are the user's", DESIGN.md).
 void add_force_flag(CLI::App* sub, bool& force) {
   sub->add_flag("--force", force, "write --out even when it holds files toponav did not write (they may be replaced or deleted)");
@@ -566,6 +590,7 @@ int main(int argc, char** argv) {
   add_model_commands(app, table, command_line);
   add_debugger_commands(app, table);
   app.add_subcommand("bench", "run the benchmarks (Google Benchmark flags pass through)");
+  decimal_integers(app);
 
   try {
     app.parse(argc, argv);

@@ -541,3 +541,25 @@ TEST(Cli, FilesystemErrorsNameThePathInOneLine) {
   EXPECT_EQ(r.err.find("filesystem error"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
+
+// Whole numbers are decimal: CLI11 alone read "010" as octal 8 and "0x10" as 16, so `--seed 010`
+// ran seed 8. A leading zero is dropped, any other base refused in one line.
+TEST(CliHostile, WholeNumbersAreReadInDecimal) {
+  const fs::path dir = scratch("decimal");
+  ASSERT_EQ(run("gen --split test --count 1 --seed 5 --quiet --out " + (dir / "b").string()).code, 0);
+  const std::string base = "episodes --buildings " + (dir / "b").string() + " --task area ";
+  ASSERT_EQ(run(base + "--count 3 --seed 010 --out " + (dir / "zero.json").string()).code, 0);
+  ASSERT_EQ(run(base + "--count 3 --seed 10 --out " + (dir / "ten.json").string()).code, 0);
+  ASSERT_EQ(run(base + "--count 3 --seed 8 --out " + (dir / "eight.json").string()).code, 0);
+  auto bytes = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_TRUE(bytes(dir / "zero.json") == bytes(dir / "ten.json")) << "--seed 010 did not run seed 10";
+  EXPECT_TRUE(bytes(dir / "zero.json") != bytes(dir / "eight.json")) << "--seed 010 ran seed 8 (octal)";
+  const CliRun r = run(base + "--seed 10 --count 0x3 --out " + (dir / "hex.json").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("'0x3' is not a whole number in decimal digits"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "hex.json"));
+}

@@ -247,6 +247,11 @@ std::vector<Row> flag_rows() {
          return "eval --buildings " + s(f.buildings) + " --episodes '" + s(D) + "/no\nsuch.json' --agent G*,P*,M --quiet --out " +
                 s(D / "out");
        }},
+      {"a whole number in hexadecimal or with a leading zero (`--seed 0x10` ran seed 16, `--seed 010` seed 8: CLI11 reads base 0)",
+       "--seed: '0x10' is not a whole number in decimal digits",
+       [=](const fs::path& D) { return "episodes --buildings " + s(f.buildings) + " --count 2 --seed 0x10 --out " + s(D / "out" / "e.json"); }},
+      {"an empty value of a range-checked option (`--max-steps ''` read \"Value  not in range\")", "--max-steps: is empty",
+       [=](const fs::path& D) { return eval_cmd(f.buildings, f.episodes, D) + " --max-steps ''"; }},
   };
 }
 
