@@ -4,6 +4,7 @@
 #include <fnmatch.h>
 #include <sys/file.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 
 #include <unistd.h>
 
@@ -199,7 +200,11 @@ struct Claims {
   std::vector<fs::path> readable;  //!< canonical: allow_reading_output
   std::vector<OutputLock> locks;
   std::vector<std::pair<fs::path, fs::path>> pending;  //!< (canonical, as given): claimed before their folder existed
+  std::vector<OutputLock> read_locks;  //!< shared flocks on the folders of the files this command read
 };
+
+constexpr size_t kMaxReadLocks = 256;      //!< folders a command holds a reader's lock on (one descriptor each)
+constexpr size_t kMaxEntriesProbed = 200000;  //!< entries of an output folder looked through before it is replaced
 Claims& claims() {
   static Claims c;
   return c;
@@ -277,6 +282,8 @@ void refuse_inside_written(const Claims& c, const fs::path& path, const fs::path
                                       " being written by another toponav (pid " + pid + ") now; wait for that run to end" + doing);
 }
 
+void probe_readers_and_writers(const Claims& c, const fs::path& out, const fs::path& shown);
+
 /// Takes `out`'s lock for the command (c.mu held): another toponav writing or about to write the
 /// same path, or a folder it lies in, is refused, so two runs never interleave in one output.
 /// flock is released by the kernel when a process dies however it dies, so a lock file left by a
@@ -318,9 +325,84 @@ void take_lock(Claims& c, const fs::path& out, const fs::path& shown) {
       if (::ftruncate(fd, 0) == 0) [[maybe_unused]] const ssize_t w = ::pwrite(fd, pid.data(), pid.size(), 0);
       register_lock_path(file);
       c.locks.push_back({fd, file});
+      if (fs::is_directory(out, ec) && !fs::is_symlink(out, ec)) probe_readers_and_writers(c, out, shown);
       return;
     }
     ::close(fd);
+  }
+}
+
+/// The pid holding a flock on the file (device, inode) other than this process, from
+/// /proc/locks; "" when none is listed there.
+std::string flock_holder(const struct stat& st) {
+  std::ifstream in("/proc/locks");
+  char dev[64];
+  std::snprintf(dev, sizeof dev, "%02x:%02x:%llu", ::major(st.st_dev), ::minor(st.st_dev),
+                static_cast<unsigned long long>(st.st_ino));
+  const std::string self = std::to_string(::getpid());
+  for (std::string line; std::getline(in, line);) {
+    if (line.find(" FLOCK ") == std::string::npos) continue;
+    const size_t at = line.find(std::string(" ") + dev + " ");
+    if (at == std::string::npos) continue;
+    const size_t start = line.rfind(' ', at - 1);
+    const std::string pid = line.substr(start + 1, at - start - 1);
+    if (pid != self) return pid;
+  }
+  return "";
+}
+
+/// A reader's shared lock on the folder holding `input` (c.mu held): a run that later checks an
+/// output this folder is in, or is, sees it and is refused (probe_readers_and_writers) instead of
+/// replacing files the reader has still to read. Nothing when the folder cannot be opened, when
+/// flock is not supported, or past kMaxReadLocks folders.
+void share_folder(Claims& c, const fs::path& folder) {
+  if (c.read_locks.size() >= kMaxReadLocks) return;
+  for (const OutputLock& l : c.read_locks)
+    if (l.file == folder) return;
+  const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) return;
+  if (::flock(fd, LOCK_SH | LOCK_NB) != 0) {
+    ::close(fd);  // another run checks that folder this instant: its own lock file refuses this read next
+    return;
+  }
+  c.read_locks.push_back({fd, folder});
+}
+
+/// Before an existing output folder is replaced (c.mu held, its lock taken): refuses when another
+/// toponav is reading in it (a shared lock on it or a folder below it) or writing an output below
+/// it (a lock file below it held), so neither finds its files replaced half-way.
+void probe_readers_and_writers(const Claims& c, const fs::path& out, const fs::path& shown) {
+  const auto own_read = [&](const fs::path& p) {
+    return std::any_of(c.read_locks.begin(), c.read_locks.end(), [&](const OutputLock& l) { return l.file == p; });
+  };
+  const auto probe_folder = [&](const fs::path& folder) {
+    if (own_read(folder)) return;
+    const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC | O_NONBLOCK | O_NOFOLLOW);
+    if (fd < 0) return;
+    const bool busy = ::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+    struct stat st {};
+    const std::string pid = busy && ::fstat(fd, &st) == 0 ? flock_holder(st) : "";
+    if (!busy) ::flock(fd, LOCK_UN);
+    ::close(fd);
+    if (busy)
+      throw Error(shown.string(), "another toponav" + (pid.empty() ? std::string() : " (pid " + pid + ")") + " is reading " +
+                                      (folder == out ? std::string("it") : folder.string()) +
+                                      " now; wait for that run to end, or choose another output");
+  };
+  probe_folder(out);
+  std::error_code ec;
+  fs::recursive_directory_iterator it(out, fs::directory_options::skip_permission_denied, ec), end;
+  for (size_t n = 0; !ec && it != end && n < kMaxEntriesProbed; it.increment(ec), ++n) {
+    const fs::path p = it->path();
+    const std::string name = p.filename().string();
+    if (it->is_symlink(ec)) continue;
+    if (it->is_directory(ec)) {
+      probe_folder(p);
+    } else if (name.size() > 10 && name[0] == '.' && name.compare(name.size() - 9, 9, ".tmp-lock") == 0) {
+      if (const std::string pid = busy_holder(c, p); !pid.empty())
+        throw Error(shown.string(), "holds " + p.parent_path().string() + "/" + name.substr(1, name.size() - 10) +
+                                        ", which another toponav (pid " + pid + ") is writing now; wait for that run to end, or choose another output");
+    }
   }
 }
 
@@ -332,6 +414,8 @@ void release_locks(Claims& c) {
   }
   c.locks.clear();
   c.pending.clear();
+  for (const OutputLock& l : c.read_locks) ::close(l.fd);
+  c.read_locks.clear();
 }
 
 /// Refuses to read `input` while another toponav holds the lock of it or of a folder it lies in
@@ -386,6 +470,7 @@ void refuse_reading_an_output(const fs::path& input) {
   const std::lock_guard<std::mutex> lock(c.mu);
   if (c.scopes == 0) return;
   const fs::path p = canonical_of(input);
+  share_folder(c, p.parent_path());  // before the writers' locks are looked at: one of the two runs sees the other
   refuse_reading_while_written(c, p, input);
   for (const fs::path& r : c.readable)
     if (within(p, r)) return;

@@ -105,7 +105,10 @@ void check_output_file(const std::filesystem::path& out, OutputKind kind);
 /// Each output is also locked for the command (flock on ".NAME.tmp-lock" beside it, removed at
 /// the end): a second toponav that checks the same output, or reads a file in it, is refused
 /// while the first runs ("another toponav (pid N) is writing it now"), so two runs never mix in
-/// one output. Not covered: a run that starts replacing an output after a reader has opened it.
+/// one output. The folders of the files a command reads are share-locked (flock LOCK_SH on the
+/// folder, at most 256), and an existing output folder is looked through before it is replaced:
+/// a reader's lock on it or on a folder below it, or a held lock file below it (another run
+/// writing inside), refuses the command ("another toponav (pid N) is reading it now").
 class OutputClaims {
  public:
   OutputClaims();

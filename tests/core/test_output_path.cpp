@@ -8,6 +8,7 @@
 #include <fcntl.h>
 #include <sys/file.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdint>
@@ -351,6 +352,89 @@ TEST(OutputClaims, AnOutputLockedByAnotherRunIsRefusedToWritersAndReaders) {
     EXPECT_NO_THROW(refuse_reading_an_output(dir / "busy" / "outcomes.json")) << "its own output's lock is not another run's";
   }
   EXPECT_FALSE(fs::exists(lock_file));
+}
+
+// The other two orders: a run that replaces an output another run is still reading (render of a
+// results folder that a new eval then replaced, traces and all) is refused, and so is a run that
+// replaces a folder inside which another run writes its own output.
+TEST(OutputClaims, ReplacingWhatAnotherRunReadsOrWritesInsideIsRefused) {
+  const fs::path dir = fresh("lock_readers");
+  fs::create_directories(dir / "run" / "traces");
+  std::ofstream(dir / "run" / "traces" / "0_0.json") << "{}";
+  // another run reading a trace: its shared lock on the folder of what it read
+  const int reader = ::open((dir / "run" / "traces").c_str(), O_RDONLY | O_DIRECTORY);
+  ASSERT_GE(reader, 0);
+  ASSERT_EQ(::flock(reader, LOCK_SH | LOCK_NB), 0);
+  {
+    const OutputClaims claims;
+    const std::string msg = error_of([&] { check_output_folder(dir / "run", OutputLayout{}, true); });
+    // (the reader's pid comes from /proc/locks; this process's own is not named)
+    EXPECT_NE(msg.find((dir / "run").string() + ": another toponav is reading " +
+                       fs::weakly_canonical(dir / "run" / "traces").string() + " now; wait for that run to end"),
+              std::string::npos) << msg;
+    expect_one_line(msg);
+  }
+  {
+    const OutputClaims claims;
+    EXPECT_NO_THROW(refuse_reading_an_output(dir / "run" / "traces" / "0_0.json")) << "readers share the folder";
+  }
+  ::close(reader);
+  {
+    // a reader in another process is named by its pid
+    int ready[2], done[2];
+    ASSERT_EQ(::pipe(ready), 0);
+    ASSERT_EQ(::pipe(done), 0);
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      const int fd = ::open((dir / "run").c_str(), O_RDONLY | O_DIRECTORY);
+      const char ok = fd >= 0 && ::flock(fd, LOCK_SH | LOCK_NB) == 0 ? 'y' : 'n';
+      char c;
+      if (::write(ready[1], &ok, 1) != 1 || ::read(done[0], &c, 1) < 0) ::_exit(1);
+      ::_exit(0);
+    }
+    char ok = 0;
+    ASSERT_EQ(::read(ready[0], &ok, 1), 1);
+    EXPECT_EQ(ok, 'y');
+    {
+      const OutputClaims claims;
+      const std::string msg = error_of([&] { check_output_folder(dir / "run", OutputLayout{}, true); });
+      EXPECT_NE(msg.find((dir / "run").string() + ": another toponav (pid " + std::to_string(child) + ") is reading it now"),
+                std::string::npos) << msg;
+    }
+    ASSERT_EQ(::write(done[1], "x", 1), 1);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    for (int fd : {ready[0], ready[1], done[0], done[1]}) ::close(fd);
+  }
+  {
+    const OutputClaims claims;
+    refuse_reading_an_output(dir / "run" / "traces" / "0_0.json");  // this command read it: its own lock does not refuse it
+    const int writer = ::open((dir / "run" / "traces").c_str(), O_RDONLY | O_DIRECTORY);
+    EXPECT_NE(::flock(writer, LOCK_EX | LOCK_NB), 0) << "a reader's lock is held for the command";
+    ::close(writer);
+    EXPECT_NO_THROW(check_output_folder(dir / "run", OutputLayout{}, true));
+  }
+  const int after = ::open((dir / "run" / "traces").c_str(), O_RDONLY | O_DIRECTORY);
+  EXPECT_EQ(::flock(after, LOCK_EX | LOCK_NB), 0) << "released at the end of the command";
+  ::close(after);
+  // another run writing an output inside the folder this one replaces
+  const int held = ::open((dir / "run" / "traces" / ".m.json.tmp-lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(held, 0);
+  ASSERT_EQ(::flock(held, LOCK_EX | LOCK_NB), 0);
+  ASSERT_EQ(::write(held, "4242", 4), 4);
+  {
+    const OutputClaims claims;
+    const std::string msg = error_of([&] { check_output_folder(dir / "run", OutputLayout{}, true); });
+    EXPECT_NE(msg.find((dir / "run").string() + ": holds " + (dir / "run" / "traces" / "m.json").string() +
+                       ", which another toponav (pid 4242) is writing now"),
+              std::string::npos) << msg;
+  }
+  ::close(held);
+  {
+    const OutputClaims claims;
+    EXPECT_NO_THROW(check_output_folder(dir / "run", OutputLayout{}, true)) << "a lock file nobody holds binds nothing";
+  }
 }
 
 // The lock's edges: an output inside one another run writes is refused too; an output whose folder
