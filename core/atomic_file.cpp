@@ -82,10 +82,12 @@ void remove_quietly(const fs::path& p) {
 }  // namespace
 
 bool is_temp_name(const std::string& name) {
-  // Exactly the shapes toponav makes — temp_name_beside's, an output's lock ".<name>.tmp-lock"
-  // (core/output_path.h), and older builds' ".<name>.tmp<digits>", ".<name>.tmp-<pid>[-<n>][.png|.mp4]"
-  // — so a user's ".tmp/" or ".notes.tmp" is never taken for ours.
-  static const std::regex shape(R"(\..+\.tmp(-lock|-[0-9a-f]{16}.*|[0-9]+(_[0-9]+)?|-[0-9]+(-[0-9]+)?(\.png|\.mp4)?))");
+  // Exactly the shapes this build makes — temp_name_beside's ".<name>.tmp-<16 hex>[.<extension>]" and
+  // an output's lock ".<name>.tmp-lock" (core/output_path.h) — so a user's ".tmp/", ".notes.tmp",
+  // ".notes.tmp1" or ".photos.tmp-2023/" is never taken for ours (and deleted with an output it lies
+  // in). Older builds' leftovers (".<name>.tmp<digits>", ".<name>.tmp-<pid>") are not recognised:
+  // an output holding one is refused, naming it, rather than a user's file of that shape lost.
+  static const std::regex shape(R"(\..+\.tmp(-lock|-[0-9a-f]{16}(\.[A-Za-z0-9]{1,8})?))");
   return std::regex_match(name, shape);
 }
 

@@ -128,7 +128,15 @@ TEST(AtomicFile, CommitFailureKeepsTheReasonAndRemovesTheTempFile) {
 
 TEST(AtomicFile, TempNames) {
   EXPECT_TRUE(is_temp_name(".results.tmp-0123456789abcdef"));
-  EXPECT_TRUE(is_temp_name(".bldg_c.tmp123"));  // older builds' staging folders
+  EXPECT_TRUE(is_temp_name(".v.mp4.tmp-0123456789abcdef.mp4"));  // a video being encoded
+  EXPECT_TRUE(is_temp_name(".results.tmp-0123456789abcdef.old"));  // an output being replaced
+  // a user's hidden files of temp-like shapes (older builds' staging names): never ours, so never
+  // deleted with an output folder they lie in
+  EXPECT_FALSE(is_temp_name(".bldg_c.tmp123"));
+  EXPECT_FALSE(is_temp_name(".notes.tmp1"));
+  EXPECT_FALSE(is_temp_name(".photos.tmp-2023"));
+  EXPECT_FALSE(is_temp_name(".photos.tmp-2023-12"));
+  EXPECT_FALSE(is_temp_name(".results.tmp-0123456789abcdef-notes"));
   EXPECT_TRUE(is_temp_name(".results.tmp-lock"));  // an output's lock (core/output_path.h)
   EXPECT_FALSE(is_temp_name(".results.tmp-locks"));
   EXPECT_FALSE(is_temp_name("results.json"));

@@ -252,6 +252,16 @@ std::vector<Row> flag_rows() {
        [=](const fs::path& D) { return "episodes --buildings " + s(f.buildings) + " --count 2 --seed 0x10 --out " + s(D / "out" / "e.json"); }},
       {"an empty value of a range-checked option (`--max-steps ''` read \"Value  not in range\")", "--max-steps: is empty",
        [=](const fs::path& D) { return eval_cmd(f.buildings, f.episodes, D) + " --max-steps ''"; }},
+      {"`eval --out` a run holding a user's hidden `.notes.tmp1` and `.photos.tmp-2023/` (taken for toponav's temp files and deleted, exit 0)",
+       "holds files toponav did not write (.notes.tmp1, .photos.tmp-2023/)",
+       [=](const fs::path& D) {
+         fs::copy(f.results, D / "out", fs::copy_options::recursive);
+         write(D / "out" / ".notes.tmp1", "mine");
+         fs::create_directories(D / "out" / ".photos.tmp-2023");
+         write(D / "out" / ".photos.tmp-2023" / "img.txt", "mine");
+         return eval_cmd(f.buildings, f.episodes, D);
+       },
+       "out/.photos.tmp-2023/img.txt"},
   };
 }
 
