@@ -28,8 +28,11 @@ void check_input_file(const fs::path& path, const std::string& what) {
 }
 
 std::string open_failure(const fs::path& path) {
-  if (::access(path.c_str(), R_OK) == 0) return "it could not be opened";  // readable again by now
-  return std::generic_category().message(errno);
+  const int failed = errno;  // the failed open's own reason, when nothing has reset it since
+  if (::access(path.c_str(), R_OK) != 0) return std::generic_category().message(errno);
+  // readable: the file is fine, the process was not (out of descriptors or memory), or it changed since
+  if (failed == EMFILE || failed == ENFILE || failed == ENOMEM) return std::generic_category().message(failed);
+  return "it could not be opened";
 }
 
 }  // namespace toponav

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <fnmatch.h>
 #include <sys/file.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
 
@@ -11,6 +12,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <mutex>
@@ -203,7 +205,7 @@ struct Claims {
   std::vector<OutputLock> read_locks;  //!< shared flocks on the folders of the files this command read
 };
 
-constexpr size_t kMaxReadLocks = 256;      //!< folders a command holds a reader's lock on (one descriptor each)
+constexpr size_t kMaxReadLocks = 256;      //!< folders a command holds a reader's lock on (one descriptor each; fewer under a low `ulimit -n`)
 constexpr size_t kMaxEntriesProbed = 200000;  //!< entries of an output folder looked through before it is replaced
 Claims& claims() {
   static Claims c;
@@ -231,8 +233,21 @@ bool within(const fs::path& p, const fs::path& folder) {
 /// The lock file of an output: ".NAME.tmp-lock" beside it (a temp's name, so the cleanup of an
 /// immediate exit removes it, and no building lister or folder check takes it for data).
 fs::path lock_file_of(const fs::path& out) {
+  // An output name near the 255-byte limit (legal) would give a lock name past it, which no
+  // filesystem takes, and the output went unlocked: the name is cut, and the cut part's hash
+  // keeps two long names that share their first bytes apart.
+  constexpr size_t kNameMax = 255, kExtra = 1 + 9;  // ".", ".tmp-lock"
+  std::string base = out.filename().string();
+  if (base.size() + kExtra > kNameMax) {
+    uint64_t h = 1469598103934665603ull;  // FNV-1a of the whole name
+    for (unsigned char ch : base) h = (h ^ ch) * 1099511628211ull;
+    char hex[18];
+    std::snprintf(hex, sizeof hex, "-%016llx", static_cast<unsigned long long>(h));
+    base.resize(kNameMax - kExtra - 17);
+    base += hex;
+  }
   std::string name = ".";  // appended piecewise: GCC 12 flags "literal" + string with -Wrestrict
-  name += out.filename().string();
+  name += base;
   name += ".tmp-lock";
   return out.parent_path() / name;
 }
@@ -356,7 +371,14 @@ std::string flock_holder(const struct stat& st) {
 /// replacing files the reader has still to read. Nothing when the folder cannot be opened, when
 /// flock is not supported, or past kMaxReadLocks folders.
 void share_folder(Claims& c, const fs::path& folder) {
-  if (c.read_locks.size() >= kMaxReadLocks) return;
+  // one descriptor each, so at most an eighth of the process's limit (`ulimit -n 64`: 8), or the
+  // locks themselves would make the reads they guard fail with "Too many open files"
+  static const size_t limit = [] {
+    struct rlimit rl {};
+    if (::getrlimit(RLIMIT_NOFILE, &rl) != 0 || rl.rlim_cur == RLIM_INFINITY) return kMaxReadLocks;
+    return std::min(kMaxReadLocks, static_cast<size_t>(rl.rlim_cur / 8));
+  }();
+  if (c.read_locks.size() >= limit) return;
   for (const OutputLock& l : c.read_locks)
     if (l.file == folder) return;
   const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC | O_NONBLOCK);

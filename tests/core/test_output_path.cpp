@@ -437,6 +437,38 @@ TEST(OutputClaims, ReplacingWhatAnotherRunReadsOrWritesInsideIsRefused) {
   }
 }
 
+// An output name of 246-255 bytes (legal) gave a lock name past 255 bytes, which no filesystem
+// takes: the output went unlocked, and two runs onto it overwrote each other, both exit 0.
+TEST(OutputClaims, AnOutputOfTheLongestNameIsLockedToo) {
+  const fs::path dir = fresh("lock_long");
+  for (const size_t length : {245u, 248u, 255u}) {
+    const fs::path out = dir / std::string(length, 'q');
+    const OutputClaims claims;
+    check_output_folder(out, OutputLayout{}, false);
+    StagingDir staging(out);
+    std::vector<fs::path> locks;
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().filename().string().find(".tmp-lock") != std::string::npos) locks.push_back(e.path());
+    ASSERT_EQ(locks.size(), 1u) << length;
+    EXPECT_LE(locks[0].filename().string().size(), 255u);
+    EXPECT_TRUE(is_temp_name(locks[0].filename().string()));
+    const int other = ::open(locks[0].c_str(), O_RDONLY);
+    ASSERT_GE(other, 0);
+    EXPECT_NE(::flock(other, LOCK_EX | LOCK_NB), 0) << "locked by this command: " << length;
+    ::close(other);
+  }
+  // two long names sharing their first 240 bytes have locks of their own
+  const std::string stem(240, 'r');
+  const OutputClaims claims;
+  check_output_folder(dir / (stem + std::string(12, 'a')), OutputLayout{}, false);
+  StagingDir a(dir / (stem + std::string(12, 'a')));
+  check_output_folder(dir / (stem + std::string(12, 'b')), OutputLayout{}, false);
+  StagingDir b(dir / (stem + std::string(12, 'b')));
+  size_t n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.path().filename().string().find(".tmp-lock") != std::string::npos;
+  EXPECT_EQ(n, 2u);
+}
+
 // The lock's edges: an output inside one another run writes is refused too; an output whose folder
 // is still to be made is locked once it is made (StagingDir); a link or a FIFO at the lock's path
 // is neither followed nor waited on.
