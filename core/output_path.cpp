@@ -157,9 +157,25 @@ bool layout_covers(const OutputLayout& layout, const fs::path& entry) {
 }
 
 namespace {
+/// "a/missing/../b" does not resolve (the kernel walks into `missing` first), but making the
+/// output's folder would create `missing` and then write beside it: refused before anything is made.
+void refuse_dot_dot_through_missing(const fs::path& out) {
+  fs::path prefix;
+  for (const fs::path& part : out) {
+    if (part == ".." && !prefix.empty()) {
+      std::error_code ec;
+      if (!fs::is_directory(prefix, ec))
+        throw Error(out.string(), "goes through " + prefix.string() + "/.., but " + prefix.string() +
+                                      " is not an existing folder; give the path without it");
+    }
+    prefix /= part;
+  }
+}
+
 fs::path check_folder(const fs::path& out, const OutputLayout& layout, bool force) {
   const fs::path dir = without_trailing_slash(out);
   if (dir.empty()) throw Error("--out", "is empty");
+  refuse_dot_dot_through_missing(dir);
   const std::string name = dir.filename().string();
   if (name.empty() || name == "." || name == "..")
     throw Error(out.string(), "names no folder of its own; give the output folder a name");
@@ -633,6 +649,7 @@ void check_output_file(const fs::path& out, OutputKind kind) {
   const std::string s = out.string();
   if (s.empty()) throw Error("--out", "is empty");
   if (s.back() == '/') throw Error(s, "ends in '/' but names a file; drop the slash");
+  refuse_dot_dot_through_missing(out);
   std::error_code ec;
   if (fs::is_directory(out, ec)) throw Error(s, "is a folder; a file goes here, so name the file");
   refuse_special(out, "regular file");

@@ -262,6 +262,11 @@ std::vector<Row> flag_rows() {
          return eval_cmd(f.buildings, f.episodes, D);
        },
        "out/.photos.tmp-2023/img.txt"},
+      {"`eval --out out/ghost/../run` where `out/ghost` does not exist (the run went on and left `out/ghost/` made)", "goes through",
+       [=](const fs::path& D) {
+         return "eval --buildings " + s(f.buildings) + " --episodes " + s(f.episodes) + " --agent G*,P*,M --quiet --out " +
+                s(D / "out" / "ghost" / ".." / "run");
+       }},
   };
 }
 
