@@ -226,10 +226,10 @@ std::vector<FinishedEntry> load_entry_files(const fs::path& dir) {
   return out;
 }
 
-void check_kept_trace(const fs::path& trace, const std::string& instr_id) {
+std::string check_kept_trace(const fs::path& trace, const std::string& instr_id) {
   toponav::check_input_file(trace, "trace");
   if (!fs::is_regular_file(trace)) throw sim::Error(trace.string(), "missing (the trace of a finished entry)");
-  load_entry_trace(trace, instr_id);
+  return load_entry_trace(trace, instr_id).buildings_root;
 }
 
 void link_or_copy(const fs::path& from, const fs::path& to) {

@@ -97,9 +97,9 @@ std::vector<FinishedEntry> load_entry_files(const std::filesystem::path& dir);
 
 /// @brief Checks the trace a finished entry left: a regular file that load_trace reads whole
 /// and that is the trace of `instr_id` — so --resume and merge never pass on a truncated or
-/// foreign one.
+/// foreign one. @return the buildings root the trace records
 /// @throws sim::Error naming `trace`
-void check_kept_trace(const std::filesystem::path& trace, const std::string& instr_id);
+std::string check_kept_trace(const std::filesystem::path& trace, const std::string& instr_id);
 
 /// @brief A trace of `from` put at `to`: a hard link where the filesystem allows, else a copy
 /// (eval never rewrites a trace in place, so the two names never diverge).

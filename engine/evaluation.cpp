@@ -147,7 +147,8 @@ void run_jobs(const EvalConfig& cfg, const std::vector<Episode>& episodes, const
 
 /// The entries an interrupted run at `out` finished, by instr_id; its run.json must be `run`'s
 /// and unfinished.
-std::map<std::string, FinishedEntry> finished_at(const fs::path& out, const EvalRun& run, bool traces) {
+std::map<std::string, FinishedEntry> finished_at(const fs::path& out, const EvalRun& run, bool traces,
+                                                 const fs::path& buildings) {
   if (!fs::is_directory(out)) throw sim::Error(out.string(), "nothing to resume: no such folder");
   const EvalRun earlier = load_eval_run(out / "run.json");
   if (earlier.complete)
@@ -161,7 +162,14 @@ std::map<std::string, FinishedEntry> finished_at(const fs::path& out, const Eval
   std::map<std::string, FinishedEntry> done;
   for (FinishedEntry& e : load_entry_files(out / "partial")) {
     const fs::path trace = out / "traces" / trace_file_name(e.result.instr_id);
-    if (traces) check_kept_trace(trace, e.result.instr_id);
+    if (traces) {
+      // the traces record the buildings root as given: one through another path (a link to the
+      // same folder) would leave the run's traces naming two roots, unlike an uninterrupted run's
+      const std::string kept = check_kept_trace(trace, e.result.instr_id);
+      if (const std::string now = trace_buildings_root(buildings); kept != now)
+        throw sim::Error(out.string(), "cannot resume: the stopped run read its buildings from " + kept + ", this command from " +
+                                           now + " (its traces record the path: give --buildings " + kept + ")");
+    }
     done.emplace(e.result.instr_id, std::move(e));
   }
   return done;
@@ -244,7 +252,7 @@ EvalSummary run_eval(const EvalConfig& cfg) {
   }
   all_episodes = {};
   all_jobs = {};
-  std::map<std::string, FinishedEntry> earlier = cfg.resume ? finished_at(cfg.out, run, cfg.write_traces) : std::map<std::string, FinishedEntry>{};
+  std::map<std::string, FinishedEntry> earlier = cfg.resume ? finished_at(cfg.out, run, cfg.write_traces, cfg.buildings) : std::map<std::string, FinishedEntry>{};
 
   const std::map<std::string, World> worlds = load_worlds(cfg, episodes, modules);
   // every entry checked before any runs: a bad one fails now, not after the rest has run

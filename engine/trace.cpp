@@ -286,11 +286,15 @@ std::string trace_json(const Trace& t) {
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
+std::string trace_buildings_root(const std::filesystem::path& buildings_root) {
+  // "val/" and "val" are one folder: the same string, so a --resume given either writes the same traces
+  return toponav::without_trailing_slash(std::filesystem::absolute(buildings_root).lexically_normal()).string();
+}
+
 Trace trace_header(const std::filesystem::path& buildings_root, const Episode& episode, size_t instruction,
                    const AgentConfig& config, std::map<std::string, std::string> slots) {
   Trace t;
-  // "val/" and "val" are one folder: the same string, so a --resume given either writes the same traces
-  t.buildings_root = toponav::without_trailing_slash(std::filesystem::absolute(buildings_root).lexically_normal()).string();
+  t.buildings_root = trace_buildings_root(buildings_root);
   t.building = episode.scan;
   t.instr_id = episode.instr_id(instruction);
   t.instruction = instruction < episode.instructions.size() ? episode.instructions[instruction] : "";

@@ -38,6 +38,8 @@ struct Trace {
   std::optional<double> prediction_next_room_accuracy;
 };
 
+/// @brief The buildings root as a trace records it: absolute, lexically normal, no trailing slash.
+std::string trace_buildings_root(const std::filesystem::path& buildings_root);
 /// @brief The one builder of a trace's header (everything but the steps and the result) for
 /// instruction `instruction` of `episode`, run by an agent with `config` whose slots are `slots`
 /// (AgentModules::slot_names). `buildings_root` is made absolute and normal.

@@ -456,6 +456,15 @@ TEST(EvalResume, AStoppedRunKeepsItsFinishedEntriesAndResumesToTheWholeRunsBytes
   elsewhere.buildings = moved;
   elsewhere.resume = true;
   EXPECT_NE(toponav::test::error_of([&] { run_eval(elsewhere); }).find("--buildings"), std::string::npos);
+  // the same folder through a link: the traces would record two roots, so it is refused too
+  const fs::path link = root / "linked_buildings";
+  fs::create_directory_symlink(fs::absolute(fixture()), link);
+  EvalConfig linked = config("G,P~,M", 2, out);
+  linked.buildings = link;
+  linked.resume = true;
+  const std::string through_link = toponav::test::error_of([&] { run_eval(linked); });
+  EXPECT_NE(through_link.find("cannot resume: the stopped run read its buildings from " + fs::absolute(fixture()).lexically_normal().string()),
+            std::string::npos) << through_link;
   EvalConfig again = stopping_after(9);
   again.resume = true;
   EXPECT_THROW(run_eval(again), toponav::Interrupted);
