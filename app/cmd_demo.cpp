@@ -77,18 +77,23 @@ int cmd_demo(const DemoArgs& a) {
   // The demo keeps its building sets, episodes and runs in these three folders and reuses them.
   using toponav::OutputEntry;
   using toponav::OutputKind;
+  // demo/<instr_id>/: what the demo writes, and what the README's main job renders beside it
+  const toponav::OutputLayout episode_layout{OutputEntry::file("trace.json", OutputKind::kTrace),
+                                             OutputEntry::file("*.png", OutputKind::kPng),
+                                             OutputEntry::folder_of("frames", {kFrameFile}),
+                                             OutputEntry::file("episode.mp4", OutputKind::kMp4)};
   const toponav::OutputLayout layout{
       OutputEntry::folder_of("buildings", {OutputEntry::folder_of("*", {sim::kBuildingFolderEntry})}),  // train/, val/, test/
       OutputEntry::folder_of("episodes", {OutputEntry::file("*.json", OutputKind::kJson)}),
-      // demo/<instr_id>/: what the demo writes, and what the README's main job renders beside it
-      OutputEntry::folder_of("demo", {OutputEntry::folder_of(
-                                         "*", {OutputEntry::file("trace.json", OutputKind::kTrace),
-                                               OutputEntry::file("*.png", OutputKind::kPng),
-                                               OutputEntry::folder_of("frames", {kFrameFile}),
-                                               OutputEntry::file("episode.mp4", OutputKind::kMp4)})})};
-  const fs::path root = toponav::check_output_folder(a.out, layout, a.force);
-  toponav::allow_reading_output(root);  // the demo reuses what it wrote there before
+      OutputEntry::folder_of("demo", {OutputEntry::folder_of("*", episode_layout)})};
+  // The root is checked, not claimed: what the demo writes is claimed part by part (gen's and
+  // episodes' own --out, demo/<id>/ below), and the sets it only reuses are read like any input,
+  // so an eval on out/buildings/test may run beside it.
+  const fs::path root = toponav::check_output_root(a.out, layout, a.force);
+  toponav::allow_reading_output(root);  // the sets it makes below it are what it reads next
   const fs::path buildings = root / "buildings";
+  // each set is committed whole as it finishes, and a later demo reuses it
+  const toponav::InterruptNote note("nothing written but the building sets and episodes finished so far (the next demo reuses them)");
   for (const char* split : {"train", "val", "test"}) {
     if (has_buildings(buildings / split)) continue;
     GenArgs g;
@@ -151,8 +156,9 @@ int cmd_demo(const DemoArgs& a) {
               o.stopped ? "stopped" : "ran out of steps", type_name(o.stop_type).c_str(), o.steps, o.path_length,
               o.shortest_to_goal, tags.empty() ? "" : (", tags:" + tags).c_str());
 
-  const fs::path out = root / "demo" / agent.instr_id();
+  const fs::path out = toponav::check_output_folder(root / "demo" / agent.instr_id(), episode_layout, a.force);
   fs::create_directories(out);
+  toponav::lock_claimed_output(out);
   engine::record_result(trace, agent);
   engine::save_trace(trace, out / "trace.json");
   std::printf("trace      %s\n", (out / "trace.json").c_str());

@@ -86,7 +86,7 @@ struct EvalColourArgs {
 int cmd_eval_colour(const EvalColourArgs& a);
 
 struct DemoArgs {
-  std::string out = "out/demo";
+  std::string out = "out";  //!< the README's layout: out/buildings/, out/episodes/, out/demo/<id>/
   bool force = false;  //!< write --out even when it holds files toponav did not write (they may be lost)
 };
 int cmd_demo(const DemoArgs& a);

@@ -536,6 +536,10 @@ fs::path check_output_folder(const fs::path& out, const OutputLayout& layout, bo
   return dir;
 }
 
+fs::path check_output_root(const fs::path& out, const OutputLayout& layout, bool force) {
+  return check_folder(out, layout, force);
+}
+
 namespace {
 
 /// The chunk types of a PNG file, in order, as far as its chunk list can be followed.

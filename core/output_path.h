@@ -76,6 +76,11 @@ bool layout_covers(const OutputLayout& layout, const std::filesystem::path& entr
 std::filesystem::path check_output_folder(const std::filesystem::path& out, const OutputLayout& layout, bool force);
 
 
+/// @brief check_output_folder's checks of a folder whose parts the command claims one by one as
+/// it writes them (`demo`'s out/: its building sets, episodes and demo/<id>/), without claiming the
+/// folder itself: another toponav may read the sets it only reuses, or write beside them.
+std::filesystem::path check_output_root(const std::filesystem::path& out, const OutputLayout& layout, bool force);
+
 /// @brief The comment every MP4 toponav writes carries in its 'moov' box (app/debugger's encoder
 /// sets it; not_written_by_toponav looks for it).
 inline constexpr char kVideoComment[] = "written by toponav";

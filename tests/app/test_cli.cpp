@@ -1,5 +1,7 @@
 // The executable's contract: one-line errors with a non-zero exit, nothing half-written.
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -235,7 +237,13 @@ TEST(Cli, DemoRunsAndWarnsWhenItsSetsComeFromAnotherGenerator) {
   const CliRun frames = run("render --trace " + (dir / "demo" / "0_0" / "trace.json").string() + " --step 0 --out " +
                             (dir / "demo" / "0_0" / "frames").string() + " --video " + (dir / "demo" / "0_0" / "episode.mp4").string());
   ASSERT_EQ(frames.code, 0) << frames.err;
+  // another toponav reading the test set (an eval on out/buildings/test) does not stop the demo,
+  // which only reuses that set (it used to claim and probe all of out/)
+  const int reader = ::open(fs::directory_iterator(dir / "buildings" / "test")->path().c_str(), O_RDONLY | O_DIRECTORY);
+  ASSERT_GE(reader, 0);
+  ASSERT_EQ(::flock(reader, LOCK_SH | LOCK_NB), 0);
   const CliRun second = run("demo --out " + dir.string());
+  ::close(reader);
   EXPECT_EQ(second.code, 0) << second.err;
   EXPECT_NE(second.err.find("another version of the generator"), std::string::npos) << second.err;
   EXPECT_NE(second.err.find("to regenerate\n"), std::string::npos) << second.err;  // one line, saying what to do
