@@ -55,6 +55,10 @@ Run load_run(const fs::path& dir, const std::string& buildings_override) {
     auto it = levels.find(bdir);
     if (it == levels.end()) {
       std::pair<std::unordered_map<std::string, int>, std::vector<int>> entry;
+      // a --buildings that lacks a trace's building is a mistake, not a reason to drop charts silently
+      if (!buildings_override.empty() && !fs::exists(bdir / "connectivity.json"))
+        throw sim::Error(bdir.string(), "not a building directory: --buildings " + buildings_override + " lacks building " +
+                                            t.building + " of " + tf.string());
       if (fs::is_directory(bdir)) {
         const sim::Building b = sim::load_building(bdir, /*load_mesh=*/false);
         const ui::FloorLevels lv = ui::floor_levels(b);
@@ -154,7 +158,7 @@ int cmd_plot(const PlotArgs& a) {
     chart("sr_by_floors.png", "Success rate by floors the shortest path spans", floor_names, floor_key, false);
     chart("spl_by_floors.png", "SPL by floors the shortest path spans", floor_names, floor_key, true);
   } else {
-    std::fprintf(stderr, "plot: no building of the traces found (pass --buildings DIR): no charts by floors\n");
+    std::fprintf(stderr, "plot: the traces' buildings are not where they were run (pass --buildings DIR): no charts by floors\n");
   }
   // failure tags: share of the entries carrying each tag
   std::vector<std::string> tags(engine::kFailureTags.begin(), engine::kFailureTags.end());

@@ -17,6 +17,10 @@ std::shared_ptr<const sim::Building> load_trace_building(const engine::Trace& tr
   const fs::path root = buildings_override.empty() ? fs::path(trace.buildings_root) : fs::path(buildings_override);
   const fs::path dir = root / trace.building;
   if (!fs::exists(dir / "connectivity.json")) {
+    // given explicitly, a folder without the trace's building is a mistake: one line, no video of placeholders
+    if (!buildings_override.empty())
+      throw sim::Error(dir.string(), "not a building directory: --buildings " + buildings_override + " lacks building " +
+                                         trace.building + " of trace " + trace.instr_id);
     std::fprintf(stderr, "toponav: warning: building %s not found; drawing placeholders (pass --buildings DIR)\n",
                  dir.string().c_str());
     return nullptr;

@@ -267,6 +267,16 @@ std::vector<Row> flag_rows() {
          return "eval --buildings " + s(f.buildings) + " --episodes " + s(f.episodes) + " --agent G*,P*,M --quiet --out " +
                 s(D / "out" / "ghost" / ".." / "run");
        }},
+      {"`plot --buildings` a folder without the traces' buildings (exit 0, the floor charts dropped)", "lacks building",
+       [=](const fs::path& D) {
+         fs::create_directories(D / "empty");
+         return "plot --results " + s(f.results) + " --buildings " + s(D / "empty") + " --out " + s(D / "out");
+       }},
+      {"`render --results --buildings` a folder without the traces' buildings (exit 0, videos of placeholders)", "lacks building",
+       [=](const fs::path& D) {
+         fs::create_directories(D / "empty");
+         return "render --results " + s(f.results) + " --buildings " + s(D / "empty") + " --out " + s(D / "out");
+       }},
   };
 }
 
