@@ -26,6 +26,7 @@ std::string describe(const engine::Outcome& o) {
 }  // namespace
 
 int cmd_diff(const DiffArgs& args) {
+  engine::refuse_same_run(args.a, args.b);
   if (!args.other_episodes) {
     engine::check_comparable_runs(args.a, args.b, "diff --other-episodes pairs them all the same");
   } else if (fs::exists(fs::path(args.a) / "run.json") && fs::exists(fs::path(args.b) / "run.json") &&

@@ -111,8 +111,10 @@ int render_override(const RenderArgs& a, const fs::path& out, Clock::time_point 
   staging.commit();
   t.total = seconds_since(t0);
   print_timings("render", t);
-  std::printf("branch     %s: %zu steps, %s (recorded: %zu steps, %s)\n", session.branch(b).name.c_str(), branch.steps.size(),
-              branch.stopped ? "stopped" : "out of steps", trace.steps.size(), trace.stopped ? "stopped" : "out of steps");
+  // the branch's name counts steps from 1 as the frames do; --override K counts from 0
+  std::printf("branch     %s (--override %d): %zu step%s, %s (recorded: %zu step%s, %s)\n", session.branch(b).name.c_str(), k,
+              branch.steps.size(), branch.steps.size() == 1 ? "" : "s", branch.stopped ? "stopped" : "out of steps",
+              trace.steps.size(), trace.steps.size() == 1 ? "" : "s", trace.stopped ? "stopped" : "out of steps");
   std::printf("frames     %s (frame_0000.png ..., recorded left, branch right)\n", out.c_str());
   if (!a.video.empty()) std::printf("video      %s (%d frames at %.0f fps)\n", a.video.c_str(), t.video_frames, kVideoFps);
   return 0;

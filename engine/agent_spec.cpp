@@ -13,6 +13,9 @@ AgentSpec AgentSpec::parse(const std::string& spec) {
     return a;
   }
   if (spec == "baseline") return a;
+  // getline drops a last empty field: "G,P,M," would pass where ",G" is refused
+  if (!spec.empty() && spec.back() == ',')
+    throw sim::Error("--agent", "unknown slot '' in '" + spec + "' (random | baseline | G, G*, P, P*, P~, M joined by commas)");
   std::stringstream ss(spec);
   std::string tok;
   bool any = false;

@@ -134,7 +134,15 @@ EvalRun load_eval_run(const fs::path& file) {
   return r;
 }
 
+void refuse_same_run(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  const fs::path ca = fs::weakly_canonical(a, ec), cb = fs::weakly_canonical(b, ec);
+  if (!ec && ca == cb)
+    throw sim::Error(b.string(), "is the same run as " + a.string() + ": a run against itself compares nothing");
+}
+
 void check_comparable_runs(const fs::path& a, const fs::path& b, const std::string& hint) {
+  refuse_same_run(a, b);
   std::error_code ec;
   if (!fs::exists(a / "run.json", ec) || !fs::exists(b / "run.json", ec)) return;
   const EvalRun ra = load_eval_run(a / "run.json"), rb = load_eval_run(b / "run.json");

@@ -67,9 +67,12 @@ std::string run_difference(const EvalRun& a, const EvalRun& b, const std::string
 
 /// @brief Refuses to pair the entries of two results folders (diff, render and gui side by side)
 /// when their run.json files say they ran different episodes files: one instr_id is then two
-/// different episodes. Folders without run.json (older runs) are not compared.
+/// different episodes, or when they are one folder (a run against itself compares nothing).
+/// Folders without run.json (older runs) are not compared.
 /// @throws sim::Error "B: is a run of other episodes than A (…)" in one line
 void check_comparable_runs(const std::filesystem::path& a, const std::filesystem::path& b, const std::string& hint = "");
+/// @brief check_comparable_runs' first test alone: throws when `a` and `b` are one folder.
+void refuse_same_run(const std::filesystem::path& a, const std::filesystem::path& b);
 
 /// @brief One finished entry: what results.json, outcomes.json and metrics.json hold of it.
 struct FinishedEntry {

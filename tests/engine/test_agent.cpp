@@ -97,6 +97,8 @@ TEST(AgentSpec, ParsesThePaperConfigurations) {
   EXPECT_THROW(AgentSpec::parse("G,Q"), sim::Error);
   EXPECT_THROW(AgentSpec::parse("G,G"), sim::Error);
   EXPECT_THROW(AgentSpec::parse("M*"), sim::Error);
+  EXPECT_THROW(AgentSpec::parse("G,P,M,"), sim::Error);  // a trailing comma, as a leading one
+  EXPECT_THROW(AgentSpec::parse(",G"), sim::Error);
 }
 
 TEST(Agent, GraphOnlyBuildingRefusesASpecThatNeedsPixels) {

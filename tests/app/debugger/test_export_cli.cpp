@@ -316,7 +316,8 @@ TEST(Interrupt, SigintDuringEvalKeepsTheFinishedEntriesAndResumeRunsTheRest) {
   } else {
     EXPECT_NE(e.find("entries finished and kept"), std::string::npos) << e;
     EXPECT_TRUE(fs::exists(dir / "res" / "partial" / "results.json"));
-    EXPECT_NE(run("diff " + (dir / "res").string() + " " + (dir / "res").string()).err.find("--resume"), std::string::npos);
+    fs::copy(dir / "res", dir / "res_copy", fs::copy_options::recursive);  // (a run against itself is refused first)
+    EXPECT_NE(run("diff " + (dir / "res").string() + " " + (dir / "res_copy").string()).err.find("--resume"), std::string::npos);
     const auto resumed = run(eval + " --resume --quiet");
     EXPECT_EQ(resumed.code, 0) << resumed.err;
     size_t entries = 0;  // one per instruction of each episode

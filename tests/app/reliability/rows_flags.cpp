@@ -277,6 +277,8 @@ std::vector<Row> flag_rows() {
          fs::create_directories(D / "empty");
          return "render --results " + s(f.results) + " --buildings " + s(D / "empty") + " --out " + s(D / "out");
        }},
+      {"`diff R R/` (or `render --results R --results R`, `gui`: a run against itself, exit 0)", "is the same run as",
+       [=](const fs::path&) { return "diff " + s(f.results) + " " + s(f.results) + "/"; }},
   };
 }
 
