@@ -93,7 +93,7 @@ int cmd_demo(const DemoArgs& a) {
   toponav::allow_reading_output(root);  // the sets it makes below it are what it reads next
   const fs::path buildings = root / "buildings";
   // each set is committed whole as it finishes, and a later demo reuses it
-  const toponav::InterruptNote note("nothing written but the building sets and episodes finished so far (the next demo reuses them)");
+  const toponav::InterruptNote note("the building sets, episodes and demo files finished so far are kept (the next demo reuses or replaces them)");
   for (const char* split : {"train", "val", "test"}) {
     if (has_buildings(buildings / split)) continue;
     GenArgs g;

@@ -158,7 +158,7 @@ int cmd_plot(const PlotArgs& a) {
     chart("sr_by_floors.png", "Success rate by floors the shortest path spans", floor_names, floor_key, false);
     chart("spl_by_floors.png", "SPL by floors the shortest path spans", floor_names, floor_key, true);
   } else {
-    std::fprintf(stderr, "plot: the traces' buildings are not where they were run (pass --buildings DIR): no charts by floors\n");
+    std::fprintf(stderr, "plot: no trace's building was found (no traces, or the buildings moved: pass --buildings DIR): no charts by floors\n");
   }
   // failure tags: share of the entries carrying each tag
   std::vector<std::string> tags(engine::kFailureTags.begin(), engine::kFailureTags.end());

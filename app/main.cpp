@@ -76,7 +76,7 @@ void decimal_integers(CLI::App& app) {
     if (base != "INT" && base != "UINT") continue;
     o->transform(CLI::Validator(
         [](std::string& v) -> std::string {
-          if (v.empty()) return "is empty (give it a value, or leave the option out)";
+          if (v.empty()) return "is empty (give it a value, or leave it out for its default)";
           const size_t sign = v[0] == '-' || v[0] == '+' ? 1 : 0;
           if (v.size() == sign || v.find_first_not_of("0123456789", sign) != std::string::npos)
             return "'" + v + "' is not a whole number in decimal digits";

@@ -16,7 +16,8 @@
 namespace toponav {
 
 /// @brief Whether `name` (a file name, no folder) is one of toponav's temp or staging names —
-/// a leftover of an interrupted write, never output: it starts with '.' and contains ".tmp".
+/// a leftover of an interrupted write, never output: ".NAME.tmp-<16 hex>[.ext]" or an output's lock
+/// ".NAME.tmp-lock", exactly (a user's ".notes.tmp1" is not one).
 bool is_temp_name(const std::string& name);
 
 /// @brief Writes `bytes` to `path` through a temp file beside it and a rename, creating missing

@@ -356,6 +356,9 @@ void take_lock(Claims& c, const fs::path& out, const fs::path& shown) {
       if (::ftruncate(fd, 0) == 0) [[maybe_unused]] const ssize_t w = ::pwrite(fd, pid.data(), pid.size(), 0);
       register_lock_path(file);
       c.locks.push_back({fd, file});
+      // again now that this lock is held: a run replacing a folder above took its lock and probed
+      // below it between the first check and this lock, and would not have seen this one
+      refuse_inside_written(c, out, shown, false, ", or choose another output");
       if (fs::is_directory(out, ec) && !fs::is_symlink(out, ec)) probe_readers_and_writers(c, out, shown);
       return;
     }
@@ -399,9 +402,14 @@ void share_folder(Claims& c, const fs::path& folder) {
     if (l.file == folder) return;
   const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) return;
-  if (::flock(fd, LOCK_SH | LOCK_NB) != 0) {
-    ::close(fd);  // another run checks that folder this instant: its own lock file refuses this read next
-    return;
+  // a writer's probe holds LOCK_EX for an instant: wait that out rather than read unlocked (the
+  // writer may yet refuse itself, and then its lock file would not refuse this read)
+  for (int attempt = 0; ::flock(fd, LOCK_SH | LOCK_NB) != 0; ++attempt) {
+    if (errno != EWOULDBLOCK || attempt == 50) {
+      ::close(fd);  // no flock here, or held long: a writer's lock file refuses this read next
+      return;
+    }
+    ::usleep(2000);
   }
   c.read_locks.push_back({fd, folder});
 }

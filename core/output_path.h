@@ -111,7 +111,8 @@ void check_output_file(const std::filesystem::path& out, OutputKind kind);
 /// the end): a second toponav that checks the same output, or reads a file in it, is refused
 /// while the first runs ("another toponav (pid N) is writing it now"), so two runs never mix in
 /// one output. The folders of the files a command reads are share-locked (flock LOCK_SH on the
-/// folder, at most 256), and an existing output folder is looked through before it is replaced:
+/// folder, at most 256 and at most an eighth of the descriptor limit; local filesystems only: a
+/// folder's flock does not reach other NFS clients, a lock file's does), and an existing output folder is looked through before it is replaced:
 /// a reader's lock on it or on a folder below it, or a held lock file below it (another run
 /// writing inside), refuses the command ("another toponav (pid N) is reading it now").
 class OutputClaims {

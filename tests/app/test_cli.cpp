@@ -572,14 +572,15 @@ TEST(CliHostile, WholeNumbersAreReadInDecimal) {
   EXPECT_FALSE(fs::exists(dir / "hex.json"));
 }
 
-// A reader's lock holds a descriptor per folder it read from: under `ulimit -n 64`, `stats` of
-// the 61 train buildings failed with "cannot open" after 61 of them. The locks now stay within an
+// A reader's lock holds a descriptor per folder it read from: under `ulimit -n 64`, `stats` and
+// `episodes` of the 61 train buildings failed with "cannot open". The locks now stay within an
 // eighth of the limit, and the reads they guard go on.
 TEST(CliHostile, ReaderLocksStayWithinALowDescriptorLimit) {
   const fs::path dir = scratch("fd_limit");
   ASSERT_EQ(run("gen --split test --count 40 --seed 5 --quiet --out " + (dir / "many").string()).code, 0);
-  const std::string cmd = "bash -c \"ulimit -n 40; exec " + std::string(TOPONAV_BINARY) + " stats --buildings " +
-                          (dir / "many").string() + "\" >/dev/null 2>" + (dir / "err.txt").string();
+  const std::string cmd = "bash -c \"ulimit -n 40; exec " + std::string(TOPONAV_BINARY) + " episodes --buildings " +
+                          (dir / "many").string() + " --task area --count 5 --out " + (dir / "e.json").string() +
+                          "\" >/dev/null 2>" + (dir / "err.txt").string();
   const int status = std::system(cmd.c_str());
   std::ifstream in(dir / "err.txt");
   const std::string err((std::istreambuf_iterator<char>(in)), {});

@@ -375,10 +375,15 @@ TEST(OutputClaims, ReplacingWhatAnotherRunReadsOrWritesInsideIsRefused) {
     expect_one_line(msg);
   }
   {
+    // readers share the folder: this command's read takes its own shared lock beside the other's,
+    // which still holds the folder after the other reader has gone
     const OutputClaims claims;
-    EXPECT_NO_THROW(refuse_reading_an_output(dir / "run" / "traces" / "0_0.json")) << "readers share the folder";
+    refuse_reading_an_output(dir / "run" / "traces" / "0_0.json");
+    ::close(reader);
+    const int probe = ::open((dir / "run" / "traces").c_str(), O_RDONLY | O_DIRECTORY);
+    EXPECT_NE(::flock(probe, LOCK_EX | LOCK_NB), 0) << "this command's reader lock beside the other's";
+    ::close(probe);
   }
-  ::close(reader);
   {
     // a reader in another process is named by its pid
     int ready[2], done[2];
@@ -426,7 +431,7 @@ TEST(OutputClaims, ReplacingWhatAnotherRunReadsOrWritesInsideIsRefused) {
   {
     const OutputClaims claims;
     const std::string msg = error_of([&] { check_output_folder(dir / "run", OutputLayout{}, true); });
-    EXPECT_NE(msg.find((dir / "run").string() + ": holds " + (dir / "run" / "traces" / "m.json").string() +
+    EXPECT_NE(msg.find((dir / "run").string() + ": holds " + (fs::weakly_canonical(dir / "run" / "traces") / "m.json").string() +
                        ", which another toponav (pid 4242) is writing now"),
               std::string::npos) << msg;
   }

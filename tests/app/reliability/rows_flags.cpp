@@ -279,6 +279,13 @@ std::vector<Row> flag_rows() {
        }},
       {"`diff R R/` (or `render --results R --results R`, `gui`: a run against itself, exit 0)", "is the same run as",
        [=](const fs::path&) { return "diff " + s(f.results) + " " + s(f.results) + "/"; }},
+      {"`export --out` another trace of the run (refused as JSON \"not laid out as toponav writes one\", a wrong reason)",
+       "exists and is an episode trace, which export does not replace",
+       [=](const fs::path& D) {
+         fs::copy(f.results, D / "out", fs::copy_options::recursive);
+         return "export --trace " + s(f.trace) + " --step 0 --out " + s(D / "out" / "traces" / "0_0.json");
+       },
+       "out/traces/0_0.json"},
   };
 }
 
