@@ -22,6 +22,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/hash.h"
 #include "core/interrupt.h"
 
 namespace toponav {
@@ -255,10 +256,8 @@ fs::path lock_file_of(const fs::path& out) {
   constexpr size_t kNameMax = 255, kExtra = 1 + 9;  // ".", ".tmp-lock"
   std::string base = out.filename().string();
   if (base.size() + kExtra > kNameMax) {
-    uint64_t h = 1469598103934665603ull;  // FNV-1a of the whole name
-    for (unsigned char ch : base) h = (h ^ ch) * 1099511628211ull;
     char hex[18];
-    std::snprintf(hex, sizeof hex, "-%016llx", static_cast<unsigned long long>(h));
+    std::snprintf(hex, sizeof hex, "-%016llx", static_cast<unsigned long long>(fnv1a(base)));
     base.resize(kNameMax - kExtra - 17);
     base += hex;
   }
@@ -267,6 +266,9 @@ fs::path lock_file_of(const fs::path& out) {
   name += ".tmp-lock";
   return out.parent_path() / name;
 }
+
+/// Whether `name` has lock_file_of's shape (".NAME.tmp-lock").
+bool is_lock_name(const std::string& name) { return name.size() > 10 && name[0] == '.' && name.ends_with(".tmp-lock"); }
 
 /// The pid a lock file names ("?" when it holds none yet).
 std::string holder_of(int fd) {
@@ -444,7 +446,7 @@ void probe_readers_and_writers(const Claims& c, const fs::path& out, const fs::p
     if (it->is_symlink(ec)) continue;
     if (it->is_directory(ec)) {
       probe_folder(p);
-    } else if (name.size() > 10 && name[0] == '.' && name.compare(name.size() - 9, 9, ".tmp-lock") == 0) {
+    } else if (is_lock_name(name)) {
       if (const std::string pid = busy_holder(c, p); !pid.empty())
         throw Error(shown.string(), "holds " + p.parent_path().string() + "/" + name.substr(1, name.size() - 10) +
                                         ", which another toponav (pid " + pid + ") is writing now; wait for that run to end, or choose another output");

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "core/atomic_file.h"
+#include "core/hash.h"
 #include "core/input_path.h"
 #include "core/output_path.h"
 #include "engine/evaluation.h"
@@ -46,10 +47,10 @@ std::string file_digest(const fs::path& file) {
   toponav::check_input_file(file, "file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw sim::Error(file.string(), "cannot open (" + toponav::open_failure(file) + ")");
-  uint64_t h = 1469598103934665603ull;
+  uint64_t h = toponav::kFnv1aOffset;
   char buf[1 << 16];
   while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    for (std::streamsize i = 0; i < in.gcount(); ++i) h = (h ^ static_cast<unsigned char>(buf[i])) * 1099511628211ull;
+    h = toponav::fnv1a(std::string_view(buf, static_cast<size_t>(in.gcount())), h);
     if (!in) break;
   }
   char hex[17];
@@ -60,10 +61,9 @@ std::string file_digest(const fs::path& file) {
 std::string buildings_digest(const fs::path& root) {
   std::vector<fs::path> dirs = sim::list_building_folders(root);
   std::sort(dirs.begin(), dirs.end());
-  uint64_t h = 1469598103934665603ull;
+  uint64_t h = toponav::kFnv1aOffset;
   const auto mix = [&](const std::string& s) {
-    for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-    h = (h ^ 0xffu) * 1099511628211ull;  // a separator no name holds
+    h = toponav::fnv1a("\xff", toponav::fnv1a(s, h));  // a separator no name holds
   };
   for (const fs::path& d : dirs) {
     mix(d.filename().string());

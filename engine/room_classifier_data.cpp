@@ -8,6 +8,7 @@
 #include <zlib.h>
 
 #include "core/atomic_file.h"
+#include "core/hash.h"
 #include "engine/room_classifier_input.h"
 #include "models/error.h"
 #include "sim/building_io.h"
@@ -79,11 +80,7 @@ PanoramaSet render_panorama_set(const std::vector<fs::path>& buildings, const Pa
 namespace toponav::engine {
 namespace {
 
-uint64_t fnv1a(const std::string& s) {
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
+using toponav::fnv1a;
 
 template <class T>
 void put(std::ostream& f, const T& v) {

@@ -10,6 +10,7 @@
 #include <xmmintrin.h>
 #endif
 
+#include "core/hash.h"
 #include "sim/bounds.h"
 #include "sim/error.h"
 #include "sim/ray_scene.h"
@@ -54,13 +55,9 @@ float tone_curve(float x) {
   return x <= knee ? x : knee + (1.0f - knee) * (1.0f - std::exp(-(x - knee) / (1.0f - knee)));
 }
 
-/// FNV-1a: a stable string hash (std::hash may differ between standard libraries, and pattern
-/// variants must not, or golden images would).
-uint64_t fnv1a(const std::string& s) {
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
+// Pattern variants are keyed by core/hash.h's fnv1a (stable across standard libraries, as the
+// golden images need).
+using toponav::fnv1a;
 
 RenderConfig checked(RenderConfig c) {
   if (c.threads < 1) throw Error("render config", "threads must be >= 1, got " + std::to_string(c.threads));
