@@ -30,6 +30,7 @@ int cmd_eval(const EvalArgs& a) {
   cfg.agent.spec = engine::AgentSpec::parse(a.agent);
   cfg.agent.max_steps = a.max_steps;
   cfg.agent.top_k = a.top_k;
+  cfg.agent.view_evidence = a.view_evidence;
   cfg.agent.seed = a.seed;
   cfg.threads = a.threads;
   cfg.out = out;

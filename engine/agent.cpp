@@ -153,7 +153,8 @@ OracleQuery Agent::oracle_query() const {
   return {truth_.get(), sim_.current().viewpoint_index, to_goal_.get(), episode_seed_};
 }
 
-// Perceive & map: a camera node per viewpoint, joining the best-scoring room when its score
+// Perceive & map: a camera node per viewpoint (learned perception: the classifier's distribution
+// times the views towards the viewpoint seen before, ^view_evidence), joining the best-scoring room when its score
 // exceeds kSameRoomThreshold (the learned slot scores rooms; an oracle's room scores its best camera).
 void Agent::perceive_and_map(const sim::Observation& obs, StepRecord& rec) {
   const int vp = obs.viewpoint_index;
@@ -163,6 +164,11 @@ void Agent::perceive_and_map(const sim::Observation& obs, StepRecord& rec) {
     std::vector<double> scores;
     if (modules_.perception) {
       percept = modules_.perception->perceive(obs);
+      // the views towards this viewpoint seen from earlier places: a second look at its room
+      if (const auto it = views_towards_.find(vp); it != views_towards_.end()) {
+        rec.view_evidence = it->second.distribution();
+        percept.probs = fuse_view_evidence(percept.probs, it->second, config_.view_evidence);
+      }
       std::vector<CameraMemory> earlier;
       for (size_t i = 0; i < graph_.cameras.size(); ++i)
         earlier.push_back({graph_.cameras[i].position, &camera_features_[i], &camera_appearance_[i]});
@@ -214,6 +220,8 @@ void Agent::view_candidates(const sim::Observation& obs, StepRecord& rec) {
     cr.distance = c.distance;
     if (!config_.spec.random)
       cr.view = modules_.perception ? modules_.perception->view(obs, c) : modules_.perception_oracle->classify_view(q, c.index);
+    if (modules_.perception && !cr.view.empty() && views_seen_.insert({obs.viewpoint_index, c.index}).second)
+      views_towards_[c.index].add(cr.view);
     rec.candidates.push_back(std::move(cr));
   }
   map_.observe(obs);

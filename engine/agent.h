@@ -4,8 +4,10 @@
 /// a StepRecord. Copyable (copies share the immutable building, models and renderer), so a
 /// debugger can branch it; `step` takes an optional forced action (a user's override).
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -52,6 +54,9 @@ struct AgentConfig {
   AgentSpec spec;
   int max_steps = 15;
   int top_k = 3;
+  /// β of the views towards a viewpoint in its new camera's distribution (fuse_view_evidence),
+  /// learned perception only; 0 = the classifier's panorama alone (traces and runs before it).
+  double view_evidence = kDefaultViewEvidence;
   uint64_t seed = 0;            //!< the run's --seed; the episode's seed derives from it and instr_id
   NavigatorWeights weights;
   bool render = false;          //!< panoramas in observations (live debugging); eval leaves it off
@@ -135,6 +140,8 @@ class Agent {
   std::string goal_object_class_;
   std::shared_ptr<const DistanceField> to_goal_;  //!< towards the nearest success viewpoint
   SceneGraph graph_;
+  std::map<int, ViewEvidence> views_towards_;  //!< per viewpoint index: the views towards it seen so far
+  std::set<std::pair<int, int>> views_seen_;    //!< (from, to) already in views_towards_: one view per place
   std::vector<std::vector<float>> camera_features_;  //!< per camera node: CameraPercept::feature
   std::vector<std::vector<float>> camera_appearance_;  //!< per camera node: CameraPercept::appearance
   KnownMap map_;

@@ -81,7 +81,7 @@ void save_eval_run(const EvalRun& r, const fs::path& file) {
   json j = {{"complete", r.complete}, {"entries", r.entries},   {"episodes_digest", r.episodes_digest},
                   {"first", r.first},       {"end", r.end},           {"max_steps", r.max_steps},
                   {"seed", r.seed},         {"shard", r.shard},       {"shards", r.shards},
-                  {"slots", r.slots},       {"top_k", r.top_k}};
+                  {"slots", r.slots},       {"top_k", r.top_k},       {"view_evidence", r.view_evidence}};
   if (!r.buildings_digest.empty()) j["buildings_digest"] = r.buildings_digest;
   sim::write_json_atomically(file, j);
 }
@@ -111,6 +111,12 @@ EvalRun load_eval_run(const fs::path& file) {
   r.max_steps = integer("max_steps");
   r.top_k = integer("top_k");
   r.shard = integer("shard");
+  if (j.contains("view_evidence")) {  // runs before the views were fused lack it (0)
+    const json& v = j.at("view_evidence");
+    if (!v.is_number() || !(v.get<double>() >= 0.0 && v.get<double>() <= kMaxViewEvidence))
+      throw fail("\"view_evidence\" is not a number in [0, 10]");
+    r.view_evidence = v.get<double>();
+  }
   r.shards = integer("shards");
   if (!field("seed").is_number_unsigned() && !(j.at("seed").is_number_integer() && j.at("seed").get<int64_t>() >= 0))
     throw fail("\"seed\" is not a seed");
@@ -152,6 +158,16 @@ void check_comparable_runs(const fs::path& a, const fs::path& b, const std::stri
                                      (hint.empty() ? "" : " (" + hint + ")"));
 }
 
+namespace {
+
+std::string view_evidence_text(double beta) {
+  char t[32];
+  std::snprintf(t, sizeof t, "%g", beta);
+  return t;
+}
+
+}  // namespace
+
 std::string run_difference(const EvalRun& a, const EvalRun& b, const std::string& a_name, const std::string& b_name) {
   const auto differ = [&](const std::string& what, const std::string& x, const std::string& y) {
     return what + " " + x + " in " + a_name + ", " + y + " in " + b_name;
@@ -168,6 +184,8 @@ std::string run_difference(const EvalRun& a, const EvalRun& b, const std::string
   if (a.seed != b.seed) return differ("--seed", std::to_string(a.seed), std::to_string(b.seed));
   if (a.max_steps != b.max_steps) return differ("--max-steps", std::to_string(a.max_steps), std::to_string(b.max_steps));
   if (a.top_k != b.top_k) return differ("--top-k", std::to_string(a.top_k), std::to_string(b.top_k));
+  if (a.view_evidence != b.view_evidence)
+    return differ("--view-evidence", view_evidence_text(a.view_evidence), view_evidence_text(b.view_evidence));
   if (a.episodes_digest != b.episodes_digest || a.entries != b.entries)
     return differ("episodes", a.episodes_digest + " (" + std::to_string(a.entries) + " entries)",
                   b.episodes_digest + " (" + std::to_string(b.entries) + " entries)");

@@ -6,7 +6,8 @@
 ///
 /// run.json: {"complete", "entries" (of the whole run, every shard), "episodes_digest" (FNV-1a
 /// of the episodes file's bytes), "first", "end" (this folder's entries: [first, end) in file
-/// order), "max_steps", "seed", "shard", "shards", "slots", "top_k", "buildings_digest"
+/// order), "max_steps", "seed", "shard", "shards", "slots", "top_k", "view_evidence"
+/// (AgentConfig::view_evidence; 0 when absent: runs before it), "buildings_digest"
 /// (buildings_digest of --buildings)}. An interrupted run's folder
 /// has "complete": false, no results.json at its top (nothing reads it as a finished run) and
 /// the entries it finished under partial/ (results.json, outcomes.json, metrics.json), their
@@ -31,6 +32,7 @@ struct EvalRun {
   uint64_t seed = 0;
   int max_steps = 0;
   int top_k = 0;
+  double view_evidence = 0.0;
   std::string episodes_digest;  //!< 16 hex digits
   /// buildings_digest() of --buildings; "" in a run.json written before it was recorded (then
   /// not compared)

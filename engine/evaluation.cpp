@@ -233,6 +233,7 @@ EvalSummary run_eval(const EvalConfig& cfg) {
   run.seed = cfg.agent.seed;
   run.max_steps = cfg.agent.max_steps;
   run.top_k = cfg.agent.top_k;
+  run.view_evidence = cfg.agent.view_evidence;
   run.episodes_digest = file_digest(cfg.episodes);
   run.buildings_digest = buildings_digest(cfg.buildings);
   run.entries = static_cast<int>(all_jobs.size());

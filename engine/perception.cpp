@@ -15,6 +15,37 @@ double type_agreement(const ClassDistribution& p, const ClassDistribution& q) {
   return std::min(1.0, bc);
 }
 
+void ViewEvidence::add(const ClassDistribution& view) {
+  if (log_sum.empty()) log_sum.assign(view.size(), 0.0);
+  for (size_t k = 0; k < std::min(log_sum.size(), view.size()); ++k) log_sum[k] += std::log(std::max(view[k], 1e-6));
+  ++views;
+}
+
+namespace {
+
+/// p_k · exp(β (L_k − max L)), renormalised (the max keeps exp from underflowing; it cancels).
+ClassDistribution weighted_product(const ClassDistribution& p, const ClassDistribution& log_sum, double beta) {
+  ClassDistribution out = p;
+  const double top = *std::max_element(log_sum.begin(), log_sum.end());
+  double sum = 0.0;
+  for (size_t k = 0; k < std::min(out.size(), log_sum.size()); ++k) sum += out[k] *= std::exp(beta * (log_sum[k] - top));
+  if (!(sum > 0.0)) return p;
+  for (double& x : out) x /= sum;
+  return out;
+}
+
+}  // namespace
+
+ClassDistribution ViewEvidence::distribution() const {
+  if (views == 0) return {};
+  return weighted_product(ClassDistribution(log_sum.size(), 1.0), log_sum, 1.0);
+}
+
+ClassDistribution fuse_view_evidence(const ClassDistribution& panorama, const ViewEvidence& views, double beta) {
+  if (beta <= 0.0 || views.views == 0) return panorama;
+  return weighted_product(panorama, views.log_sum, beta);
+}
+
 std::vector<double> OraclePerception::room_scores(const std::vector<RoomMemory>& rooms) const {
   std::vector<double> out;
   for (const RoomMemory& r : rooms)

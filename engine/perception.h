@@ -61,6 +61,26 @@ struct RoomMemory {
   const ClassDistribution* probs = nullptr;     //!< the room's fused distribution
 };
 
+/// @brief Default weight β of the views towards a viewpoint in its camera's distribution
+/// (AgentConfig::view_evidence; docs/perception.md, "Views as evidence of the room they lead to").
+inline constexpr double kDefaultViewEvidence = 0.25;
+/// @brief Largest β accepted from a user or a file (beyond it the views alone decide).
+inline constexpr double kMaxViewEvidence = 10.0;
+
+/// @brief Views towards a viewpoint seen so far, as evidence of its room type: Σ over the views
+/// (one per place they were seen from) of log max(v_k, 1e-6), and how many were added.
+struct ViewEvidence {
+  ClassDistribution log_sum;
+  int views = 0;
+  void add(const ClassDistribution& view);
+  /// @brief The views' normalised product Π v_k (empty when none was added): what they say alone.
+  ClassDistribution distribution() const;
+};
+
+/// @brief A camera's distribution given the views towards it: p_k ∝ panorama_k · (Π views_k)^β,
+/// renormalised; `panorama` unchanged when β = 0 or no view was seen.
+ClassDistribution fuse_view_evidence(const ClassDistribution& panorama, const ViewEvidence& views, double beta);
+
 /// @brief Bhattacharyya coefficient Σ √(p_k q_k) of two distributions: 1 when equal, 0 when disjoint.
 double type_agreement(const ClassDistribution& p, const ClassDistribution& q);
 

@@ -56,7 +56,10 @@ struct StepRecord {
   double elevation = 0.0;
 
   // perception & mapping
-  ClassDistribution perception;   //!< the current panorama's room-type distribution
+  ClassDistribution perception;   //!< the camera's room-type distribution (the panorama's, with view_evidence fused in)
+  /// New camera, learned perception: the normalised product of the views towards this viewpoint
+  /// seen from earlier places (fused into `perception` with AgentConfig::view_evidence); empty when none.
+  ClassDistribution view_evidence;
   bool new_camera = false;        //!< this step added a camera node (first visit)
   std::vector<std::pair<int, double>> same_room;  //!< (camera id, score) against earlier cameras
   std::vector<std::pair<int, double>> room_scores;  //!< (room id, score) the join rule compared (docs/engine.md)

@@ -90,7 +90,7 @@ json step_json(const StepRecord& r, size_t cameras_before) {
   for (const auto& [cam, s] : r.same_room) same.push_back({cam, trace_round(s)});
   json room_scores = json::array();
   for (const auto& [room, s] : r.room_scores) room_scores.push_back({room, trace_round(s)});
-  return {
+  json j = {
       {"step", r.step},
       {"viewpoint", r.viewpoint},
       {"viewpoint_index", r.viewpoint_index},
@@ -119,6 +119,8 @@ json step_json(const StepRecord& r, size_t cameras_before) {
                  {"distance_to_goal", std::isfinite(r.truth.distance_to_goal) ? json(trace_round(r.truth.distance_to_goal)) : json()},
                  {"next_region", r.truth.next_region}}},
   };
+  if (!r.view_evidence.empty()) j["view_evidence"] = dist_json(r.view_evidence);
+  return j;
 }
 
 std::vector<std::pair<std::string, double>> terms_from(const json& t) {
@@ -140,6 +142,7 @@ StepRecord step_from(const json& j, SceneGraph& graph) {
   r.heading = bounded(j.at("heading"), "the heading");
   r.elevation = bounded(j.at("elevation"), "the elevation");
   r.perception = dist_from(j.at("perception"));
+  if (j.contains("view_evidence")) r.view_evidence = dist_from(j.at("view_evidence"));  // only at new cameras with views
   r.new_camera = j.at("new_camera").get<bool>();
   for (const auto& s : j.at("same_room")) r.same_room.push_back({s.at(0).get<int>(), s.at(1).get<double>()});
   if (j.contains("room_scores"))  // traces written before the room-level rule lack it
@@ -275,7 +278,7 @@ std::string trace_json(const Trace& t) {
                   {"instruction", t.instruction},
                   {"episode", ep},
                   {"agent", {{"spec", t.agent}, {"slots", t.slots}, {"max_steps", t.max_steps},
-                             {"top_k", t.top_k}, {"seed", t.seed}}},
+                             {"top_k", t.top_k}, {"view_evidence", t.view_evidence}, {"seed", t.seed}}},
                   {"render", {{"width", t.pano_width}, {"height", t.pano_height}}},
                   {"steps", steps},
                   {"trajectory", t.trajectory},
@@ -303,6 +306,7 @@ Trace trace_header(const std::filesystem::path& buildings_root, const Episode& e
   t.slots = std::move(slots);
   t.max_steps = config.max_steps;
   t.top_k = config.top_k;
+  t.view_evidence = config.view_evidence;
   t.seed = config.seed;
   t.pano_width = config.pano_width;
   t.pano_height = config.pano_height;
@@ -369,6 +373,10 @@ Trace load_trace(const std::filesystem::path& file) {
     t.slots = a.at("slots").get<std::map<std::string, std::string>>();
     t.max_steps = a.at("max_steps").get<int>();
     t.top_k = a.at("top_k").get<int>();
+    // traces written before the views were fused lack it: their cameras were the panorama's alone
+    t.view_evidence = a.contains("view_evidence") ? a.at("view_evidence").get<double>() : 0.0;
+    if (!(t.view_evidence >= 0.0 && t.view_evidence <= kMaxViewEvidence))
+      throw std::runtime_error("agent.view_evidence is not a number in [0, " + std::to_string(static_cast<int>(kMaxViewEvidence)) + "]");
     t.seed = a.at("seed").get<uint64_t>();
     t.pano_width = j.at("render").at("width").get<int>();
     t.pano_height = j.at("render").at("height").get<int>();

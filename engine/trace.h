@@ -27,6 +27,7 @@ struct Trace {
   std::map<std::string, std::string> slots;  //!< implementation per slot
   int max_steps = 15;
   int top_k = 3;
+  double view_evidence = 0.0;  //!< AgentConfig::view_evidence (0 in traces before it)
   uint64_t seed = 0;
   int pano_width = 512, pano_height = 256;   //!< renderer settings of the panorama reference
   std::vector<StepRecord> steps;

@@ -35,10 +35,19 @@ void draw_perception_panel(const EpisodeView& view, const UiState& ui, const Pan
   const PanelRect c = content_rect(panel);
   const int k = std::max(1, view.trace->top_k);
   float y = c.y;
-  y = heading(dl, c.x, y, "this view, top " + std::to_string(k) + "   (true: " + code_name(r.truth.type) + ")");
+  y = heading(dl, c.x, y, "this camera, top " + std::to_string(k) + "   (true: " + code_name(r.truth.type) + ")");
   for (const auto& [i, p] : top_k(r.perception, k))
     y = bar(dl, c.x, y, c.w, std::string(sim::kRegionCodes[i].name), p, region_code_color(sim::kRegionCodes[i].code));
   y += 4;
+  // what the views towards this viewpoint said before it was reached (fused into the bars above)
+  if (!r.view_evidence.empty()) {
+    char beta[48];
+    std::snprintf(beta, sizeof beta, "views towards here (fused, ^%.2g)", view.trace->view_evidence);
+    y = heading(dl, c.x, y, beta);
+    for (const auto& [i, p] : top_k(r.view_evidence, std::min(k, 2)))
+      y = bar(dl, c.x, y, c.w, std::string(sim::kRegionCodes[i].name), p, region_code_color(sim::kRegionCodes[i].code));
+    y += 4;
+  }
   if (r.room >= 0 && r.room < static_cast<int>(r.graph.rooms.size())) {
     const engine::RoomNode& room = r.graph.rooms[static_cast<size_t>(r.room)];
     y = heading(dl, c.x, y,

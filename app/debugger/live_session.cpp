@@ -31,6 +31,7 @@ engine::Agent agent_for_trace(const engine::Trace& trace, std::shared_ptr<const 
   cfg.spec = engine::AgentSpec::parse(trace.agent);
   cfg.max_steps = trace.max_steps;
   cfg.top_k = trace.top_k;
+  cfg.view_evidence = trace.view_evidence;
   cfg.seed = trace.seed;
   cfg.pano_width = trace.pano_width;
   cfg.pano_height = trace.pano_height;
@@ -82,6 +83,7 @@ int LiveSession::add_branch(engine::Agent agent, const std::string& name) {
   br.trace.slots = br.agent.modules().slot_names(cfg.spec);
   br.trace.max_steps = cfg.max_steps;
   br.trace.top_k = cfg.top_k;
+  br.trace.view_evidence = cfg.view_evidence;
   br.trace.seed = cfg.seed;
   branches_.push_back(std::move(br));
   return size() - 1;

@@ -3,6 +3,9 @@
 // the views towards candidates; pair sampling; weight-file errors through the CLI.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <set>
+
 #include <atomic>
 #include <thread>
 
@@ -134,6 +137,79 @@ TEST(LearnedPerception, RunsAnAgentEpisodeEndToEndAndNamesItself) {
   EXPECT_FALSE(o.world_panorama->get().depth.empty());
   EXPECT_TRUE(o.world_panorama->get().region.empty());
   EXPECT_TRUE(o.world_panorama->get().object.empty());
+}
+
+TEST(ViewEvidence, HandComputedProductAndFusion) {
+  ViewEvidence v;
+  EXPECT_TRUE(v.distribution().empty());
+  const ClassDistribution pano = {0.2, 0.8};
+  EXPECT_EQ(fuse_view_evidence(pano, v, 0.5), pano) << "no view seen: the panorama alone";
+  v.add({0.8, 0.2});
+  v.add({0.6, 0.4});
+  EXPECT_EQ(v.views, 2);
+  // Π v = (0.48, 0.08) → (6/7, 1/7)
+  ASSERT_EQ(v.distribution().size(), 2u);
+  EXPECT_NEAR(v.distribution()[0], 6.0 / 7.0, 1e-12);
+  EXPECT_NEAR(v.distribution()[1], 1.0 / 7.0, 1e-12);
+  // β = 0.5: (0.2 √0.48, 0.8 √0.08) renormalised
+  const double a = 0.2 * std::sqrt(0.48), c = 0.8 * std::sqrt(0.08);
+  const ClassDistribution f = fuse_view_evidence(pano, v, 0.5);
+  EXPECT_NEAR(f[0], a / (a + c), 1e-12);
+  EXPECT_NEAR(f[1], c / (a + c), 1e-12);
+  EXPECT_EQ(fuse_view_evidence(pano, v, 0.0), pano) << "β = 0: the panorama alone";
+  // a zero in a view is clipped at 1e-6, not log(0)
+  ViewEvidence z;
+  z.add({1.0, 0.0});
+  const ClassDistribution g = fuse_view_evidence({0.5, 0.5}, z, 1.0);
+  EXPECT_NEAR(g[1], 1e-6 / (1.0 + 1e-6), 1e-12);
+  EXPECT_TRUE(std::isfinite(g[0]));
+}
+
+TEST(LearnedPerception, ANewCameraIsThePanoramaTimesTheViewsTowardsItSeenBefore) {
+  const auto b = generated();
+  const auto p = tiny_perception();
+  const AgentSpec spec = AgentSpec::parse("G,P,M");
+  const AgentModules m = AgentModules::resolve(spec, make_type_markov_predictor(TypeMarkovTable{}), p);
+  const sim::Simulator w(b, agent_simulator_config(spec, m));
+  for (const double beta : {0.0, 0.25}) {
+    AgentConfig cfg;
+    cfg.spec = spec;
+    cfg.max_steps = 8;
+    cfg.view_evidence = beta;
+    Agent a(w, GroundTruth::of(w), episode_to(*b, 'k'), 0, cfg, m);
+    std::vector<StepRecord> steps;
+    while (!a.done()) steps.push_back(a.step());
+    int fused = 0;
+    for (size_t i = 0; i < steps.size(); ++i) {
+      const StepRecord& r = steps[i];
+      // the views towards this viewpoint in the steps before, one per place seen from
+      ViewEvidence want;
+      std::set<int> from;
+      for (size_t j = 0; j < i; ++j)
+        for (const CandidateRecord& c : steps[j].candidates)
+          if (c.index == r.viewpoint_index && from.insert(steps[j].viewpoint_index).second) want.add(c.view);
+      if (!r.new_camera) {
+        EXPECT_TRUE(r.view_evidence.empty()) << "a revisit makes no camera";
+        continue;
+      }
+      sim::Simulator probe(w);
+      const ClassDistribution pano = p->perceive(probe.reset({r.viewpoint, 0.0})).probs;
+      const ClassDistribution expect = fuse_view_evidence(pano, want, beta);
+      ASSERT_EQ(r.perception.size(), expect.size());
+      for (size_t k = 0; k < expect.size(); ++k) EXPECT_NEAR(r.perception[k], expect[k], 1e-9) << "step " << i << " class " << k;
+      if (want.views == 0) {
+        EXPECT_TRUE(r.view_evidence.empty());
+        continue;
+      }
+      ++fused;
+      const ClassDistribution said = want.distribution();
+      ASSERT_EQ(r.view_evidence.size(), said.size());
+      for (size_t k = 0; k < said.size(); ++k) EXPECT_NEAR(r.view_evidence[k], said[k], 1e-9);
+      if (beta == 0.0) EXPECT_EQ(r.perception, pano) << "β = 0: the classifier's panorama alone";
+      else EXPECT_NE(r.perception, pano);
+    }
+    EXPECT_GT(fused, 0) << "the agent walked to a viewpoint it had seen a view of (β " << beta << ")";
+  }
 }
 
 TEST(LearnedPerception, GraphOnlyBuildingIsAOneLineError) {

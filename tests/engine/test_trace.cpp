@@ -88,6 +88,7 @@ TEST(Trace, RoundTrip) {
   }
   EXPECT_EQ(u.trajectory, t.trajectory);
   EXPECT_EQ(u.slots, t.slots);
+  EXPECT_EQ(u.view_evidence, t.view_evidence);
   // a new camera after the first scores every room the graph had
   size_t scored = 0;
   for (size_t i = 1; i < t.steps.size(); ++i)
@@ -96,6 +97,26 @@ TEST(Trace, RoundTrip) {
       ++scored;
     }
   EXPECT_GT(scored, 0u);
+}
+
+TEST(Trace, ViewEvidenceRoundTripsAndOlderTracesReadAsThePanoramaAlone) {
+  Trace t = sample_trace();
+  t.view_evidence = 0.25;
+  t.steps[1].view_evidence = ClassDistribution(sim::kNumRegionCodes, 1.0 / sim::kNumRegionCodes);
+  const fs::path f = scratch("views.json");
+  save_trace(t, f);
+  const Trace u = load_trace(f);
+  EXPECT_EQ(u.view_evidence, 0.25);
+  ASSERT_EQ(u.steps[1].view_evidence.size(), static_cast<size_t>(sim::kNumRegionCodes));
+  EXPECT_NEAR(u.steps[1].view_evidence[0], 1.0 / sim::kNumRegionCodes, 1e-4);
+  EXPECT_TRUE(u.steps[0].view_evidence.empty());
+  // a trace written before the field: its cameras were the panorama's alone, so a replay uses 0
+  std::string text = trace_json(t);
+  const auto p = text.find(",\"view_evidence\":0.25");
+  ASSERT_NE(p, std::string::npos);
+  text.erase(p, std::string(",\"view_evidence\":0.25").size());
+  std::ofstream(f, std::ios::trunc) << text;
+  EXPECT_EQ(load_trace(f).view_evidence, 0.0);
 }
 
 TEST(Trace, BadFilesAreOneLineErrors) {
@@ -122,4 +143,9 @@ TEST(Trace, BadFilesAreOneLineErrors) {
   const auto p = text.find("\"chosen\":");
   text.replace(p, text.find(',', p) - p, "\"chosen\":99");
   expect_error(text, "chosen names no candidate");
+  text = trace_json(t);
+  const auto v = text.find("\"view_evidence\":");
+  ASSERT_NE(v, std::string::npos);
+  text.replace(v, text.find_first_of(",}", v) - v, "\"view_evidence\":-1");
+  expect_error(text, "agent.view_evidence is not a number in [0, 10]");
 }

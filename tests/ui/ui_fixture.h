@@ -49,6 +49,7 @@ struct UiFixture {
     trace.episode.path = {"vp1", "vp2", "vp3", "vp4"};
     trace.agent = "G*,P*,M";
     trace.top_k = 3;
+    trace.view_evidence = 0.25;  // the panel draws what a record holds (a learned run's views, below)
     for (int k = 0; k < 3; ++k) trace.steps.push_back(step(k));
     ui::TopDownMapConfig mc;
     mc.floor = ui::floor_levels(*building).ids.front();
@@ -71,6 +72,7 @@ struct UiFixture {
     r.position = building->nav.viewpoints[static_cast<size_t>(k + 1)].position;
     r.heading = std::numbers::pi / 2;  // looking along +x, down the row of rooms
     r.perception = mix('h', 0.7, 'k');
+    r.view_evidence = mix('h', 0.9, 'e');
     r.new_camera = true;
     const char codes[] = {'k', 'h', 'l'};
     for (int c = 0; c <= k + 1; ++c) {
