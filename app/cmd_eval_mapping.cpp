@@ -25,7 +25,7 @@ int cmd_eval_mapping(const EvalMappingArgs& a) {
   toponav::check_output_file(a.out, toponav::OutputKind::kJson);
   if (!a.append_md.empty()) toponav::check_output_file(a.append_md, toponav::OutputKind::kMarkdown);
   nlohmann::json runs = nlohmann::json::array();
-  std::string md = "\n| run | perception | episodes | rooms created | rooms visited | purity % | completeness % | fused room type % (rooms) | fused type % (cameras) | single-panorama type % |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  std::string md = "\n| run | perception | episodes | rooms created | rooms visited | purity % | completeness % | fused room type % (rooms) | fused type % (cameras) | camera type % (no room fusion) |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (size_t i = 0; i < a.results.size(); ++i)
     for (size_t j = 0; j < i; ++j)
       if (fs::weakly_canonical(a.results[i]) == fs::weakly_canonical(a.results[j]))

@@ -36,8 +36,8 @@ done
   echo
   echo "Final scene graph of every entry against the building (docs/engine.md, Mapping): room nodes"
   echo "created and true regions among the cameras (means per entry), purity and completeness (% of"
-  echo "cameras), fused room-type accuracy (% of room nodes; % of cameras) and the single-panorama"
-  echo "accuracy without fusion."
+  echo "cameras), fused room-type accuracy (% of room nodes; % of cameras) and each camera's own"
+  echo "type accuracy before room fusion (the panorama with the views towards it; docs/engine.md)."
 } >> $sec
 $B eval-mapping "${runs[@]}" --out $W/mapping.json --append-md $sec
 echo "<!-- mapping:end -->" >> $sec
