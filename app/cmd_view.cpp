@@ -63,6 +63,8 @@ int cmd_train_view(const TrainArgs& a) {
   const fs::path cnn_file = a.classifier.empty() ? resources_dir() / "models" / engine::kRoomClassifierFile : fs::path(a.classifier);
   const models::RoomClassifier cnn = models::RoomClassifier::load(cnn_file);
   const std::vector<fs::path> dirs = sim::list_building_folders(a.buildings);
+  if (!a.calibrate.empty() && a.view_temperature > 0)
+    throw sim::Error("train view", "--temperature and --calibrate both set the softmax temperature: give one");
   if (!a.calibrate.empty()) sim::refuse_shared_buildings(dirs, "--buildings", sim::list_building_folders(a.calibrate), "--calibrate");
   const auto t0 = std::chrono::steady_clock::now();
   auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
@@ -98,6 +100,7 @@ int cmd_train_view(const TrainArgs& a) {
     std::fprintf(stderr, "train view: temperature %.3f fit on %d held-out views of %d buildings (NLL %.3f -> %.3f nats)\n",
                  net.temperature(), hv.set.size(), hv.buildings, before, models::view_nll(net, hv.set));
   }
+  if (a.view_temperature > 0) net.set_temperature(static_cast<float>(a.view_temperature));
   net.save(a.out);
   ui::write_png_atomically(ui::draw_loss_curve({}, curve, std::string("view model") + (so.fine ? " (fine)" : "") + ": cross-entropy per epoch against " +
                                                               (so.cone ? "the view cone's types" : "the candidate's type") + " (seed " + std::to_string(a.seed) + ")"),

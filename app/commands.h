@@ -110,7 +110,7 @@ struct EvalArgs {
   std::string navigator = "heuristic";  //!< a navigator weight file, or "heuristic"
   int max_steps = 15;
   int top_k = 3;
-  double view_evidence = 0.25;  //!< AgentConfig::view_evidence (engine::kDefaultViewEvidence)
+  double view_evidence = 1.0;  //!< AgentConfig::view_evidence (engine::kDefaultViewEvidence)
   uint64_t seed = 0;
   int threads = 0;             //!< 0 = hardware concurrency (at most 2 on these machines)
   std::string out;
@@ -228,6 +228,7 @@ struct TrainArgs {
   std::string appearance = "on";  //!< localizer: on | off (compare the cameras' colours)
   std::string classifier;        //!< localizer, view: room classifier weights ("" = the shipped one)
   std::string calibrate;         //!< view: held-out buildings the softmax temperature is fit on ("" = none)
+  double view_temperature = 0.0;  //!< view: the softmax temperature to store (0 = none; the shipped file: 3)
   bool variants = false;         //!< localizer: also train the other two pose variants (<out stem>.<pose>.tnw)
   bool view_fine = false;        //!< view: rows also pool the classifier's map of the stage before the last
   std::string view_target = "own";  //!< view: own (the candidate's room type) | cone (the types its view cone shows)

@@ -271,7 +271,7 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
   e->add_option("--max-steps", ev.max_steps, "steps per episode (15 or 50 in the paper)")->check(CLI::Range(1, 100000));
   e->add_option("--top-k", ev.top_k, "k of the P rule")->check(CLI::Range(1, 1000));
   e->add_option("--view-evidence", ev.view_evidence,
-                "learned perception: weight of the views towards a viewpoint in its camera's room type (0 = the panorama alone; default 0.25)")
+                "learned perception: weight of the views towards a viewpoint in its camera's room type (0 = the panorama alone; 1 = the plain product of the calibrated views)")
       ->check(finite_in(0.0, 10.0));  // engine::kMaxViewEvidence
   e->add_option("--seed", ev.seed, "seed of the random agent and the noisy oracles")->check(seed_value());
   e->add_option("--threads", ev.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 256));
@@ -380,6 +380,9 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
   t->add_option("--classifier", tr.classifier, "localizer, view: room classifier weights (default: resources/models/room_classifier.tnw)");
   t->add_option("--calibrate", tr.calibrate,
                 "view: buildings held out from --buildings; the softmax temperature is fit on their views (lowest NLL) and stored");
+  t->add_option("--temperature", tr.view_temperature,
+                "view: store this softmax temperature (> 1 softens the views; the shipped file: 3, chosen in the loop on val, docs/perception.md)")
+      ->check(finite_in(0.01, 100.0));
   t->add_flag("--fine", tr.view_fine, "view: rows also pool the room classifier's map of the stage before the last (twice the columns)");
   t->add_option("--target", tr.view_target,
                 "view: own = train on the candidate's room type (default), cone = on the room types its view cone shows (the oracles' cone)")
@@ -427,7 +430,7 @@ void add_model_commands(CLI::App& app, SubcommandTable& table, const std::string
             {{"perception", "localizer", "view", "predictor", "navigator"}, {"--quiet"}},
             {{"localizer"}, {"--pose", "--appearance", "--variants"}},
             {{"localizer", "view"}, {"--classifier"}},
-            {{"view"}, {"--calibrate", "--fine", "--target"}},
+            {{"view"}, {"--calibrate", "--temperature", "--fine", "--target"}},
             {{"navigator"}, {"--agent", "--level", "--residual", "--max-steps", "--predictor"}},
             {{"navigator --level viewpoint"}, {"--count"}},
             {{"predictor"},

@@ -62,8 +62,9 @@ struct RoomMemory {
 };
 
 /// @brief Default weight β of the views towards a viewpoint in its camera's distribution
-/// (AgentConfig::view_evidence; docs/perception.md, "Views as evidence of the room they lead to").
-inline constexpr double kDefaultViewEvidence = 0.25;
+/// (AgentConfig::view_evidence; docs/perception.md, "Views as evidence of the room they lead to"):
+/// 1, the plain product, for the shipped view model's calibrated probabilities.
+inline constexpr double kDefaultViewEvidence = 0.75;
 /// @brief Largest β accepted from a user or a file (beyond it the views alone decide).
 inline constexpr double kMaxViewEvidence = 10.0;
 

@@ -42,7 +42,7 @@ localizer_done=$(date +%s)
 # seed 1), so its inputs look like the ones it meets on new buildings (docs/perception.md).
 $T gen --split train --count 360 --seed 1 --quiet --out "$S/view_train"
 $T train view --buildings "$S/view_train" --out resources/models/view.tnw --cache "$S/cache" \
-  --classifier resources/models/room_classifier.tnw --seed 0 --fine --target cone --quiet
+  --classifier resources/models/room_classifier.tnw --seed 0 --fine --target cone --temperature 3 --quiet
 view_s=$(( $(date +%s) - localizer_done ))
 total=$(( $(date +%s) - start ))
 localizer_s=$(( localizer_done - perception_done ))

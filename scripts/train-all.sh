@@ -40,7 +40,7 @@ stage localizer same_room.tnw,same_room.none.tnw,same_room.raw.tnw "$T" train lo
   --out "$RUN/same_room.tnw" --cache "$RUN/cache" --classifier "$RUN/room_classifier.tnw" --seed 0 --variants
 stage gen_view_train "" "$T" gen --split train --count 360 --seed 1 --quiet --out "$RUN/view_train"
 stage view view.tnw "$T" train view --buildings "$RUN/view_train" --out "$RUN/view.tnw" --cache "$RUN/cache" \
-  --classifier "$RUN/room_classifier.tnw" --seed 0 --fine --target cone --quiet
+  --classifier "$RUN/room_classifier.tnw" --seed 0 --fine --target cone --temperature 3 --quiet
 stage predictor predictor.tnw "$T" train predictor --buildings "$RUN/train" --val "$RUN/val" --out "$RUN/predictor.tnw" --seed 0
 stage navigator navigator.tnw "$T" train navigator --buildings "$RUN/train" --agent G,P*,M --count 2000 --epochs 6 --seed 0 \
   --out "$RUN/navigator.tnw"

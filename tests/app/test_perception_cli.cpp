@@ -12,6 +12,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "models/view_net.h"
 #include "tests/app/cli_run.h"
 
 namespace fs = std::filesystem;
@@ -81,6 +82,21 @@ TEST(PerceptionCli, TrainViewIsDeterministicAndEvalPerceptionScoresItBesideTheCl
     return std::string((std::istreambuf_iterator<char>(in)), {});
   };
   EXPECT_EQ(bytes(dir / "w" / "view.tnw"), bytes(dir / "again.tnw"));
+  // --temperature stores a softmax temperature beside the same weights (the shipped file's 3)
+  ASSERT_EQ(run(train + (dir / "soft.tnw").string() + " --temperature 3").code, 0);
+  const toponav::models::ViewNet plain = toponav::models::ViewNet::load(dir / "again.tnw"), soft = toponav::models::ViewNet::load(dir / "soft.tnw");
+  EXPECT_EQ(plain.temperature(), 1.0f);
+  EXPECT_EQ(soft.temperature(), 3.0f);
+  toponav::models::Tensor row({1, soft.config().input_dim});
+  for (int k = 0; k < soft.config().input_dim; ++k) row.data[static_cast<size_t>(k)] = 0.01f * static_cast<float>(k % 7);
+  const toponav::models::Tensor p = plain.probabilities(row), q = soft.probabilities(row);
+  double z = 0.0;
+  for (float x : p.data) z += std::cbrt(static_cast<double>(x));
+  for (size_t k = 0; k < q.data.size(); ++k) EXPECT_NEAR(q.data[k], std::cbrt(static_cast<double>(p.data[k])) / z, 1e-5);
+  const CliRun both = run(train + (dir / "both.tnw").string() + " --temperature 3 --calibrate " + (dir / "b").string());
+  EXPECT_NE(both.code, 0);
+  EXPECT_NE(both.err.find("--temperature and --calibrate both set the softmax temperature"), std::string::npos) << both.err;
+  EXPECT_FALSE(fs::exists(dir / "both.tnw"));
   const CliRun e = run("eval-perception --buildings " + (dir / "b").string() + " --weights " + (dir / "w").string() +
                        " --quiet --cache " + (dir / "cache").string() + " --out " + (dir / "m.json").string());
   ASSERT_EQ(e.code, 0) << e.err;

@@ -450,9 +450,12 @@ TEST(EvalResume, AStoppedRunKeepsItsFinishedEntriesAndResumesToTheWholeRunsBytes
   wrong.resume = true;
   EXPECT_NE(toponav::test::error_of([&] { run_eval(wrong); }).find("cannot resume"), std::string::npos);
   EvalConfig other_views = config("G,P~,M", 2, out);
-  other_views.agent.view_evidence = 0.5;
+  other_views.agent.view_evidence = 2.5;
   other_views.resume = true;
-  EXPECT_NE(toponav::test::error_of([&] { run_eval(other_views); }).find("--view-evidence 0.25 in"), std::string::npos);
+  const std::string views_differ = toponav::test::error_of([&] { run_eval(other_views); });
+  EXPECT_NE(views_differ.find("cannot resume"), std::string::npos) << views_differ;
+  EXPECT_NE(views_differ.find("--view-evidence"), std::string::npos) << views_differ;
+  EXPECT_NE(views_differ.find(", 2.5 in"), std::string::npos) << views_differ;
   const fs::path moved = root / "other_buildings";  // the same buildings but one changed file
   fs::copy(fixture(), moved, fs::copy_options::recursive);
   { std::ofstream(sim::list_building_folders(moved).front() / "connectivity.json", std::ios::app) << "\n"; }
