@@ -110,7 +110,7 @@ struct EvalArgs {
   std::string navigator = "heuristic";  //!< a navigator weight file, or "heuristic"
   int max_steps = 15;
   int top_k = 3;
-  double view_evidence = 1.0;  //!< AgentConfig::view_evidence (engine::kDefaultViewEvidence)
+  double view_evidence = 0.75;  //!< AgentConfig::view_evidence: engine::kDefaultViewEvidence (a test holds them equal)
   uint64_t seed = 0;
   int threads = 0;             //!< 0 = hardware concurrency (at most 2 on these machines)
   std::string out;

@@ -15,6 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/commands.h"
+#include "engine/perception.h"
 #include "tests/app/cli_run.h"
 
 namespace fs = std::filesystem;
@@ -585,4 +587,9 @@ TEST(CliHostile, ReaderLocksStayWithinALowDescriptorLimit) {
   std::ifstream in(dir / "err.txt");
   const std::string err((std::istreambuf_iterator<char>(in)), {});
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << err;
+}
+
+TEST(CliDefaults, EvalsViewEvidenceIsTheEnginesDefault) {
+  // app/commands.h cannot include the engine's constant, so the two literals are held equal here
+  EXPECT_EQ(toponav::app::EvalArgs{}.view_evidence, toponav::engine::kDefaultViewEvidence);
 }
