@@ -271,7 +271,7 @@ void add_run_commands(CLI::App& app, SubcommandTable& table) {
   e->add_option("--max-steps", ev.max_steps, "steps per episode (15 or 50 in the paper)")->check(CLI::Range(1, 100000));
   e->add_option("--top-k", ev.top_k, "k of the P rule")->check(CLI::Range(1, 1000));
   e->add_option("--view-evidence", ev.view_evidence,
-                "learned perception: weight of the views towards a viewpoint in its camera's room type (0 = the panorama alone; 1 = the plain product of the calibrated views)")
+                "learned perception: weight of the views towards a viewpoint in its camera's room type (0 = the panorama alone; default 0.75)")
       ->check(finite_in(0.0, 10.0));  // engine::kMaxViewEvidence
   e->add_option("--seed", ev.seed, "seed of the random agent and the noisy oracles")->check(seed_value());
   e->add_option("--threads", ev.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 256));

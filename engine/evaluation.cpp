@@ -218,10 +218,14 @@ const toponav::OutputLayout& results_dir_layout() {
   return layout;
 }
 
-EvalSummary run_eval(const EvalConfig& cfg) {
+EvalSummary run_eval(const EvalConfig& config) {
+  EvalConfig cfg = config;
   std::vector<Episode> all_episodes = load_episodes(cfg.episodes);
   AgentModules modules = AgentModules::resolve(cfg.agent.spec, cfg.predictor, cfg.learned);
   modules.navigator = cfg.navigator;
+  // β weighs the learned perception's views only: an oracle run records 0 (as runs before the
+  // field), so its resumption and its shards do not depend on a number that changes nothing
+  if (!modules.perception) cfg.agent.view_evidence = 0.0;
   EvalSummary summary;
   summary.slots = modules.slot_names(cfg.agent.spec);
 

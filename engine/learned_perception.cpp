@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "models/error.h"
 #include "models/weights_io.h"
@@ -136,9 +137,16 @@ std::shared_ptr<const Perception> load_learned_perception(const std::filesystem:
   models::check_feature_source(*mlp, same_room_file, classifier_file);
   auto views = std::make_shared<const models::ViewNet>(models::ViewNet::load(view_file));
   models::check_feature_source(views->feature_source(), view_file, classifier_file);
-  const std::string label = "learned (room classifier " + classifier_file.filename().string() + ", same-room " +
-                            same_room_file.filename().string() + " " + models::pose_input_name(mlp->config().pose) +
-                            (mlp->config().appearance_dim ? " pose and colours" : " pose") + ", views " + view_file.filename().string() + ")";
+  // each file with its checksum (as the predictor's slot): a run resumed, merged or compared with
+  // other weights under the same names is told apart
+  const auto named = [](const std::filesystem::path& f) {
+    char crc[16];
+    std::snprintf(crc, sizeof crc, "%08x", models::weights_checksum(f));
+    return f.filename().string() + " " + crc;
+  };
+  const std::string label = "learned (room classifier " + named(classifier_file) + ", same-room " + named(same_room_file) + " " +
+                            models::pose_input_name(mlp->config().pose) +
+                            (mlp->config().appearance_dim ? " pose and colours" : " pose") + ", views " + named(view_file) + ")";
   return std::make_shared<const LearnedPerception>(std::move(cnn), std::move(mlp), std::move(views), label, memo_bytes);
 }
 

@@ -63,7 +63,8 @@ struct RoomMemory {
 
 /// @brief Default weight β of the views towards a viewpoint in its camera's distribution
 /// (AgentConfig::view_evidence; docs/perception.md, "Views as evidence of the room they lead to"):
-/// 1, the plain product, for the shipped view model's calibrated probabilities.
+/// 0.75 on the shipped view model's views at softmax temperature 3 (about 0.25 on untempered
+/// views, where it was chosen; the 1e-6 floor of ViewEvidence acts on the tempered view).
 inline constexpr double kDefaultViewEvidence = 0.75;
 /// @brief Largest β accepted from a user or a file (beyond it the views alone decide).
 inline constexpr double kMaxViewEvidence = 10.0;

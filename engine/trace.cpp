@@ -374,6 +374,8 @@ Trace load_trace(const std::filesystem::path& file) {
     t.max_steps = a.at("max_steps").get<int>();
     t.top_k = a.at("top_k").get<int>();
     // traces written before the views were fused lack it: their cameras were the panorama's alone
+    if (a.contains("view_evidence") && !a.at("view_evidence").is_number())
+      throw std::runtime_error("agent.view_evidence is not a number");
     t.view_evidence = a.contains("view_evidence") ? a.at("view_evidence").get<double>() : 0.0;
     if (!(t.view_evidence >= 0.0 && t.view_evidence <= kMaxViewEvidence))
       throw std::runtime_error("agent.view_evidence is not a number in [0, " + std::to_string(static_cast<int>(kMaxViewEvidence)) + "]");

@@ -50,7 +50,7 @@ class ViewNet {
   /// non-finite value.
   Tensor probabilities(const Tensor& rows) const;
   /// Temperature scaling (calibration): probabilities are softmax(logits / T); 1 unless set
-  /// (fit_temperature on held-out views). Stored as 'calibration.temperature' when set.
+  /// (fit_temperature on held-out views, or `train view --temperature`). Stored as 'calibration.temperature' when set.
   float temperature() const { return temperature_.value_or(1.0f); }
   /// @throws Error unless 0 < t < 1e3 and finite
   void set_temperature(float t);

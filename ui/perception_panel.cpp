@@ -39,10 +39,12 @@ void draw_perception_panel(const EpisodeView& view, const UiState& ui, const Pan
   for (const auto& [i, p] : top_k(r.perception, k))
     y = bar(dl, c.x, y, c.w, std::string(sim::kRegionCodes[i].name), p, region_code_color(sim::kRegionCodes[i].code));
   y += 4;
+  const float bottom = c.y + c.h;
   // what the views towards this viewpoint said before it was reached (fused into the bars above)
-  if (!r.view_evidence.empty()) {
+  if (!r.view_evidence.empty() && y + 16 * 3 < bottom) {
     char beta[48];
-    std::snprintf(beta, sizeof beta, "views towards here (fused, ^%.2g)", view.trace->view_evidence);
+    if (view.trace->view_evidence > 0) std::snprintf(beta, sizeof beta, "views towards here (fused, ^%.2g)", view.trace->view_evidence);
+    else std::snprintf(beta, sizeof beta, "views towards here (not fused)");
     y = heading(dl, c.x, y, beta);
     for (const auto& [i, p] : top_k(r.view_evidence, std::min(k, 2)))
       y = bar(dl, c.x, y, c.w, std::string(sim::kRegionCodes[i].name), p, region_code_color(sim::kRegionCodes[i].code));
@@ -56,7 +58,6 @@ void draw_perception_panel(const EpisodeView& view, const UiState& ui, const Pan
       y = bar(dl, c.x, y, c.w, std::string(sim::kRegionCodes[i].name), p, region_code_color(sim::kRegionCodes[i].code));
   }
   y += 4;
-  const float bottom = c.y + c.h;
   // The join decision: the best room above 0.5 (docs/engine.md, Mapping), best first.
   if (!r.room_scores.empty()) {
     y = heading(dl, c.x, y, "room scores (new camera; best > 0.5 joins)");

@@ -352,6 +352,38 @@ TEST(EvalShards, AnEmptyShardScoresNothingAndStillMerges) {
   EXPECT_NE(toponav::test::error_of([&] { load_metrics(root / "bad_metrics.json"); }).find("\"sr\""), std::string::npos);
 }
 
+TEST(EvalRunFile, ViewEvidenceIsZeroForOraclePerceptionAndCheckedWhenRead) {
+  const fs::path root = fixture().parent_path() / "run_view_evidence";
+  fs::remove_all(root);
+  EvalConfig c = config("G,P~,M", 1, root / "run");
+  c.agent.view_evidence = 0.5;  // weighs only the learned perception's views
+  run_eval(c);
+  const fs::path file = root / "run" / "run.json";
+  EXPECT_EQ(load_eval_run(file).view_evidence, 0.0) << "an oracle run records 0: its shards and resumption do not hang on it";
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(file));
+  ASSERT_TRUE(j.contains("view_evidence"));
+  const auto with = [&](const nlohmann::json& v) {
+    nlohmann::json k = j;
+    if (v.is_null()) k.erase("view_evidence");
+    else k["view_evidence"] = v;
+    const fs::path f = root / "edited.json";
+    std::ofstream(f, std::ios::trunc) << k.dump();
+    return f;
+  };
+  EXPECT_EQ(load_eval_run(with(nullptr)).view_evidence, 0.0) << "a run.json before the field";
+  // a learned run of another β is another run: --resume and merge refuse it by this difference
+  EvalRun a = load_eval_run(file), b = a;
+  b.view_evidence = 2.5;
+  EXPECT_EQ(run_difference(a, b, "A", "B"), "--view-evidence 0 in A, 2.5 in B");
+  EXPECT_EQ(run_difference(a, a, "A", "A"), "");
+  EXPECT_EQ(load_eval_run(with(0.75)).view_evidence, 0.75);
+  for (const nlohmann::json& bad : {nlohmann::json("0.75"), nlohmann::json(-1), nlohmann::json(11), nlohmann::json(true)}) {
+    const std::string e = toponav::test::error_of([&] { load_eval_run(with(bad)); });
+    EXPECT_NE(e.find("edited.json"), std::string::npos) << bad.dump() << ": " << e;
+    EXPECT_NE(e.find("\"view_evidence\" is not a number in [0, 10]"), std::string::npos) << bad.dump() << ": " << e;
+  }
+}
+
 TEST(EvalShards, ShardsMergeIntoExactlyTheFilesOfTheWholeRun) {
   const fs::path root = fixture().parent_path() / "shards";
   fs::remove_all(root);
@@ -449,13 +481,6 @@ TEST(EvalResume, AStoppedRunKeepsItsFinishedEntriesAndResumesToTheWholeRunsBytes
   EvalConfig wrong = config("G,P~", 2, out);
   wrong.resume = true;
   EXPECT_NE(toponav::test::error_of([&] { run_eval(wrong); }).find("cannot resume"), std::string::npos);
-  EvalConfig other_views = config("G,P~,M", 2, out);
-  other_views.agent.view_evidence = 2.5;
-  other_views.resume = true;
-  const std::string views_differ = toponav::test::error_of([&] { run_eval(other_views); });
-  EXPECT_NE(views_differ.find("cannot resume"), std::string::npos) << views_differ;
-  EXPECT_NE(views_differ.find("--view-evidence"), std::string::npos) << views_differ;
-  EXPECT_NE(views_differ.find(", 2.5 in"), std::string::npos) << views_differ;
   const fs::path moved = root / "other_buildings";  // the same buildings but one changed file
   fs::copy(fixture(), moved, fs::copy_options::recursive);
   { std::ofstream(sim::list_building_folders(moved).front() / "connectivity.json", std::ios::app) << "\n"; }

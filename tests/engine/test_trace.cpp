@@ -44,6 +44,7 @@ Trace sample_trace() {
   while (!a.done()) t.steps.push_back(a.step());
   for (int v : a.trajectory()) t.trajectory.push_back(b->nav.viewpoints[v].id);
   t.stopped = a.stopped();
+  t.view_evidence = 0.5;  // not the absent field's 0, so the round trip can tell
   return t;
 }
 
@@ -148,4 +149,6 @@ TEST(Trace, BadFilesAreOneLineErrors) {
   ASSERT_NE(v, std::string::npos);
   text.replace(v, text.find_first_of(",}", v) - v, "\"view_evidence\":-1");
   expect_error(text, "agent.view_evidence is not a number in [0, 10]");
+  text.replace(v, text.find_first_of(",}", v) - v, "\"view_evidence\":true");
+  expect_error(text, "agent.view_evidence is not a number");
 }

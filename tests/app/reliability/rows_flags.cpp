@@ -286,6 +286,10 @@ std::vector<Row> flag_rows() {
          return "export --trace " + s(f.trace) + " --step 0 --out " + s(D / "out" / "traces" / "0_0.json");
        },
        "out/traces/0_0.json"},
+      {"`eval --view-evidence nan` (the weight of the views towards a viewpoint in its camera)", "--view-evidence",
+       [=](const fs::path& D) {
+         return "eval --buildings " + s(f.buildings) + " --episodes " + s(f.episodes) + " --view-evidence nan --out " + s(D / "out");
+       }},
   };
 }
 
