@@ -1,6 +1,5 @@
 #include "engine/learned_navigator.h"
 
-#include <cstdio>
 
 #include "core/error.h"
 #include "engine/navigator_features.h"
@@ -15,11 +14,8 @@ LearnedNavigator load_learned_navigator(const std::filesystem::path& file) {
   if (c.classes != want.classes || c.node_dim != want.node_dim || c.candidate_dim != want.candidate_dim ||
       c.current_dim != want.current_dim || c.previous_dim != want.previous_dim)
     throw toponav::Error(file.string(), "a navigator whose input rows are not this build's (engine/navigator_features.h)");
-  char crc[16];
-  std::snprintf(crc, sizeof crc, "%08x", models::weights_checksum(file));
   return {net, std::string("learned navigator (") + (c.graph ? "graph" : "no graph: Baseline") +
-                   (c.residual ? ", residual on the heuristic" : "") + ", " +
-                   file.filename().string() + " " + crc + ")"};
+                   (c.residual ? ", residual on the heuristic" : "") + ", " + models::weights_label(file) + ")"};
 }
 
 void score_learned(StepRecord& rec, const NavigatorInput& in, const models::NavigatorNet& net, LearnedNavigatorState& state,

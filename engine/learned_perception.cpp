@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "models/error.h"
 #include "models/weights_io.h"
@@ -139,14 +138,9 @@ std::shared_ptr<const Perception> load_learned_perception(const std::filesystem:
   models::check_feature_source(views->feature_source(), view_file, classifier_file);
   // each file with its checksum (as the predictor's slot): a run resumed, merged or compared with
   // other weights under the same names is told apart
-  const auto named = [](const std::filesystem::path& f) {
-    char crc[16];
-    std::snprintf(crc, sizeof crc, "%08x", models::weights_checksum(f));
-    return f.filename().string() + " " + crc;
-  };
-  const std::string label = "learned (room classifier " + named(classifier_file) + ", same-room " + named(same_room_file) + " " +
+  const std::string label = "learned (room classifier " + models::weights_label(classifier_file) + ", same-room " + models::weights_label(same_room_file) + " " +
                             models::pose_input_name(mlp->config().pose) +
-                            (mlp->config().appearance_dim ? " pose and colours" : " pose") + ", views " + named(view_file) + ")";
+                            (mlp->config().appearance_dim ? " pose and colours" : " pose") + ", views " + models::weights_label(view_file) + ")";
   return std::make_shared<const LearnedPerception>(std::move(cnn), std::move(mlp), std::move(views), label, memo_bytes);
 }
 

@@ -1,7 +1,6 @@
 #include "engine/learned_prediction.h"
 
 #include <algorithm>
-#include <cstdio>
 
 #include "core/error.h"
 #include "engine/geodesic.h"
@@ -100,9 +99,7 @@ std::shared_ptr<const Predictor> make_cggn_predictor(std::shared_ptr<const model
 std::shared_ptr<const Predictor> load_cggn_predictor(const std::filesystem::path& file) {
   auto net = std::make_shared<const models::Cggn>(models::Cggn::load(file));
   check_predictor_classes(*net, file);
-  char crc[16];
-  std::snprintf(crc, sizeof crc, "%08x", models::weights_checksum(file));
-  return make_cggn_predictor(std::move(net), file.filename().string() + " " + crc);
+  return make_cggn_predictor(std::move(net), models::weights_label(file));
 }
 
 }  // namespace toponav::engine

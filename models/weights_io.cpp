@@ -125,6 +125,12 @@ uint32_t weights_checksum(const std::filesystem::path& path) {
   return stored;
 }
 
+std::string weights_label(const std::filesystem::path& path) {
+  char crc[16];
+  std::snprintf(crc, sizeof crc, "%08x", weights_checksum(path));
+  return path.filename().string() + " " + crc;
+}
+
 void load_weights(const std::filesystem::path& path, const NamedParams& params) {
   const std::string where = path.string();
   NamedTensors file = read_weights(path);

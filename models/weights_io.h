@@ -29,6 +29,9 @@ void save_weights(const std::filesystem::path& path, const NamedParams& params);
 NamedTensors read_weights(const std::filesystem::path& path);
 /// The CRC-32 stored at the end of a (fully checked) weight file: a fingerprint of its contents.
 uint32_t weights_checksum(const std::filesystem::path& path);
+/// The file as slot names and metrics.json name it: "<file name> <checksum, 8 hex digits>", so runs
+/// of other weights under the same name are told apart.
+std::string weights_label(const std::filesystem::path& path);
 /// Reads a weight file into `params`: the file must hold exactly these names with these shapes.
 void load_weights(const std::filesystem::path& path, const NamedParams& params);
 
